@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package chutewave needs to build, test and run studies.
+# Idempotent: packages already present are left as they are. Needs root (or sudo).
+set -euo pipefail
+
+packages=(
+  # build
+  build-essential cmake pkg-config clang-format
+  # engine and analysis libraries
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libhdf5-dev hdf5-tools libfftw3-dev
+  libgtest-dev libgmock-dev
+  # workflow (Debian's /usr/bin/python3)
+  snakemake python3-matplotlib python3-h5py python3-numpy python3-jinja2 python3-pytest python3-yaml
+  # cluster test and benchmark comparison
+  slurm-wlm munge liggghts
+  # misc used by tests
+  git procps time
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup-debian: all ${#packages[@]} packages present"
+  exit 0
+fi
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "setup-debian: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
