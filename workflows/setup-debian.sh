@@ -13,6 +13,7 @@ packages=(
   snakemake python3-matplotlib python3-h5py python3-numpy python3-jinja2 python3-pytest python3-yaml
   # cluster test and benchmark comparison
   slurm-wlm munge liggghts
+  slurmdbd mariadb-server   # sacct in the cluster test: slurmdbd keeps accounting in MariaDB
   # misc used by tests
   git procps time
 )
