@@ -1,0 +1,440 @@
+// run.h5 and run.xdmf (design §3): writing, reading back, and the last snapshot as particles.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "chutewave_version.hpp"
+#include "common/errors.hpp"
+#include "output/files.hpp"
+
+namespace chutewave {
+
+std::function<void(std::string_view)> output_testing::fault_hook;
+
+std::string utc_now_iso8601() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string engine_git_commit() {
+  return std::string(build::git_commit) + (build::git_dirty ? "-dirty" : "");
+}
+
+namespace detail {
+
+namespace fs = std::filesystem;
+
+void fault_point(std::string_view stage) {
+  if (output_testing::fault_hook) output_testing::fault_hook(stage);
+}
+
+namespace {
+
+void fsync_path(const std::string& path, bool directory) {
+  const int fd = ::open(path.c_str(), (directory ? O_DIRECTORY : 0) | O_RDONLY);
+  if (fd < 0) {
+    if (directory) return;  // best effort: some file systems refuse to open directories
+    throw std::runtime_error("cannot reopen " + path + " to sync it: " + std::strerror(errno));
+  }
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0 && !directory)
+    throw std::runtime_error("fsync of " + path + " failed: " + std::strerror(errno));
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+}  // namespace
+
+void write_atomically(const std::string& path,
+                      const std::function<void(const std::string&)>& write) {
+  const std::string tmp = path + ".tmp";
+  std::error_code ec;
+  fs::remove(tmp, ec);  // a stale temporary from a writer that was killed
+  try {
+    write(tmp);
+    fsync_path(tmp, false);
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    fs::remove(tmp, ec);
+    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + why);
+  }
+  const fs::path parent = fs::path(path).parent_path();
+  fsync_path(parent.empty() ? "." : parent.string(), true);
+}
+
+void write_info(hid_t root, const char* format, const RunInfo& info) {
+  h5::attr_string(root, "format", format);
+  h5::attr_string(root, "engine_version",
+                  info.engine_version.empty() ? build::version : info.engine_version);
+  h5::attr_string(root, "git_commit",
+                  info.git_commit.empty() ? engine_git_commit() : info.git_commit);
+  h5::attr_string(root, "created", info.created.empty() ? utc_now_iso8601() : info.created);
+  h5::attr_string(root, "host", info.host.empty() ? host_name() : info.host);
+  h5::attr_int64(root, "threads", info.threads);
+  h5::attr_string(root, "config_yaml", info.config_yaml);
+  h5::attr_string(root, "config_sha256", sha256_hex(info.config_yaml));
+  h5::attr_uint64(root, "seed", info.seed);
+  h5::attr_int64(root, "n_particles", info.n_particles);
+  h5::attr_double(root, "phi_actual", info.phi_actual);
+  h5::attr_double(root, "dt", info.dt);
+  h5::attr_string(root, "wall_lo", info.wall_lo);
+  h5::attr_string(root, "wall_hi", info.wall_hi);
+  h5::attr_doubles(root, "box", info.box.data(), 3);
+  h5::attr_double(root, "d", info.d);
+  h5::attr_double(root, "g", info.g);
+  h5::attr_doubles(root, "gravity", info.gravity.data(), 3);
+  h5::attr_doubles(root, "bumpy_spacing", info.bumpy_spacing.data(), 2);
+  h5::attr_string(root, "compiler", build::compiler);
+  h5::attr_string(root, "compiler_flags", build::flags);
+  h5::attr_string(root, "started", info.started);
+  h5::attr_string(root, "finished", info.finished);
+  h5::attr_double(root, "wall_time_s", info.wall_time_s);
+}
+
+std::string check_format(hid_t root, const std::string& file) {
+  if (!h5::has_attr(root, "format"))
+    throw InputError("file " + file + ": no 'format' attribute; expected a chutewave file (" +
+                     run_format + " or " + checkpoint_format + ")");
+  const std::string format = h5::read_attr_string(root, "format", file);
+  if (format != run_format && format != checkpoint_format)
+    throw InputError("file " + file + ": format is '" + format + "'; expected " + run_format +
+                     " or " + checkpoint_format);
+  return format;
+}
+
+void read_info(hid_t root, const std::string& file, RunInfo& info) {
+  info.engine_version = h5::read_attr_string(root, "engine_version", file);
+  info.git_commit = h5::read_attr_string(root, "git_commit", file);
+  info.created = h5::read_attr_string(root, "created", file);
+  info.host = h5::read_attr_string(root, "host", file);
+  info.threads = static_cast<int>(h5::read_attr_int64(root, "threads", file));
+  info.config_yaml = h5::read_attr_string(root, "config_yaml", file);
+  if (h5::read_attr_string(root, "config_sha256", file) != sha256_hex(info.config_yaml))
+    throw InputError("file " + file + ": config_sha256 does not match config_yaml (damaged?)");
+  info.seed = h5::read_attr_uint64(root, "seed", file);
+  info.n_particles = h5::read_attr_int64(root, "n_particles", file);
+  info.phi_actual = h5::read_attr_double(root, "phi_actual", file);
+  info.dt = h5::read_attr_double(root, "dt", file);
+  info.wall_lo = h5::read_attr_string(root, "wall_lo", file);
+  info.wall_hi = h5::read_attr_string(root, "wall_hi", file);
+  const auto copy = [&](const char* name, double* out, std::size_t n) {
+    const auto v = h5::read_attr_doubles(root, name, file);
+    if (v.size() != n)
+      throw InputError("file " + file + ": attribute '" + name + "' should hold " +
+                       std::to_string(n) + " numbers");
+    std::copy(v.begin(), v.end(), out);
+  };
+  copy("box", info.box.data(), 3);
+  info.d = h5::read_attr_double(root, "d", file);
+  info.g = h5::read_attr_double(root, "g", file);
+  copy("gravity", info.gravity.data(), 3);
+  copy("bumpy_spacing", info.bumpy_spacing.data(), 2);
+  info.started = h5::read_attr_string(root, "started", file);
+  info.finished = h5::read_attr_string(root, "finished", file);
+  info.wall_time_s = h5::read_attr_double(root, "wall_time_s", file);
+}
+
+void write_record(hid_t root, const RunRecord& rec) {
+  const std::size_t s = rec.series.size();
+  {
+    h5::Handle g = h5::create_group(root, "series");
+    std::vector<double> col(s), col3(3 * s);
+    const auto scalar = [&](const char* name, double SeriesRow::*field) {
+      for (std::size_t i = 0; i < s; ++i) col[i] = rec.series[i].*field;
+      h5::dataset_doubles(g, name, col.data(), s);
+    };
+    const auto vector3 = [&](const char* name, std::array<double, 3> SeriesRow::*field) {
+      for (std::size_t i = 0; i < s; ++i)
+        for (int k = 0; k < 3; ++k) col3[3 * i + k] = (rec.series[i].*field)[k];
+      h5::dataset_doubles(g, name, col3.data(), s, 3);
+    };
+    scalar("t", &SeriesRow::t);
+    vector3("com", &SeriesRow::com);
+    vector3("vel", &SeriesRow::vel);
+    scalar("ke", &SeriesRow::ke);
+    scalar("temperature", &SeriesRow::temperature);
+    scalar("temperature_lo", &SeriesRow::temperature_lo);
+    scalar("temperature_hi", &SeriesRow::temperature_hi);
+    vector3("wall_force_lo", &SeriesRow::wall_force_lo);
+    vector3("wall_force_hi", &SeriesRow::wall_force_hi);
+    std::vector<std::int64_t> contacts(s);
+    for (std::size_t i = 0; i < s; ++i) contacts[i] = rec.series[i].contacts;
+    h5::dataset_int64(g, "contacts", contacts.data(), s);
+    scalar("max_overlap", &SeriesRow::max_overlap);
+  }
+  {
+    h5::Handle g = h5::create_group(root, "profiles");
+    const std::size_t bins = rec.z_edges.empty() ? 0 : rec.z_edges.size() - 1;
+    h5::dataset_doubles(g, "z_edges", rec.z_edges.data(), rec.z_edges.size());
+    const std::size_t p = rec.profiles.size();
+    std::vector<double> t(p), phi(p * bins), vy(p * bins), temp(p * bins);
+    for (std::size_t w = 0; w < p; ++w) {
+      const ProfileWindow& win = rec.profiles[w];
+      if (win.phi.size() != bins || win.vy.size() != bins || win.temperature.size() != bins)
+        throw std::invalid_argument("profile window " + std::to_string(w) + " has " +
+                                    std::to_string(win.phi.size()) + " bins, z_edges implies " +
+                                    std::to_string(bins));
+      t[w] = win.t;
+      std::copy(win.phi.begin(), win.phi.end(), phi.begin() + static_cast<long>(w * bins));
+      std::copy(win.vy.begin(), win.vy.end(), vy.begin() + static_cast<long>(w * bins));
+      std::copy(win.temperature.begin(), win.temperature.end(),
+                temp.begin() + static_cast<long>(w * bins));
+    }
+    h5::dataset_doubles(g, "t", t.data(), p);
+    h5::dataset_doubles(g, "phi", phi.data(), p, bins);
+    h5::dataset_doubles(g, "vy", vy.data(), p, bins);
+    h5::dataset_doubles(g, "temperature", temp.data(), p, bins);
+  }
+  {
+    h5::Handle g = h5::create_group(root, "snapshots");
+    for (std::size_t k = 0; k < rec.snapshots.size(); ++k) {
+      const Snapshot& snap = rec.snapshots[k];
+      const std::size_t n = snap.radius.size();
+      if (snap.position.size() != 3 * n || snap.velocity.size() != 3 * n ||
+          snap.omega.size() != 3 * n)
+        throw std::invalid_argument("snapshot " + std::to_string(k) + " has inconsistent sizes");
+      h5::Handle sg = h5::create_group(g, std::to_string(k));
+      h5::attr_double(sg, "t", snap.t);
+      h5::dataset_doubles(sg, "position", snap.position.data(), n, 3);
+      h5::dataset_doubles(sg, "velocity", snap.velocity.data(), n, 3);
+      h5::dataset_doubles(sg, "omega", snap.omega.data(), n, 3);
+      h5::dataset_doubles(sg, "radius", snap.radius.data(), n);
+    }
+  }
+}
+
+void read_record(hid_t root, const std::string& file, RunRecord& rec) {
+  rec = RunRecord{};
+  {
+    h5::Handle g = h5::open_group(root, "series", file);
+    std::size_t s = 0;
+    const auto t = h5::read_doubles(g, "t", file, 1, 0, &s);
+    rec.series.resize(s);
+    const auto scalar = [&](const char* name, double SeriesRow::*field) {
+      std::size_t rows = 0;
+      const auto v = h5::read_doubles(g, name, file, 1, 0, &rows);
+      if (rows != s)
+        throw InputError("file " + file + ": /series/" + name + " has " + std::to_string(rows) +
+                         " rows, /series/t has " + std::to_string(s));
+      for (std::size_t i = 0; i < s; ++i) rec.series[i].*field = v[i];
+    };
+    const auto vector3 = [&](const char* name, std::array<double, 3> SeriesRow::*field) {
+      std::size_t rows = 0;
+      const auto v = h5::read_doubles(g, name, file, 2, 3, &rows);
+      if (rows != s)
+        throw InputError("file " + file + ": /series/" + name + " has " + std::to_string(rows) +
+                         " rows, /series/t has " + std::to_string(s));
+      for (std::size_t i = 0; i < s; ++i)
+        for (int k = 0; k < 3; ++k) (rec.series[i].*field)[k] = v[3 * i + k];
+    };
+    scalar("t", &SeriesRow::t);
+    vector3("com", &SeriesRow::com);
+    vector3("vel", &SeriesRow::vel);
+    scalar("ke", &SeriesRow::ke);
+    scalar("temperature", &SeriesRow::temperature);
+    scalar("temperature_lo", &SeriesRow::temperature_lo);
+    scalar("temperature_hi", &SeriesRow::temperature_hi);
+    vector3("wall_force_lo", &SeriesRow::wall_force_lo);
+    vector3("wall_force_hi", &SeriesRow::wall_force_hi);
+    const auto contacts = h5::read_int64(g, "contacts", file);
+    if (contacts.size() != s)
+      throw InputError("file " + file + ": /series/contacts has the wrong number of rows");
+    for (std::size_t i = 0; i < s; ++i) rec.series[i].contacts = contacts[i];
+    scalar("max_overlap", &SeriesRow::max_overlap);
+  }
+  {
+    h5::Handle g = h5::open_group(root, "profiles", file);
+    rec.z_edges = h5::read_doubles(g, "z_edges", file, 1, 0);
+    const std::size_t bins = rec.z_edges.empty() ? 0 : rec.z_edges.size() - 1;
+    std::size_t p = 0;
+    const auto t = h5::read_doubles(g, "t", file, 1, 0, &p);
+    const auto matrix = [&](const char* name) {
+      std::size_t rows = 0;
+      auto v = h5::read_doubles(g, name, file, 2, 0, &rows);
+      if (rows != p || v.size() != p * bins)
+        throw InputError("file " + file + ": /profiles/" + name + " should be [" +
+                         std::to_string(p) + ", " + std::to_string(bins) + "]");
+      return v;
+    };
+    const auto phi = matrix("phi"), vy = matrix("vy"), temp = matrix("temperature");
+    rec.profiles.resize(p);
+    for (std::size_t w = 0; w < p; ++w) {
+      ProfileWindow& win = rec.profiles[w];
+      win.t = t[w];
+      const auto b = phi.begin() + static_cast<long>(w * bins);
+      win.phi.assign(b, b + static_cast<long>(bins));
+      const auto bv = vy.begin() + static_cast<long>(w * bins);
+      win.vy.assign(bv, bv + static_cast<long>(bins));
+      const auto bt = temp.begin() + static_cast<long>(w * bins);
+      win.temperature.assign(bt, bt + static_cast<long>(bins));
+    }
+  }
+  {
+    h5::Handle g = h5::open_group(root, "snapshots", file);
+    const auto names = h5::member_names(g);
+    rec.snapshots.resize(names.size());
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const std::string name = std::to_string(k);  // groups are 0 .. K-1 (stored by name order)
+      h5::Handle sg = h5::open_group(g, name, file);
+      Snapshot& snap = rec.snapshots[k];
+      snap.t = h5::read_attr_double(sg, "t", file);
+      std::size_t n = 0;
+      snap.radius = h5::read_doubles(sg, "radius", file, 1, 0, &n);
+      const auto vec = [&](const char* what) {
+        std::size_t rows = 0;
+        auto v = h5::read_doubles(sg, what, file, 2, 3, &rows);
+        if (rows != n)
+          throw InputError("file " + file + ": /snapshots/" + name + "/" + what + " has " +
+                           std::to_string(rows) + " rows, radius has " + std::to_string(n));
+        return v;
+      };
+      snap.position = vec("position");
+      snap.velocity = vec("velocity");
+      snap.omega = vec("omega");
+    }
+  }
+}
+
+}  // namespace detail
+
+std::string xdmf_text(const std::string& h5_name, const RunRecord& record) {
+  std::ostringstream x;
+  x.precision(17);
+  x << "<?xml version=\"1.0\" ?>\n"
+    << "<!-- Snapshots of " << h5_name << " as point clouds (design §3); open in ParaView. -->\n"
+    << "<Xdmf Version=\"3.0\">\n  <Domain>\n"
+    << "    <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (std::size_t k = 0; k < record.snapshots.size(); ++k) {
+    const Snapshot& s = record.snapshots[k];
+    const std::size_t n = s.radius.size();
+    const std::string base = h5_name + ":/snapshots/" + std::to_string(k) + "/";
+    const auto item = [&](const std::string& dims, const char* dataset) {
+      return "<DataItem Dimensions=\"" + dims +
+             "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + base + dataset +
+             "</DataItem>";
+    };
+    const std::string n3 = std::to_string(n) + " 3";
+    x << "      <Grid Name=\"snapshot_" << k << "\" GridType=\"Uniform\">\n"
+      << "        <Time Value=\"" << s.t << "\"/>\n"
+      << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+      << "\" NodesPerElement=\"1\"/>\n"
+      << "        <Geometry GeometryType=\"XYZ\">\n          " << item(n3, "position")
+      << "\n        </Geometry>\n"
+      << "        <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n          "
+      << item(std::to_string(n), "radius") << "\n        </Attribute>\n"
+      << "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n         "
+         " "
+      << item(n3, "velocity") << "\n        </Attribute>\n"
+      << "        <Attribute Name=\"omega\" AttributeType=\"Vector\" Center=\"Node\">\n          "
+      << item(n3, "omega") << "\n        </Attribute>\n"
+      << "      </Grid>\n";
+  }
+  x << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  return x.str();
+}
+
+void write_run_file(const std::string& path, const RunInfo& info, const RunRecord& record) {
+  h5::silence_errors();
+  detail::write_atomically(path, [&](const std::string& tmp) {
+    h5::Handle f = h5::create_file(tmp);
+    detail::write_info(f, run_format, info);
+    detail::fault_point("run:datasets");
+    detail::write_record(f, record);
+    if (f.close() < 0) throw std::runtime_error("HDF5: closing " + tmp + " failed");
+  });
+  // The .xdmf names the .h5 by its file name only, so the pair can be moved together.
+  const std::filesystem::path p(path);
+  std::filesystem::path xdmf = p;
+  xdmf.replace_extension(".xdmf");
+  const std::string text = xdmf_text(p.filename().string(), record);
+  detail::write_atomically(xdmf.string(), [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) throw InputError("cannot write " + tmp + ": check the directory is writable");
+  });
+}
+
+void read_run_file(const std::string& path, RunInfo& info, RunRecord& record) {
+  h5::Handle f = h5::open_file(path);
+  detail::check_format(f, path);
+  detail::read_info(f, path, info);
+  detail::read_record(f, path, record);
+}
+
+Particles read_last_snapshot(const std::string& h5_path, double density) {
+  h5::Handle f = h5::open_file(h5_path);
+  const std::string format = detail::check_format(f, h5_path);
+  std::vector<double> pos, vel, omega, radius;
+  std::size_t n = 0;
+  if (format == checkpoint_format) {
+    h5::Handle g = h5::open_group(f, "state", h5_path);
+    radius = h5::read_doubles(g, "radius", h5_path, 1, 0, &n);
+    pos = h5::read_doubles(g, "position", h5_path, 2, 3);
+    vel = h5::read_doubles(g, "velocity", h5_path, 2, 3);
+    omega = h5::read_doubles(g, "omega", h5_path, 2, 3);
+  } else {
+    h5::Handle g = h5::open_group(f, "snapshots", h5_path);
+    const auto names = h5::member_names(g);
+    if (names.empty()) throw InputError("file " + h5_path + ": has no /snapshots to start from");
+    std::string last;
+    double t_last = -INFINITY;
+    for (const auto& name : names) {
+      h5::Handle sg = h5::open_group(g, name, h5_path);
+      const double t = h5::read_attr_double(sg, "t", h5_path);
+      if (t >= t_last) t_last = t, last = name;
+    }
+    h5::Handle sg = h5::open_group(g, last, h5_path);
+    radius = h5::read_doubles(sg, "radius", h5_path, 1, 0, &n);
+    pos = h5::read_doubles(sg, "position", h5_path, 2, 3);
+    vel = h5::read_doubles(sg, "velocity", h5_path, 2, 3);
+    omega = h5::read_doubles(sg, "omega", h5_path, 2, 3);
+  }
+  if (pos.size() != 3 * n || vel.size() != 3 * n || omega.size() != 3 * n)
+    throw InputError("file " + h5_path + ": position/velocity/omega do not match radius in size");
+  if (n == 0) throw InputError("file " + h5_path + ": the state holds no particles");
+  Particles p;
+  for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
+                  &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.inertia})
+    v->assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.x[i] = pos[3 * i], p.y[i] = pos[3 * i + 1], p.z[i] = pos[3 * i + 2];
+    p.vx[i] = vel[3 * i], p.vy[i] = vel[3 * i + 1], p.vz[i] = vel[3 * i + 2];
+    p.wx[i] = omega[3 * i], p.wy[i] = omega[3 * i + 1], p.wz[i] = omega[3 * i + 2];
+    const double r = radius[i];
+    if (!(r > 0.0) || !std::isfinite(r))
+      throw InputError("file " + h5_path + ": particle " + std::to_string(i) + " has radius " +
+                       std::to_string(r) + "; radii must be positive");
+    p.radius[i] = r;
+    // Sphere mass and moment of inertia 2/5 m r^2 (design §2).
+    p.mass[i] = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    p.inertia[i] = 0.4 * p.mass[i] * r * r;
+  }
+  return p;
+}
+
+}  // namespace chutewave
