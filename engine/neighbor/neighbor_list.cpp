@@ -1,0 +1,249 @@
+#include "neighbor/neighbor_list.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "common/errors.hpp"
+
+namespace chutewave {
+
+namespace {
+
+// Contiguous block of [0, n) for thread t of nt: rows stay in order when the blocks are joined.
+std::size_t block_begin(std::size_t n, int t, int nt) {
+  return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+}
+
+// Distinct cell indices of c-1, c, c+1 along a direction with nc cells (periodic or not):
+// with fewer than three cells the stencil would otherwise visit a cell twice.
+int stencil(int c, int nc, bool periodic, int out[3]) {
+  int n = 0;
+  for (int o = -1; o <= 1; ++o) {
+    int k = c + o;
+    if (periodic) {
+      k = (k + nc) % nc;
+    } else if (k < 0 || k >= nc) {
+      continue;
+    }
+    bool seen = false;
+    for (int q = 0; q < n; ++q) seen = seen || out[q] == k;
+    if (!seen) out[n++] = k;
+  }
+  return n;
+}
+
+}  // namespace
+
+NeighborList::NeighborList(const Box& box, double max_diameter, double skin_)
+    : skin(skin_), lx(box.lx), ly(box.ly), lz(box.lz) {
+  cell = max_diameter + skin;
+  // Minimum image is exact only while every listed pair is closer than half a period.
+  if (box.lx < 2.0 * cell || box.ly < 2.0 * cell) {
+    std::ostringstream m;
+    m << "box.lx = " << box.lx << ", box.ly = " << box.ly
+      << ": the periodic box must be at least 2 (d_max + skin) = " << 2.0 * cell
+      << " m wide in x and y";
+    throw InputError(m.str());
+  }
+  inv_lx = 1.0 / lx;
+  inv_ly = 1.0 / ly;
+  ncx = std::max(1, static_cast<int>(std::floor(lx / cell)));
+  ncy = std::max(1, static_cast<int>(std::floor(ly / cell)));
+  ncz = std::max(1, static_cast<int>(std::floor(lz / cell)));
+}
+
+void NeighborList::build(const Particles& p) {
+  const std::size_t n = p.size();
+  const int ncells = ncx * ncy * ncz;
+  // Bin particles (counting sort; items of a cell in ascending index).
+  std::vector<int> cell_of(n);
+  const double sx = ncx / lx, sy = ncy / ly, sz = ncz / lz;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = std::clamp(static_cast<int>(p.x[i] * sx), 0, ncx - 1);
+    const int cy = std::clamp(static_cast<int>(p.y[i] * sy), 0, ncy - 1);
+    const int cz = std::clamp(static_cast<int>(p.z[i] * sz), 0, ncz - 1);
+    cell_of[i] = (cz * ncy + cy) * ncx + cx;
+  }
+  cell_start.assign(static_cast<std::size_t>(ncells) + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start[static_cast<std::size_t>(cell_of[i]) + 1];
+  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+  cell_items.resize(n);
+  {
+    std::vector<std::size_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      cell_items[fill[static_cast<std::size_t>(cell_of[i])]++] = static_cast<std::int32_t>(i);
+  }
+
+  // Rows, each thread a contiguous block of particles, joined in thread order.
+  const int nt = omp_get_max_threads();
+  std::vector<std::vector<std::int32_t>> part(static_cast<std::size_t>(nt));
+  std::vector<std::size_t> count(n + 1, 0);
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    auto& mine = part[static_cast<std::size_t>(t)];
+    mine.clear();
+    const std::size_t b = block_begin(n, t, nt), e = block_begin(n, t + 1, nt);
+    for (std::size_t i = b; i < e; ++i) {
+      const int c = cell_of[i];
+      const int cx = c % ncx, cy = (c / ncx) % ncy, cz = c / (ncx * ncy);
+      int sxs[3], sys[3], szs[3];
+      const int nx = stencil(cx, ncx, true, sxs), ny = stencil(cy, ncy, true, sys),
+                nz = stencil(cz, ncz, false, szs);
+      const std::size_t row0 = mine.size();
+      for (int a = 0; a < nz; ++a)
+        for (int bb = 0; bb < ny; ++bb)
+          for (int k = 0; k < nx; ++k) {
+            const auto cc = static_cast<std::size_t>((szs[a] * ncy + sys[bb]) * ncx + sxs[k]);
+            for (std::size_t q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
+              const std::int32_t j = cell_items[q];
+              if (static_cast<std::size_t>(j) <= i) continue;
+              const double dx = wrap_dx(p.x[j] - p.x[i]);
+              const double dy = wrap_dy(p.y[j] - p.y[i]);
+              const double dz = p.z[j] - p.z[i];
+              const double cut = p.radius[i] + p.radius[j] + skin;
+              if (dx * dx + dy * dy + dz * dz < cut * cut) mine.push_back(j);
+            }
+          }
+      // Sorted rows: history merges linearly and the force sums run in an order that does not
+      // depend on when the list was built.
+      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(row0), mine.end());
+      count[i + 1] = mine.size() - row0;
+    }
+  }
+  std::vector<std::size_t> new_start(n + 1, 0);
+  std::partial_sum(count.begin(), count.end(), new_start.begin());
+  const std::size_t np = new_start[n];
+  std::vector<std::int32_t> new_partner(np);
+  std::vector<double> nxx(np, 0.0), nxy(np, 0.0), nxz(np, 0.0);
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t b = block_begin(n, t, nt);
+    const auto& mine = part[static_cast<std::size_t>(t)];
+    std::copy(mine.begin(), mine.end(),
+              new_partner.begin() + static_cast<std::ptrdiff_t>(new_start[b]));
+  }
+  // Carry history: merge of the sorted old and new rows.
+  const bool have_old = row_start.size() == n + 1;
+#pragma omp parallel for schedule(static) num_threads(nt)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!have_old) continue;
+    std::size_t o = row_start[i];
+    const std::size_t oe = row_start[i + 1];
+    for (std::size_t q = new_start[i]; q < new_start[i + 1] && o < oe; ++q) {
+      while (o < oe && partner[o] < new_partner[q]) ++o;
+      if (o < oe && partner[o] == new_partner[q]) {
+        nxx[q] = xi_x[o];
+        nxy[q] = xi_y[o];
+        nxz[q] = xi_z[o];
+      }
+    }
+  }
+  row_start.swap(new_start);
+  partner.swap(new_partner);
+  xi_x.swap(nxx);
+  xi_y.swap(nxy);
+  xi_z.swap(nxz);
+  f_x.assign(np, 0.0);
+  f_y.assign(np, 0.0);
+  f_z.assign(np, 0.0);
+  c_x.assign(np, 0.0);
+  c_y.assign(np, 0.0);
+  c_z.assign(np, 0.0);
+
+  // Reverse index in pair order, hence sorted by first member.
+  rev_start.assign(n + 1, 0);
+  for (std::size_t q = 0; q < np; ++q) ++rev_start[static_cast<std::size_t>(partner[q]) + 1];
+  std::partial_sum(rev_start.begin(), rev_start.end(), rev_start.begin());
+  rev_pair.resize(np);
+  {
+    std::vector<std::size_t> fill(rev_start.begin(), rev_start.end() - 1);
+    for (std::size_t q = 0; q < np; ++q) rev_pair[fill[static_cast<std::size_t>(partner[q])]++] = q;
+  }
+  disp_x.assign(n, 0.0);
+  disp_y.assign(n, 0.0);
+  disp_z.assign(n, 0.0);
+  ++n_builds;
+}
+
+bool NeighborList::needs_rebuild() const {
+  const std::size_t n = disp_x.size();
+  if (n == 0) return row_start.empty();
+  // Mean displacement: per-thread partial sums over fixed blocks, added in thread order.
+  const int nt = omp_get_max_threads();
+  std::vector<double> sums(3 * static_cast<std::size_t>(nt), 0.0);
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    double s[3] = {0.0, 0.0, 0.0};
+    for (std::size_t i = block_begin(n, t, nt); i < block_begin(n, t + 1, nt); ++i) {
+      s[0] += disp_x[i];
+      s[1] += disp_y[i];
+      s[2] += disp_z[i];
+    }
+    for (int k = 0; k < 3; ++k) sums[3 * static_cast<std::size_t>(t) + k] = s[k];
+  }
+  double m[3] = {0.0, 0.0, 0.0};
+  for (int t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) m[k] += sums[3 * static_cast<std::size_t>(t) + k];
+  for (double& v : m) v /= static_cast<double>(n);
+  double worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst) num_threads(nt)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = disp_x[i] - m[0], dy = disp_y[i] - m[1], dz = disp_z[i] - m[2];
+    worst = std::max(worst, dx * dx + dy * dy + dz * dz);
+  }
+  return 4.0 * worst >= skin * skin;
+}
+
+void NeighborList::export_history(std::vector<ContactHistoryEntry>& out) const {
+  const std::size_t n = particles();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t q = row_start[i]; q < row_start[i + 1]; ++q)
+      if (xi_x[q] != 0.0 || xi_y[q] != 0.0 || xi_z[q] != 0.0) {
+        ContactHistoryEntry e;
+        e.i = static_cast<std::int64_t>(i);
+        e.j = partner[q];
+        e.xi[0] = xi_x[q];
+        e.xi[1] = xi_y[q];
+        e.xi[2] = xi_z[q];
+        out.push_back(e);
+      }
+}
+
+void NeighborList::import_history(const std::vector<ContactHistoryEntry>& in) {
+  const std::size_t n = particles();
+  std::fill(xi_x.begin(), xi_x.end(), 0.0);
+  std::fill(xi_y.begin(), xi_y.end(), 0.0);
+  std::fill(xi_z.begin(), xi_z.end(), 0.0);
+  for (const auto& e : in) {
+    if (e.j < 0) continue;  // wall entries belong to the walls
+    if (e.i < 0 || e.j <= e.i || static_cast<std::size_t>(e.j) >= n) {
+      std::ostringstream m;
+      m << "contact history entry (" << e.i << ", " << e.j << ") does not name a pair i < j < "
+        << n;
+      throw InputError(m.str());
+    }
+    const auto i = static_cast<std::size_t>(e.i);
+    const auto b = partner.begin() + static_cast<std::ptrdiff_t>(row_start[i]);
+    const auto en = partner.begin() + static_cast<std::ptrdiff_t>(row_start[i + 1]);
+    const auto it = std::lower_bound(b, en, static_cast<std::int32_t>(e.j));
+    if (it == en || *it != e.j) {
+      std::ostringstream m;
+      m << "contact history entry (" << e.i << ", " << e.j
+        << ") is not a neighbour pair of the stored positions";
+      throw InputError(m.str());
+    }
+    const auto q = static_cast<std::size_t>(it - partner.begin());
+    xi_x[q] = e.xi[0];
+    xi_y[q] = e.xi[1];
+    xi_z[q] = e.xi[2];
+  }
+}
+
+}  // namespace chutewave

@@ -1,0 +1,73 @@
+#pragma once
+// Cell list + Verlet skin neighbour list, periodic in x and y, walls in z (design §2).
+//
+// Half list in CSR form: row i holds the partners j > i within r_i + r_j + skin, sorted by j.
+// Beside each pair: its tangential spring xi (contact history) and the pair's force of the last
+// evaluation (scratch for the gather pass). A rebuild carries xi over by merging the sorted old
+// and new rows; pairs are keyed by particle index, never by periodic image, so a pair keeps its
+// history when one of them crosses a periodic boundary.
+//
+// Rebuild criterion (design §2 speed notes): displacement relative to the mean flow. With d_i the
+// displacement of particle i since the last build and m their mean, a pair's separation changed
+// by at most |d_i - d_j| <= |d_i - m| + |d_j - m|, so the list stays complete while
+// 2 max_i |d_i - m| < skin, however fast the whole packing falls.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "config/config.hpp"
+#include "particles/particles.hpp"
+
+namespace chutewave {
+
+class NeighborList {
+ public:
+  NeighborList() = default;
+  // max_diameter: largest particle diameter; skin: the Verlet skin (m). Throws InputError when
+  // the periodic box is too narrow for the minimum-image convention (lx, ly >= 2 cutoff).
+  NeighborList(const Box& box, double max_diameter, double skin);
+
+  // Rebuilds the list from the current (wrapped) positions, carrying contact history over, and
+  // zeroes the displacement accumulators. Linear in N.
+  void build(const Particles& p);
+  // True when the skin no longer guarantees completeness (criterion above).
+  bool needs_rebuild() const;
+
+  std::size_t size() const { return partner.size(); }
+  std::size_t particles() const { return row_start.empty() ? 0 : row_start.size() - 1; }
+  std::uint64_t builds() const { return n_builds; }
+
+  // History for checkpoints: every pair with a non-zero spring (a non-touching pair's spring is
+  // zero by construction, so this is the whole history). import_history needs a built list.
+  void export_history(std::vector<ContactHistoryEntry>& out) const;
+  void import_history(const std::vector<ContactHistoryEntry>& in);  // throws InputError
+
+  // Minimum-image separation in the periodic directions.
+  double wrap_dx(double dx) const { return dx - lx * std::nearbyint(dx * inv_lx); }
+  double wrap_dy(double dy) const { return dy - ly * std::nearbyint(dy * inv_ly); }
+
+  // CSR (public: the force loop streams over these).
+  std::vector<std::size_t> row_start;    // N + 1
+  std::vector<std::int32_t> partner;     // j > i
+  std::vector<double> xi_x, xi_y, xi_z;  // spring per pair
+  std::vector<double> f_x, f_y, f_z;     // force on i of the last evaluation
+  std::vector<double> c_x, c_y, c_z;     // n x F_t of the last evaluation
+  // Reverse index: pairs in which particle j is the second member, sorted by first member.
+  std::vector<std::size_t> rev_start;  // N + 1
+  std::vector<std::size_t> rev_pair;
+  // Displacement since the last build (unwrapped), advanced by the integrator's drift.
+  std::vector<double> disp_x, disp_y, disp_z;
+
+  double skin = 0.0;
+
+ private:
+  double lx = 0.0, ly = 0.0, lz = 0.0, inv_lx = 0.0, inv_ly = 0.0;
+  double cell = 0.0;
+  int ncx = 1, ncy = 1, ncz = 1;
+  std::uint64_t n_builds = 0;
+  std::vector<std::size_t> cell_start;
+  std::vector<std::int32_t> cell_items;
+};
+
+}  // namespace chutewave
