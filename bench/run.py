@@ -1,0 +1,367 @@
+"""Engine throughput benchmark (issue 7), side by side with LIGGGHTS.
+
+    /usr/bin/python3 bench/run.py [--steps 1000] [--repeats 5] [--threads 1,2] ...
+
+1. Builds `chute` (build-bench/, Release) unless --chute names a binary.
+2. Checks the physics: a short run's /series against bench/reference (check_series.py).
+3. Prepares the states once (cached in bench/states/, reused by every later invocation so
+   every run starts from the same particles): the paper's system (50 mm box, FR-FR) spun up
+   by `chute` from phi = 0.35, 0.55 and 0.62 (18541 particles, for peak memory), and a fast
+   flow: the phi = 0.35 state with v_y shifted by -20 m/s, the speed the developed flow
+   reaches (design §2: what a rebuild criterion on absolute displacement suffers from).
+4. Times a fixed number of steps of `chute` on 1 and 2 threads and of LIGGGHTS (one core,
+   same particles, same dt, through a data file written from the state), interleaved:
+   every repeat runs every engine once on every state.
+5. Prints and writes bench/out/<stamp>/report.md and results.json: particle-steps/s (median,
+   min, max), peak RSS, ours / LIGGGHTS.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as dt_
+import json
+import os
+import platform
+import shutil
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import benchlib  # noqa: E402
+import check_series  # noqa: E402
+
+BENCH = Path(__file__).resolve().parent
+TOP = BENCH.parent
+BOX = benchlib.BOX
+DENSITY = benchlib.DENSITY
+DT = benchlib.DT
+FAST_VY = -20.0
+
+# name -> recipe. "phi": spun up by chute from a packing at that solid fraction;
+# "from" + "boost_vy": another state with a uniform v_y added.
+STATES = {
+    "phi0.35": {"phi": 0.35},
+    "phi0.55": {"phi": 0.55},
+    "fast": {"from": "phi0.35", "boost_vy": FAST_VY},
+    "phi0.62": {"phi": 0.62},
+}
+
+
+def log(msg: str) -> None:
+    print(msg, flush=True)
+
+
+# ------------------------------------------------------------------------------ chute
+
+
+def build_chute(build_dir: Path, jobs: int) -> Path:
+    """Configures (once) and builds only the `chute` target in our own build directory."""
+    if not (build_dir / "CMakeCache.txt").exists():
+        log(f"bench: configuring {build_dir} (Release)")
+        subprocess.run(["cmake", "-S", str(TOP), "-B", str(build_dir), "-DCMAKE_BUILD_TYPE=Release",
+                        "-DCHUTEWAVE_BUILD_TESTS=OFF"], check=True, stdout=subprocess.DEVNULL)
+    log(f"bench: building chute in {build_dir} (-j{jobs})")
+    subprocess.run(["cmake", "--build", str(build_dir), "--target", "chute", f"-j{jobs}"], check=True,
+                   stdout=subprocess.DEVNULL)
+    return build_dir / "bin" / "chute"
+
+
+def chute_version(chute: Path) -> str:
+    proc = subprocess.run([str(chute), "--version"], capture_output=True, text=True)
+    return (proc.stdout + proc.stderr).strip()
+
+
+def run_chute(chute: Path, config: Path, out: Path, threads: int, timeout: float | None = None) -> dict:
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    res = benchlib.run_timed([str(chute), "run", str(config), "--out", str(out), "--threads", str(threads)],
+                             env=env, timeout=timeout)
+    if res["rc"] != 0:
+        raise benchlib.BenchError(f"chute run {config} --threads {threads} failed (exit {res['rc']}):\n"
+                                  + (res["stdout"] + res["stderr"])[-3000:])
+    return res
+
+
+# ----------------------------------------------------------------------------- states
+
+
+def prepare_states(names: list[str], chute: Path | None, states_dir: Path, spinup: float,
+                   threads: int, rebuild: bool) -> dict[str, dict]:
+    """Makes (or reuses) every state named and those they derive from; returns their meta."""
+    states_dir.mkdir(parents=True, exist_ok=True)
+    metas: dict[str, dict] = {}
+
+    def make(name: str) -> dict:
+        if name in metas:
+            return metas[name]
+        recipe = dict(STATES[name])
+        if "phi" in recipe:
+            recipe["spinup_s"] = spinup
+        csv, meta_path = states_dir / f"{name}.csv", states_dir / f"{name}.json"
+        if not rebuild and csv.exists() and meta_path.exists():
+            meta = json.loads(meta_path.read_text())
+            if meta.get("recipe") == recipe or chute is None:
+                log(f"bench: state {name}: cached {csv.relative_to(TOP)} (N = {meta['summary']['n']}; "
+                    f"{meta['made_by']})")
+                metas[name] = meta
+                return meta
+            log(f"bench: state {name}: cached recipe {meta.get('recipe')} differs from {recipe}, remaking")
+        if "from" in recipe:
+            base = make(recipe["from"])
+            state = benchlib.boosted(benchlib.read_state_csv(states_dir / f"{recipe['from']}.csv"),
+                                     recipe["boost_vy"])
+            meta = {"recipe": recipe, "made_by": f"state {recipe['from']} with v_y + {recipe['boost_vy']} m/s",
+                    "engine": base["engine"]}
+        else:
+            if chute is None:
+                raise benchlib.BenchError(f"state {name} must be made by chute; none given")
+            cfg = states_dir / f"spinup-{name}.yaml"
+            h5 = states_dir / f"spinup-{name}.h5"
+            cfg.write_text(benchlib.run_config(t_end=spinup, phi=recipe["phi"], sample_every=spinup / 20,
+                                      snapshots=[spinup]))
+            log(f"bench: state {name}: spinning up phi = {recipe['phi']} for {spinup} s with chute "
+                f"({threads} threads; one-off, cached afterwards)")
+            res = run_chute(chute, cfg, h5, threads)
+            state, t = benchlib.export_last_snapshot(h5)
+            meta = {"recipe": recipe, "made_by": f"chute run {cfg.name} (last snapshot, t = {t} s)",
+                    "engine": chute_version(chute), "spinup_wall_s": res["wall_s"],
+                    "spinup_series_end": series_end(h5)}
+        benchlib.write_state_csv(csv, state)
+        meta["summary"] = benchlib.state_summary(state, BOX)
+        meta_path.write_text(json.dumps(meta, indent=1) + "\n")
+        s = meta["summary"]
+        log(f"bench: state {name}: N = {s['n']}, phi = {s['phi']:.4f}, mean v_y = {s['mean_v'][1]:.4g} m/s, "
+            f"rms fluctuation = {s['rms_dv']:.3g} m/s -> {csv.relative_to(TOP)}")
+        metas[name] = meta
+        return meta
+
+    for n in names:
+        make(n)
+    return metas
+
+
+def series_end(h5: Path) -> dict:
+    """The last /series row of a run: shows that a spun-up state is in contact and flowing."""
+    import h5py
+
+    with h5py.File(h5, "r") as f:
+        s = f["series"]
+        out = {}
+        for k in ("t", "contacts", "max_overlap", "temperature"):
+            if k in s:
+                out[k] = float(np.asarray(s[k])[-1])
+        if "vel" in s:
+            out["vel"] = [float(v) for v in np.asarray(s["vel"])[-1]]
+        return out
+
+
+def run_attr(h5: Path, key: str) -> float | None:
+    import h5py
+
+    with h5py.File(h5, "r") as f:
+        return float(f.attrs[key]) if key in f.attrs else None
+
+
+# ------------------------------------------------------------------------------- main
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--steps", type=int, default=1000, help="time steps per timed run (default 1000)")
+    ap.add_argument("--repeats", type=int, default=5, help="timed runs per state and engine (default 5)")
+    ap.add_argument("--threads", default="1,2", help="chute thread counts (default 1,2)")
+    ap.add_argument("--states", default=",".join(STATES), help=f"states to time (default {','.join(STATES)})")
+    ap.add_argument("--spinup", type=float, default=0.05, help="spin-up time of the states, s (default 0.05)")
+    ap.add_argument("--rebuild-states", action="store_true", help="remake the cached states")
+    ap.add_argument("--chute", type=Path, help="use this chute binary instead of building build-bench/")
+    ap.add_argument("--build-dir", type=Path, default=TOP / "build-bench")
+    ap.add_argument("--jobs", type=int, default=2, help="build jobs (default 2)")
+    ap.add_argument("--liggghts", default="liggghts", help="LIGGGHTS binary (default: liggghts on PATH)")
+    ap.add_argument("--liggghts-skin", type=float, default=2.0e-4,
+                    help="LIGGGHTS neighbour skin, m (default 2e-4 = 0.1 d)")
+    ap.add_argument("--no-liggghts", action="store_true", help="time chute only")
+    ap.add_argument("--no-chute", action="store_true",
+                    help="time LIGGGHTS only, on states already cached in bench/states/")
+    ap.add_argument("--skip-check", action="store_true", help="skip the /series reference check")
+    ap.add_argument("--out", type=Path, default=BENCH / "out")
+    args = ap.parse_args(argv)
+
+    threads = [] if args.no_chute else [int(t) for t in args.threads.split(",") if t]
+    names = [s for s in args.states.split(",") if s]
+    for n in names:
+        if n not in STATES:
+            ap.error(f"--states: unknown state '{n}'; valid: {', '.join(STATES)}")
+    if args.steps < 1 or args.repeats < 1:
+        ap.error("--steps and --repeats must be at least 1")
+
+    stamp = dt_.datetime.now(dt_.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    out = args.out / stamp
+    out.mkdir(parents=True, exist_ok=True)
+    log(f"bench: output in {out}")
+    log("bench: the machine may be shared; timings are noisy (load average "
+        f"{' '.join(f'{x:.2f}' for x in os.getloadavg())} at start)")
+
+    lines, hertz = benchlib.hertz_comparison()
+    for line in lines:
+        log(line)
+
+    liggghts = None if args.no_liggghts else shutil.which(args.liggghts)
+    if args.no_liggghts:
+        log("bench: LIGGGHTS skipped (--no-liggghts)")
+    elif liggghts is None:
+        log(f"bench: LIGGGHTS skipped: '{args.liggghts}' is not installed (Debian: apt-get install liggghts)")
+    collision = []
+    if liggghts:
+        for v0 in (1.0, 10.0):
+            tc_l, e_l = benchlib.liggghts_collision(liggghts, BENCH / "liggghts" / "in.collision", v0)
+            tc_o, e_o = benchlib.our_collision(v0)
+            collision.append({"v0": v0, "tc_liggghts": tc_l, "e_liggghts": e_l, "tc_ours": tc_o, "e_ours": e_o})
+            log(f"  head-on collision at {v0:g} m/s: contact time LIGGGHTS {tc_l * 1e6:.2f} us, our law "
+                f"{tc_o * 1e6:.2f} us; restitution LIGGGHTS {e_l:.4f}, our law {e_o:.4f}")
+
+    chute, version = None, "not run (--no-chute)"
+    if not args.no_chute:
+        chute = args.chute.resolve() if args.chute else build_chute(args.build_dir.resolve(), args.jobs)
+        if not chute.exists():
+            raise benchlib.BenchError(f"{chute}: no chute binary")
+        version = chute_version(chute)
+        log(f"bench: chute: {chute} ({version})")
+
+    check = None
+    if chute is not None and not args.skip_check:
+        check = check_series.check(chute, threads=threads, workdir=out / "series-check")
+        for line in check["lines"]:
+            log(line)
+
+    metas = prepare_states(names, chute, BENCH / "states", args.spinup, max(threads, default=1),
+                           args.rebuild_states)
+
+    # Timed-run inputs, written once.
+    t_end = args.steps * DT
+    cfgs, datas = {}, {}
+    for n in names:
+        cfgs[n] = out / f"{n}.yaml"
+        cfgs[n].write_text(benchlib.run_config(t_end=t_end, initial=BENCH / "states" / f"{n}.csv"))
+        if liggghts:
+            datas[n] = out / f"{n}.data"
+            benchlib.write_liggghts_data(datas[n], benchlib.read_state_csv(BENCH / "states" / f"{n}.csv"),
+                                         BOX, DENSITY)
+
+    engines = [f"chute-t{t}" for t in threads] + (["liggghts"] if liggghts else [])
+    if not engines:
+        raise benchlib.BenchError("nothing to time: no chute (--no-chute) and no LIGGGHTS")
+    runs: dict[tuple[str, str], list[dict]] = {(n, e): [] for n in names for e in engines}
+    log(f"bench: timing {args.steps} steps x {args.repeats} repeats, interleaved over "
+        f"{len(names)} states x {len(engines)} engines")
+    for rep in range(args.repeats):
+        for n in names:
+            npart = metas[n]["summary"]["n"]
+            for e in engines:
+                if e == "liggghts":
+                    res = benchlib.run_timed([liggghts, "-in", str(BENCH / "liggghts" / "in.bench"),
+                                              "-var", "data", str(datas[n]), "-var", "steps", str(args.steps),
+                                              "-var", "skin", repr(args.liggghts_skin), "-var", "dt", repr(DT),
+                                              "-var", "lz", repr(BOX[2]), "-log", "none"],
+                                             cwd=out, env=dict(os.environ, OMP_NUM_THREADS="1"))
+                    if res["rc"] != 0:
+                        raise benchlib.BenchError(f"LIGGGHTS on {datas[n]} failed (exit {res['rc']}):\n"
+                                                  + (res["stdout"] + res["stderr"])[-3000:])
+                    lg = benchlib.parse_liggghts_log(res["stdout"])
+                    if lg["atoms"] != npart:
+                        raise benchlib.BenchError(f"LIGGGHTS ended with {lg['atoms']} atoms, started with {npart}")
+                    rec = {"loop_s": lg["loop_s"], "wall_s": res["wall_s"], "rss_mib": res["rss_mib"],
+                           "neigh_builds": lg["neigh_builds"]}
+                else:
+                    t = int(e.split("-t")[1])
+                    h5 = out / f"{n}-{e}.h5"
+                    res = run_chute(chute, cfgs[n], h5, t)
+                    # The engine's own wall time of the run (RunInfo.wall_time_s) where it
+                    # records one; otherwise the whole process.
+                    loop = run_attr(h5, "wall_time_s")
+                    rec = {"loop_s": loop if loop is not None else res["wall_s"], "wall_s": res["wall_s"],
+                           "rss_mib": res["rss_mib"], "loop_from": "wall_time_s" if loop is not None else "process"}
+                    h5.unlink()
+                    h5.with_suffix(".xdmf").unlink(missing_ok=True)
+                rec["psps"] = npart * args.steps / rec["loop_s"]
+                runs[(n, e)].append(rec)
+                log(f"  [{rep + 1}/{args.repeats}] {n:8s} {e:9s} {rec['psps']:10.4g} particle-steps/s "
+                    f"(loop {rec['loop_s']:.3f} s, process {rec['wall_s']:.3f} s, RSS {rec['rss_mib']:.0f} MiB)")
+
+    results = summarise(names, engines, runs, metas, args)
+    report = format_report(results, hertz, collision, check, version, args)
+    (out / "report.md").write_text(report)
+    (out / "results.json").write_text(json.dumps({
+        "host": socket.gethostname(), "platform": platform.platform(), "cpu_count": os.cpu_count(),
+        "chute": version, "steps": args.steps, "repeats": args.repeats, "dt": DT,
+        "liggghts_skin": args.liggghts_skin, "states": {n: metas[n] for n in names},
+        "hertz": hertz, "collision": collision, "series_check": check and {k: v for k, v in check.items() if k != "lines"},
+        "results": results, "raw": {f"{n}/{e}": r for (n, e), r in runs.items()},
+        "load_end": os.getloadavg(),
+    }, indent=1) + "\n")
+    log("")
+    log(report)
+    log(f"bench: report in {out / 'report.md'}")
+    return 0 if check is None or check["ok"] else 1
+
+
+def summarise(names, engines, runs, metas, args) -> list[dict]:
+    rows = []
+    for n in names:
+        lig = runs.get((n, "liggghts"))
+        lig_med = benchlib.stats([r["psps"] for r in lig])["median"] if lig else None
+        t1 = runs.get((n, "chute-t1"))
+        t1_med = benchlib.stats([r["psps"] for r in t1])["median"] if t1 else None
+        for e in engines:
+            rs = runs[(n, e)]
+            st = benchlib.stats([r["psps"] for r in rs])
+            row = {"state": n, "n": metas[n]["summary"]["n"], "engine": e, "psps": st,
+                   "rss_mib_max": max(r["rss_mib"] for r in rs),
+                   "process_psps_median": benchlib.stats([metas[n]["summary"]["n"] * args.steps / r["wall_s"]
+                                                          for r in rs])["median"]}
+            if e != "liggghts" and lig_med:
+                row["ratio_vs_liggghts"] = st["median"] / lig_med
+            if e.startswith("chute-t") and e != "chute-t1" and t1_med:
+                row["speedup_vs_t1"] = st["median"] / t1_med
+            if e == "liggghts":
+                row["neigh_builds"] = rs[0]["neigh_builds"]
+            rows.append(row)
+    return rows
+
+
+def format_report(results, hertz, collision, check, version, args) -> str:
+    out = [f"# chutewave benchmark ({dt_.datetime.now(dt_.timezone.utc):%Y-%m-%d %H:%M} UTC)", "",
+           f"chute: {version}; host {socket.gethostname()} ({os.cpu_count()} CPUs, shared: timings are noisy); "
+           f"{args.steps} steps of {DT:g} s, {args.repeats} interleaved repeats; LIGGGHTS skin "
+           f"{args.liggghts_skin:g} m.", "",
+           "| state | N | engine | particle-steps/s median | min | max | ours / LIGGGHTS | 2 thr / 1 thr "
+           "| peak RSS MiB |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for r in results:
+        p = r["psps"]
+        ratio = f"{r['ratio_vs_liggghts']:.2f}" if "ratio_vs_liggghts" in r else ""
+        sp = f"{r['speedup_vs_t1']:.2f}" if "speedup_vs_t1" in r else ""
+        out.append(f"| {r['state']} | {r['n']} | {r['engine']} | {p['median']:.4g} | {p['min']:.4g} | "
+                   f"{p['max']:.4g} | {ratio} | {sp} | {r['rss_mib_max']:.0f} |")
+    out += ["", "Throughput = N x steps / loop time (LIGGGHTS: its 'Loop time'; chute: its recorded "
+            "wall_time_s where present, else the whole process).", ""]
+    if check is not None:
+        out.append(f"/series reference check: {'PASS' if check['ok'] else 'FAIL'} "
+                   f"(largest relative difference {check['max_rel']:.3g}, tolerance {check['rtol']:g})")
+    if collision:
+        for c in collision:
+            out.append(f"Head-on collision at {c['v0']:g} m/s: t_c LIGGGHTS {c['tc_liggghts'] * 1e6:.2f} us vs our law "
+                       f"{c['tc_ours'] * 1e6:.2f} us; e {c['e_liggghts']:.4f} vs {c['e_ours']:.4f}")
+    rel = hertz["rel_diff_pair"]
+    out.append("LIGGGHTS constants vs table 1: " + ", ".join(f"{k} {100 * v:+.2f}%" for k, v in rel.items()))
+    return "\n".join(out) + "\n"
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main())
+    except benchlib.BenchError as exc:
+        print(f"bench: error: {exc}", file=sys.stderr)
+        sys.exit(2)

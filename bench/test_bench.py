@@ -1,0 +1,129 @@
+"""Tests of the benchmark's own parts: /usr/bin/python3 -m pytest -q bench"""
+from __future__ import annotations
+
+import math
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import benchlib  # noqa: E402
+import check_series  # noqa: E402
+
+BENCH = Path(__file__).resolve().parent
+
+
+def test_liggghts_material_reproduces_table1():
+    _, h = benchlib.hertz_comparison(0.002)
+    for k in ("kappa_n", "kappa_t", "gamma_n"):
+        assert abs(h["rel_diff_pair"][k]) < 0.01, f"{k}: LIGGGHTS gives {h['pair'][k]:.5g}, table 1 {h['table1'][k]:.5g}"
+    # Y* = E / (2 (1 - nu^2)) = 5.2543e7 Pa, R* = 0.5 mm: kappa_n = 4/3 Y* sqrt(R*) by hand.
+    assert h["pair"]["kappa_n"] == pytest.approx(4 / 3 * 1e8 / (2 * (1 - 0.22**2)) * math.sqrt(5e-4), rel=1e-12)
+    # LIGGGHTS's tangential damping uses S_t = 8 G* sqrt(R* delta): 19 % below table 1's gamma_t.
+    assert h["rel_diff_pair"]["gamma_t"] == pytest.approx(-0.1856, abs=0.002)
+    # A flat wall is a sphere of infinite radius and mass: R* = R, m* = m -> kappa x sqrt(2).
+    assert h["wall"]["kappa_n"] / h["pair"]["kappa_n"] == pytest.approx(math.sqrt(2), rel=1e-12)
+
+
+def test_our_collision_elastic_limit_is_hertz():
+    # Hertz (Johnson 1985, §11.4): delta_max = (5 m* v^2 / (4 kappa))^{2/5},
+    # t_c = 2.9432 delta_max / v for m* delta'' = -kappa delta^{3/2}.
+    v0, kappa = 1.0, benchlib.TABLE1["kappa_n"]
+    m_eff = 0.5 * 2500 * math.pi / 6 * 0.002**3
+    tc, e = benchlib.our_collision(v0, kappa_n=kappa, gamma_n=0.0)
+    delta_max = (5 * m_eff * v0**2 / (4 * kappa)) ** 0.4
+    assert tc == pytest.approx(2.94324 * delta_max / v0, rel=1e-4)
+    assert e == pytest.approx(1.0, abs=1e-6)
+
+
+def test_our_collision_table1_matches_design_numbers():
+    # design §2: t_c ~ 84 us at 1 m/s, ~ 53 us at 10 m/s; restitution ~ 0.87 at any speed.
+    tc1, e1 = benchlib.our_collision(1.0)
+    tc10, e10 = benchlib.our_collision(10.0)
+    assert tc1 == pytest.approx(83.8e-6, rel=2e-3)
+    assert tc10 == pytest.approx(52.9e-6, rel=2e-3)
+    assert e1 == pytest.approx(0.873, abs=2e-3) and e10 == pytest.approx(e1, abs=1e-5)
+
+
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="LIGGGHTS not installed")
+@pytest.mark.parametrize("v0", [1.0, 10.0])
+def test_liggghts_collision_matches_our_law(v0):
+    tc_l, e_l = benchlib.liggghts_collision("liggghts", BENCH / "liggghts" / "in.collision", v0)
+    tc_o, e_o = benchlib.our_collision(v0)
+    # Constants within 0.5 % (table above) and dt = 0.1 us resolution of the contact time.
+    assert tc_l == pytest.approx(tc_o, rel=5e-3), f"contact time at {v0} m/s: LIGGGHTS {tc_l}, ours {tc_o}"
+    assert e_l == pytest.approx(e_o, abs=2e-3), f"restitution at {v0} m/s: LIGGGHTS {e_l}, ours {e_o}"
+
+
+def _state(n=7, seed=3):
+    rng = np.random.default_rng(seed)
+    s = {c: rng.normal(size=n) * 1e-3 for c in benchlib.CSV_COLUMNS}
+    s["z"] = rng.uniform(0.001, 0.049, n)
+    s["x"] = rng.uniform(-0.02, 0.07, n)  # some outside the periodic box
+    s["radius"] = rng.uniform(0.0009, 0.0011, n)
+    return s
+
+
+def test_state_csv_round_trip_is_exact(tmp_path):
+    s = _state()
+    benchlib.write_state_csv(tmp_path / "s.csv", s)
+    back = benchlib.read_state_csv(tmp_path / "s.csv")
+    for c in benchlib.CSV_COLUMNS:
+        assert np.array_equal(back[c], s[c]), c
+
+
+def test_state_csv_bad_header_names_file(tmp_path):
+    p = tmp_path / "bad.csv"
+    p.write_text("x,y,z,vx,vy,vz,radius\n0,0,0,0,0,0,0.001\n")
+    with pytest.raises(benchlib.BenchError, match="bad.csv: header"):
+        benchlib.read_state_csv(p)
+
+
+def test_liggghts_data_file(tmp_path):
+    s = _state()
+    p = tmp_path / "s.data"
+    benchlib.write_liggghts_data(p, s, (0.05, 0.05, 0.05), 2500.0)
+    text = p.read_text().split("\n")
+    assert f"{len(s['x'])} atoms" in text
+    a = text.index("Atoms") + 2
+    atoms = np.array([[float(v) for v in line.split()] for line in text[a:a + len(s["x"])]])
+    assert np.array_equal(atoms[:, 0], np.arange(1, 8))
+    assert np.array_equal(atoms[:, 2], 2 * s["radius"])
+    assert np.all((atoms[:, 4] >= 0) & (atoms[:, 4] < 0.05))
+    assert np.allclose(atoms[:, 4], np.mod(s["x"], 0.05), rtol=0, atol=1e-15)
+    v = text.index("Velocities") + 2
+    vel = np.array([[float(x) for x in line.split()] for line in text[v:v + len(s["x"])]])
+    assert np.array_equal(vel[:, 2], s["vy"]) and np.array_equal(vel[:, 6], s["wz"])
+
+
+def test_liggghts_data_refuses_particle_outside_walls(tmp_path):
+    s = _state()
+    s["z"][2] = 0.0501
+    with pytest.raises(benchlib.BenchError, match="particle 2"):
+        benchlib.write_liggghts_data(tmp_path / "s.data", s, (0.05, 0.05, 0.05), 2500.0)
+
+
+def test_series_compare_tolerance():
+    ref = {"t": np.linspace(0, 1e-3, 11), "ke": np.linspace(1.0, 2.0, 11),
+           "vel": np.column_stack([np.zeros(11), -np.linspace(0, 0.01, 11), np.zeros(11)]),
+           "contacts": np.arange(11.0)}
+    same = {k: v.copy() for k, v in ref.items()}
+    same["ke"] = same["ke"] * (1 + 1e-12)
+    ok, worst, _ = check_series.compare(same, ref)
+    assert ok and 0 < worst < 1e-11
+    off = {k: v.copy() for k, v in ref.items()}
+    off["vel"][5, 1] *= 1 + 1e-6
+    ok, worst, lines = check_series.compare(off, ref)
+    assert not ok and any("vel" in line and "DIFFERS" in line for line in lines)
+    count = {k: v.copy() for k, v in ref.items()}
+    count["contacts"][3] += 1
+    assert not check_series.compare(count, ref)[0]
+    missing = {k: v for k, v in ref.items() if k != "ke"}
+    assert not check_series.compare(missing, ref)[0]
+
+
+def test_stats_median_min_max():
+    assert benchlib.stats([3.0, 1.0, 2.0, 5.0, 4.0]) == {"median": 3.0, "min": 1.0, "max": 5.0, "n": 5}
