@@ -1,0 +1,24 @@
+# Smoke study: every rule of the DAG on a tiny system, in well under 3 minutes on 2 cores.
+# Not physics: 12 mm box (about 6 d across), 0.25 s of flow, which is still free fall.
+study: smoke
+description: >
+  Smoke test of the whole workflow: three wall configurations, three solid fractions, two seeds
+  in a 12 mm box for 0.25 s. Every run is still accelerating at the end; the study exercises
+  the DAG, not the physics.
+grid:
+  walls: [FR-FR, BS-BS, FR-BS]
+  phi: [0.25, 0.35, 0.45]
+  seeds: [1, 2]
+threads: 1
+run:
+  box: {lx: 0.012, ly: 0.012, lz: 0.012}
+  time: {dt: 2.0e-6, t_end: 0.25}
+  output:
+    sample_every: 1.0e-3
+    profile_bins: 6
+    profile_every: 0.05
+    # fig4's paper times 0, 20, 35, 45, 50, 60 s scaled by t_end / 400 s, and the end
+    snapshots: [0.0, 0.0125, 0.021875, 0.028125, 0.03125, 0.0375, 0.25]
+    checkpoint_every: 60
+analysis:
+  skip: 0.05

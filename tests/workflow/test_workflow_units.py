@@ -1,0 +1,365 @@
+"""Unit tests of the workflow's scripts on synthetic run files with known contents."""
+
+from __future__ import annotations
+
+import copy
+import csv
+import hashlib
+import json
+import math
+import os
+import subprocess
+import tarfile
+
+import pytest
+import yaml
+from conftest import REPO, write_metrics, write_provenance, write_run_h5
+
+import aggregate
+import archive
+import claims
+import cwflow
+import figures
+import report
+
+SCHEMA = str(REPO / "workflows" / "schemas" / "study.schema.yaml")
+
+
+def validated(cfg: dict) -> dict:
+    from snakemake.utils import validate
+
+    cfg = copy.deepcopy(cfg)
+    validate(cfg, SCHEMA)
+    return cfg
+
+
+def smoke() -> dict:
+    return validated(yaml.safe_load((REPO / "params" / "smoke.yaml").read_text()))
+
+
+# ---- schema and run configs -----------------------------------------------------------------
+
+
+def test_schema_fills_every_default_of_design_section_2():
+    cfg = validated({"study": "s", "grid": {"walls": ["FR-BS"], "phi": [0.35], "seeds": [1]}})
+    run = cfg["run"]
+    assert run["contact"] == {"kappa_n": 1.57e6, "kappa_t": 2.06e6, "gamma_n": 0.285, "gamma_t": 0.326, "mu": 0.5}
+    assert run["box"] == {"lx": 0.05, "ly": 0.05, "lz": 0.05}
+    assert run["time"] == {"dt": 1e-6, "t_end": 1.0}
+    assert run["gravity"] == [0.0, -9.81, 0.0]
+    assert run["output"]["snapshots"] == [0.0, 0.5, 1.0] and run["output"]["checkpoint_every"] == 300
+    assert cfg["wall_kinds"] == {"FR": "flat-rough", "BS": "bumpy-smooth"}
+    assert cfg["threads"] == 1 and cfg["figures"]["fig4_times_paper"] == [0, 20, 35, 45, 50, 60]
+
+
+@pytest.mark.parametrize("bad, where", [
+    ({"run": {"particles": {"phi": 0.3}}}, "phi"),               # phi comes from the grid only
+    ({"run": {"time": {"dt": -1.0}}}, "dt"),
+    ({"grid": {"walls": ["FR-FR"], "phi": [0.7], "seeds": [1]}}, "0.7"),
+    ({"analysis": {"skipp": 1.0}}, "skipp"),
+    ({"colour": "red"}, "colour"),
+])
+def test_schema_rejects_bad_study_configs_naming_the_key(bad, where):
+    from snakemake.exceptions import WorkflowError
+
+    cfg = {"study": "s", "grid": {"walls": ["FR-BS"], "phi": [0.35], "seeds": [1]}}
+    cfg.update(bad)
+    with pytest.raises(WorkflowError) as e:
+        validated(cfg)
+    assert where in str(e.value), f"schema error does not name {where!r}: {e.value}"
+
+
+def test_run_config_merges_study_settings_with_grid_values():
+    cfg = smoke()
+    rc = cwflow.make_run_config(cfg, "FR-BS", 0.35, 2)
+    assert rc["seed"] == 2
+    assert rc["walls"] == {"lo": "flat-rough", "hi": "bumpy-smooth"}
+    assert rc["particles"]["phi"] == 0.35 and rc["particles"]["diameter"] == 0.002
+    assert rc["box"] == {"lx": 0.012, "ly": 0.012, "lz": 0.012}
+    assert rc["time"] == {"dt": 2e-6, "t_end": 0.25}
+    assert set(rc) == {"seed", "walls", "box", "particles", "contact", "bumpy", "gravity", "time", "output"}
+    assert "phi" not in cfg["run"]["particles"], "make_run_config must not modify the study config"
+
+
+def test_grid_expansion_and_unknown_wall_code():
+    cfg = smoke()
+    runs = cwflow.grid_runs(cfg)
+    assert len(runs) == 3 * 3 * 2 and runs[0] == ("FR-FR", "0.25", 1) and runs[-1] == ("FR-BS", "0.45", 2)
+    cfg["grid"]["walls"].append("FR-XX")
+    with pytest.raises(cwflow.StudyError, match="'XX'.*wall_kinds"):
+        cwflow.grid_runs(cfg)
+    cfg["grid"]["walls"].pop()
+    cfg["grid"]["phi"] = [0.351, 0.349]
+    with pytest.raises(cwflow.StudyError, match="collide"):
+        cwflow.grid_runs(cfg)
+
+
+def test_scaled_snapshot_times_and_nearest_grid_value():
+    assert cwflow.scaled_times([0, 20, 35, 60], 4.0, 400) == pytest.approx([0, 0.2, 0.35, 0.6])
+    assert cwflow.nearest(["0.25", "0.33", "0.45"], 0.35) == "0.33"
+    assert cwflow.phi_dir(0.2) == "phi0.20"
+
+
+def test_atomic_write_leaves_old_file_when_writer_fails(tmp_path):
+    p = tmp_path / "x.json"
+    cwflow.write_json_atomic(p, {"a": 1})
+    with pytest.raises(RuntimeError):
+        with cwflow.atomic_path(p) as tmp:
+            open(tmp, "w").write("partial")
+            raise RuntimeError("crash while writing")
+    assert json.loads(p.read_text()) == {"a": 1}
+    assert os.listdir(tmp_path) == ["x.json"], "temporary file left behind"
+
+
+# ---- tables ---------------------------------------------------------------------------------
+
+
+def _study_files(root, table):
+    """Writes metrics and provenance files for rows (walls, phi, seed, regime, f_hz)."""
+    runs, mfiles, pfiles = [], [], []
+    for walls, phi, seed, regime, f_hz in table:
+        d = root / walls / f"phi{phi:.2f}" / f"seed{seed}"
+        write_metrics(d / "metrics.json", walls, phi, seed, regime, f_hz)
+        write_provenance(d / "provenance.json", n=100 + seed, wall_time=2.0 * seed)
+        runs.append((walls, f"{phi:.2f}", seed))
+        mfiles.append(str(d / "metrics.json"))
+        pfiles.append(str(d / "provenance.json"))
+    return runs, mfiles, pfiles
+
+
+def test_aggregate_tables_hold_each_run_and_statistics_over_oscillating_seeds(tmp_path):
+    table = [("FR-FR", 0.35, 1, "oscillatory", 10.0), ("FR-FR", 0.35, 2, "oscillatory", 12.0),
+             ("FR-FR", 0.35, 3, "steady", 30.0), ("BS-BS", 0.35, 1, "accelerated", None)]
+    runs, mf, pf = _study_files(tmp_path, table)
+    rows, freq = aggregate.aggregate(runs, mf, pf, tmp_path / "regimes.csv", tmp_path / "frequencies.csv")
+    back = list(csv.DictReader(open(tmp_path / "regimes.csv")))
+    assert [r["regime"] for r in back] == ["oscillatory", "oscillatory", "steady", "accelerated"]
+    assert back[1]["n_particles"] == "102" and back[1]["wall_time_s"] == "4.0" and back[3]["frequency_hz"] == ""
+    f = {(r["walls"], r["phi"]): r for r in csv.DictReader(open(tmp_path / "frequencies.csv"))}
+    fr = f[("FR-FR", "0.35")]
+    s = math.sqrt(0.002 / 9.81)
+    assert fr["regime"] == "oscillatory" and fr["n_oscillating"] == "2" and fr["regime_counts"] == "oscillatory:2 steady:1"
+    assert float(fr["scaled_frequency_mean"]) == pytest.approx(11.0 * s)
+    assert float(fr["scaled_frequency_std"]) == pytest.approx(math.sqrt(2.0) * s)  # sample std of 10, 12
+    assert f[("BS-BS", "0.35")]["scaled_frequency_mean"] == ""
+
+
+def test_majority_breaks_ties_by_the_design_test_order():
+    assert aggregate.majority(["steady", "oscillatory"]) == "oscillatory"
+    assert aggregate.majority(["decaying", "steady", "steady"]) == "steady"
+
+
+def test_aggregate_refuses_an_unknown_regime(tmp_path):
+    runs, mf, pf = _study_files(tmp_path, [("FR-FR", 0.35, 1, "wobbly", None)])
+    with pytest.raises(ValueError, match="wobbly"):
+        aggregate.aggregate(runs, mf, pf, tmp_path / "r.csv", tmp_path / "f.csv")
+
+
+# ---- the paper's claims ---------------------------------------------------------------------
+
+PAPER_LIKE = [  # a study that behaves as the paper says
+    ("FR-FR", 0.20, 1, "accelerated", None), ("FR-FR", 0.35, 1, "oscillatory", 20.0), ("FR-FR", 0.50, 1, "oscillatory", 15.0),
+    ("FR-FR", 0.56, 1, "steady", None), ("FR-FR", 0.62, 1, "jammed", None),
+    ("BS-BS", 0.20, 1, "accelerated", None), ("BS-BS", 0.35, 1, "oscillatory", 14.0), ("BS-BS", 0.50, 1, "oscillatory", 10.0),
+    ("BS-BS", 0.56, 1, "oscillatory", 8.0), ("BS-BS", 0.62, 1, "jammed", None),
+    ("FR-BS", 0.35, 1, "decaying", 12.0), ("FR-BS", 0.50, 1, "steady", None),
+]
+
+
+def _claims(tmp_path, table):
+    runs, mf, pf = _study_files(tmp_path, table)
+    aggregate.aggregate(runs, mf, pf, tmp_path / "r.csv", tmp_path / "f.csv")
+    return {c["id"]: c for c in claims.evaluate(aggregate.read_csv(tmp_path / "r.csv"), aggregate.read_csv(tmp_path / "f.csv"))}
+
+
+def test_claims_all_supported_by_a_paper_like_study(tmp_path):
+    c = _claims(tmp_path, PAPER_LIKE)
+    assert {k: v["verdict"] for k, v in c.items()} == {k: "supported" for k in c}, {k: v["finding"] for k, v in c.items()}
+    assert "-0.0" in c["frequency-decreases"]["finding"] or "-" in c["frequency-decreases"]["finding"]
+    assert c["bs-wider"]["data"]["bs"] == [0.35, 0.50, 0.56] and c["bs-wider"]["data"]["fr"] == [0.35, 0.50]
+
+
+def test_claims_contradicted_when_the_data_say_otherwise(tmp_path):
+    table = [list(r) for r in PAPER_LIKE]
+    for r in table:
+        if r[0] == "BS-BS" and r[4]:
+            r[4] = 40.0 - r[4]           # BS-BS frequency now grows with phi and exceeds FR-FR
+        if r[0] == "FR-BS" and r[3] == "decaying":
+            r[3] = "oscillatory"         # the asymmetric run sustains its oscillation
+        if r[0] == "FR-FR" and r[1] == 0.62:
+            r[3] = "accelerated"         # regime order broken
+    c = _claims(tmp_path, [tuple(r) for r in table])
+    assert c["regime-order"]["verdict"] == "contradicted"
+    assert c["asymmetric-decays"]["verdict"] == "contradicted"
+    assert c["fr-faster"]["verdict"] == "contradicted"
+    assert c["frequency-decreases"]["verdict"] == "partly supported"  # FR-FR still decreases, BS-BS grows
+
+
+def test_claims_not_testable_without_the_wall_configurations(tmp_path):
+    c = _claims(tmp_path, [("FR-FR", 0.35, 1, "accelerated", None), ("FR-FR", 0.45, 1, "accelerated", None)])
+    for cid in ("bs-wider", "asymmetric-decays", "fr-faster", "bs-hotter", "regime-order", "frequency-decreases"):
+        assert c[cid]["verdict"] == "not testable", (cid, c[cid]["finding"])
+
+
+def test_claim_bumpy_wall_hotter_uses_the_near_wall_temperatures(tmp_path):
+    c = _claims(tmp_path, PAPER_LIKE)
+    assert c["bs-hotter"]["data"]["pairs"] == [(1, 0.5, 20.0)]
+    d = tmp_path / "cold"
+    runs, mf, pf = _study_files(d, [("FR-BS", 0.35, 1, "steady", None)])
+    write_metrics(mf[0], "FR-BS", 0.35, 1, "steady", t_lo=30.0, t_hi=2.0)
+    aggregate.aggregate(runs, mf, pf, d / "r.csv", d / "f.csv")
+    assert claims.bumpy_hotter(aggregate.read_csv(d / "r.csv"))["verdict"] == "contradicted"
+
+
+# ---- figures --------------------------------------------------------------------------------
+
+
+def _prov(name, inputs, configs=()):
+    return figures.figure_provenance(name, "unit", inputs, list(configs), f"snakemake --force {name}.png", extra={"dpi": 60})
+
+
+def test_every_figure_carries_its_provenance_in_png_and_pdf(tmp_path):
+    runs, mf, pf = _study_files(tmp_path / "runs", PAPER_LIKE)
+    rc, fc = tmp_path / "regimes.csv", tmp_path / "frequencies.csv"
+    aggregate.aggregate(runs, mf, pf, rc, fc)
+    h5 = write_run_h5(tmp_path / "runs/FR-BS/phi0.35/seed1/run.h5")
+    cfg = tmp_path / "study.yaml"
+    cfg.write_text("study: unit\n")
+    out = tmp_path / "fig"
+    figures.fig2_regime_map(str(fc), ["FR-FR", "BS-BS", "FR-BS"], ["0.20", "0.35", "0.50", "0.56", "0.62"],
+                            out / "fig2.png", out / "fig2.pdf", _prov("fig2", [str(fc)], [str(cfg)]))
+    figures.fig3_zcom([("FR-BS", str(h5), mf[-2])], out / "fig3.png", out / "fig3.pdf", _prov("fig3", [str(h5), mf[-2]]))
+    figures.fig4_snapshots(str(h5), [0, 0.1, 0.175, 0.225, 0.25, 0.3], "FR-BS", out / "fig4.png", out / "fig4.pdf", _prov("fig4", [str(h5)]))
+    figures.fig5_scaled_frequency(str(rc), str(fc), ["FR-FR", "BS-BS"], out / "fig5.png", out / "fig5.pdf", _prov("fig5", [str(rc), str(fc)]))
+    figures.fig6_wall_temperature([(str(h5), 1, mf[-2])], "FR-BS", out / "fig6.png", out / "fig6.pdf", _prov("fig6", [str(h5)]))
+    for k in range(2, 7):
+        png, pdf = out / f"fig{k}.png", out / f"fig{k}.pdf"
+        meta = figures.read_png_text(png)
+        info = figures.read_pdf_info(pdf)
+        for m, kind in ((meta, "PNG"), (info, "PDF")):
+            prov = json.loads(m["Provenance"])
+            assert prov["figure"] == f"fig{k}", kind
+            assert m["Command"] == f"snakemake --force fig{k}.png", kind
+            assert prov["git"]["commit"] == cwflow.git_info()["commit"], kind
+            for rec in prov["inputs"] + prov["configs"]:
+                assert rec["sha256"] == hashlib.sha256(open(rec["path"], "rb").read()).hexdigest(), (kind, rec["path"])
+        assert json.loads(meta["Provenance"]) == json.loads(info["Provenance"])
+    assert json.loads(figures.read_png_text(out / "fig2.png")["Provenance"])["configs"][0]["path"] == str(cfg)
+    assert figures.read_pdf_info(out / "fig2.pdf")["Keywords"] == "git " + cwflow.git_info()["commit"]
+
+
+def test_pdf_info_reader_undoes_pdf_string_escapes(tmp_path):
+    import matplotlib.pyplot as plt
+
+    fig, _ = plt.subplots()
+    tricky = r'a (nested (parens)) back\slash "quotes" {json: [1, 2]}'
+    prov = {"figure": "x", "study": "s", "git": {"commit": "c"}, "command": tricky, "inputs": []}
+    figures.save_figure(fig, tmp_path / "x.png", tmp_path / "x.pdf", prov)
+    assert figures.read_pdf_info(tmp_path / "x.pdf")["Command"] == tricky
+    assert figures.read_png_text(tmp_path / "x.png")["Command"] == tricky
+
+
+def test_fig4_picks_the_snapshots_nearest_the_scaled_times(tmp_path):
+    h5 = write_run_h5(tmp_path / "run.h5")
+    snaps = figures.read_snapshots(str(h5))
+    assert [s["t"] for s in snaps] == [0.0, 0.1, 0.175, 0.225, 0.25, 0.3, 2.0]
+    assert figures.analysis_start({"window": {"t_start": 0.4, "t_end": 2.0}}) == 0.4
+
+
+# ---- report and archive ---------------------------------------------------------------------
+
+
+def _mini_study(tmp_path):
+    """A synthetic two-run study with every file the report and archive rules read."""
+    table = [("FR-BS", 0.35, 1, "decaying", 3.0), ("FR-BS", 0.35, 2, "oscillatory", 3.2)]
+    rdir = tmp_path / "results/unit/runs"
+    runs, mf, pf = [], [], []
+    for walls, phi, seed, regime, f_hz in table:
+        d = rdir / walls / f"phi{phi:.2f}" / f"seed{seed}"
+        h5 = write_run_h5(d / "run.h5", walls, phi, seed)
+        (d / "config.yaml").write_text(f"seed: {seed}\n")
+        write_metrics(d / "metrics.json", walls, phi, seed, regime, f_hz)
+        from run_provenance import run_provenance
+
+        run_provenance(str(h5), str(d / "config.yaml"), "/bin/true", str(d / "provenance.json"), walls, f"{phi:.2f}", str(seed))
+        runs.append((walls, f"{phi:.2f}", seed))
+        mf.append(str(d / "metrics.json"))
+        pf.append(str(d / "provenance.json"))
+    t = tmp_path / "results/unit/tables"
+    aggregate.aggregate(runs, mf, pf, t / "regimes.csv", t / "frequencies.csv")
+    figs = []
+    for k, name in enumerate(["fig2_regime_map", "fig5_scaled_frequency"]):
+        png, pdf = tmp_path / f"results/unit/figures/{name}.png", tmp_path / f"results/unit/figures/{name}.pdf"
+        if k == 0:
+            figures.fig2_regime_map(str(t / "frequencies.csv"), ["FR-BS"], ["0.35"], png, pdf, _prov(name, [str(t / "frequencies.csv")]))
+        else:
+            figures.fig5_scaled_frequency(str(t / "regimes.csv"), str(t / "frequencies.csv"), ["FR-BS"], png, pdf, _prov(name, []))
+        figs += [str(png), str(pdf)]
+    cfg = validated({"study": "unit", "grid": {"walls": ["FR-BS"], "phi": [0.35], "seeds": [1, 2]}})
+    (tmp_path / "params").mkdir()
+    (tmp_path / "params/unit.yaml").write_text(yaml.safe_dump({"study": "unit"}))
+    (tmp_path / "results/unit/study.yaml").write_text(yaml.safe_dump(cfg))
+    (tmp_path / "results/unit/analysis.yaml").write_text("analysis: {skip: 0.2}\n")
+    return dict(cfg=cfg, runs=runs, metrics=mf, provenance=pf, figures=figs,
+                tables=[str(t / "regimes.csv"), str(t / "frequencies.csv")],
+                run_configs=[str(os.path.dirname(p)) + "/config.yaml" for p in mf])
+
+
+def test_report_is_self_contained_and_shows_runs_claims_and_provenance(in_tmp):
+    s = _mini_study(in_tmp)
+    out = in_tmp / "reports/unit/index.html"
+    ctx = report.build_report(str(REPO / "reports/index.html.j2"), out, study_cfg=s["cfg"], configfiles=["params/unit.yaml"],
+                              study_yaml="results/unit/study.yaml", analysis_yaml="results/unit/analysis.yaml",
+                              regimes_csv=s["tables"][0], frequencies_csv=s["tables"][1], figure_files=s["figures"],
+                              provenance_files=s["provenance"], chute="/bin/true", analyze="/bin/true")
+    html = out.read_text()
+    assert html.count('src="data:image/png;base64,') == 3  # regime map on top + both figures
+    import re
+
+    remote = re.findall(r"""(?:src|href)\s*=\s*["']?(?!data:|#)[a-z]+:|url\(\s*["']?https?:""", html)
+    assert not remote, f"report loads remote resources: {remote}"
+    assert "<script" not in html and "<link" not in html
+    for r in s["runs"]:
+        assert f"<td>{r[0]}</td><td class=\"num\">{r[1]}</td>" in html
+    assert html.count("<td class=\"r-decaying\">decaying</td>") == 1 and "oscillatory" in html
+    # the asymmetric claim is evaluated from the two runs: one decays, one does not
+    asym = [c for c in ctx["claims"] if c["id"] == "asymmetric-decays"][0]
+    assert asym["verdict"] == "partly supported" and asym["finding"] in html
+    for p in [*s["tables"], "results/unit/analysis.yaml", "params/unit.yaml"]:
+        assert cwflow.sha256_file(p) in html, f"sha256 of {p} missing from the report"
+    assert "0123456789abcdef0123456789abcdef01234567" in html and "GNU-12.2.0" in html
+
+
+def test_archive_is_an_ro_crate_with_checksums_and_a_tarball(in_tmp):
+    s = _mini_study(in_tmp)
+    html = in_tmp / "reports/unit/index.html"
+    html.parent.mkdir(parents=True)
+    html.write_text("<html>report</html>")
+    crate = archive.archive("reports/unit/ro-crate-metadata.json", "reports/unit/SHA256SUMS", "reports/unit.tar.gz",
+                            study_cfg=s["cfg"], report_html=str(html), study_yaml="results/unit/study.yaml",
+                            analysis_yaml="results/unit/analysis.yaml", configfiles=["params/unit.yaml"], tables=s["tables"],
+                            figures=s["figures"], runs=s["runs"], run_configs=s["run_configs"], provenance=s["provenance"],
+                            metrics=s["metrics"], chute="/bin/true", analyze="/bin/true")
+    graph = {e["@id"]: e for e in crate["@graph"]}
+    assert crate["@context"] == "https://w3id.org/ro/crate/1.1/context"
+    assert graph["ro-crate-metadata.json"]["conformsTo"]["@id"] == "https://w3id.org/ro/crate/1.1"
+    assert graph["./"]["@type"] == "Dataset"
+    assert graph["#chute"]["@type"] == "SoftwareApplication"
+    sims = [e for e in crate["@graph"] if e["@type"] == "CreateAction" and e["instrument"]["@id"] == "#chute"]
+    assert len(sims) == len(s["runs"])
+    for a in sims:
+        assert a["startTime"] == "2026-12-15T00:00:00Z" and a["endTime"] == "2026-12-15T00:00:07Z"
+        assert all(o["@id"] in graph for o in a["object"] + a["result"]), "action refers to an undescribed entity"
+    for part in graph["./"]["hasPart"]:
+        assert os.path.exists(os.path.join("reports/unit", part["@id"])), f"hasPart {part['@id']} is not in the crate"
+    # SHA256SUMS verifies with coreutils, and the tarball holds the same directory
+    res = subprocess.run(["sha256sum", "-c", "--quiet", "SHA256SUMS"], cwd="reports/unit", capture_output=True, text=True)
+    assert res.returncode == 0, res.stdout + res.stderr
+    sums = open("reports/unit/SHA256SUMS").read().splitlines()
+    assert any(line.endswith("  runs/FR-BS/phi0.35/seed2/provenance.json") for line in sums)
+    assert any(line.endswith("  figures/fig2_regime_map.pdf") for line in sums)
+    with tarfile.open("reports/unit.tar.gz") as tar:
+        names = set(tar.getnames())
+    for line in sums:
+        assert "unit/" + line.split("  ", 1)[1] in names
+    assert {"unit/SHA256SUMS", "unit/ro-crate-metadata.json", "unit/index.html"} <= names

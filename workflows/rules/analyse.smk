@@ -1,0 +1,79 @@
+# Frequency extraction, regime classification (chute-analyze) and the study's tables.
+
+
+# The analysis section of the study config, the only part chute-analyze reads: a threshold
+# change reruns spectrum and classify and nothing upstream.
+rule analysis_config:
+    output:
+        R + "/analysis.yaml",
+    log:
+        R + "/logs/analysis_config.log",
+    params:
+        analysis=json.dumps(config["analysis"], sort_keys=True),
+    run:
+        import yaml
+
+        cwflow.write_text_atomic(output[0], yaml.safe_dump({"analysis": json.loads(params.analysis)}, sort_keys=False))
+        with open(log[0], "w") as f:
+            print(f"wrote {output[0]}", file=f)
+
+
+# The resolved study config (defaults filled), kept for the report and the archive.
+rule study_config:
+    output:
+        R + "/study.yaml",
+    log:
+        R + "/logs/study_config.log",
+    params:
+        study=json.dumps(config, sort_keys=True),
+    run:
+        import yaml
+
+        cwflow.write_text_atomic(output[0], yaml.safe_dump(json.loads(params.study), sort_keys=False))
+        with open(log[0], "w") as f:
+            print(f"wrote {output[0]} from {', '.join(CONFIGFILES)}", file=f)
+
+
+# Spectrum of z_COM(t) over the analysis window: dominant frequency, amplitude, prominence.
+rule spectrum:
+    input:
+        h5=RUN + "/run.h5",
+        analysis=R + "/analysis.yaml",
+        tool=ANALYZE,
+    output:
+        RUN + "/spectrum.h5",
+    log:
+        RUN + "/spectrum.log",
+    shell:
+        "{input.tool} spectrum {input.h5} --out {output} --config {input.analysis} > {log} 2>&1"
+
+
+# Regime of the run (accelerated, jammed, oscillatory, decaying, steady) and its metrics.
+rule classify:
+    input:
+        h5=RUN + "/run.h5",
+        spectrum=RUN + "/spectrum.h5",
+        analysis=R + "/analysis.yaml",
+        tool=ANALYZE,
+    output:
+        RUN + "/metrics.json",
+    log:
+        RUN + "/classify.log",
+    shell:
+        "{input.tool} classify {input.h5} {input.spectrum} --out {output} --config {input.analysis} > {log} 2>&1"
+
+
+# tables/regimes.csv (one row per run) and tables/frequencies.csv (per walls x phi over seeds).
+rule aggregate:
+    input:
+        metrics=run_files("metrics.json"),
+        provenance=run_files("provenance.json"),
+    output:
+        regimes=R + "/tables/regimes.csv",
+        frequencies=R + "/tables/frequencies.csv",
+    log:
+        R + "/logs/aggregate.log",
+    params:
+        runs=[list(r) for r in RUNS],
+    script:
+        "../scripts/aggregate.py"

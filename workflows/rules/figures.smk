@@ -1,0 +1,112 @@
+# Figures fig2-fig6 of design §5, PNG and PDF, each with its provenance in its own metadata.
+FIGCFG = config["figures"]
+SEED0 = config["grid"]["seeds"][0]
+T_END = config["run"]["time"]["t_end"]
+FIG_CONFIGS = [R + "/study.yaml", R + "/analysis.yaml"]
+
+
+def fig_params(name):
+    """Parameters every figure rule shares: provenance and the command that rebuilds it."""
+    cfg = " ".join(f"--configfile {c}" for c in CONFIGFILES)
+    return dict(
+        study=STUDY,
+        dpi=FIGCFG["dpi"],
+        configfiles=CONFIGFILES,
+        command=f"snakemake --cores 1 {cfg} --force {FIG}/{name}.png",
+    )
+
+
+def _in_grid(walls):
+    return walls in config["grid"]["walls"]
+
+
+# fig2: regime map, wall configuration x phi.
+rule fig2_regime_map:
+    input:
+        frequencies=R + "/tables/frequencies.csv",
+        configs=FIG_CONFIGS,
+    output:
+        png=FIG + "/fig2_regime_map.png",
+        pdf=FIG + "/fig2_regime_map.pdf",
+    log:
+        R + "/logs/fig2_regime_map.log",
+    params:
+        **fig_params("fig2_regime_map"),
+        walls=config["grid"]["walls"],
+        phis=grid_phis(),
+    script:
+        "../scripts/figures.py"
+
+
+# fig3: z_COM(t) of each wall configuration at the phi nearest figures.fig3_phi.
+rule fig3_zcom:
+    input:
+        h5=[f"{R}/runs/{w}/phi{pick_phi(FIGCFG['fig3_phi'])}/seed{SEED0}/run.h5" for w in config["grid"]["walls"]],
+        metrics=[f"{R}/runs/{w}/phi{pick_phi(FIGCFG['fig3_phi'])}/seed{SEED0}/metrics.json" for w in config["grid"]["walls"]],
+        configs=FIG_CONFIGS,
+    output:
+        png=FIG + "/fig3_zcom.png",
+        pdf=FIG + "/fig3_zcom.pdf",
+    log:
+        R + "/logs/fig3_zcom.log",
+    params:
+        **fig_params("fig3_zcom"),
+        walls=config["grid"]["walls"],
+    script:
+        "../scripts/figures.py"
+
+
+# fig4: snapshots of figures.fig4_walls at the phi nearest figures.fig4_phi, at the paper's
+# times scaled to this study's t_end.
+rule fig4_snapshots:
+    input:
+        h5=[f"{R}/runs/{FIGCFG['fig4_walls']}/phi{pick_phi(FIGCFG['fig4_phi'])}/seed{SEED0}/run.h5"] if _in_grid(FIGCFG["fig4_walls"]) else [],
+        configs=FIG_CONFIGS,
+    output:
+        png=FIG + "/fig4_snapshots.png",
+        pdf=FIG + "/fig4_snapshots.pdf",
+    log:
+        R + "/logs/fig4_snapshots.log",
+    params:
+        **fig_params("fig4_snapshots"),
+        walls=FIGCFG["fig4_walls"],
+        times=cwflow.scaled_times(FIGCFG["fig4_times_paper"], T_END, FIGCFG["paper_t_end"]),
+    script:
+        "../scripts/figures.py"
+
+
+# fig5: scaled frequency f sqrt(d/g) against phi (spread over seeds).
+rule fig5_scaled_frequency:
+    input:
+        regimes=R + "/tables/regimes.csv",
+        frequencies=R + "/tables/frequencies.csv",
+        configs=FIG_CONFIGS,
+    output:
+        png=FIG + "/fig5_scaled_frequency.png",
+        pdf=FIG + "/fig5_scaled_frequency.pdf",
+    log:
+        R + "/logs/fig5_scaled_frequency.log",
+    params:
+        **fig_params("fig5_scaled_frequency"),
+        walls=FIGCFG["fig5_walls"],
+    script:
+        "../scripts/figures.py"
+
+
+# fig6: near-wall granular temperature against t for figures.fig6_walls, every seed.
+rule fig6_wall_temperature:
+    input:
+        h5=[f"{R}/runs/{w}/phi{p}/seed{s}/run.h5" for w, p, s in runs_of(FIGCFG["fig6_walls"], pick_phi(FIGCFG["fig6_phi"]))],
+        metrics=[f"{R}/runs/{w}/phi{p}/seed{s}/metrics.json" for w, p, s in runs_of(FIGCFG["fig6_walls"], pick_phi(FIGCFG["fig6_phi"]))],
+        configs=FIG_CONFIGS,
+    output:
+        png=FIG + "/fig6_wall_temperature.png",
+        pdf=FIG + "/fig6_wall_temperature.pdf",
+    log:
+        R + "/logs/fig6_wall_temperature.log",
+    params:
+        **fig_params("fig6_wall_temperature"),
+        walls=FIGCFG["fig6_walls"],
+        seeds=[s for _, _, s in runs_of(FIGCFG["fig6_walls"], pick_phi(FIGCFG["fig6_phi"]))],
+    script:
+        "../scripts/figures.py"

@@ -1,0 +1,56 @@
+# The report (jinja2, self-contained HTML) and its archive (RO-Crate 1.1 + tar.gz).
+PROVENANCE = run_files("provenance.json")
+METRICS = run_files("metrics.json")
+RUN_CONFIGS = run_files("config.yaml")
+
+
+# reports/<study>/index.html: regime map, figures, per-run table, the paper's claims evaluated
+# from the data, provenance of everything.
+rule report:
+    input:
+        template="reports/index.html.j2",
+        study=R + "/study.yaml",
+        analysis=R + "/analysis.yaml",
+        regimes=R + "/tables/regimes.csv",
+        frequencies=R + "/tables/frequencies.csv",
+        figures=FIGURES,
+        provenance=PROVENANCE,
+        chute=CHUTE,
+        analyze=ANALYZE,
+    output:
+        REPORT,
+    log:
+        R + "/logs/report.log",
+    params:
+        config=config,
+        configfiles=CONFIGFILES,
+    script:
+        "../scripts/report.py"
+
+
+# reports/<study>/ as an RO-Crate (figures, tables, configs, provenance records, SHA256SUMS)
+# and the same directory as reports/<study>.tar.gz.
+rule archive:
+    input:
+        report=REPORT,
+        study=R + "/study.yaml",
+        analysis=R + "/analysis.yaml",
+        tables=TABLES,
+        figures=FIGURES,
+        provenance=PROVENANCE,
+        metrics=METRICS,
+        run_configs=RUN_CONFIGS,
+        chute=CHUTE,
+        analyze=ANALYZE,
+    output:
+        crate=f"reports/{STUDY}/ro-crate-metadata.json",
+        sums=f"reports/{STUDY}/SHA256SUMS",
+        tar=f"reports/{STUDY}.tar.gz",
+    log:
+        R + "/logs/archive.log",
+    params:
+        config=config,
+        configfiles=CONFIGFILES,
+        runs=[list(r) for r in RUNS],
+    script:
+        "../scripts/archive.py"

@@ -1,0 +1,168 @@
+$schema: "http://json-schema.org/draft-07/schema#"
+title: chutewave study config (params/<study>.yaml)
+description: >
+  One study: a grid of wall configurations x solid fractions x seeds, the run settings every
+  run shares (design §2), the analysis thresholds (read by chute-analyze) and figure choices.
+  Every default lives here; the workflow's scripts hold none. Snakemake fills the defaults
+  when it validates the config (snakemake.utils.validate, set_default=True).
+type: object
+additionalProperties: false
+required: [study, grid]
+properties:
+  study:
+    type: string
+    pattern: "^[A-Za-z0-9_-]+$"
+    description: name of the study; outputs go to results/<study>/ and reports/<study>/
+  description:
+    type: string
+    default: ""
+    description: one paragraph shown at the top of the report
+  grid:
+    type: object
+    additionalProperties: false
+    required: [walls, phi, seeds]
+    description: the runs are every combination walls x phi x seeds
+    properties:
+      walls:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, pattern: "^[A-Z]+-[A-Z]+$"}
+        description: wall configurations as LO-HI codes of wall_kinds, e.g. FR-BS = lo flat-rough, hi bumpy-smooth
+      phi:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0.0, maximum: 0.64}
+        description: target mean solid fractions; run directories are named phi<value with 2 decimals>
+      seeds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        description: seeds of the random packing and initial velocities
+  wall_kinds:
+    type: object
+    additionalProperties: {type: string}
+    default: {FR: flat-rough, BS: bumpy-smooth}
+    description: wall code used in grid.walls -> the engine's wall kind (walls.lo / walls.hi)
+  threads:
+    type: integer
+    minimum: 1
+    default: 1
+    description: OpenMP threads per simulate job (results are bit-identical only at equal thread count)
+  run:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: run settings merged into every run's config.yaml (design §2); seed, walls and particles.phi come from the grid
+    properties:
+      box:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          lx: {type: number, exclusiveMinimum: 0, default: 0.05, description: "periodic lateral extent, m"}
+          ly: {type: number, exclusiveMinimum: 0, default: 0.05, description: "periodic flow-direction extent, m"}
+          lz: {type: number, exclusiveMinimum: 0, default: 0.05, description: "wall-to-wall distance, m"}
+      particles:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          diameter: {type: number, exclusiveMinimum: 0, default: 0.002, description: "nominal diameter d, m"}
+          polydispersity: {type: number, minimum: 0, maximum: 0.5, default: 0.10, description: "diameters uniform in [d(1-p), d(1+p)]"}
+          density: {type: number, exclusiveMinimum: 0, default: 2500, description: "kg/m^3"}
+          release_speed: {type: number, minimum: 0, default: 0.01, description: "scale of the random initial velocities, m/s"}
+      contact:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: contact law constants (paper table 1)
+        properties:
+          kappa_n: {type: number, exclusiveMinimum: 0, default: 1.57e+6, description: "N/m^(3/2)"}
+          kappa_t: {type: number, minimum: 0, default: 2.06e+6, description: "N/m^(3/2)"}
+          gamma_n: {type: number, minimum: 0, default: 0.285, description: "N s/m^(5/4)"}
+          gamma_t: {type: number, minimum: 0, default: 0.326, description: "N s/m^(5/4)"}
+          mu: {type: number, minimum: 0, default: 0.5, description: "Coulomb friction coefficient"}
+      bumpy:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: wall spheres of bumpy-smooth walls
+        properties:
+          diameter: {type: number, exclusiveMinimum: 0, default: 0.002, description: "m"}
+          spacing: {type: number, exclusiveMinimum: 0, default: 0.002, description: "centre spacing a before stretching to the box, m"}
+      gravity:
+        type: array
+        items: {type: number}
+        minItems: 3
+        maxItems: 3
+        default: [0.0, -9.81, 0.0]
+        description: "m/s^2; the flow direction is -y"
+      time:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          dt: {type: number, exclusiveMinimum: 0, default: 1.0e-6, description: "time step, s (the engine refuses dt > t_c(1 m/s)/10)"}
+          t_end: {type: number, exclusiveMinimum: 0, default: 1.0, description: "simulated time, s"}
+      output:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          sample_every: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: "s between /series rows"}
+          wall_layer: {type: number, exclusiveMinimum: 0, default: 0.004, description: "m, near-wall slab for temperature_lo/hi"}
+          profile_bins: {type: integer, minimum: 1, default: 25}
+          profile_every: {type: number, exclusiveMinimum: 0, default: 0.1, description: "s, profile averaging window"}
+          snapshots:
+            type: array
+            items: {type: number, minimum: 0}
+            default: [0.0, 0.5, 1.0]
+            description: "times (s) of /snapshots; fig4 shows the ones nearest its scaled times"
+          checkpoint_every: {type: number, exclusiveMinimum: 0, default: 300, description: "s of wall-clock time between checkpoints"}
+  analysis:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: >
+      thresholds of chute-analyze, written to results/<study>/analysis.yaml and passed with
+      --config. Their defaults live in chute-analyze itself (engine/analysis/analysis_config.hpp,
+      README "Analysis"), so that the tool alone gives the same answer; every value used is
+      recorded in each run's metrics.json.
+    properties:
+      skip: {type: number, minimum: 0, description: "s of transient left out before the analysis window"}
+      skip_fraction: {type: number, minimum: 0, maximum: 1, description: "fraction of the recorded span left out (the larger of the two applies)"}
+      window: {enum: [hann, blackman, rectangular], description: "window function of the spectrum"}
+      pad_factor: {type: integer, minimum: 1, description: "zero padding: FFT length >= pad_factor x samples"}
+      final_window: {type: number, exclusiveMinimum: 0, maximum: 1, description: "fraction of the analysis window at its end used for v_y and T"}
+      accel_slope: {type: number, minimum: 0, description: "accelerated if -d<v_y>/dt over the final window > accel_slope g"}
+      jammed_speed: {type: number, minimum: 0, description: "jammed if |<v_y>| over the final window < jammed_speed sqrt(g d)"}
+      min_prominence: {type: number, minimum: 0, description: "peak power / median power around it for a clear peak"}
+      oscillation_amplitude: {type: number, minimum: 0, description: "z_COM amplitude, in d, for a clear oscillation"}
+      decay_ratio: {type: number, minimum: 0, description: "last-window amplitude / largest earlier one for a sustained oscillation"}
+      windows: {type: integer, minimum: 1, description: "successive windows of the amplitude history"}
+      min_periods: {type: number, minimum: 0, description: "periods of the peak frequency each window must hold"}
+  figures:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      dpi: {type: integer, minimum: 50, default: 150, description: "PNG resolution"}
+      fig3_phi: {type: number, default: 0.35, description: "fig3 shows z_COM(t) of each wall configuration at the grid phi nearest this"}
+      fig4_walls: {type: string, default: FR-BS, description: "wall configuration of the fig4 snapshots"}
+      fig4_phi: {type: number, default: 0.35, description: "solid fraction of the fig4 snapshots (nearest grid phi)"}
+      fig4_times_paper:
+        type: array
+        items: {type: number, minimum: 0}
+        default: [0, 20, 35, 45, 50, 60]
+        description: "snapshot times of the paper's fig4 (s), scaled by t_end / paper_t_end"
+      paper_t_end: {type: number, exclusiveMinimum: 0, default: 400, description: "the paper's simulated time, s"}
+      fig5_walls:
+        type: array
+        items: {type: string}
+        default: [FR-FR, BS-BS]
+        description: "wall configurations of the scaled-frequency plot"
+      fig6_walls: {type: string, default: FR-BS, description: "wall configuration of the near-wall temperature plot"}
+      fig6_phi: {type: number, default: 0.35, description: "solid fraction of fig6 (nearest grid phi)"}

@@ -1,0 +1,152 @@
+"""The paper's claims, each evaluated from a study's tables (never typed in): for every claim the
+paper's statement, what this study measured, and a verdict.
+
+Verdicts: "supported", "partly supported", "contradicted", "not testable" (the grid lacks the
+wall configurations or regimes the claim is about)."""
+
+from __future__ import annotations
+
+OSC = ("oscillatory", "decaying")
+# Paper §3: decreasing phi goes from jammed through steady and oscillatory to accelerated.
+ORDER_RANK = {"accelerated": 0, "oscillatory": 1, "decaying": 1, "steady": 2, "jammed": 3}
+
+
+def _f(x):
+    return None if x in (None, "") else float(x)
+
+
+def _majority_by_phi(freq, walls):
+    return sorted(((float(r["phi"]), r["regime"]) for r in freq if r["walls"] == walls), key=lambda t: t[0])
+
+
+def _claim(cid, paper, finding, verdict, **data):
+    return {"id": cid, "paper": paper, "finding": finding, "verdict": verdict, "data": data}
+
+
+def regime_order(freq):
+    paper = ("Flat-rough walls (FR-FR): with decreasing solid fraction the flow goes from no flow (jammed) "
+             "through steady, fully developed flow and a wave-like oscillatory regime to accelerated free fall.")
+    seq = _majority_by_phi(freq, "FR-FR")
+    if not seq:
+        return _claim("regime-order", paper, "FR-FR is not in this study's grid.", "not testable")
+    text = ", ".join(f"{p:.2f}: {r}" for p, r in seq)
+    ranks = [ORDER_RANK[r] for _, r in seq]
+    if len(set(ranks)) < 2:
+        return _claim("regime-order", paper, f"Only one regime class over the grid ({text}).", "not testable", sequence=seq)
+    monotone = all(a <= b for a, b in zip(ranks, ranks[1:]))
+    found = f"FR-FR majority regime by phi: {text}. " + (
+        "The regimes follow the paper's order with increasing phi." if monotone else
+        "The regimes do not follow the paper's order with increasing phi.")
+    seen = {r for _, r in seq}
+    verdict = "contradicted" if not monotone else ("supported" if {"accelerated", "jammed"} <= seen or len(set(ranks)) >= 3 else "partly supported")
+    return _claim("regime-order", paper, found, verdict, sequence=seq)
+
+
+def bumpy_wider(freq):
+    paper = "With both walls bumpy-smooth (BS-BS) the oscillatory regime extends over a broader range of solid fractions than with both walls flat-rough."
+    walls = {r["walls"] for r in freq}
+    if not {"FR-FR", "BS-BS"} <= walls:
+        return _claim("bs-wider", paper, "FR-FR and BS-BS are not both in this study's grid.", "not testable")
+    osc = {w: [p for p, r in _majority_by_phi(freq, w) if r == "oscillatory"] for w in ("FR-FR", "BS-BS")}
+    n_fr, n_bs = len(osc["FR-FR"]), len(osc["BS-BS"])
+    found = (f"Grid solid fractions with sustained oscillation (majority over seeds): FR-FR {n_fr} "
+             f"({', '.join(f'{p:.2f}' for p in osc['FR-FR']) or 'none'}), BS-BS {n_bs} "
+             f"({', '.join(f'{p:.2f}' for p in osc['BS-BS']) or 'none'}).")
+    if n_fr == 0 and n_bs == 0:
+        verdict = "not testable"
+    else:
+        verdict = "supported" if n_bs > n_fr else "contradicted"
+    return _claim("bs-wider", paper, found, verdict, fr=osc["FR-FR"], bs=osc["BS-BS"])
+
+
+def symmetric_sustained(runs):
+    paper = "With symmetric walls (FR-FR or BS-BS) the oscillations persist to the end of the simulation."
+    rs = [r for r in runs if r["walls"] in ("FR-FR", "BS-BS") and r["regime"] in OSC]
+    n_sus = sum(r["regime"] == "oscillatory" for r in rs)
+    n_dec = len(rs) - n_sus
+    found = f"Of the FR-FR and BS-BS runs that oscillate, {n_sus} sustain the oscillation to the end and {n_dec} decay."
+    if not rs:
+        return _claim("symmetric-sustained", paper, "No FR-FR or BS-BS run oscillates.", "not testable")
+    verdict = "supported" if n_dec == 0 else ("contradicted" if n_sus == 0 else "partly supported")
+    return _claim("symmetric-sustained", paper, found, verdict, sustained=n_sus, decaying=n_dec)
+
+
+def asymmetric_decays(runs):
+    paper = "With one wall flat-rough and the other bumpy-smooth (FR-BS) the waves are not sustained: the oscillations die away."
+    rs = [r for r in runs if r["walls"] == "FR-BS" and r["regime"] in OSC]
+    n_dec = sum(r["regime"] == "decaying" for r in rs)
+    n_sus = len(rs) - n_dec
+    if not any(r["walls"] == "FR-BS" for r in runs):
+        return _claim("asymmetric-decays", paper, "FR-BS is not in this study's grid.", "not testable")
+    if not rs:
+        return _claim("asymmetric-decays", paper, "No FR-BS run oscillates at all.", "not testable")
+    found = f"Of the FR-BS runs that oscillate, {n_dec} decay and {n_sus} sustain the oscillation to the end."
+    verdict = "supported" if n_sus == 0 else ("contradicted" if n_dec == 0 else "partly supported")
+    return _claim("asymmetric-decays", paper, found, verdict, decaying=n_dec, sustained=n_sus)
+
+
+def _slope(xs, ys):
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+
+
+def frequency_decreases(freq):
+    paper = "The scaled frequency f·sqrt(d/g) decreases as the solid fraction increases, for both FR-FR and BS-BS walls."
+    parts, slopes = [], {}
+    for w in ("FR-FR", "BS-BS"):
+        pts = sorted((float(r["phi"]), float(r["scaled_frequency_mean"])) for r in freq
+                     if r["walls"] == w and _f(r["scaled_frequency_mean"]) is not None)
+        if len(pts) < 2:
+            parts.append(f"{w}: oscillation at {len(pts)} solid fraction(s), too few for a trend")
+            continue
+        slopes[w] = _slope(*zip(*pts))
+        parts.append(f"{w}: least-squares slope d(f·sqrt(d/g))/dphi = {slopes[w]:.3g} over phi = "
+                     f"{pts[0][0]:.2f}..{pts[-1][0]:.2f} ({len(pts)} points)")
+    found = "; ".join(parts) + "."
+    if not slopes:
+        verdict = "not testable"
+    elif all(s < 0 for s in slopes.values()):
+        verdict = "supported" if len(slopes) == 2 else "partly supported"
+    elif all(s > 0 for s in slopes.values()):
+        verdict = "contradicted"
+    else:
+        verdict = "partly supported"
+    return _claim("frequency-decreases", paper, found, verdict, slopes=slopes)
+
+
+def flat_rough_faster(freq):
+    paper = "Where both symmetric configurations oscillate (paper: 0.47 < phi < 0.53), flat-rough walls oscillate at a higher frequency than bumpy-smooth walls."
+    fr = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == "FR-FR" and _f(r["scaled_frequency_mean"]) is not None}
+    bs = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == "BS-BS" and _f(r["scaled_frequency_mean"]) is not None}
+    common = sorted(set(fr) & set(bs), key=float)
+    if not common:
+        return _claim("fr-faster", paper, "No solid fraction at which both FR-FR and BS-BS oscillate.", "not testable")
+    higher = [p for p in common if fr[p] > bs[p]]
+    found = "; ".join(f"phi {p}: FR-FR {fr[p]:.3g}, BS-BS {bs[p]:.3g}" for p in common) + "."
+    verdict = "supported" if len(higher) == len(common) else ("contradicted" if not higher else "partly supported")
+    return _claim("fr-faster", paper, found, verdict, common=common)
+
+
+def bumpy_hotter(runs, phi_target=0.35):
+    paper = ("With one flat-rough and one bumpy-smooth wall (phi = 0.35), the bumpy-smooth wall agitates the flow more: "
+             "at the end the granular temperature near it settles at about 200 m²/s² while near the flat-rough wall it nearly vanishes.")
+    rs = [r for r in runs if r["walls"] == "FR-BS"]
+    if not rs:
+        return _claim("bs-hotter", paper, "FR-BS is not in this study's grid.", "not testable")
+    phi = min({r["phi"] for r in rs}, key=lambda p: abs(float(p) - phi_target))
+    pairs = [(int(r["seed"]), _f(r["temperature_lo_final"]), _f(r["temperature_hi_final"])) for r in rs if r["phi"] == phi]
+    pairs = [(s, lo, hi) for s, lo, hi in pairs if lo is not None and hi is not None]
+    if not pairs:
+        return _claim("bs-hotter", paper, f"FR-BS at phi {phi}: no near-wall temperatures recorded.", "not testable")
+    # FR-BS: lo is the flat-rough wall, hi the bumpy-smooth one.
+    hotter = [s for s, lo, hi in pairs if hi > lo]
+    found = f"FR-BS at phi {phi}, final near-wall temperature (m²/s²): " + "; ".join(
+        f"seed {s}: flat-rough {lo:.3g}, bumpy-smooth {hi:.3g}" for s, lo, hi in pairs) + "."
+    verdict = "supported" if len(hotter) == len(pairs) else ("contradicted" if not hotter else "partly supported")
+    return _claim("bs-hotter", paper, found, verdict, phi=phi, pairs=pairs)
+
+
+def evaluate(runs: list[dict], freq: list[dict]) -> list[dict]:
+    """All claims, from the rows of tables/regimes.csv and tables/frequencies.csv."""
+    return [regime_order(freq), bumpy_wider(freq), symmetric_sustained(runs), asymmetric_decays(runs),
+            frequency_decreases(freq), flat_rough_faster(freq), bumpy_hotter(runs)]

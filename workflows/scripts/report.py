@@ -1,0 +1,94 @@
+"""reports/<study>/index.html: a self-contained report (figures embedded as base64, no external
+resource) built with jinja2, because Snakemake 7.21's --report needs the internet."""
+
+from __future__ import annotations
+
+import base64
+import json
+import os
+
+import jinja2
+
+import aggregate
+import claims
+import cwflow
+import figures
+
+CAPTIONS = {
+    "fig2_regime_map": "Flow regime map: wall configuration × solid fraction, majority regime over seeds (paper fig. 2b).",
+    "fig3_zcom": "Centre of mass z_COM(t) − L_z/2 in units of d for each wall configuration (paper fig. 3); grey: transient before the analysis window.",
+    "fig4_snapshots": "Snapshots in the z–y plane at the paper's times scaled to this study's t_end, coloured by v_z (paper fig. 4).",
+    "fig5_scaled_frequency": "Scaled oscillation frequency f·sqrt(d/g) against solid fraction (paper fig. 5).",
+    "fig6_wall_temperature": "Granular temperature next to each wall against time (paper fig. 6).",
+}
+
+
+def _figure_entry(png: str, pdf: str) -> dict:
+    name = os.path.splitext(os.path.basename(png))[0]
+    with open(png, "rb") as f:
+        data = base64.b64encode(f.read()).decode()
+    meta = figures.read_png_text(png)
+    prov = json.loads(meta["Provenance"])
+    return {"name": name, "caption": CAPTIONS.get(name, name), "data": data, "png": cwflow.file_record(png),
+            "pdf": cwflow.file_record(pdf), "provenance": prov, "command": meta.get("Command", "")}
+
+
+def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regimes_csv, frequencies_csv,
+                  figure_files, provenance_files, chute, analyze) -> dict:
+    runs = aggregate.read_csv(regimes_csv)
+    freq = aggregate.read_csv(frequencies_csv)
+    provs = []
+    for p in provenance_files:
+        with open(p) as f:
+            provs.append(json.load(f))
+    engines = {}
+    for p in provs:
+        e = p["engine"]
+        engines.setdefault((e.get("engine_version"), e.get("git_commit"), e.get("compiler"), e.get("flags")), 0)
+        engines[(e.get("engine_version"), e.get("git_commit"), e.get("compiler"), e.get("flags"))] += 1
+    pngs = [f for f in figure_files if f.endswith(".png")]
+    figs = [_figure_entry(png, png[:-4] + ".pdf") for png in pngs]
+    wall_times = [float(r["wall_time_s"]) for r in runs if r["wall_time_s"] not in ("", None)]
+    return {
+        "study": study_cfg["study"],
+        "description": study_cfg.get("description", ""),
+        "grid": study_cfg["grid"],
+        "run": study_cfg["run"],
+        "threads": study_cfg["threads"],
+        "runs": runs,
+        "freq": freq,
+        "claims": claims.evaluate(runs, freq),
+        "figures": figs,
+        "tables": [cwflow.file_record(regimes_csv), cwflow.file_record(frequencies_csv)],
+        "configs": [cwflow.file_record(c) for c in [*configfiles, study_yaml, analysis_yaml]],
+        "provenance": provs,
+        "engines": [{"engine_version": k[0], "git_commit": k[1], "compiler": k[2], "flags": k[3], "runs": n} for k, n in engines.items()],
+        "chute": {**cwflow.file_record(chute), "version": cwflow.binary_version(chute).get("text", "")},
+        "analyze": {**cwflow.file_record(analyze), "version": cwflow.binary_version(analyze).get("text", "")},
+        "git": cwflow.git_info(),
+        "env": cwflow.environment(),
+        "created": cwflow.now_iso(),
+        "total_wall_time_s": sum(wall_times),
+        "analysis_yaml": open(analysis_yaml).read(),
+    }
+
+
+def render(template: str, ctx: dict) -> str:
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(os.path.dirname(os.path.abspath(template))),
+                             autoescape=True, undefined=jinja2.StrictUndefined)
+    env.filters["num"] = lambda x, fmt="{:.4g}": "" if x in (None, "") else fmt.format(float(x))
+    return env.get_template(os.path.basename(template)).render(**ctx)
+
+
+def build_report(template, out, **kwargs) -> dict:
+    ctx = build_context(**kwargs)
+    cwflow.write_text_atomic(out, render(template, ctx))
+    return ctx
+
+
+if __name__ == "__main__":
+    sm = snakemake  # noqa: F821 - injected by Snakemake's script directive
+    build_report(sm.input.template, sm.output[0], study_cfg=sm.params.config, configfiles=sm.params.configfiles,
+                 study_yaml=sm.input.study, analysis_yaml=sm.input.analysis, regimes_csv=sm.input.regimes,
+                 frequencies_csv=sm.input.frequencies, figure_files=list(sm.input.figures),
+                 provenance_files=list(sm.input.provenance), chute=sm.input.chute, analyze=sm.input.analyze)
