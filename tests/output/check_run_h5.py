@@ -1,0 +1,145 @@
+"""Independent check of a run.h5 (and the run.xdmf beside it) with h5py: every name, shape and
+type of design §3. Used by output_test (ctest) and reusable on any run: exits 1 listing what is
+wrong.
+
+usage: check_run_h5.py RUN.h5 [--rows S] [--windows P] [--bins B] [--snapshots K]
+                              [--particles N] [--sha256 HEX]
+"""
+import argparse
+import hashlib
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import h5py
+import numpy as np
+
+STRING_ATTRS = ["format", "engine_version", "git_commit", "created", "host", "config_yaml",
+                "config_sha256", "wall_lo", "wall_hi"]
+INT_ATTRS = ["threads", "seed", "n_particles"]
+FLOAT_ATTRS = ["phi_actual", "dt", "d", "g"]
+SERIES_1D = ["t", "ke", "temperature", "temperature_lo", "temperature_hi", "max_overlap"]
+SERIES_3 = ["com", "vel", "wall_force_lo", "wall_force_hi"]
+
+
+def check(path, rows=None, windows=None, bins=None, snapshots=None, particles=None, sha=None):
+    errors = []
+
+    def expect(cond, msg):
+        if not cond:
+            errors.append(msg)
+
+    with h5py.File(path, "r") as f:
+        a = f.attrs
+        for name in STRING_ATTRS:
+            expect(name in a and isinstance(a[name], str), f"root attribute {name} missing or not str")
+        for name in INT_ATTRS:
+            expect(name in a and np.issubdtype(np.asarray(a[name]).dtype, np.integer),
+                   f"root attribute {name} missing or not an integer")
+        for name in FLOAT_ATTRS:
+            expect(name in a and np.asarray(a[name]).dtype == np.float64 and np.asarray(a[name]).shape == (),
+                   f"root attribute {name} missing or not a float64 scalar")
+        expect("box" in a and np.asarray(a["box"]).shape == (3,), "root attribute box not [3]")
+        if errors:
+            return errors
+        expect(a["format"] == "chutewave-run/1", f"format is {a['format']!r}")
+        want = hashlib.sha256(a["config_yaml"].encode("utf-8")).hexdigest()
+        expect(a["config_sha256"] == want, "config_sha256 is not sha256(config_yaml)")
+        if sha:
+            expect(a["config_sha256"] == sha, "config_sha256 differs from the C++ sha256_hex")
+        expect(a["wall_lo"] in ("flat-rough", "bumpy-smooth"), f"wall_lo {a['wall_lo']!r}")
+        expect(a["wall_hi"] in ("flat-rough", "bumpy-smooth"), f"wall_hi {a['wall_hi']!r}")
+        expect(len(a["created"]) == 20 and a["created"].endswith("Z"), f"created {a['created']!r}")
+
+        s = f["series"]
+        n_rows = s["t"].shape[0]
+        if rows is not None:
+            expect(n_rows == rows, f"/series/t has {n_rows} rows, expected {rows}")
+        for name in SERIES_1D:
+            expect(name in s and s[name].shape == (n_rows,) and s[name].dtype == np.float64,
+                   f"/series/{name} missing or not float64 [{n_rows}]")
+        for name in SERIES_3:
+            expect(name in s and s[name].shape == (n_rows, 3) and s[name].dtype == np.float64,
+                   f"/series/{name} missing or not float64 [{n_rows},3]")
+        expect("contacts" in s and s["contacts"].shape == (n_rows,) and s["contacts"].dtype == np.int64,
+               "/series/contacts missing or not int64")
+
+        p = f["profiles"]
+        n_edges = p["z_edges"].shape[0]
+        n_bins = n_edges - 1
+        if bins is not None:
+            expect(n_bins == bins, f"/profiles/z_edges implies {n_bins} bins, expected {bins}")
+        n_win = p["t"].shape[0]
+        if windows is not None:
+            expect(n_win == windows, f"/profiles/t has {n_win} windows, expected {windows}")
+        for name in ["phi", "vy", "temperature"]:
+            expect(name in p and p[name].shape == (n_win, n_bins), f"/profiles/{name} not [{n_win},{n_bins}]")
+        if n_edges > 1:
+            expect(bool(np.all(np.diff(p["z_edges"][()]) > 0)), "/profiles/z_edges not increasing")
+
+        snaps = f["snapshots"]
+        keys = sorted(snaps.keys(), key=int)
+        expect(keys == [str(k) for k in range(len(keys))], f"/snapshots groups are {keys}, expected 0..K-1")
+        if snapshots is not None:
+            expect(len(keys) == snapshots, f"{len(keys)} snapshots, expected {snapshots}")
+        for k in keys:
+            g = snaps[k]
+            n = g["radius"].shape[0]
+            if particles is not None:
+                expect(n == particles, f"/snapshots/{k} has {n} particles, expected {particles}")
+            expect("t" in g.attrs, f"/snapshots/{k} has no attribute t")
+            for name in ["position", "velocity", "omega"]:
+                expect(g[name].shape == (n, 3) and g[name].dtype == np.float64, f"/snapshots/{k}/{name} not [{n},3]")
+
+        errors += check_xdmf(path, f, keys)
+    return errors
+
+
+def check_xdmf(path, f, keys):
+    errors = []
+    xdmf = os.path.splitext(path)[0] + ".xdmf"
+    if not os.path.exists(xdmf):
+        return [f"{xdmf} missing"]
+    root = ET.parse(xdmf).getroot()
+    if root.tag != "Xdmf" or root.get("Version") != "3.0":
+        errors.append("root element is not <Xdmf Version=\"3.0\">")
+    coll = root.find("Domain/Grid")
+    if coll is None or coll.get("CollectionType") != "Temporal":
+        return errors + ["no temporal collection grid"]
+    grids = coll.findall("Grid")
+    if len(grids) != len(keys):
+        errors.append(f"{len(grids)} grids in xdmf, {len(keys)} snapshots in the file")
+    for grid, k in zip(grids, keys):
+        snap = f["snapshots"][k]
+        t = float(grid.find("Time").get("Value"))
+        if t != float(snap.attrs["t"]):
+            errors.append(f"grid {k}: Time {t} != snapshot t {snap.attrs['t']}")
+        topo = grid.find("Topology")
+        if topo.get("TopologyType") != "Polyvertex" or int(topo.get("NumberOfElements")) != snap["radius"].shape[0]:
+            errors.append(f"grid {k}: Topology is not a Polyvertex of N points")
+        names = {att.get("Name") for att in grid.findall("Attribute")}
+        if not {"radius", "velocity"} <= names:
+            errors.append(f"grid {k}: attributes {names} lack radius/velocity")
+        for item in grid.iter("DataItem"):
+            file_name, _, dataset = item.text.strip().partition(":")
+            target = os.path.join(os.path.dirname(xdmf), file_name)
+            if os.path.abspath(target) != os.path.abspath(path):
+                errors.append(f"grid {k}: DataItem names {file_name}, not the run file")
+                continue
+            dims = tuple(int(x) for x in item.get("Dimensions").split())
+            if dataset not in f or f[dataset].shape != dims:
+                errors.append(f"grid {k}: {dataset} missing or not of Dimensions {dims}")
+    return errors
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("path")
+    for opt in ["rows", "windows", "bins", "snapshots", "particles"]:
+        ap.add_argument("--" + opt, type=int)
+    ap.add_argument("--sha256")
+    args = ap.parse_args()
+    errs = check(args.path, args.rows, args.windows, args.bins, args.snapshots, args.particles, args.sha256)
+    for e in errs:
+        print("run.h5 check:", e)
+    sys.exit(1 if errs else 0)
