@@ -1,0 +1,20 @@
+# Snakemake 7.21 profile: every job of a study becomes one SLURM batch job.
+#   snakemake --profile workflows/profiles/slurm --configfile params/paper.yaml
+# Account and partition come from sbatch's environment (export SBATCH_ACCOUNT=...,
+# SBATCH_PARTITION=...); see README.md, "Cluster (SLURM)", for why --cluster and not --slurm.
+cluster: submit.py              # sbatch wrapper: threads, memory, wall time per job
+cluster-status: status.py       # sacct, falling back on scontrol
+cluster-cancel: scancel         # Ctrl-C cancels the submitted jobs
+cluster-cancel-nargs: 50
+jobs: 200                       # jobs queued at once
+max-jobs-per-second: 5
+max-status-checks-per-second: 5
+latency-wait: 60                # shared file systems show outputs late
+restart-times: 2                # a timed-out or preempted simulate job resumes from its checkpoint
+rerun-incomplete: true
+keep-going: true
+printshellcmds: true
+default-resources:
+  - mem_mb=1000
+  - runtime=30*attempt          # minutes; simulate gets its own from estimate.py
+  - cw_attempt=attempt          # lets submit.py scale simulate's wall time on a retry

@@ -1,0 +1,185 @@
+#!/usr/bin/python3
+"""Resource estimates for chutewave jobs on a cluster: N from phi, runtime from N and t_end.
+
+Used by submit.py (one `simulate` job at a time) and from the command line for a whole study:
+
+    /usr/bin/python3 workflows/profiles/slurm/estimate.py params/paper.yaml [--threads 16]
+
+prints, per wall configuration x phi, the particle count, memory and wall time of one run
+and the study's total core-hours.
+
+Cost model (numbers in throughput.yaml, measured with the engine itself):
+    wall time = overhead_s + steps * N / (rate(phi) * threads * efficiency(threads))
+with steps = t_end / dt and rate(phi) the particle-steps per second of one core, linearly
+interpolated between the measured phi values (denser packings have more contacts per
+particle, so a step costs more).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import yaml
+
+HERE = Path(__file__).resolve().parent
+THROUGHPUT_FILE = HERE / "throughput.yaml"
+
+# Engine defaults (design §2, engine/config/config.hpp) for keys a config leaves out.
+DEFAULTS = {
+    "box": {"lx": 0.05, "ly": 0.05, "lz": 0.05},
+    "particles": {"diameter": 0.002, "polydispersity": 0.10},
+    "time": {"dt": 1.0e-6, "t_end": 1.0},
+    "output": {"sample_every": 1.0e-3, "snapshots": [0.0, 0.5, 1.0]},
+}
+
+
+class EstimateError(ValueError):
+    """A config or throughput file that cannot give an estimate; names the file and key."""
+
+
+def load_throughput(path: Path = THROUGHPUT_FILE) -> dict:
+    with open(path) as f:
+        data = yaml.safe_load(f)
+    points = data.get("particle_steps_per_core_second")
+    if not isinstance(points, dict) or not points:
+        raise EstimateError(f"{path}: 'particle_steps_per_core_second' must map phi to a rate")
+    data["points"] = sorted((float(k), float(v)) for k, v in points.items())
+    return data
+
+
+def _get(cfg: dict, section: str, key: str):
+    value = (cfg.get(section) or {}).get(key, DEFAULTS[section][key])
+    return value
+
+
+def expected_particles(phi: float, box: dict, diameter: float, polydispersity: float) -> int:
+    """N with total volume phi * V; diameters uniform in [d(1-p), d(1+p)] give
+    <D^3> = d^3 (1 + p^2), so one sphere has mean volume pi/6 d^3 (1 + p^2)."""
+    volume = float(box["lx"]) * float(box["ly"]) * float(box["lz"])
+    mean_sphere = math.pi / 6.0 * diameter**3 * (1.0 + polydispersity**2)
+    return int(round(phi * volume / mean_sphere))
+
+
+def rate_at(phi: float, tp: dict) -> float:
+    """Particle-steps per core-second at phi: linear between measured points, flat outside."""
+    pts = tp["points"]
+    if phi <= pts[0][0]:
+        return pts[0][1]
+    for (p0, r0), (p1, r1) in zip(pts, pts[1:]):
+        if phi <= p1:
+            return r0 + (r1 - r0) * (phi - p0) / (p1 - p0)
+    return pts[-1][1]
+
+
+def efficiency(threads: int, tp: dict) -> float:
+    """Parallel efficiency of the OpenMP engine at this thread count (measured up to the
+    largest listed count, held there beyond)."""
+    table = sorted((int(k), float(v)) for k, v in (tp.get("parallel_efficiency") or {1: 1.0}).items())
+    eff = table[0][1]
+    for n, e in table:
+        if threads >= n:
+            eff = e
+    return eff
+
+
+def run_config_from(path: str | Path, wildcards: dict | None = None) -> dict:
+    """A run's config from a run config file, or from a study config (its `run:` section
+    with phi from the wildcards), as the simulate rule's inputs give it."""
+    with open(path) as f:
+        cfg = yaml.safe_load(f) or {}
+    if not isinstance(cfg, dict):
+        raise EstimateError(f"{path}: expected a mapping")
+    if "run" in cfg and "grid" in cfg:  # a study config
+        run = dict(cfg.get("run") or {})
+        particles = dict(run.get("particles") or {})
+        if wildcards and "phi" in wildcards:
+            particles["phi"] = float(wildcards["phi"])
+        run["particles"] = particles
+        cfg = run
+    return cfg
+
+
+def estimate_run(cfg: dict, threads: int, tp: dict | None = None) -> dict:
+    """Particles, steps, memory (MB) and wall time (s) of one run of this config."""
+    tp = tp or load_throughput()
+    particles = cfg.get("particles") or {}
+    phi = particles.get("phi")
+    if phi is None:
+        raise EstimateError("particles.phi missing: cannot estimate N (initial files are not read)")
+    box = {**DEFAULTS["box"], **(cfg.get("box") or {})}
+    d = float(_get(cfg, "particles", "diameter"))
+    p = float(_get(cfg, "particles", "polydispersity"))
+    dt = float(_get(cfg, "time", "dt"))
+    t_end = float(_get(cfg, "time", "t_end"))
+    n = expected_particles(float(phi), box, d, p)
+    steps = int(math.ceil(t_end / dt))
+    threads = max(1, int(threads))
+    compute_s = steps * n / (rate_at(float(phi), tp) * threads * efficiency(threads, tp))
+    seconds = float(tp.get("overhead_s", 10.0)) + compute_s
+    # Memory: the run keeps its whole record until it writes run.h5 (design §3).
+    rows = t_end / float(_get(cfg, "output", "sample_every"))
+    snaps = len(_get(cfg, "output", "snapshots") or [])
+    mem = tp.get("memory", {})
+    mb = (float(mem.get("base_mb", 200))
+          + n * float(mem.get("per_particle_kb", 4)) / 1024.0
+          + rows * float(mem.get("per_series_row_b", 200)) / 1e6
+          + snaps * n * 80 / 1e6)
+    return {"phi": float(phi), "n": n, "steps": steps, "threads": threads, "seconds": seconds,
+            "mem_mb": mb}
+
+
+def slurm_request(est: dict, attempt: int = 1, tp: dict | None = None) -> tuple[int, int]:
+    """(minutes, MB) to ask SLURM for: the estimate times a safety factor, doubled for each
+    retry (a job that timed out resumes from its checkpoint with more room)."""
+    tp = tp or load_throughput()
+    safety = float(tp.get("safety_factor", 2.0))
+    minutes = math.ceil(est["seconds"] * safety * 2 ** (max(1, attempt) - 1) / 60.0)
+    mem_mb = max(int(tp.get("memory", {}).get("min_mb", 1000)), int(math.ceil(est["mem_mb"] * 1.5)))
+    return max(1, minutes), mem_mb
+
+
+def study_table(study_path: str | Path, threads: int | None = None) -> tuple[list[dict], float]:
+    """One estimate per grid point (walls x phi, per seed) and the study's core-hours."""
+    with open(study_path) as f:
+        study = yaml.safe_load(f)
+    grid = study.get("grid") or {}
+    walls, phis, seeds = grid.get("walls", []), grid.get("phi", []), grid.get("seeds", [])
+    if not (walls and phis and seeds):
+        raise EstimateError(f"{study_path}: grid.walls, grid.phi and grid.seeds must be non-empty")
+    threads = int(threads or study.get("threads", 1))
+    tp = load_throughput()
+    rows, core_hours = [], 0.0
+    for phi in phis:
+        cfg = run_config_from(study_path, {"phi": phi})
+        est = estimate_run(cfg, threads, tp)
+        minutes, mem_mb = slurm_request(est, 1, tp)
+        est.update(time_limit_min=minutes, request_mem_mb=mem_mb, runs=len(walls) * len(seeds))
+        rows.append(est)
+        core_hours += est["seconds"] * threads / 3600.0 * len(walls) * len(seeds)
+    return rows, core_hours
+
+
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("study", help="params/<study>.yaml")
+    ap.add_argument("--threads", type=int, help="threads per run (default: the study's 'threads')")
+    args = ap.parse_args(argv)
+    try:
+        rows, core_hours = study_table(args.study, args.threads)
+    except (OSError, EstimateError, yaml.YAMLError) as e:
+        print(f"estimate: {e}", file=sys.stderr)
+        return 2
+    print(f"{'phi':>5} {'N':>7} {'steps':>11} {'threads':>7} {'runs':>4} {'hours/run':>9} "
+          f"{'--time':>8} {'--mem':>7}")
+    for r in rows:
+        print(f"{r['phi']:5.2f} {r['n']:7d} {r['steps']:11d} {r['threads']:7d} {r['runs']:4d} "
+              f"{r['seconds'] / 3600:9.2f} {r['time_limit_min']:7d}m {r['request_mem_mb']:6d}M")
+    print(f"total: {core_hours:.1f} core-hours ({sum(r['runs'] for r in rows)} runs)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
