@@ -1,0 +1,208 @@
+#include "analysis/classify.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "analysis/spectrum_file.hpp"
+#include "chutewave_version.hpp"
+
+namespace chutewave::analysis {
+
+namespace {
+
+double mean(const std::vector<double>& v, std::size_t first, std::size_t n) {
+  double s = 0.0;
+  for (std::size_t i = first; i < first + n; ++i) s += v[i];
+  return s / static_cast<double>(n);
+}
+
+nlohmann::json criterion_json(const Criterion& c) {
+  return {{"value", c.value},
+          {"threshold", c.threshold},
+          {"rule", c.rule},
+          {"met", c.met},
+          {"meaning", c.meaning}};
+}
+
+}  // namespace
+
+Classification classify(const RunSeries& run, const Spectrum& peak, const AnalysisConfig& c) {
+  Classification k;
+  k.window = analysis_window(run.t, c, run.path);
+  const std::size_t first = k.window.first, n = k.window.count;
+
+  // Final window: the last final_window fraction of the analysis window (at least 3 samples,
+  // which analysis_window guarantees).
+  k.final_count = std::max<std::size_t>(
+      3, static_cast<std::size_t>(std::llround(c.final_window * static_cast<double>(n))));
+  k.final_count = std::min(k.final_count, n);
+  k.final_first = first + n - k.final_count;
+  k.final_t_start = run.t[k.final_first];
+  k.mean_vy_final = mean(run.vel_y, k.final_first, k.final_count);
+  k.slope_vy_final =
+      fit_line(run.t.data() + k.final_first, run.vel_y.data() + k.final_first, k.final_count).slope;
+  k.temperature_lo_final = mean(run.temperature_lo, k.final_first, k.final_count);
+  k.temperature_hi_final = mean(run.temperature_hi, k.final_first, k.final_count);
+
+  const double sqrt_gd = std::sqrt(run.g * run.d);
+  // Flow is along -y (design §2), so the flow speeds up when v_y decreases.
+  Criterion accel{"accelerated",
+                  -k.slope_vy_final / run.g,
+                  c.accel_slope,
+                  "value > threshold",
+                  "-d<v_y>/dt over the final window, in g (threshold: analysis.accel_slope)",
+                  false};
+  accel.met = accel.value > accel.threshold;
+  Criterion jam{"jammed",
+                std::abs(k.mean_vy_final) / sqrt_gd,
+                c.jammed_speed,
+                "value < threshold",
+                "|<v_y>| over the final window, in sqrt(g d) (threshold: analysis.jammed_speed)",
+                false};
+  jam.met = jam.value < jam.threshold;
+
+  // Oscillation: a prominent spectral peak, windows long enough to hold it, and its amplitude
+  // in successive windows (least-squares fit at the peak frequency).
+  Criterion prom{"peak_prominence",
+                 peak.peak_found ? peak.prominence : 0.0,
+                 c.min_prominence,
+                 "value >= threshold",
+                 "spectral peak power / median power around it (threshold: "
+                 "analysis.min_prominence)",
+                 false};
+  prom.met = peak.peak_found && prom.value >= prom.threshold;
+  const double window_length = (k.window.t_end - k.window.t_start) / static_cast<double>(c.windows);
+  Criterion periods{"periods_per_window",
+                    peak.peak_found ? peak.frequency_hz * window_length : 0.0,
+                    c.min_periods,
+                    "value >= threshold",
+                    "periods of the peak frequency in each amplitude window (threshold: "
+                    "analysis.min_periods)",
+                    false};
+  periods.met = peak.peak_found && periods.value >= periods.threshold;
+
+  double a_max = 0.0, a_max_earlier = 0.0, a_last = 0.0;
+  if (peak.peak_found && peak.frequency_hz > 0.0) {
+    k.amplitudes = window_amplitudes(run.t.data() + first, run.com_z.data() + first, n,
+                                     peak.frequency_hz, c.windows);
+    for (std::size_t i = 0; i < k.amplitudes.size(); ++i) {
+      a_max = std::max(a_max, k.amplitudes[i].amplitude);
+      if (i + 1 < k.amplitudes.size())
+        a_max_earlier = std::max(a_max_earlier, k.amplitudes[i].amplitude);
+    }
+    a_last = k.amplitudes.back().amplitude;
+  }
+  Criterion amp{"max_window_amplitude",
+                a_max / run.d,
+                c.oscillation_amplitude,
+                "value >= threshold",
+                "largest z_COM amplitude over the windows, in d (threshold: "
+                "analysis.oscillation_amplitude)",
+                false};
+  amp.met = amp.value >= amp.threshold;
+  Criterion last{"final_window_amplitude",
+                 a_last / run.d,
+                 c.oscillation_amplitude,
+                 "value >= threshold",
+                 "z_COM amplitude in the last window, in d (threshold: "
+                 "analysis.oscillation_amplitude)",
+                 false};
+  last.met = last.value >= last.threshold;
+  Criterion ratio{"amplitude_ratio",
+                  a_max_earlier > 0.0 ? a_last / a_max_earlier : 0.0,
+                  c.decay_ratio,
+                  "value >= threshold",
+                  "last-window amplitude / largest earlier one (threshold: analysis.decay_ratio)",
+                  false};
+  ratio.met = ratio.value >= ratio.threshold;
+
+  const bool clear = prom.met && periods.met && amp.met;
+  const bool sustained = last.met && ratio.met;
+  if (accel.met) {
+    k.regime = "accelerated";
+  } else if (jam.met) {
+    k.regime = "jammed";
+  } else if (clear && sustained) {
+    k.regime = "oscillatory";
+  } else if (clear) {
+    k.regime = "decaying";
+  } else {
+    k.regime = "steady";
+  }
+  k.criteria = {accel, jam, prom, periods, amp, last, ratio};
+  return k;
+}
+
+nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const AnalysisConfig& c,
+                            const Classification& k) {
+  using nlohmann::json;
+  json m;
+  m["format"] = "chutewave-metrics/1";
+  m["walls"] = wall_code(run.wall_lo) + "-" + wall_code(run.wall_hi);
+  m["wall_lo"] = run.wall_lo;
+  m["wall_hi"] = run.wall_hi;
+  m["phi"] = run.phi_actual;
+  m["phi_target"] = run.phi_target ? json(*run.phi_target) : json(nullptr);
+  m["seed"] = run.seed;
+  m["regime"] = k.regime;
+  m["d"] = run.d;
+  m["g"] = run.g;
+  if (peak.peak_found) {
+    m["frequency_hz"] = peak.frequency_hz;
+    m["scaled_frequency"] = scaled_frequency(peak.frequency_hz, run.d, run.g);
+  } else {
+    m["frequency_hz"] = nullptr;
+    m["scaled_frequency"] = nullptr;
+  }
+  m["amplitude_m"] = peak.amplitude;
+  m["prominence"] = peak.peak_found ? json(peak.prominence) : json(nullptr);
+  m["mean_vy_final"] = k.mean_vy_final;
+  m["slope_vy_final"] = k.slope_vy_final;
+  m["temperature_lo_final"] = k.temperature_lo_final;
+  m["temperature_hi_final"] = k.temperature_hi_final;
+
+  json amps = json::array();
+  for (const auto& a : k.amplitudes)
+    amps.push_back({{"t_start", a.t_start}, {"t_end", a.t_end}, {"amplitude_m", a.amplitude}});
+  m["window"] = {
+      {"t_start", k.window.t_start},
+      {"t_end", k.window.t_end},
+      {"skip_used", k.window.skip_used},
+      {"n_samples", k.window.count},
+      {"final",
+       {{"t_start", k.final_t_start}, {"t_end", k.window.t_end}, {"n_samples", k.final_count}}},
+      {"amplitude_windows", amps},
+  };
+  m["thresholds"] = {
+      {"skip", c.skip},
+      {"skip_fraction", c.skip_fraction},
+      {"window", to_string(c.window)},
+      {"pad_factor", c.pad_factor},
+      {"final_window", c.final_window},
+      {"accel_slope", c.accel_slope},
+      {"jammed_speed", c.jammed_speed},
+      {"min_prominence", c.min_prominence},
+      {"oscillation_amplitude", c.oscillation_amplitude},
+      {"decay_ratio", c.decay_ratio},
+      {"windows", c.windows},
+      {"min_periods", c.min_periods},
+  };
+  json crit = json::object();
+  json order = json::array();
+  for (const auto& cr : k.criteria) {
+    crit[cr.name] = criterion_json(cr);
+    order.push_back(cr.name);
+  }
+  m["criteria"] = crit;
+  m["criteria_order"] = order;
+  m["regime_rule"] =
+      "accelerated if criteria.accelerated; else jammed if criteria.jammed; else oscillatory if "
+      "peak_prominence, periods_per_window, max_window_amplitude, final_window_amplitude and "
+      "amplitude_ratio are all met; else decaying if the first three are met; else steady";
+  m["provenance"] = {{"tool", "chute-analyze"},         {"engine_version", build::version},
+                     {"git_commit", build::git_commit}, {"git_dirty", build::git_dirty},
+                     {"compiler", build::compiler},     {"flags", build::flags}};
+  return m;
+}
+
+}  // namespace chutewave::analysis

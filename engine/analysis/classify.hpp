@@ -1,0 +1,47 @@
+#pragma once
+// Regime of a run (design §4), tested in this order: accelerated, jammed, oscillatory,
+// decaying, steady. Every quantity is made dimensionless with the run's d, g and sqrt(g d)
+// before it meets its threshold.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "analysis/analysis_config.hpp"
+#include "analysis/run_series.hpp"
+#include "analysis/spectrum.hpp"
+
+namespace chutewave::analysis {
+
+// One test of the classification: the value measured, the threshold it was held against, how
+// they are compared, and whether the test passed.
+struct Criterion {
+  std::string name;
+  double value = 0.0;
+  double threshold = 0.0;
+  std::string rule;  // e.g. "value > threshold"
+  std::string meaning;
+  bool met = false;
+};
+
+struct Classification {
+  std::string regime;  // accelerated | jammed | oscillatory | decaying | steady
+  AnalysisWindow window;
+  std::size_t final_first = 0, final_count = 0;  // final window, indices into the series
+  double final_t_start = 0.0;
+  double mean_vy_final = 0.0;                                     // m/s
+  double slope_vy_final = 0.0;                                    // m/s^2
+  double temperature_lo_final = 0.0, temperature_hi_final = 0.0;  // m^2/s^2
+  std::vector<WindowAmplitude> amplitudes;  // z_COM amplitude at the peak frequency, per window
+  std::vector<Criterion> criteria;          // in the order they were tested
+};
+
+// Classifies a run given the dominant peak of its z_COM spectrum (frequency, prominence).
+Classification classify(const RunSeries& run, const Spectrum& peak, const AnalysisConfig& c);
+
+// metrics.json (design §4): walls, phi, phi_target, seed, regime, frequency_hz,
+// scaled_frequency, amplitude_m, mean_vy_final, temperature_lo_final, temperature_hi_final,
+// the windows, the thresholds and every criterion with its value and threshold.
+nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const AnalysisConfig& c,
+                            const Classification& k);
+
+}  // namespace chutewave::analysis

@@ -1,0 +1,139 @@
+#include "analysis/cli.hpp"
+
+#include <cmath>
+#include <ctime>
+#include <optional>
+
+#include "analysis/classify.hpp"
+#include "analysis/run_series.hpp"
+#include "analysis/sha256.hpp"
+#include "analysis/spectrum_file.hpp"
+#include "chutewave_version.hpp"
+#include "common/errors.hpp"
+
+namespace chutewave::analysis {
+
+namespace {
+
+constexpr const char* usage =
+    "usage:\n"
+    "  chute-analyze spectrum RUN.h5 --out SPECTRUM.h5 [--config STUDY.yaml]\n"
+    "  chute-analyze classify RUN.h5 SPECTRUM.h5 --out METRICS.json [--config STUDY.yaml]\n"
+    "  chute-analyze --version\n"
+    "Thresholds come from the `analysis:` section of STUDY.yaml (defaults in README.md).\n";
+
+struct Args {
+  std::vector<std::string> positional;
+  std::string out;
+  std::optional<std::string> config;
+};
+
+Args parse_args(const std::vector<std::string>& a, std::size_t from) {
+  Args r;
+  for (std::size_t i = from; i < a.size(); ++i) {
+    if (a[i] == "--out" || a[i] == "--config") {
+      if (i + 1 >= a.size()) throw InputError("option " + a[i] + " needs a path\n" + usage);
+      (a[i] == "--out" ? r.out : r.config.emplace()) = a[++i];
+    } else if (a[i].rfind("--", 0) == 0) {
+      throw InputError("unknown option " + a[i] + "\n" + usage);
+    } else {
+      r.positional.push_back(a[i]);
+    }
+  }
+  if (r.out.empty()) throw InputError(std::string("--out is required\n") + usage);
+  return r;
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+AnalysisConfig config_of(const Args& a) {
+  return a.config ? load_analysis_config(*a.config) : AnalysisConfig{};
+}
+
+int spectrum_cmd(const Args& a, std::ostream& out) {
+  if (a.positional.size() != 1)
+    throw InputError(std::string("spectrum takes one RUN.h5\n") + usage);
+  const AnalysisConfig c = config_of(a);
+  const RunSeries run = read_run_series(a.positional[0]);
+  SpectrumRecord r = spectrum_of_run(run, c);
+  r.run_sha256 = sha256_file(run.path);
+  write_spectrum_file(a.out, r);
+  out << a.out << ": f = " << r.spectrum.frequency_hz
+      << " Hz, f sqrt(d/g) = " << scaled_frequency(r.spectrum.frequency_hz, run.d, run.g)
+      << ", amplitude = " << r.spectrum.amplitude << " m, prominence = " << r.spectrum.prominence
+      << " over " << r.window.t_start << " .. " << r.window.t_end << " s\n";
+  return exit_code::ok;
+}
+
+int classify_cmd(const Args& a, const std::vector<std::string>& argv, std::ostream& out) {
+  if (a.positional.size() != 2)
+    throw InputError(std::string("classify takes RUN.h5 and SPECTRUM.h5\n") + usage);
+  const AnalysisConfig c = config_of(a);
+  const RunSeries run = read_run_series(a.positional[0]);
+  const SpectrumRecord spec = read_spectrum_file(a.positional[1]);
+  const std::string run_sha = sha256_file(run.path);
+  // The peak must come from this run and this window, or the classification mixes two analyses.
+  if (spec.run_sha256 != run_sha)
+    throw InputError(a.positional[1] + ": computed from a run with sha256 " + spec.run_sha256 +
+                     ", but " + run.path + " has sha256 " + run_sha +
+                     "; rerun `chute-analyze spectrum` on this run");
+  const Classification k = classify(run, spec.spectrum, c);
+  if (k.window.count != spec.window.count ||
+      std::abs(k.window.t_start - spec.window.t_start) > 1e-9 * (1.0 + std::abs(k.window.t_start)))
+    throw InputError(
+        a.positional[1] + ": computed over t = " + std::to_string(spec.window.t_start) + " .. " +
+        std::to_string(spec.window.t_end) + " s (" + std::to_string(spec.window.count) +
+        " samples), but this config's window is " + std::to_string(k.window.t_start) + " .. " +
+        std::to_string(k.window.t_end) + " s (" + std::to_string(k.window.count) +
+        " samples); rerun `chute-analyze spectrum` with the same --config");
+  nlohmann::json m = metrics_json(run, spec.spectrum, c, k);
+  m["inputs"] = {
+      {"run", {{"path", run.path}, {"sha256", run_sha}}},
+      {"spectrum", {{"path", a.positional[1]}, {"sha256", sha256_file(a.positional[1])}}},
+      {"config", a.config ? nlohmann::json{{"path", *a.config}, {"sha256", sha256_file(*a.config)}}
+                          : nlohmann::json(nullptr)},
+  };
+  std::string command = "chute-analyze";
+  for (const auto& s : argv) command += " " + s;
+  m["provenance"]["command"] = command;
+  m["provenance"]["created"] = utc_now();
+  write_file_atomic(a.out, m.dump(2) + "\n");
+  out << a.out << ": " << k.regime << "\n";
+  return exit_code::ok;
+}
+
+}  // namespace
+
+int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    if (args.empty()) throw InputError(std::string("no command given\n") + usage);
+    const std::string& cmd = args[0];
+    if (cmd == "--version") {
+      out << "chute-analyze " << build::version << " (git " << build::git_commit
+          << (build::git_dirty ? ", dirty" : "") << "; " << build::compiler << ")\n";
+      return exit_code::ok;
+    }
+    if (cmd == "--help" || cmd == "-h") {
+      out << usage;
+      return exit_code::ok;
+    }
+    if (cmd == "spectrum") return spectrum_cmd(parse_args(args, 1), out);
+    if (cmd == "classify") return classify_cmd(parse_args(args, 1), args, out);
+    throw InputError("unknown command '" + cmd + "'; valid: spectrum, classify\n" + usage);
+  } catch (const InputError& e) {
+    err << "chute-analyze: error: " << e.what() << "\n";
+    return exit_code::bad_input;
+  } catch (const std::exception& e) {
+    err << "chute-analyze: failed: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace chutewave::analysis

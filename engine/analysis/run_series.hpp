@@ -1,0 +1,37 @@
+#pragma once
+// The parts of a run file (design §3, format "chutewave-run/1") that the analysis reads.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace chutewave::analysis {
+
+inline constexpr const char* run_format = "chutewave-run/1";
+
+struct RunSeries {
+  std::string path;
+  // Root attributes.
+  double d = 0.0;  // nominal diameter, m
+  double g = 0.0;  // gravity magnitude, m/s^2
+  std::int64_t seed = 0;
+  double phi_actual = 0.0;
+  std::string wall_lo, wall_hi;
+  std::string config_yaml;           // resolved run config ("" if absent)
+  std::optional<double> phi_target;  // particles.phi of config_yaml, if it has one
+  // /series, one value per sample.
+  std::vector<double> t;
+  std::vector<double> com_z;  // z component of /series/com
+  std::vector<double> vel_y;  // y component of /series/vel (mean flow velocity; flow along -y)
+  std::vector<double> temperature_lo, temperature_hi;
+};
+
+// Reads and checks a run file: format attribute, d > 0, g > 0, /series/t strictly increasing and
+// uniformly sampled, the other series of matching length, and no NaN or infinity anywhere in
+// what is read. Throws InputError naming the file and what is wrong.
+RunSeries read_run_series(const std::string& path);
+
+// Short wall code of design §5: flat-rough -> FR, bumpy-smooth -> BS; other kinds verbatim.
+std::string wall_code(const std::string& kind);
+
+}  // namespace chutewave::analysis

@@ -1,0 +1,64 @@
+#pragma once
+// Dominant frequency of z_COM(t) (design §4): analysis window after the transient, mean and
+// linear trend removed, a window function, zero-padding, FFTW real-to-complex, the largest
+// non-DC local maximum, refined below the bin spacing.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "analysis/analysis_config.hpp"
+
+namespace chutewave::analysis {
+
+// The samples [first, first + count) of a series analysed, and how they were chosen.
+struct AnalysisWindow {
+  std::size_t first = 0, count = 0;
+  double t_start = 0.0, t_end = 0.0;  // times of the first and last sample used, s
+  double skip_used = 0.0;             // s from the first recorded sample
+};
+
+// Fewest samples an analysis window may hold.
+inline constexpr std::size_t min_window_samples = 16;
+
+// Chooses the window from the sample times and the config; throws InputError (naming `where`)
+// if the series is shorter than the window needs.
+AnalysisWindow analysis_window(const std::vector<double>& t, const AnalysisConfig& c,
+                               const std::string& where);
+
+struct Spectrum {
+  // One-sided spectrum on the zero-padded grid. power[k] = (2 |X_k| / sum w)^2, so a sinusoid of
+  // amplitude A centred on a bin shows power A^2 (m^2).
+  std::vector<double> frequency, power;
+  bool peak_found = false;      // false only for a signal with no non-DC local maximum (constant)
+  double frequency_hz = 0.0;    // dominant non-DC peak, refined below the bin spacing
+  double amplitude = 0.0;       // amplitude of the sinusoid at frequency_hz (same unit as input)
+  double peak_power = 0.0;      // amplitude^2
+  double prominence = 0.0;      // peak_power / median power of the surroundings of the peak
+  double resolution_hz = 0.0;   // 1 / (count * dt): the native frequency resolution
+  double bin_spacing_hz = 0.0;  // 1 / (n_fft * dt): spacing of the zero-padded grid
+  double sample_dt = 0.0;
+  std::size_t n_samples = 0, n_fft = 0;
+};
+
+// Main-lobe half-width of each window, in native bins (rectangular 1, Hann 2, Blackman 3).
+double main_lobe_half_width(WindowFunction w);
+
+// Spectrum of x over the window, uniformly sampled at spacing dt.
+Spectrum compute_spectrum(const double* x, std::size_t count, double dt, WindowFunction window,
+                          int pad_factor);
+
+// Least-squares straight line through (t, y); returns {intercept at t = 0, slope}.
+struct Line {
+  double intercept = 0.0, slope = 0.0;
+};
+Line fit_line(const double* t, const double* y, std::size_t n);
+
+// Amplitude of the sinusoid at frequency f in each of `windows` successive equal parts of the
+// samples, fitted by least squares together with a local mean and linear trend.
+struct WindowAmplitude {
+  double t_start = 0.0, t_end = 0.0, amplitude = 0.0;
+};
+std::vector<WindowAmplitude> window_amplitudes(const double* t, const double* x, std::size_t count,
+                                               double f, int windows);
+
+}  // namespace chutewave::analysis
