@@ -1,0 +1,242 @@
+// Regime classification against synthetic runs with known regimes (issue 3), and the flip of
+// each decision when its threshold moves past the measured value.
+#include "analysis/classify.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "analysis/spectrum_file.hpp"
+#include "synthetic.hpp"
+
+namespace chutewave::analysis {
+namespace {
+
+constexpr double two_pi = 2.0 * std::numbers::pi;
+constexpr double d = 0.002, g = 9.81;
+// 60 s sampled every 10 ms; default skip_fraction 0.1 leaves 6 .. 60 s, 5 windows of 10.8 s.
+constexpr std::size_t n = 6001;
+constexpr double dt = 0.01;
+constexpr double f_wave = 1.3;  // Hz: 14 periods per window
+
+Classification run_classify(const testing::SyntheticRun& r, const AnalysisConfig& c) {
+  const RunSeries s = testing::to_series(r);
+  const SpectrumRecord spec = spectrum_of_run(s, c);
+  return classify(s, spec.spectrum, c);
+}
+
+const Criterion& criterion(const Classification& k, const std::string& name) {
+  for (const auto& c : k.criteria)
+    if (c.name == name) return c;
+  throw std::runtime_error("no criterion " + name);
+}
+
+// z_COM: a wave of amplitude a_m with envelope env(t) on top of noise; v_y = vy(t) + noise.
+testing::SyntheticRun wave_run(double a_m, const testing::Signal& env, const testing::Signal& vy,
+                               double z_noise = 0.05 * d, double v_noise = 0.05) {
+  auto zn = std::make_shared<testing::Noise>(z_noise, 11);
+  auto vn = std::make_shared<testing::Noise>(v_noise, 12);
+  return testing::make_run(
+      n, dt, 0.0,
+      [=](double t) { return 0.025 + a_m * env(t) * std::sin(two_pi * f_wave * t) + (*zn)(); },
+      [=](double t) { return vy(t) + (*vn)(); });
+}
+
+const testing::Signal constant = [](double) { return 1.0; };
+const testing::Signal steady_flow = [](double) { return -3.0; };
+
+TEST(Classify, ConstantAmplitudeOscillationIsOscillatory) {
+  const auto k = run_classify(wave_run(0.75 * d, constant, steady_flow), AnalysisConfig{});
+  EXPECT_EQ(k.regime, "oscillatory");
+  EXPECT_NEAR(criterion(k, "final_window_amplitude").value, 0.75, 0.02);
+  EXPECT_NEAR(criterion(k, "amplitude_ratio").value, 1.0, 0.05);
+  EXPECT_NEAR(k.mean_vy_final, -3.0, 0.01);
+  EXPECT_NEAR(criterion(k, "periods_per_window").value, f_wave * 54.0 / 5.0, 0.02);
+}
+
+TEST(Classify, ExponentiallyDecayingEnvelopeIsDecaying) {
+  const auto env = [](double t) { return std::exp(-(t - 6.0) / 8.0); };
+  const auto k = run_classify(wave_run(1.5 * d, env, steady_flow), AnalysisConfig{});
+  EXPECT_EQ(k.regime, "decaying");
+  EXPECT_TRUE(criterion(k, "max_window_amplitude").met);
+  EXPECT_FALSE(criterion(k, "amplitude_ratio").met);
+  // Last window centred at 54.6 s: envelope 1.5 d exp(-48.6 / 8) = 0.0034 d.
+  EXPECT_LT(criterion(k, "final_window_amplitude").value, 0.05);
+}
+
+TEST(Classify, FreeFallIsAccelerated) {
+  // v_y = -g t, even with a wave on z_COM: accelerated is tested first.
+  const auto k =
+      run_classify(wave_run(0.75 * d, constant, [](double t) { return -g * t; }), AnalysisConfig{});
+  EXPECT_EQ(k.regime, "accelerated");
+  EXPECT_NEAR(criterion(k, "accelerated").value, 1.0, 0.01) << "slope of -g t is not g";
+  EXPECT_NEAR(k.slope_vy_final, -g, 0.1);
+}
+
+TEST(Classify, NoFlowIsJammed) {
+  const auto k = run_classify(wave_run(
+                                  0.0, constant, [](double) { return 0.0; }, 0.01 * d, 1e-3),
+                              AnalysisConfig{});
+  EXPECT_EQ(k.regime, "jammed");
+  EXPECT_LT(criterion(k, "jammed").value, 0.01);
+}
+
+TEST(Classify, NoisyFlowWithoutToneIsSteady) {
+  const auto k = run_classify(wave_run(0.0, constant, steady_flow, 0.2 * d), AnalysisConfig{});
+  EXPECT_EQ(k.regime, "steady");
+  EXPECT_FALSE(criterion(k, "accelerated").met);
+  EXPECT_FALSE(criterion(k, "jammed").met);
+  EXPECT_FALSE(criterion(k, "peak_prominence").met);
+}
+
+TEST(Classify, ConstantZcomIsSteadyNotAnError) {
+  const auto r = testing::make_run(
+      n, dt, 0.0, [](double) { return 0.025; }, steady_flow);
+  const auto k = run_classify(r, AnalysisConfig{});
+  EXPECT_EQ(k.regime, "steady");
+  EXPECT_EQ(criterion(k, "peak_prominence").value, 0.0);
+}
+
+// Near each threshold the regime flips when the threshold moves past the measured value.
+struct Flip {
+  const char* criterion;
+  double AnalysisConfig::*threshold;
+  const char* below;  // regime when the threshold is 2 % below the measured value
+  const char* above;  // regime when it is 2 % above
+};
+
+void expect_flip(const testing::SyntheticRun& r, const Flip& f) {
+  AnalysisConfig c;
+  const double v = criterion(run_classify(r, c), f.criterion).value;
+  c.*f.threshold = 0.98 * v;
+  EXPECT_EQ(run_classify(r, c).regime, f.below)
+      << f.criterion << " = " << v << ", threshold " << c.*f.threshold;
+  c.*f.threshold = 1.02 * v;
+  EXPECT_EQ(run_classify(r, c).regime, f.above)
+      << f.criterion << " = " << v << ", threshold " << c.*f.threshold;
+}
+
+TEST(ClassifyThresholds, AccelSlopeFlipsAcceleratedAndOscillatory) {
+  // Flow still speeding up at 0.3 g under a sustained wave.
+  const auto r = wave_run(0.75 * d, constant, [](double t) { return -3.0 - 0.3 * g * t; });
+  const auto k = run_classify(r, AnalysisConfig{});
+  EXPECT_NEAR(criterion(k, "accelerated").value, 0.3, 0.005);
+  expect_flip(r, {"accelerated", &AnalysisConfig::accel_slope, "accelerated", "oscillatory"});
+}
+
+TEST(ClassifyThresholds, JammedSpeedFlipsJammedAndSteady) {
+  // Creeping flow at 0.02 m/s = 0.143 sqrt(g d).
+  const auto r = wave_run(
+      0.0, constant, [](double) { return -0.02; }, 0.05 * d, 1e-3);
+  const auto k = run_classify(r, AnalysisConfig{});
+  EXPECT_NEAR(criterion(k, "jammed").value, 0.02 / std::sqrt(g * d), 0.002);
+  expect_flip(r, {"jammed", &AnalysisConfig::jammed_speed, "steady", "jammed"});
+}
+
+TEST(ClassifyThresholds, MinProminenceFlipsOscillatoryAndSteady) {
+  // A weak tone (0.3 d) in strong noise (0.6 d) keeps a finite prominence.
+  const auto r = wave_run(0.3 * d, constant, steady_flow, 0.6 * d);
+  expect_flip(r, {"peak_prominence", &AnalysisConfig::min_prominence, "oscillatory", "steady"});
+}
+
+TEST(ClassifyThresholds, OscillationAmplitudeFlipsDecayingAndSteady) {
+  // Slow decay, A(t) = 1.5 d exp(-t / 100 s): the largest window amplitude decides whether
+  // there was a clear oscillation at all.
+  const auto env = [](double t) { return std::exp(-t / 100.0); };
+  const auto r = wave_run(1.5 * d, env, steady_flow);
+  EXPECT_EQ(run_classify(r, AnalysisConfig{}).regime, "oscillatory");
+  AnalysisConfig c;
+  const auto k = run_classify(r, c);
+  const double a_max = criterion(k, "max_window_amplitude").value;
+  const double a_last = criterion(k, "final_window_amplitude").value;
+  ASSERT_LT(a_last, 0.9 * a_max);
+  // Between the last and the largest amplitude: the wave was clear but has not held up.
+  c.oscillation_amplitude = 0.5 * (a_last + a_max);
+  EXPECT_EQ(run_classify(r, c).regime, "decaying");
+  expect_flip(
+      r, {"max_window_amplitude", &AnalysisConfig::oscillation_amplitude, "decaying", "steady"});
+  expect_flip(r, {"final_window_amplitude", &AnalysisConfig::oscillation_amplitude, "oscillatory",
+                  "decaying"});
+}
+
+TEST(ClassifyThresholds, DecayRatioFlipsOscillatoryAndDecaying) {
+  const auto env = [](double t) { return std::exp(-t / 100.0); };
+  const auto r = wave_run(1.5 * d, env, steady_flow);
+  const double ratio = criterion(run_classify(r, AnalysisConfig{}), "amplitude_ratio").value;
+  // Last window centred at 54.6 s, largest earlier one at 11.4 s: exp(-43.2 / 100) = 0.649.
+  EXPECT_NEAR(ratio, std::exp(-43.2 / 100.0), 0.02);
+  expect_flip(r, {"amplitude_ratio", &AnalysisConfig::decay_ratio, "oscillatory", "decaying"});
+}
+
+TEST(ClassifyThresholds, MinPeriodsFlipsOscillatoryAndSteady) {
+  const auto r = wave_run(0.75 * d, constant, steady_flow);
+  expect_flip(r, {"periods_per_window", &AnalysisConfig::min_periods, "oscillatory", "steady"});
+}
+
+TEST(Classify, FinalWindowMeansAreThoseOfTheLastQuarter) {
+  // make_run sets T_lo = 1 + t and T_hi = 2 + t/2; the final window is the last 25 % of
+  // 6 .. 60 s, i.e. 46.5 .. 60 s, centred at 53.25 s.
+  const auto k = run_classify(wave_run(0.0, constant, steady_flow), AnalysisConfig{});
+  EXPECT_NEAR(k.final_t_start, 46.5, 0.011);
+  EXPECT_NEAR(k.temperature_lo_final, 1.0 + 53.25, 0.01);
+  EXPECT_NEAR(k.temperature_hi_final, 2.0 + 0.5 * 53.25, 0.01);
+}
+
+TEST(Classify, ThresholdsHoldAtAnotherScale) {
+  // The same flow at d = 20 mm: lengths scale with d, times with sqrt(d/g), speeds with
+  // sqrt(g d). The dimensionless criteria, and the regime, must not change.
+  const double s = 10.0;
+  const double ts = std::sqrt(s);  // time scale factor
+  auto zn = std::make_shared<testing::Noise>(0.05 * d * s, 11);
+  auto vn = std::make_shared<testing::Noise>(0.05 * ts, 12);
+  const auto small = wave_run(0.75 * d, constant, steady_flow);
+  auto big = testing::make_run(
+      n, dt * ts, 0.0,
+      [=](double t) {
+        return 0.025 * s + 0.75 * d * s * std::sin(two_pi * f_wave / ts * t) + (*zn)();
+      },
+      [=](double) { return -3.0 * ts + (*vn)(); });
+  big.d = d * s;
+  const auto a = run_classify(small, AnalysisConfig{}), b = run_classify(big, AnalysisConfig{});
+  EXPECT_EQ(a.regime, b.regime);
+  for (const auto& name : {"jammed", "periods_per_window", "final_window_amplitude"})
+    EXPECT_NEAR(criterion(a, name).value, criterion(b, name).value,
+                1e-3 * std::abs(criterion(a, name).value))
+        << name;
+}
+
+TEST(Classify, MetricsHoldTheDesignKeys) {
+  const auto r = wave_run(0.75 * d, constant, steady_flow);
+  RunSeries s = testing::to_series(r);
+  s.phi_target = 0.35;
+  const AnalysisConfig c;
+  const SpectrumRecord spec = spectrum_of_run(s, c);
+  const auto k = classify(s, spec.spectrum, c);
+  const auto m = metrics_json(s, spec.spectrum, c, k);
+  for (const char* key :
+       {"walls", "phi", "phi_target", "seed", "regime", "frequency_hz", "scaled_frequency",
+        "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final", "window",
+        "thresholds", "criteria"})
+    EXPECT_TRUE(m.contains(key)) << "metrics.json lacks " << key;
+  EXPECT_EQ(m["walls"], "FR-BS");
+  EXPECT_EQ(m["regime"], "oscillatory");
+  EXPECT_DOUBLE_EQ(m["phi"].get<double>(), 0.3512);
+  EXPECT_DOUBLE_EQ(m["phi_target"].get<double>(), 0.35);
+  EXPECT_EQ(m["seed"], 7);
+  EXPECT_NEAR(m["frequency_hz"].get<double>(), f_wave, 0.005 * f_wave);
+  EXPECT_NEAR(m["scaled_frequency"].get<double>(), f_wave * std::sqrt(d / g), 1e-4);
+  EXPECT_NEAR(m["amplitude_m"].get<double>(), 0.75 * d, 0.05 * 0.75 * d);
+  for (const char* name : {"accelerated", "jammed", "peak_prominence", "periods_per_window",
+                           "max_window_amplitude", "final_window_amplitude", "amplitude_ratio"}) {
+    ASSERT_TRUE(m["criteria"].contains(name)) << name;
+    EXPECT_TRUE(m["criteria"][name].contains("value")) << name;
+    EXPECT_TRUE(m["criteria"][name].contains("threshold")) << name;
+  }
+  EXPECT_DOUBLE_EQ(m["criteria"]["accelerated"]["threshold"].get<double>(), c.accel_slope);
+  EXPECT_EQ(m["window"]["amplitude_windows"].size(), 5u);
+  EXPECT_DOUBLE_EQ(m["thresholds"]["decay_ratio"].get<double>(), c.decay_ratio);
+}
+
+}  // namespace
+}  // namespace chutewave::analysis
