@@ -16,7 +16,7 @@ namespace {
 
 std::string one_line(std::string s) {
   for (char& c : s)
-    if (c == '\n' || c == '\t' || c == '\r') c = ' ';
+    if (static_cast<unsigned char>(c) < 0x20) c = ' ';  // keeps one result per line
   return s;
 }
 

@@ -81,6 +81,10 @@ def start(chute, config, out, *, threads=1, resume=False, env=None):
     if resume:
         cmd.append("--resume")
     full_env = dict(os.environ)
+    # libgomp spins at barriers by default; on a CI machine shared with other jobs a spinning
+    # thread that lost its core stalls every step (measured: 2 threads 20x slower than 1 under
+    # load). Passive waiting changes timing only, never results.
+    full_env.setdefault("OMP_WAIT_POLICY", "passive")
     full_env.update(env or {})
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=full_env)

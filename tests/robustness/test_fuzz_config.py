@@ -41,7 +41,7 @@ OUT_OF_RANGE = [
 ] + [
     (("particles", "density"), v) for v in (0.0, -2500.0, NAN)
 ] + [
-    (("particles", "diameter"), v) for v in (0.0, -0.002, NAN, 0.06)
+    (("particles", "diameter"), v) for v in (0.0, -0.002, NAN)
 ] + [
     (("particles", "release_speed"), v) for v in (-1.0, NAN)
 ] + [
@@ -50,7 +50,7 @@ OUT_OF_RANGE = [
     (("contact", k), v) for k in ("kappa_n", "kappa_t", "gamma_n", "gamma_t", "mu")
     for v in (-1.0, NAN)
 ] + [
-    (("contact", "kappa_n"), 0.0), (("contact", "gamma_n"), 1.0e6),
+    (("contact", "kappa_n"), 0.0),
     (("bumpy", "diameter"), 0.0), (("bumpy", "diameter"), -0.002), (("bumpy", "spacing"), 0.0),
     (("bumpy", "spacing"), -0.002),
     (("output", "sample_every"), 0.0), (("output", "sample_every"), -1e-3),
@@ -107,6 +107,14 @@ def random_deletions(cfg, rng, keep, n_max=3):
                   and p != ("particles", "phi")]
     for path in rng.sample(candidates, rng.randint(0, n_max)):
         delete_at(cfg, path)
+
+
+def with_initial(cfg, keep_phi, file="p.csv"):
+    cfg = copy.deepcopy(cfg)
+    if not keep_phi:
+        del cfg["particles"]["phi"]
+    cfg["particles"]["initial"] = {"file": file}
+    return cfg
 
 
 def billion_laughs(levels=9):
@@ -207,10 +215,11 @@ def generate(rng):
         ("alias_value", "seed: *nowhere\n" + text, ("file_or_key", "seed")),
         ("hugenum", text.replace("seed: 1", "seed: " + "9" * 400), ("key", "seed")),
         ("hugefloat", text.replace("dt: 1.0e-06", "dt: 1e999999"), ("key", "dt")),
-        ("initial_and_phi", text.replace("phi: 0.35", "phi: 0.35\n  initial: {file: p.csv}"),
-         ("key", "initial")),
-        ("initial_missing", text.replace("phi: 0.35", "initial: {file: does-not-exist.csv}"),
-         ("key", "initial")),
+        ("initial_and_phi", dump(with_initial(BASE, keep_phi=True)), ("key", "initial")),
+        # Over-damped contact: reported through its consequence, dt above t_c / 10.
+        ("overdamped", text.replace("gamma_n: 0.285", "gamma_n: 1.0e6"), ("key", "gamma_n|dt")),
+        ("bigparticles", text.replace("diameter: 0.002, poly", "diameter: 0.06, poly"),
+         ("key", "diameter|box")),
     ]
     for name, data, expect in specials:
         add(name, data.encode("latin-1") if isinstance(data, str) and name in ("bom16", "badutf8")
@@ -230,8 +239,9 @@ def judge(expect, status, message, path):
         return "accepted although invalid"
     names_file = path in message
     without_path = message.replace(path, "")
-    if expect[0] == "key":
-        return None if expect[1] in without_path else f"message does not name '{expect[1]}': {message}"
+    if expect[0] == "key":  # "a|b": either name will do (an error reported through its consequence)
+        named = any(k in without_path for k in expect[1].split("|"))
+        return None if named else f"message does not name '{expect[1]}': {message}"
     if expect[0] == "file_or_key":
         return None if names_file or expect[1] in without_path else f"names neither file nor '{expect[1]}': {message}"
     return None if names_file else f"message does not name the file: {message}"
@@ -254,7 +264,7 @@ def test_at_least_1000_mutated_configs_are_refused_cleanly(corpus, config_fuzz):
     listing = write(d / "list.txt", "\n".join(p for p, _ in cases) + "\n")
     proc = subprocess.run([config_fuzz, "--list", listing], capture_output=True, text=True,
                           errors="replace", timeout=300)
-    lines = proc.stdout.splitlines()
+    lines = proc.stdout.split("\n")[:-1]  # not splitlines(): messages may echo \x1c, \x85 ...
     if proc.returncode != 0 or len(lines) != len(cases):
         culprit = cases[len(lines)][0] if len(lines) < len(cases) else "?"
         pytest.fail(f"chute-config-fuzz died (exit {proc.returncode}) after {len(lines)} of "
@@ -297,3 +307,16 @@ def test_sample_through_real_chute_validate_exits_2_naming_key_or_file(corpus, c
             problems.append(f"{path}: {why}")
     assert len(sample) >= 40
     assert not problems, f"{len(problems)} of {len(sample)} real validations wrong:\n" + "\n".join(problems)
+
+
+@pytest.mark.parametrize("content", [None, "x,y,z\n1,2\n", "\x00\xff\xfe binary"])
+def test_missing_or_broken_particles_file_exits_2_naming_it(tmp_path, chute, content):
+    """initial.file is read by `chute validate` (the batch loader stops before reading it)."""
+    csv = tmp_path / "particles.csv"
+    if content is not None:
+        csv.write_bytes(content.encode("latin-1"))
+    cfg = write(tmp_path / "config.yaml", dump(with_initial(BASE, keep_phi=False, file=str(csv))))
+    proc = subprocess.run([chute, "validate", cfg], capture_output=True, text=True,
+                          errors="replace", timeout=30)
+    assert proc.returncode == 2, f"exit {proc.returncode}; stderr: {proc.stderr[-500:]}"
+    assert "particles.csv" in proc.stderr, f"message does not name the file: {proc.stderr[-500:]}"

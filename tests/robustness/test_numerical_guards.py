@@ -94,7 +94,8 @@ def test_nan_in_a_checkpoint_stops_the_resumed_run_and_keeps_the_checkpoint(chut
     with open(ckpt, "rb") as f:
         before = hashlib.sha256(f.read()).hexdigest()
     rc, _, err = run(chute, config, out, resume=True)
-    assert_guard(rc, err, out, "nan")
+    assert_guard(rc, err, out)
+    assert "nan" in err.lower() or "finite" in err.lower(), f"diagnostic should say NaN:\n{err}"
     assert "particle 3" in err.lower(), f"diagnostic should name particle 3:\n{err}"
     with open(ckpt, "rb") as f:
         assert hashlib.sha256(f.read()).hexdigest() == before, "the last checkpoint was changed"

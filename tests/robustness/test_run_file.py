@@ -1,0 +1,89 @@
+"""run.h5 of a real `chute run`, read with h5py: the layout of design §3 (checked by
+tests/output/check_run_h5.py, including run.xdmf), and /series values recomputed independently
+from the /snapshots taken at the same instants (mass-weighted com, mean velocity, kinetic
+energy, granular temperature of the box and of the wall slabs)."""
+import math
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+from conftest import REPO, run, run_config_text, write
+
+sys.path.insert(0, str(REPO / "tests" / "output"))
+import check_run_h5  # noqa: E402
+
+T_END, SAMPLE, DENSITY, LAYER = 0.004, 5.0e-4, 2500.0, 0.004
+
+
+@pytest.fixture(scope="module")
+def run_file(chute, tmp_path_factory):
+    d = tmp_path_factory.mktemp("runfile")
+    config = write(d / "config.yaml",
+                   run_config_text(T_END, sample_every=SAMPLE, snapshots=[0.0, 0.002, T_END]))
+    rc, _, err = run(chute, config, d / "run.h5")
+    assert rc == 0, err[-2000:]
+    return str(d / "run.h5")
+
+
+def test_layout_and_xdmf(run_file):
+    with h5py.File(run_file, "r") as f:
+        n = int(f.attrs["n_particles"])
+    errors = check_run_h5.check(run_file, snapshots=3, particles=n, bins=6)
+    assert not errors, "\n".join(errors)
+
+
+def snapshot_observables(g):
+    r = g["radius"][()]
+    m = DENSITY * 4.0 / 3.0 * math.pi * r**3
+    x, v = g["position"][()], g["velocity"][()]
+
+    def temperature(sel):
+        if not sel.any():
+            return 0.0
+        u = (m[sel, None] * v[sel]).sum(0) / m[sel].sum()
+        return float((m[sel] * ((v[sel] - u) ** 2).sum(1)).sum() / (3 * m[sel].sum()))
+
+    everything = np.ones(len(r), bool)
+    return {
+        "com": (m[:, None] * x).sum(0) / m.sum(),
+        "vel": (m[:, None] * v).sum(0) / m.sum(),
+        "ke": float(0.5 * (m * (v**2).sum(1)).sum()),
+        "temperature": temperature(everything),
+        "temperature_lo": temperature(x[:, 2] <= LAYER),
+        "temperature_hi": temperature(x[:, 2] >= 0.012 - LAYER),
+    }
+
+
+def test_series_rows_agree_with_snapshots_taken_at_the_same_time(run_file):
+    with h5py.File(run_file, "r") as f:
+        t = f["series/t"][()]
+        assert len(t) >= round(T_END / SAMPLE), f"only {len(t)} series rows"
+        np.testing.assert_allclose(np.diff(t), SAMPLE, rtol=1e-9, err_msg="rows not every sample_every")
+        checked = 0
+        for k in f["snapshots"]:
+            g = f["snapshots"][k]
+            rows = np.flatnonzero(np.isclose(t, g.attrs["t"], rtol=0, atol=1e-12))
+            if len(rows) == 0:
+                continue
+            i, want = rows[0], snapshot_observables(g)
+            for name in ("com", "vel"):
+                np.testing.assert_allclose(f["series"][name][i], want[name], rtol=1e-12, atol=1e-15,
+                                           err_msg=f"/series/{name} at t = {t[i]}")
+            for name in ("ke", "temperature", "temperature_lo", "temperature_hi"):
+                assert f["series"][name][i] == pytest.approx(want[name], rel=1e-9, abs=1e-18), (
+                    f"/series/{name} at t = {t[i]}")
+            checked += 1
+        assert checked >= 2, "no snapshot coincides with a /series row"
+
+
+def test_early_flow_falls_freely(run_file):
+    """Released from near rest: for the first milliseconds the mean flow velocity is -g t
+    (design §5, measured with LIGGGHTS to 0.1 %), whatever the walls do to a few particles."""
+    with h5py.File(run_file, "r") as f:
+        t, vy = f["series/t"][()], f["series/vel"][:, 1]
+        g = float(f.attrs["g"])
+    assert g == pytest.approx(9.81)
+    np.testing.assert_allclose(vy - vy[0], -g * (t - t[0]), atol=0.02 * g * T_END,
+                               err_msg="mean vy does not follow free fall")
