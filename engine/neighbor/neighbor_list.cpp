@@ -79,7 +79,7 @@ void NeighborList::build(const Particles& p) {
   }
 
   // Rows, each thread a contiguous block of particles, joined in thread order.
-  const int nt = omp_get_max_threads();
+  const int nt = n >= tuning::parallel_min_particles ? omp_get_max_threads() : 1;
   std::vector<std::vector<std::int32_t>> part(static_cast<std::size_t>(nt));
   std::vector<std::size_t> count(n + 1, 0);
 #pragma omp parallel num_threads(nt)
@@ -130,7 +130,7 @@ void NeighborList::build(const Particles& p) {
   }
   // Carry history: merge of the sorted old and new rows.
   const bool have_old = row_start.size() == n + 1;
-#pragma omp parallel for schedule(static) num_threads(nt)
+#pragma omp parallel for schedule(static) num_threads(nt) if (have_old)
   for (std::size_t i = 0; i < n; ++i) {
     if (!have_old) continue;
     std::size_t o = row_start[i];
@@ -175,7 +175,7 @@ bool NeighborList::needs_rebuild() const {
   const std::size_t n = disp_x.size();
   if (n == 0) return row_start.empty();
   // Mean displacement: per-thread partial sums over fixed blocks, added in thread order.
-  const int nt = omp_get_max_threads();
+  const int nt = n >= tuning::parallel_min_particles ? omp_get_max_threads() : 1;
   std::vector<double> sums(3 * static_cast<std::size_t>(nt), 0.0);
 #pragma omp parallel num_threads(nt)
   {

@@ -21,6 +21,13 @@
 
 namespace chutewave {
 
+namespace tuning {
+// Below this many particles the loops run on one thread: a fork/join costs microseconds (far
+// more on a loaded machine), more than a small system's whole step. Results do not depend on it
+// (see integrator/simulation.hpp); tests set it to 0 to exercise the threaded paths.
+inline std::size_t parallel_min_particles = 2000;
+}  // namespace tuning
+
 class NeighborList {
  public:
   NeighborList() = default;

@@ -1,0 +1,126 @@
+// chute: the simulation executable (design §3). Thin: argument parsing and exit codes only.
+//   chute run CONFIG.yaml --out RUN.h5 [--threads N] [--resume]
+//   chute validate CONFIG.yaml
+//   chute --version
+// Exit codes: 0 done, 2 bad input, 3 stopped by a signal (checkpoint written), 4 numerical
+// failure, 1 anything else (e.g. a file system error while writing).
+#include <omp.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "chutewave_version.hpp"
+#include "common/errors.hpp"
+#include "config/load.hpp"
+#include "integrator/simulation.hpp"
+#include "particles/packing.hpp"
+
+namespace cw = chutewave;
+
+namespace {
+
+const char* usage =
+    "usage: chute run CONFIG.yaml --out RUN.h5 [--threads N] [--resume]\n"
+    "       chute validate CONFIG.yaml\n"
+    "       chute --version\n";
+
+int parse_threads(const std::string& s) {
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != s.size() || n < 1 || n > 4096)
+    throw cw::InputError("--threads = " + s + ": valid: a whole number from 1 to 4096");
+  return n;
+}
+
+int cmd_run(const std::vector<std::string>& args) {
+  std::string config, out;
+  int threads = 1;
+  bool resume = false;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    if (a == "--out" || a == "--threads") {
+      if (k + 1 >= args.size()) throw cw::InputError(a + " needs a value\n" + usage);
+      if (a == "--out")
+        out = args[++k];
+      else
+        threads = parse_threads(args[++k]);
+    } else if (a == "--resume") {
+      resume = true;
+    } else if (!a.empty() && a[0] == '-') {
+      throw cw::InputError("unknown option " + a + "\n" + usage);
+    } else if (config.empty()) {
+      config = a;
+    } else {
+      throw cw::InputError("unexpected argument " + a + "\n" + usage);
+    }
+  }
+  if (config.empty()) throw cw::InputError(std::string("run: CONFIG.yaml missing\n") + usage);
+  if (out.empty()) throw cw::InputError(std::string("run: --out RUN.h5 missing\n") + usage);
+  const cw::Config cfg = cw::load_config(config);
+  // Fail before the run, not after it, when the result could not be written.
+  const std::filesystem::path dir = std::filesystem::absolute(out).parent_path();
+  if (!std::filesystem::is_directory(dir) || access(dir.c_str(), W_OK) != 0)
+    throw cw::InputError("--out " + out + ": directory " + dir.string() +
+                         " does not exist or is not writable");
+  omp_set_dynamic(0);
+  omp_set_num_threads(threads);
+  cw::install_signal_handlers();
+  cw::RunOptions opt;
+  opt.out_path = out;
+  opt.threads = threads;
+  opt.resume = resume;
+  opt.progress = &std::cerr;
+  opt.progress_tty = isatty(STDERR_FILENO) != 0;
+  const cw::RunStatus st = cw::run_simulation(cfg, opt);
+  return st == cw::RunStatus::signalled ? cw::exit_code::signalled : cw::exit_code::ok;
+}
+
+int cmd_validate(const std::vector<std::string>& args) {
+  if (args.size() != 1)
+    throw cw::InputError(std::string("validate takes one CONFIG.yaml\n") + usage);
+  const cw::Config cfg = cw::load_config(args[0]);
+  const cw::Derived der = cw::derive(cfg);
+  const cw::Packing pk = cw::initial_state(cfg);
+  std::cout << cw::describe(cfg, der, pk.particles.size(), pk.phi_actual);
+  return cw::exit_code::ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (args.empty()) throw cw::InputError(std::string("no command\n") + usage);
+    if (args[0] == "--version") {
+      std::cout << "chute " << cw::build::version << " (git " << cw::build::git_commit
+                << (cw::build::git_dirty ? "-dirty" : "") << ", " << cw::build::compiler << ")\n";
+      return cw::exit_code::ok;
+    }
+    if (args[0] == "--help" || args[0] == "-h") {
+      std::cout << usage;
+      return cw::exit_code::ok;
+    }
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (args[0] == "run") return cmd_run(rest);
+    if (args[0] == "validate") return cmd_validate(rest);
+    throw cw::InputError("unknown command " + args[0] + "\n" + usage);
+  } catch (const cw::InputError& e) {
+    std::cerr << "chute: error: " << e.what() << '\n';
+    return cw::exit_code::bad_input;
+  } catch (const cw::NumericalError& e) {
+    std::cerr << "chute: numerical failure: " << e.what() << '\n';
+    return cw::exit_code::numerical;
+  } catch (const std::exception& e) {
+    std::cerr << "chute: failure: " << e.what() << '\n';
+    return 1;
+  }
+}

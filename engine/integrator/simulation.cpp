@@ -1,0 +1,338 @@
+#include "integrator/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "common/errors.hpp"
+#include "contact/contact_law.hpp"
+
+namespace chutewave {
+
+namespace {
+
+double max_diameter(const Particles& p) {
+  double d = 0.0;
+  for (double r : p.radius) d = std::max(d, 2.0 * r);
+  return d;
+}
+
+std::string where(std::uint64_t step, double t, std::size_t i) {
+  std::ostringstream m;
+  m.precision(9);
+  m << "at step " << step << " (t = " << t << " s), particle " << i;
+  return m.str();
+}
+
+}  // namespace
+
+Simulation::Simulation(const Config& c, Particles particles, bool initial_forces)
+    : cfg(c),
+      p(std::move(particles)),
+      nl(c.box,
+         std::max(max_diameter(p), c.particles.diameter * (1.0 + c.particles.polydispersity)),
+         skin_fraction * c.particles.diameter),
+      ws(c, p.size()) {
+  const std::size_t n = p.size();
+  for (int k = 0; k < 3; ++k) {
+    load_lo[k].assign(n, 0.0);
+    load_hi[k].assign(n, 0.0);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0) || !(p.inertia[i] > 0.0)) {
+      std::ostringstream m;
+      m << "initial state: particle " << i << " has radius " << p.radius[i] << " m, mass "
+        << p.mass[i] << " kg, inertia " << p.inertia[i] << " kg m^2; valid: all positive";
+      throw InputError(m.str());
+    }
+    // A particle given outside the walls (or not finite) is a numerical guard failure at step 0
+    // (design §3: a particle through a wall), not silently moved.
+    if (!(p.z[i] >= 0.0 && p.z[i] <= cfg.box.lz) ||
+        !std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.vz[i] + p.wx[i] + p.wy[i] +
+                       p.wz[i])) {
+      std::ostringstream m;
+      m.precision(9);
+      m << where(0, 0.0, i) << ": initial position (" << p.x[i] << ", " << p.y[i] << ", " << p.z[i]
+        << ") m is outside the walls z = 0 and " << cfg.box.lz << " m or the state is not finite";
+      throw NumericalError(m.str());
+    }
+    // Periodic directions: positions live in [0, L).
+    p.x[i] -= cfg.box.lx * std::floor(p.x[i] / cfg.box.lx);
+    p.y[i] -= cfg.box.ly * std::floor(p.y[i] / cfg.box.ly);
+    if (p.x[i] >= cfg.box.lx) p.x[i] = 0.0;  // -tiny wraps to lx after rounding
+    if (p.y[i] >= cfg.box.ly) p.y[i] = 0.0;
+  }
+  nl.build(p);
+  if (initial_forces) compute_forces();
+}
+
+void Simulation::step() {
+  const std::size_t n = p.size();
+  const double dt = cfg.time.dt, h = 0.5 * dt;
+  const double lx = cfg.box.lx, ly = cfg.box.ly, lz = cfg.box.lz;
+  const bool par = n >= tuning::parallel_min_particles;
+  // First bad particle (smallest index) so that the diagnostic is deterministic.
+  std::size_t bad = n;
+#pragma omp parallel for schedule(static) reduction(min : bad) if (par)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double im = 1.0 / p.mass[i], ii = 1.0 / p.inertia[i];
+    p.vx[i] += h * p.fx[i] * im;
+    p.vy[i] += h * p.fy[i] * im;
+    p.vz[i] += h * p.fz[i] * im;
+    p.wx[i] += h * p.tx[i] * ii;
+    p.wy[i] += h * p.ty[i] * ii;
+    p.wz[i] += h * p.tz[i] * ii;
+    const double ddx = dt * p.vx[i], ddy = dt * p.vy[i], ddz = dt * p.vz[i];
+    double x = p.x[i] + ddx, y = p.y[i] + ddy;
+    if (x < 0.0) x += lx;
+    if (x >= lx) x -= lx;
+    if (y < 0.0) y += ly;
+    if (y >= ly) y -= ly;
+    p.x[i] = x;
+    p.y[i] = y;
+    p.z[i] += ddz;
+    nl.disp_x[i] += ddx;
+    nl.disp_y[i] += ddy;
+    nl.disp_z[i] += ddz;
+    // NaN fails every comparison, so this also catches non-finite states; a particle that moved
+    // more than one period in a step is a blow-up too.
+    const bool ok = p.z[i] >= 0.0 && p.z[i] <= lz && x >= 0.0 && x < lx && y >= 0.0 && y < ly &&
+                    std::isfinite(p.wx[i] + p.wy[i] + p.wz[i]);
+    if (!ok) bad = std::min(bad, i);
+  }
+  ++steps;
+  if (bad < n) {
+    std::ostringstream m;
+    m.precision(9);
+    const bool finite = std::isfinite(p.x[bad] + p.y[bad] + p.z[bad] + p.vx[bad] + p.vy[bad] +
+                                      p.vz[bad] + p.wx[bad] + p.wy[bad] + p.wz[bad]);
+    m << where(steps, time(), bad) << ": "
+      << (!finite ? "position, velocity or spin is not finite (NaN/Inf)"
+                  : "left the box between the walls")
+      << "; position (" << p.x[bad] << ", " << p.y[bad] << ", " << p.z[bad] << ") m, velocity ("
+      << p.vx[bad] << ", " << p.vy[bad] << ", " << p.vz[bad] << ") m/s, walls at z = 0 and " << lz
+      << " m";
+    throw NumericalError(m.str());
+  }
+  if (nl.needs_rebuild()) nl.build(p);
+  compute_forces();
+#pragma omp parallel for schedule(static) if (par)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double im = 1.0 / p.mass[i], ii = 1.0 / p.inertia[i];
+    p.vx[i] += h * p.fx[i] * im;
+    p.vy[i] += h * p.fy[i] * im;
+    p.vz[i] += h * p.fz[i] * im;
+    p.wx[i] += h * p.tx[i] * ii;
+    p.wy[i] += h * p.ty[i] * ii;
+    p.wz[i] += h * p.tz[i] * ii;
+  }
+  check_overlap();
+}
+
+void Simulation::compute_forces() {
+  const std::size_t n = p.size();
+  const double dt = cfg.time.dt;
+  const ContactParams& law = cfg.contact;
+  const double gx = cfg.gravity[0], gy = cfg.gravity[1], gz = cfg.gravity[2];
+  std::int64_t count = 0;
+  double worst = 0.0;
+#pragma omp parallel reduction(+ : count) reduction(max : worst) if (n >= tuning::parallel_min_particles)
+  {
+    // Pass 1: pair forces (geometry here, the law in contact_law.hpp).
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi_ = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+      const Vec3 vi{p.vx[i], p.vy[i], p.vz[i]};
+      const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
+      for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
+        const auto j = static_cast<std::size_t>(nl.partner[q]);
+        const double dx = nl.wrap_dx(p.x[j] - xi_), dy = nl.wrap_dy(p.y[j] - yi), dz = p.z[j] - zi;
+        const double rs = ri + p.radius[j];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 >= rs * rs) {
+          nl.f_x[q] = nl.f_y[q] = nl.f_z[q] = 0.0;
+          nl.c_x[q] = nl.c_y[q] = nl.c_z[q] = 0.0;
+          nl.xi_x[q] = nl.xi_y[q] = nl.xi_z[q] = 0.0;  // contact lost: spring forgotten
+          continue;
+        }
+        const double dist = std::sqrt(d2);
+        const double delta = rs - dist;
+        const double inv = 1.0 / dist;
+        const Vec3 nrm{dx * inv, dy * inv, dz * inv};
+        const Vec3 w{ri * wi.x + p.radius[j] * p.wx[j], ri * wi.y + p.radius[j] * p.wy[j],
+                     ri * wi.z + p.radius[j] * p.wz[j]};
+        const Vec3 v = vi - Vec3{p.vx[j], p.vy[j], p.vz[j]} + cross(w, nrm);
+        Vec3 sp{nl.xi_x[q], nl.xi_y[q], nl.xi_z[q]};
+        const ContactForce c = contact_force(delta, nrm, v, sp, dt, law, true);
+        nl.xi_x[q] = sp.x;
+        nl.xi_y[q] = sp.y;
+        nl.xi_z[q] = sp.z;
+        nl.f_x[q] = c.force.x;
+        nl.f_y[q] = c.force.y;
+        nl.f_z[q] = c.force.z;
+        nl.c_x[q] = c.n_x_ft.x;
+        nl.c_y[q] = c.n_x_ft.y;
+        nl.c_z[q] = c.n_x_ft.z;
+        ++count;
+        worst = std::max(worst, delta);
+      }
+    }
+    // Pass 2: each particle gathers its pairs in the fixed order, then walls and gravity.
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
+      for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
+        f[0] += nl.f_x[q];
+        f[1] += nl.f_y[q];
+        f[2] += nl.f_z[q];
+        c[0] += nl.c_x[q];
+        c[1] += nl.c_y[q];
+        c[2] += nl.c_z[q];
+      }
+      for (std::size_t k = nl.rev_start[i]; k < nl.rev_start[i + 1]; ++k) {
+        const std::size_t q = nl.rev_pair[k];
+        f[0] -= nl.f_x[q];
+        f[1] -= nl.f_y[q];
+        f[2] -= nl.f_z[q];
+        c[0] += nl.c_x[q];
+        c[1] += nl.c_y[q];
+        c[2] += nl.c_z[q];
+      }
+      const double ri = p.radius[i];
+      double t[3] = {ri * c[0], ri * c[1], ri * c[2]};
+      for (int s = 0; s < 2; ++s) {
+        auto* load = s == 0 ? load_lo : load_hi;
+        if (!ws.may_touch(s, p.z[i], ri)) {
+          load[0][i] = load[1][i] = load[2][i] = 0.0;
+          if (ws.side[s].kind == WallKind::flat_rough)
+            ws.xi[s][0][i] = ws.xi[s][1][i] = ws.xi[s][2][i] = 0.0;
+          continue;
+        }
+        const WallEffect e = ws.apply(s, i, p, dt);
+        f[0] += e.force.x;
+        f[1] += e.force.y;
+        f[2] += e.force.z;
+        t[0] += e.torque.x;
+        t[1] += e.torque.y;
+        t[2] += e.torque.z;
+        load[0][i] = e.load.x;
+        load[1][i] = e.load.y;
+        load[2][i] = e.load.z;
+        count += e.contacts;
+        worst = std::max(worst, e.max_delta);
+      }
+      const double m = p.mass[i];
+      p.fx[i] = f[0] + m * gx;
+      p.fy[i] = f[1] + m * gy;
+      p.fz[i] = f[2] + m * gz;
+      p.tx[i] = t[0];
+      p.ty[i] = t[1];
+      p.tz[i] = t[2];
+    }
+  }
+  n_contacts = count;
+  max_delta = worst;
+}
+
+void Simulation::check_overlap() const {
+  const double d = cfg.particles.diameter;
+  if (max_delta <= overlap_warn_fraction * d) return;
+  if (max_delta > overlap_fail_fraction * d) {
+    // Find the contact (rare path: only when the run is about to stop).
+    std::size_t who = 0;
+    std::string what = "a wall";
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
+        const auto j = static_cast<std::size_t>(nl.partner[q]);
+        const double dx = nl.wrap_dx(p.x[j] - p.x[i]), dy = nl.wrap_dy(p.y[j] - p.y[i]),
+                     dz = p.z[j] - p.z[i];
+        if (p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz) >= max_delta) {
+          who = i;
+          what = "particle " + std::to_string(j);
+        }
+      }
+      if (p.radius[i] - p.z[i] >= max_delta || p.radius[i] - (cfg.box.lz - p.z[i]) >= max_delta)
+        who = i;
+    }
+    std::ostringstream m;
+    m.precision(4);
+    m << where(steps, time(), who) << ": overlap with " << what << " is " << max_delta / d
+      << " d, beyond the bound " << overlap_fail_fraction
+      << " d (time step too large for the impact speeds, or particles placed overlapping)";
+    throw NumericalError(m.str());
+  }
+  if (!warned_overlap) {
+    warned_overlap = true;
+    std::ostringstream m;
+    m.precision(4);
+    m << "warning: at step " << steps << " (t = " << time() << " s) the largest overlap is "
+      << max_delta / d << " d, above " << overlap_warn_fraction << " d: consider a smaller time.dt";
+    warnings.push_back(m.str());
+  }
+}
+
+WallLoads Simulation::wall_loads() const {
+  WallLoads w;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      w.lo[static_cast<std::size_t>(k)] += load_lo[k][i];
+      w.hi[static_cast<std::size_t>(k)] += load_hi[k][i];
+    }
+  return w;
+}
+
+std::vector<ContactHistoryEntry> Simulation::export_history() const {
+  std::vector<ContactHistoryEntry> h;
+  nl.export_history(h);
+  ws.export_history(h);
+  return h;
+}
+
+void Simulation::import_history(const std::vector<ContactHistoryEntry>& h) {
+  nl.import_history(h);
+  ws.import_history(h);
+}
+
+double Simulation::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    e += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]) +
+         0.5 * p.inertia[i] * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
+  return e;
+}
+
+double Simulation::elastic_energy() const {
+  const ContactParams& law = cfg.contact;
+  double e = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
+      const auto j = static_cast<std::size_t>(nl.partner[q]);
+      const double dx = nl.wrap_dx(p.x[j] - p.x[i]), dy = nl.wrap_dy(p.y[j] - p.y[i]),
+                   dz = p.z[j] - p.z[i];
+      const double delta = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      e += normal_elastic_energy(delta, law) +
+           tangential_elastic_energy(Vec3{nl.xi_x[q], nl.xi_y[q], nl.xi_z[q]}, delta, law);
+    }
+    const double dlo = p.radius[i] - p.z[i], dhi = p.radius[i] - (cfg.box.lz - p.z[i]);
+    if (ws.side[0].kind == WallKind::flat_rough)
+      e +=
+          normal_elastic_energy(dlo, law) +
+          tangential_elastic_energy(Vec3{ws.xi[0][0][i], ws.xi[0][1][i], ws.xi[0][2][i]}, dlo, law);
+    if (ws.side[1].kind == WallKind::flat_rough)
+      e +=
+          normal_elastic_energy(dhi, law) +
+          tangential_elastic_energy(Vec3{ws.xi[1][0][i], ws.xi[1][1][i], ws.xi[1][2][i]}, dhi, law);
+    for (int s = 0; s < 2; ++s) {
+      if (ws.side[s].kind != WallKind::bumpy_smooth) continue;
+      std::vector<BumpyContact> bc;
+      bumpy_contacts(ws.side[s].lattice, ws.side[s].z, Vec3{p.x[i], p.y[i], p.z[i]},
+                     Vec3{p.vx[i], p.vy[i], p.vz[i]}, p.radius[i], law, bc);
+      for (const auto& b : bc) e += normal_elastic_energy(b.delta, law);
+    }
+  }
+  return e;
+}
+
+}  // namespace chutewave

@@ -1,0 +1,115 @@
+#pragma once
+// Time integration and the run loop (design §2-3).
+//
+// Simulation: velocity Verlet for translation and rotation (spheres: no orientation needed).
+// One step: half kick (F(t), tau(t)) -> drift -> neighbour rebuild if the skin requires it ->
+// forces at the new positions with the half-step velocities (as LIGGGHTS does) -> half kick.
+//
+// Determinism: force sums do not depend on the neighbour list's build history. Pair forces are
+// computed per pair (parallel over rows, static schedule), then each particle sums its pairs in
+// a fixed order: as first member by ascending partner, then as second member by ascending first
+// member; a pair out of contact contributes an exact zero. The sums are therefore also
+// independent of the thread count, and a run may be checkpointed at any step: on resume the list
+// is rebuilt from the stored positions and the stored springs are put back.
+//
+// run_simulation: samples /series every output.sample_every, accumulates profiles at each sample
+// and closes a window every output.profile_every, snapshots at output.snapshots, checkpoints
+// every output.checkpoint_every wall seconds and on SIGTERM/SIGINT, progress on stderr.
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "config/config.hpp"
+#include "neighbor/neighbor_list.hpp"
+#include "observables/observables.hpp"
+#include "particles/particles.hpp"
+#include "walls/walls.hpp"
+
+namespace chutewave {
+
+// Verlet skin as a fraction of the nominal diameter: relative speeds in the developed flow are
+// ~1 m/s, so at dt = 1 us a skin of 0.2 d = 0.4 mm lasts ~200 steps between rebuilds.
+inline constexpr double skin_fraction = 0.2;
+// Numerical guard (design §3): overlap beyond this fraction of d stops the run; above the
+// warning fraction the run warns once.
+inline constexpr double overlap_fail_fraction = 0.30;
+inline constexpr double overlap_warn_fraction = 0.10;
+
+class Simulation {
+ public:
+  // Takes the particles (positions inside the box, masses and inertia filled). Forces of the
+  // initial state are computed unless initial_forces is false (resume: they are in the
+  // checkpoint, and recomputing would advance the springs a second time).
+  Simulation(const Config& cfg, Particles particles, bool initial_forces = true);
+
+  void step();  // one velocity Verlet step; throws NumericalError with a diagnostic
+  void advance(std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k) step();
+  }
+
+  const Particles& particles() const { return p; }
+  Particles& particles() { return p; }
+  std::uint64_t step_count() const { return steps; }
+  double time() const { return static_cast<double>(steps) * cfg.time.dt; }
+  void set_step(std::uint64_t s) { steps = s; }
+
+  // Of the last force evaluation: contacts (particle-particle and particle-wall), the largest
+  // overlap (m) and the force of the particles on each wall (summed in index order).
+  std::int64_t contacts() const { return n_contacts; }
+  double max_overlap() const { return max_delta; }
+  WallLoads wall_loads() const;
+
+  // Springs of every touching contact (pairs and flat-rough walls), for checkpoints.
+  std::vector<ContactHistoryEntry> export_history() const;
+  void import_history(const std::vector<ContactHistoryEntry>& h);  // throws InputError
+
+  const NeighborList& neighbors() const { return nl; }
+  const WallSet& walls() const { return ws; }
+  const Config& config() const { return cfg; }
+  // Total energy: translational + rotational kinetic + elastic energy of every contact (J); the
+  // potential energy of gravity is -sum m g.x. For energy balances in tests.
+  double kinetic_energy() const;
+  double elastic_energy() const;
+
+  // Messages for the user (the overlap warning), collected here and printed by the run loop.
+  mutable std::vector<std::string> warnings;
+
+ private:
+  void compute_forces();
+  void check_overlap() const;
+
+  Config cfg;
+  Particles p;
+  NeighborList nl;
+  WallSet ws;
+  std::uint64_t steps = 0;
+  std::int64_t n_contacts = 0;
+  double max_delta = 0.0;
+  std::vector<double> load_lo[3], load_hi[3];  // per particle, summed in order on demand
+  mutable bool warned_overlap = false;
+};
+
+struct RunOptions {
+  std::string out_path;  // RUN.h5; the checkpoint is <RUN.h5>.checkpoint.h5
+  int threads = 1;
+  bool resume = false;
+  std::ostream* progress = nullptr;  // stderr in the app; nullptr: silent
+  bool progress_tty = false;         // rewrite one line (terminal) or print plain lines
+};
+
+enum class RunStatus { done, signalled };
+
+// The whole run: initial state (or checkpoint), stepping, records, files. Throws InputError
+// (bad input, before any file is written) and NumericalError (the last checkpoint is kept, no
+// run file is written). Returns signalled after writing a checkpoint on SIGTERM/SIGINT.
+RunStatus run_simulation(const Config& cfg, const RunOptions& opt);
+
+// SIGTERM/SIGINT set a flag that the run loop polls once per step.
+void install_signal_handlers();
+bool stop_requested();
+void clear_stop_request();
+// Test hook: makes the run loop behave as if a signal arrived after step n (0: never).
+void request_stop_after_step(std::uint64_t n);
+
+}  // namespace chutewave

@@ -1,0 +1,122 @@
+// Determinism (issue 5): identical runs are bit-identical, also across thread counts (the force
+// sums run in an order fixed by particle indices), and a run restarted from its state and
+// contact history at any step continues bit-for-bit.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "common/errors.hpp"
+#include "helpers.hpp"
+#include "integrator/simulation.hpp"
+
+namespace cw = chutewave;
+
+namespace {
+
+cw::Config chute_cell() {
+  cw::Config c;
+  c.box = {0.016, 0.016, 0.016};
+  c.walls.lo = cw::WallKind::flat_rough;
+  c.walls.hi = cw::WallKind::bumpy_smooth;
+  c.gravity = {0.0, -9.81, -2.0};
+  return c;
+}
+
+void expect_identical(const cw::Particles& a, const cw::Particles& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.z, b.z);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.vy, b.vy);
+  EXPECT_EQ(a.vz, b.vz);
+  EXPECT_EQ(a.wx, b.wx);
+  EXPECT_EQ(a.wy, b.wy);
+  EXPECT_EQ(a.wz, b.wz);
+}
+
+// Threads on even for this small system (the engine runs it serially by default).
+struct ThreadGuard {
+  int saved = omp_get_max_threads();
+  std::size_t min = cw::tuning::parallel_min_particles;
+  ThreadGuard() { cw::tuning::parallel_min_particles = 0; }
+  ~ThreadGuard() {
+    omp_set_num_threads(saved);
+    cw::tuning::parallel_min_particles = min;
+  }
+};
+
+}  // namespace
+
+TEST(Determinism, SameInputSameThreadsBitIdentical) {
+  ThreadGuard g;
+  const cw::Config c = chute_cell();
+  const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 5, 0.02);
+  omp_set_num_threads(2);
+  cw::Simulation a(c, init), b(c, init);
+  a.advance(1000);
+  b.advance(1000);
+  ASSERT_GT(a.contacts(), 10) << "test setup: the packing should be colliding";
+  expect_identical(a.particles(), b.particles());
+}
+
+TEST(Determinism, OneAndTwoThreadsBitIdentical) {
+  ThreadGuard g;
+  const cw::Config c = chute_cell();
+  const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 6, 0.02);
+  omp_set_num_threads(1);
+  cw::Simulation a(c, init);
+  a.advance(1000);
+  omp_set_num_threads(2);
+  cw::Simulation b(c, init);
+  b.advance(1000);
+  EXPECT_GT(a.neighbors().builds(), 2u) << "test setup: the list should have been rebuilt";
+  expect_identical(a.particles(), b.particles());
+}
+
+TEST(Determinism, RestartFromStateAndHistoryContinuesBitForBit) {
+  const cw::Config c = chute_cell();
+  const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 8, 0.02);
+  cw::Simulation full(c, init);
+  cw::Simulation first(c, init);
+  full.advance(1000);
+  first.advance(777);  // an arbitrary step, not a rebuild step
+  const auto hist = first.export_history();
+  ASSERT_FALSE(hist.empty()) << "test setup: springs should be loaded at the restart";
+  // What a checkpoint holds: the particles with forces and torques, the springs, the step.
+  cw::Simulation resumed(c, first.particles(), /*initial_forces=*/false);
+  resumed.set_step(first.step_count());
+  resumed.import_history(hist);
+  resumed.advance(1000 - 777);
+  EXPECT_EQ(resumed.step_count(), full.step_count());
+  expect_identical(full.particles(), resumed.particles());
+  EXPECT_EQ(full.contacts(), resumed.contacts());
+}
+
+TEST(Guards, HugeTimeStepIsNumericalErrorNamingStepAndParticle) {
+  cw::Config c = chute_cell();
+  c.time.dt = 2.0e-4;  // above t_c: particles run through each other and the walls
+  const cw::Particles init = cw::testing::lattice(c.box, 0.0022, 2.0, 9);
+  cw::Simulation s(c, init);
+  try {
+    s.advance(2000);
+    FAIL() << "expected NumericalError";
+  } catch (const cw::NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("at step "), std::string::npos) << m;
+    EXPECT_NE(m.find("particle "), std::string::npos) << m;
+  }
+}
+
+TEST(Guards, ParticleDeepInWallIsNumericalError) {
+  cw::Config c = chute_cell();
+  c.gravity = {0, 0, 0};
+  cw::Simulation s(c, cw::testing::make_particles({{0.008, 0.008, 0.0003}}));  // 0.35 d into lo
+  try {
+    s.step();
+    FAIL() << "expected NumericalError";
+  } catch (const cw::NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("overlap"), std::string::npos) << m;
+    EXPECT_NE(m.find("step 1"), std::string::npos) << m;
+  }
+}
