@@ -33,7 +33,13 @@ Args parse_args(const std::vector<std::string>& a, std::size_t from) {
   for (std::size_t i = from; i < a.size(); ++i) {
     if (a[i] == "--out" || a[i] == "--config") {
       if (i + 1 >= a.size()) throw InputError("option " + a[i] + " needs a path\n" + usage);
-      (a[i] == "--out" ? r.out : r.config.emplace()) = a[++i];
+      const std::string& value = a[i + 1];
+      if (a[i] == "--out") {
+        r.out = value;
+      } else {
+        r.config = value;
+      }
+      ++i;
     } else if (a[i].rfind("--", 0) == 0) {
       throw InputError("unknown option " + a[i] + "\n" + usage);
     } else {
