@@ -134,8 +134,9 @@ void dataset_doubles(hid_t loc, const std::string& name, const double* data, std
     write_fail("dataset " + name);
 }
 
-void dataset_int64(hid_t loc, const std::string& name, const std::int64_t* data, std::size_t rows) {
-  Handle space = simple_space(rows, 0);
+void dataset_int64(hid_t loc, const std::string& name, const std::int64_t* data, std::size_t rows,
+                   std::size_t cols) {
+  Handle space = simple_space(rows, cols);
   Handle d(
       H5Dcreate2(loc, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
       H5Dclose);

@@ -46,7 +46,8 @@ void attr_uint64(hid_t obj, const std::string& name, std::uint64_t value);
 // Dataset of shape [rows] (cols == 0) or [rows, cols], contiguous, row-major.
 void dataset_doubles(hid_t loc, const std::string& name, const double* data, std::size_t rows,
                      std::size_t cols = 0);
-void dataset_int64(hid_t loc, const std::string& name, const std::int64_t* data, std::size_t rows);
+void dataset_int64(hid_t loc, const std::string& name, const std::int64_t* data, std::size_t rows,
+                   std::size_t cols = 0);
 void dataset_string(hid_t loc, const std::string& name, const std::string& value);
 
 // --- reading (file is the path used in messages) ---------------------------------------------

@@ -15,6 +15,7 @@
 //                    max_overlap [S]
 //   /profiles/       z_edges [B+1], t [P], phi, vy, temperature [P,B]
 //   /snapshots/<k>/  attribute t; position, velocity, omega [N,3], radius [N]; k = 0, 1, ...
+//   + /xdmf/vertices [N,1] int64 0..N-1: the Polyvertex connectivity run.xdmf references
 // Strings are variable-length UTF-8 (h5py reads them as str). Times are ISO 8601 UTC.
 //
 // A checkpoint (<RUN.h5>.checkpoint.h5) has format = "chutewave-checkpoint/1", the same root

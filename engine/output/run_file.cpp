@@ -321,7 +321,23 @@ void read_record(hid_t root, const std::string& file, RunRecord& rec) {
 
 }  // namespace detail
 
+namespace {
+
+// Particle count shared by every snapshot (0 if there are none or they differ): the run file
+// then holds one explicit vertex list /xdmf/vertices [N,1] = 0..N-1 that every grid's
+// Polyvertex topology references (readers differ on implicit connectivity; explicit always works).
+std::size_t shared_snapshot_size(const RunRecord& record) {
+  if (record.snapshots.empty()) return 0;
+  const std::size_t n = record.snapshots.front().radius.size();
+  for (const Snapshot& s : record.snapshots)
+    if (s.radius.size() != n) return 0;
+  return n;
+}
+
+}  // namespace
+
 std::string xdmf_text(const std::string& h5_name, const RunRecord& record) {
+  const std::size_t shared_n = shared_snapshot_size(record);
   std::ostringstream x;
   x.precision(17);
   x << "<?xml version=\"1.0\" ?>\n"
@@ -341,8 +357,14 @@ std::string xdmf_text(const std::string& h5_name, const RunRecord& record) {
     x << "      <Grid Name=\"snapshot_" << k << "\" GridType=\"Uniform\">\n"
       << "        <Time Value=\"" << s.t << "\"/>\n"
       << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
-      << "\" NodesPerElement=\"1\"/>\n"
-      << "        <Geometry GeometryType=\"XYZ\">\n          " << item(n3, "position")
+      << "\" NodesPerElement=\"1\"";
+    if (shared_n > 0)
+      x << ">\n          <DataItem Dimensions=\"" << n
+        << " 1\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << h5_name
+        << ":/xdmf/vertices</DataItem>\n        </Topology>\n";
+    else
+      x << "/>\n";
+    x << "        <Geometry GeometryType=\"XYZ\">\n          " << item(n3, "position")
       << "\n        </Geometry>\n"
       << "        <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n          "
       << item(std::to_string(n), "radius") << "\n        </Attribute>\n"
@@ -364,6 +386,12 @@ void write_run_file(const std::string& path, const RunInfo& info, const RunRecor
     detail::write_info(f, run_format, info);
     detail::fault_point("run:datasets");
     detail::write_record(f, record);
+    if (const std::size_t n = shared_snapshot_size(record); n > 0) {
+      h5::Handle g = h5::create_group(f, "xdmf");
+      std::vector<std::int64_t> ids(n);
+      for (std::size_t i = 0; i < n; ++i) ids[i] = static_cast<std::int64_t>(i);
+      h5::dataset_int64(g, "vertices", ids.data(), n, 1);
+    }
     if (f.close() < 0) throw std::runtime_error("HDF5: closing " + tmp + " failed");
   });
   // The .xdmf names the .h5 by its file name only, so the pair can be moved together.

@@ -12,6 +12,7 @@ import sys
 import xml.etree.ElementTree as ET
 
 import h5py
+import meshio
 import numpy as np
 
 STRING_ATTRS = ["format", "engine_version", "git_commit", "created", "host", "config_yaml",
@@ -120,6 +121,10 @@ def check_xdmf(path, f, keys):
         names = {att.get("Name") for att in grid.findall("Attribute")}
         if not {"radius", "velocity"} <= names:
             errors.append(f"grid {k}: attributes {names} lack radius/velocity")
+        if snap["radius"].shape[0] > 0:
+            conn = grid.find("Topology/DataItem")
+            if conn is None or conn.text.strip().split(":")[-1] != "/xdmf/vertices":
+                errors.append(f"grid {k}: Polyvertex topology lacks the /xdmf/vertices list")
         for item in grid.iter("DataItem"):
             file_name, _, dataset = item.text.strip().partition(":")
             target = os.path.join(os.path.dirname(xdmf), file_name)
@@ -129,6 +134,34 @@ def check_xdmf(path, f, keys):
             dims = tuple(int(x) for x in item.get("Dimensions").split())
             if dataset not in f or f[dataset].shape != dims:
                 errors.append(f"grid {k}: {dataset} missing or not of Dimensions {dims}")
+    if not errors and keys and f["snapshots"][keys[0]]["radius"].shape[0] > 0:
+        errors += check_with_meshio(xdmf, f, keys)
+    return errors
+
+
+def check_with_meshio(xdmf, f, keys):
+    """An independent XDMF reader (meshio's) must see N vertices and, at every time, the
+    radius/velocity/omega of the matching snapshot."""
+    errors = []
+    try:
+        with meshio.xdmf.TimeSeriesReader(xdmf) as reader:
+            points, cells = reader.read_points_cells()
+            n = f["snapshots"][keys[0]]["radius"].shape[0]
+            if points.shape != (n, 3) or [c.type for c in cells] != ["vertex"] or len(cells[0].data) != n:
+                errors.append(f"meshio sees points {points.shape} and cells "
+                              f"{[(c.type, len(c.data)) for c in cells]}, expected {n} vertices")
+            if reader.num_steps != len(keys):
+                errors.append(f"meshio sees {reader.num_steps} time steps, expected {len(keys)}")
+            for k in range(reader.num_steps):
+                t, point_data, _ = reader.read_data(k)
+                snap = f["snapshots"][keys[k]]
+                if t != float(snap.attrs["t"]):
+                    errors.append(f"meshio step {k}: t = {t}, snapshot t = {snap.attrs['t']}")
+                for name in ("radius", "velocity", "omega"):
+                    if name not in point_data or not np.array_equal(point_data[name], snap[name][()]):
+                        errors.append(f"meshio step {k}: point data {name} differs from /snapshots/{keys[k]}")
+    except Exception as e:  # any parse failure of the XDMF is a finding
+        errors.append(f"meshio cannot read {xdmf}: {type(e).__name__}: {e}")
     return errors
 
 
