@@ -2,6 +2,6 @@
 # search, determinism, guards). Each runs in seconds.
 add_executable(test_engine
   test_contact_law.cpp test_collision.cpp test_walls.cpp test_periodic.cpp test_neighbor.cpp
-  test_determinism.cpp)
+  test_determinism.cpp test_run.cpp)
 target_link_libraries(test_engine PRIVATE chutewave_integrator GTest::gtest_main)
 gtest_discover_tests(test_engine DISCOVERY_TIMEOUT 60)

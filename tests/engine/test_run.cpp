@@ -1,0 +1,151 @@
+// The run loop end to end, in process (issue 2 and 5): two runs of one config write identical
+// /series and /snapshots; a run stopped (as by SIGTERM) after an arbitrary step and resumed from
+// its checkpoint ends bit-for-bit equal to one that never stopped; so does one on 2 threads.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <filesystem>
+#include <string>
+
+#include "common/errors.hpp"
+#include "config/load.hpp"
+#include "integrator/simulation.hpp"
+#include "output/output.hpp"
+
+namespace cw = chutewave;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* yaml = R"(seed: 3
+box: {lx: 0.012, ly: 0.012, lz: 0.012}
+walls: {lo: flat-rough, hi: bumpy-smooth}
+particles: {phi: 0.3, release_speed: 0.5}
+time: {dt: 1.0e-6, t_end: 0.004}
+output: {sample_every: 2.0e-4, profile_every: 1.0e-3, profile_bins: 6, snapshots: [0.0, 0.0021, 0.004]}
+)";
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() /
+           ("chutewave-run-test-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+cw::RunRecord run(const cw::Config& c, const fs::path& out, std::uint64_t stop_after = 0,
+                  bool resume = false) {
+  cw::RunOptions o;
+  o.out_path = out.string();
+  o.resume = resume;
+  cw::clear_stop_request();
+  cw::request_stop_after_step(stop_after);
+  const cw::RunStatus st = cw::run_simulation(c, o);
+  cw::clear_stop_request();
+  cw::RunRecord rec;
+  if (st == cw::RunStatus::done) {
+    cw::RunInfo info;
+    cw::read_run_file(out.string(), info, rec);
+  }
+  return rec;
+}
+
+void expect_same(const cw::RunRecord& a, const cw::RunRecord& b) {
+  ASSERT_EQ(a.series.size(), b.series.size());
+  ASSERT_EQ(a.series.size(), 21u) << "0.004 s sampled every 0.2 ms plus t = 0";
+  for (std::size_t k = 0; k < a.series.size(); ++k) {
+    const auto &x = a.series[k], &y = b.series[k];
+    EXPECT_EQ(x.t, y.t);
+    EXPECT_EQ(x.com, y.com) << "row " << k;
+    EXPECT_EQ(x.vel, y.vel) << "row " << k;
+    EXPECT_EQ(x.ke, y.ke) << "row " << k;
+    EXPECT_EQ(x.temperature, y.temperature) << "row " << k;
+    EXPECT_EQ(x.wall_force_lo, y.wall_force_lo) << "row " << k;
+    EXPECT_EQ(x.wall_force_hi, y.wall_force_hi) << "row " << k;
+    EXPECT_EQ(x.contacts, y.contacts) << "row " << k;
+    EXPECT_EQ(x.max_overlap, y.max_overlap) << "row " << k;
+  }
+  ASSERT_EQ(a.snapshots.size(), 3u);
+  ASSERT_EQ(b.snapshots.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(a.snapshots[k].t, b.snapshots[k].t);
+    EXPECT_EQ(a.snapshots[k].position, b.snapshots[k].position) << "snapshot " << k;
+    EXPECT_EQ(a.snapshots[k].velocity, b.snapshots[k].velocity) << "snapshot " << k;
+    EXPECT_EQ(a.snapshots[k].omega, b.snapshots[k].omega) << "snapshot " << k;
+  }
+  ASSERT_EQ(a.profiles.size(), 4u);
+  ASSERT_EQ(b.profiles.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(a.profiles[k].phi, b.profiles[k].phi);
+    EXPECT_EQ(a.profiles[k].vy, b.profiles[k].vy);
+  }
+}
+
+}  // namespace
+
+TEST(Run, TwoRunsWriteIdenticalData) {
+  TempDir d;
+  const cw::Config c = cw::parse_config(yaml, "test");
+  const auto a = run(c, d.path / "a.h5");
+  const auto b = run(c, d.path / "b.h5");
+  expect_same(a, b);
+  EXPECT_FALSE(fs::exists(d.path / "a.h5.checkpoint.h5")) << "a finished run keeps no checkpoint";
+  // Physics sanity: falling along -y, no faster than free fall (in this 12 mm box at release
+  // speed 0.5 m/s the walls' friction already brakes it by ~10 %).
+  const auto& last = a.series.back();
+  EXPECT_LT(last.vel[1], -0.8 * 9.81 * last.t);
+  EXPECT_GT(last.vel[1], -9.81 * last.t * (1.0 + 1e-9));
+  EXPECT_GT(last.contacts, 0);
+  // Snapshot times land on steps: 0.0021 s is step 2100.
+  EXPECT_DOUBLE_EQ(a.snapshots[1].t, 2100 * 1.0e-6);
+}
+
+TEST(Run, StoppedAndResumedEqualsUninterrupted) {
+  TempDir d;
+  const cw::Config c = cw::parse_config(yaml, "test");
+  const auto full = run(c, d.path / "full.h5");
+  const fs::path out = d.path / "part.h5";
+  // Stop twice at arbitrary steps (between samples, and right after a snapshot), resume each time.
+  run(c, out, 1337);
+  ASSERT_TRUE(fs::exists(out.string() + ".checkpoint.h5")) << "stop must leave a checkpoint";
+  ASSERT_FALSE(fs::exists(out)) << "a stopped run must not leave a run file";
+  run(c, out, 2100, true);
+  ASSERT_FALSE(fs::exists(out));
+  const auto resumed = run(c, out, 0, true);
+  expect_same(full, resumed);
+}
+
+TEST(Run, TwoThreadsEqualOneThread) {
+  TempDir d;
+  const cw::Config c = cw::parse_config(yaml, "test");
+  const int saved = omp_get_max_threads();
+  const std::size_t min = cw::tuning::parallel_min_particles;
+  cw::tuning::parallel_min_particles = 0;
+  omp_set_num_threads(1);
+  const auto one = run(c, d.path / "one.h5");
+  omp_set_num_threads(2);
+  const auto two = run(c, d.path / "two.h5");
+  omp_set_num_threads(saved);
+  cw::tuning::parallel_min_particles = min;
+  expect_same(one, two);
+}
+
+TEST(Run, ResumeWithAnotherConfigIsInputError) {
+  TempDir d;
+  const cw::Config c = cw::parse_config(yaml, "test");
+  const fs::path out = d.path / "x.h5";
+  run(c, out, 500);
+  cw::Config other = c;
+  other.contact.mu = 0.4;
+  try {
+    run(other, out, 0, true);
+    FAIL() << "expected InputError";
+  } catch (const cw::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::exists(out.string() + ".checkpoint.h5")) << "the checkpoint must survive";
+}
