@@ -1,0 +1,78 @@
+#pragma once
+// Parse (yaml-cpp) -> Config structs -> validate() -> derive(). Every failure is an
+// InputError whose message names the file, the dotted key and what would be valid.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "config/config.hpp"
+
+namespace chutewave {
+
+// Parses a run config (design §2) and validates it. `origin` (usually the file name) starts
+// every message. Unknown keys, duplicate keys, wrong types, malformed YAML, more than one YAML
+// document and out-of-range values are InputErrors; arbitrary bytes never crash or hang.
+// A relative particles.initial.file stays as written (relative to the working directory).
+Config parse_config(const std::string& yaml_text, const std::string& origin);
+
+// Reads and parses `path`; a relative particles.initial.file is resolved against the
+// directory of `path`, so a config and its particles file travel together.
+Config load_config(const std::string& path);
+
+// Throws InputError "key = value ...; valid: range" at the first value out of range,
+// including time.dt above t_c(1 m/s)/10 (design §2).
+void validate(const Config& config);
+
+// Constants of the contact law for two nominal spheres (diameter d, density rho), computed
+// once from the config: the head-on contact ODE is integrated numerically.
+struct Derived {
+  double particle_mass = 0.0;           // rho pi d^3 / 6, kg
+  double t_contact_1ms = 0.0;           // contact duration at impact speed 1 m/s, s
+  double t_contact_10ms = 0.0;          // ... at 10 m/s, s
+  double restitution = 0.0;             // normal coefficient of restitution (speed-independent)
+  double steps_per_contact_1ms = 0.0;   // t_contact_1ms / dt
+  double steps_per_contact_10ms = 0.0;  // t_contact_10ms / dt
+};
+Derived derive(const Config& config);
+
+// One head-on collision of the design's normal law, f_n = max(0, kn d^{3/2} + gn d^{1/4} d'),
+// between two spheres of reduced mass m_eff at impact speed v0 (RK4, ~2e4 steps).
+struct HeadOnCollision {
+  double duration = 0.0;     // time from first touch until the overlap is zero again, s
+  double restitution = 0.0;  // rebound speed / impact speed
+  double max_overlap = 0.0;  // m
+};
+// Throws InputError naming contact.gamma_n when the contact is so damped that it never ends.
+HeadOnCollision head_on_collision(double m_eff, double kappa_n, double gamma_n, double v0);
+
+// Step counts of a run: every schedule in the config converted once, the same way for the
+// engine, checkpoints and tests (n = round(interval / dt)).
+struct Schedule {
+  std::uint64_t n_steps = 0;              // round(t_end / dt)
+  std::uint64_t sample_every_steps = 0;   // /series rows
+  std::uint64_t profile_every_steps = 0;  // /profiles windows (a multiple of sample_every_steps)
+  std::vector<std::uint64_t> snapshot_steps;  // strictly increasing, each <= n_steps
+};
+// Throws InputError naming the key when an interval rounds to zero steps, profile_every is
+// not a whole number of samples, or two snapshot times fall on the same step.
+Schedule schedule(const Config& config);
+
+// Distance a particle centre keeps from a wall plane beyond its own radius: 0 for a
+// flat-rough wall, d_w/2 for a bumpy-smooth wall (its spheres' centres lie in the plane).
+double wall_clearance(WallKind kind, const BumpySpec& bumpy);
+
+// Every key with its value, defaults filled, in the order of design §2; doubles written in
+// the shortest form that reads back to the same bits (always with '.' and a signed exponent,
+// so YAML 1.1 readers such as PyYAML also see floats). parse_config(resolved_yaml(c)) == c.
+std::string resolved_yaml(const Config& config);
+
+// The text `chute validate` prints: N, phi reached, particle mass, t_c at 1 and 10 m/s,
+// restitution, steps per contact, and the run's schedule.
+std::string describe(const Config& config, const Derived& derived, std::size_t n,
+                     double phi_actual);
+
+// Exact comparison of every configured value (source_yaml excluded).
+bool same_settings(const Config& a, const Config& b);
+
+}  // namespace chutewave

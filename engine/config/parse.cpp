@@ -1,0 +1,315 @@
+// YAML -> Config. Every node's type is checked before it is read (yaml-cpp's as<>() would
+// throw or convert silently); every yaml-cpp exception becomes an InputError with the file
+// and line, so any bytes as input give a message, never a crash.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string_view>
+#include <utility>
+
+#include "common/errors.hpp"
+#include "config/load.hpp"
+
+namespace chutewave {
+
+namespace {
+
+// Larger than any sensible config, small enough that no input can make parsing slow.
+constexpr std::size_t max_config_bytes = 1 << 20;
+
+std::string printable(std::string_view s) {
+  // Values are echoed in messages; fuzzed bytes must not turn them into garbage.
+  std::string out;
+  for (char c : s.substr(0, 40)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7f) {
+      out += c;
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    }
+  }
+  if (s.size() > 40) out += "...";
+  return out;
+}
+
+std::string where(const std::string& origin, const YAML::Node& node) {
+  const YAML::Mark m = node.Mark();
+  if (m.is_null() || m.line < 0) return origin;
+  return origin + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+std::string what_is(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null:
+      return "null";
+    case YAML::NodeType::Sequence:
+      return "a sequence";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Scalar:
+      return (node.Tag() == "!" ? "the string \"" : "'") + printable(node.Scalar()) +
+             (node.Tag() == "!" ? "\"" : "'");
+    default:
+      return "nothing";
+  }
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string origin) : origin_(std::move(origin)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
+                         const std::string& msg) const {
+    throw InputError(where(origin_, node) + ": " + key + ": " + msg);
+  }
+
+  // Checks that `node` is a mapping whose keys are plain names from `valid`, each once.
+  std::vector<std::pair<std::string, YAML::Node>> mapping(
+      const YAML::Node& node, const std::string& path,
+      const std::vector<std::string>& valid) const {
+    std::string list;
+    for (const auto& k : valid) list += (list.empty() ? "" : ", ") + k;
+    if (!node.IsMap())
+      fail(node, path, "expected a mapping with keys " + list + ", got " + what_is(node));
+    std::vector<std::pair<std::string, YAML::Node>> entries;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar())
+        fail(key, path, "a key is " + what_is(key) + "; keys are plain names: " + list);
+      const std::string name = key.Scalar();
+      const std::string full = path.empty() ? name : path + "." + name;
+      if (std::find(valid.begin(), valid.end(), name) == valid.end()) {
+        throw InputError(where(origin_, key) + ": unknown key '" + printable(full) +
+                         "'; valid keys " + (path.empty() ? "at the top level" : "in " + path) +
+                         ": " + list);
+      }
+      for (const auto& e : entries) {
+        if (e.first == name) fail(key, full, "duplicate key");
+      }
+      entries.emplace_back(name, it->second);
+    }
+    return entries;
+  }
+
+  double number(const YAML::Node& node, const std::string& key, const char* unit) const {
+    const std::string expected =
+        std::string("expected a number") + (*unit ? " (" : "") + unit + (*unit ? ")" : "");
+    // A quoted scalar (tag "!") is a string, even if it looks like a number.
+    if (!node.IsScalar() || node.Tag() == "!") fail(node, key, expected + ", got " + what_is(node));
+    std::string_view s = node.Scalar();
+    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+    double value = 0.0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+    if (s.empty() || ec != std::errc() || end != s.data() + s.size()) {
+      fail(node, key, expected + ", got " + what_is(node));
+    }
+    if (!std::isfinite(value)) fail(node, key, "expected a finite number, got " + what_is(node));
+    return value;
+  }
+
+  template <class Int>
+  Int integer(const YAML::Node& node, const std::string& key) const {
+    const std::string range = "an integer in " + std::to_string(std::numeric_limits<Int>::min()) +
+                              " .. " + std::to_string(std::numeric_limits<Int>::max());
+    if (!node.IsScalar() || node.Tag() == "!")
+      fail(node, key, "expected " + range + ", got " + what_is(node));
+    std::string_view s = node.Scalar();
+    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+    Int value = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+    if (s.empty() || ec != std::errc() || end != s.data() + s.size()) {
+      fail(node, key, "expected " + range + ", got " + what_is(node));
+    }
+    return value;
+  }
+
+  std::string string(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, key, "expected a string, got " + what_is(node));
+    return node.Scalar();
+  }
+
+  WallKind wall(const YAML::Node& node, const std::string& key) const {
+    const std::string valid = "valid: flat-rough, bumpy-smooth";
+    if (!node.IsScalar())
+      fail(node, key, "expected a wall kind, got " + what_is(node) + "; " + valid);
+    if (node.Scalar() == "flat-rough") return WallKind::flat_rough;
+    if (node.Scalar() == "bumpy-smooth") return WallKind::bumpy_smooth;
+    fail(node, key, "unknown wall kind " + what_is(node) + "; " + valid);
+  }
+
+  std::vector<double> numbers(const YAML::Node& node, const std::string& key,
+                              const char* unit) const {
+    if (!node.IsSequence()) fail(node, key, "expected a sequence of numbers, got " + what_is(node));
+    std::vector<double> out;
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      out.push_back(number(node[i], key + "[" + std::to_string(i) + "]", unit));
+    }
+    return out;
+  }
+
+ private:
+  std::string origin_;
+};
+
+Config read_config(const YAML::Node& root, const Reader& r) {
+  Config c;
+  // An empty document is an empty mapping: every key takes its default.
+  if (root.IsNull()) return c;
+  bool snapshots_given = false;
+  for (const auto& [key, node] : r.mapping(root, "",
+                                           {"seed", "box", "walls", "particles", "contact", "bumpy",
+                                            "gravity", "time", "output"})) {
+    if (key == "seed") {
+      c.seed = r.integer<unsigned long long>(node, "seed");
+    } else if (key == "box") {
+      for (const auto& [k, v] : r.mapping(node, "box", {"lx", "ly", "lz"})) {
+        double& dst = k == "lx" ? c.box.lx : k == "ly" ? c.box.ly : c.box.lz;
+        dst = r.number(v, "box." + k, "m");
+      }
+    } else if (key == "walls") {
+      for (const auto& [k, v] : r.mapping(node, "walls", {"lo", "hi"})) {
+        (k == "lo" ? c.walls.lo : c.walls.hi) = r.wall(v, "walls." + k);
+      }
+    } else if (key == "particles") {
+      auto& p = c.particles;
+      for (const auto& [k, v] : r.mapping(
+               node, "particles",
+               {"diameter", "polydispersity", "density", "phi", "initial", "release_speed"})) {
+        const std::string full = "particles." + k;
+        if (k == "diameter") p.diameter = r.number(v, full, "m");
+        if (k == "polydispersity") p.polydispersity = r.number(v, full, "");
+        if (k == "density") p.density = r.number(v, full, "kg/m^3");
+        if (k == "phi") p.phi = r.number(v, full, "solid fraction");
+        if (k == "release_speed") p.release_speed = r.number(v, full, "m/s");
+        if (k == "initial") {
+          for (const auto& [ik, iv] : r.mapping(v, full, {"file"})) {
+            p.initial_file = r.string(iv, full + "." + ik);
+          }
+          if (!p.initial_file) r.fail(v, full, "expected a mapping with the key file");
+        }
+      }
+    } else if (key == "contact") {
+      auto& cp = c.contact;
+      for (const auto& [k, v] :
+           r.mapping(node, "contact", {"kappa_n", "kappa_t", "gamma_n", "gamma_t", "mu"})) {
+        const std::string full = "contact." + k;
+        if (k == "kappa_n") cp.kappa_n = r.number(v, full, "N/m^1.5");
+        if (k == "kappa_t") cp.kappa_t = r.number(v, full, "N/m^1.5");
+        if (k == "gamma_n") cp.gamma_n = r.number(v, full, "N s/m^1.25");
+        if (k == "gamma_t") cp.gamma_t = r.number(v, full, "N s/m^1.25");
+        if (k == "mu") cp.mu = r.number(v, full, "");
+      }
+    } else if (key == "bumpy") {
+      for (const auto& [k, v] : r.mapping(node, "bumpy", {"diameter", "spacing"})) {
+        (k == "diameter" ? c.bumpy.diameter : c.bumpy.spacing) = r.number(v, "bumpy." + k, "m");
+      }
+    } else if (key == "gravity") {
+      const auto g = r.numbers(node, "gravity", "m/s^2");
+      if (g.size() != 3) {
+        r.fail(node, "gravity",
+               "expected 3 components [gx, gy, gz], got " + std::to_string(g.size()));
+      }
+      std::copy(g.begin(), g.end(), c.gravity.begin());
+    } else if (key == "time") {
+      for (const auto& [k, v] : r.mapping(node, "time", {"dt", "t_end"})) {
+        (k == "dt" ? c.time.dt : c.time.t_end) = r.number(v, "time." + k, "s");
+      }
+    } else if (key == "output") {
+      auto& o = c.output;
+      for (const auto& [k, v] : r.mapping(node, "output",
+                                          {"sample_every", "wall_layer", "profile_bins",
+                                           "profile_every", "snapshots", "checkpoint_every"})) {
+        const std::string full = "output." + k;
+        if (k == "sample_every") o.sample_every = r.number(v, full, "s");
+        if (k == "wall_layer") o.wall_layer = r.number(v, full, "m");
+        if (k == "profile_bins") o.profile_bins = r.integer<int>(v, full);
+        if (k == "profile_every") o.profile_every = r.number(v, full, "s");
+        if (k == "checkpoint_every") o.checkpoint_every = r.number(v, full, "s of wall-clock time");
+        if (k == "snapshots") {
+          o.snapshots = r.numbers(v, full, "s");
+          snapshots_given = true;
+        }
+      }
+    }
+  }
+  // Default snapshots follow the run's length: start, middle, end (= design's [0, 0.5, 1.0]
+  // at the default t_end), so a short run needs no snapshot list of its own.
+  if (!snapshots_given) c.output.snapshots = {0.0, 0.5 * c.time.t_end, c.time.t_end};
+  return c;
+}
+
+}  // namespace
+
+Config parse_config(const std::string& yaml_text, const std::string& origin) {
+  if (yaml_text.size() > max_config_bytes) {
+    throw InputError(origin + ": " + std::to_string(yaml_text.size()) +
+                     " bytes is too large for a run config (at most " +
+                     std::to_string(max_config_bytes) + ")");
+  }
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(yaml_text);
+  } catch (const YAML::Exception& e) {
+    const std::string at = e.mark.is_null() ? origin
+                                            : origin + ":" + std::to_string(e.mark.line + 1) + ":" +
+                                                  std::to_string(e.mark.column + 1);
+    throw InputError(at + ": malformed YAML: " + e.msg);
+  } catch (const std::exception& e) {
+    throw InputError(origin + ": malformed YAML: " + e.what());
+  }
+  if (docs.size() > 1) {
+    throw InputError(origin + ": holds " + std::to_string(docs.size()) +
+                     " YAML documents; a run config is one");
+  }
+  Config c;
+  try {
+    c = docs.empty() ? Config{} : read_config(docs.front(), Reader(origin));
+    if (docs.empty()) c.output.snapshots = {0.0, 0.5 * c.time.t_end, c.time.t_end};
+  } catch (const YAML::Exception& e) {
+    // Not expected after the type checks above; kept so no yaml-cpp error escapes.
+    throw InputError(origin + ": unreadable config: " + e.msg);
+  }
+  c.source_yaml = yaml_text;
+  try {
+    validate(c);
+  } catch (const InputError& e) {
+    throw InputError(origin + ": " + e.what());
+  }
+  return c;
+}
+
+Config load_config(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path + ": is a directory, expected a YAML run config file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the config file for reading");
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_config_bytes) break;  // parse_config reports the size
+  }
+  if (in.bad()) throw InputError(path + ": read error");
+  Config c = parse_config(text, path);
+  if (c.particles.initial_file && !c.particles.initial_file->empty()) {
+    std::filesystem::path f(*c.particles.initial_file);
+    if (f.is_relative()) {
+      c.particles.initial_file =
+          (std::filesystem::path(path).parent_path() / f).lexically_normal().string();
+    }
+  }
+  return c;
+}
+
+}  // namespace chutewave

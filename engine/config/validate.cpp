@@ -1,0 +1,260 @@
+// validate(): one place where every value's valid range is written down; derive(): the
+// constants of the contact law, computed once.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "common/errors.hpp"
+#include "config/load.hpp"
+
+namespace chutewave {
+
+const char* to_string(WallKind kind) {
+  return kind == WallKind::flat_rough ? "flat-rough" : "bumpy-smooth";
+}
+
+double wall_clearance(WallKind kind, const BumpySpec& bumpy) {
+  return kind == WallKind::bumpy_smooth ? 0.5 * bumpy.diameter : 0.0;
+}
+
+namespace {
+
+// Densest packing of equal spheres, pi / (3 sqrt 2) (Kepler; Hales 2005): no solid fraction
+// above it can be asked for. Whether a random packing reaches a lower target is found by
+// the packing itself, which names the value it reached.
+constexpr double phi_max = 0.74048;
+// A run of more particles than this is a typo in box or phi, not a study (paper: 18541).
+constexpr double max_particles = 5.0e6;
+
+std::string num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+[[noreturn]] void out_of_range(const std::string& key, double value, const std::string& valid) {
+  throw InputError(key + " = " + num(value) + " is out of range; valid: " + valid);
+}
+
+void positive(const std::string& key, double v, const char* unit) {
+  if (!(v > 0.0)) out_of_range(key, v, key + " > 0 " + unit);
+}
+
+void non_negative(const std::string& key, double v, const char* unit) {
+  if (!(v >= 0.0)) out_of_range(key, v, key + " >= 0 " + unit);
+}
+
+}  // namespace
+
+HeadOnCollision head_on_collision(double m_eff, double kappa_n, double gamma_n, double v0) {
+  // Relative motion of a head-on pair: m_eff delta'' = -f_n,
+  // f_n = max(0, kn delta^{3/2} + gn delta^{1/4} delta') (design §2). The max() cuts the
+  // tensile part near separation; without it the constants give e = 0.8695 instead of 0.8730.
+  const auto accel = [&](double d, double v) {
+    if (d <= 0.0) return 0.0;
+    const double f = kappa_n * d * std::sqrt(d) + gamma_n * std::sqrt(std::sqrt(d)) * v;
+    return -std::max(0.0, f) / m_eff;
+  };
+  // Undamped Hertz: delta_max = (5 m v^2 / 4 kn)^{2/5}, t_c = 2.9432 delta_max / v
+  // (Johnson 1985 §11.4); it sets the step, 2e4 steps per contact.
+  const double d_max = std::pow(1.25 * m_eff * v0 * v0 / kappa_n, 0.4);
+  const double t_hertz = 2.94325 * d_max / v0;
+  const double h = t_hertz / 2.0e4;
+  if (!(std::isfinite(t_hertz) && h > 0.0 && t_hertz < 1.0e6)) {
+    throw InputError("contact.kappa_n = " + num(kappa_n) + " with a particle mass of " +
+                     num(2.0 * m_eff) +
+                     " kg gives no computable contact time; valid: "
+                     "positive values of ordinary size (table 1: kappa_n = 1.57e6)");
+  }
+  double t = 0.0, d = 0.0, v = v0, peak = 0.0;
+  while (true) {
+    const double k1d = v, k1v = accel(d, v);
+    const double k2d = v + 0.5 * h * k1v, k2v = accel(d + 0.5 * h * k1d, v + 0.5 * h * k1v);
+    const double k3d = v + 0.5 * h * k2v, k3v = accel(d + 0.5 * h * k2d, v + 0.5 * h * k2v);
+    const double k4d = v + h * k3v, k4v = accel(d + h * k3d, v + h * k3v);
+    const double dn = d + h / 6.0 * (k1d + 2.0 * k2d + 2.0 * k3d + k4d);
+    const double vn = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    if (dn <= 0.0 && t > 0.0) {
+      // Near separation the force is (nearly) zero, so the motion is linear in the step.
+      const double frac = d / (d - dn);
+      return {t + frac * h, -(v + frac * (vn - v)) / v0, peak};
+    }
+    d = dn;
+    v = vn;
+    t += h;
+    peak = std::max(peak, d);
+    if (t > 50.0 * t_hertz) {
+      throw InputError("contact.gamma_n = " + num(gamma_n) + " damps a head-on contact at " +
+                       num(v0) +
+                       " m/s so strongly that it does not end within 50 Hertz contact times; "
+                       "valid: a smaller contact.gamma_n (table 1: 0.285)");
+    }
+  }
+}
+
+Derived derive(const Config& c) {
+  Derived out;
+  const double d = c.particles.diameter;
+  out.particle_mass = c.particles.density * std::numbers::pi * d * d * d / 6.0;
+  const double m_eff = 0.5 * out.particle_mass;  // two equal spheres
+  out.t_contact_1ms = head_on_collision(m_eff, c.contact.kappa_n, c.contact.gamma_n, 1.0).duration;
+  const HeadOnCollision fast = head_on_collision(m_eff, c.contact.kappa_n, c.contact.gamma_n, 10.0);
+  out.t_contact_10ms = fast.duration;
+  // This damping (gn delta^{1/4}) makes e independent of the impact speed (Tsuji et al. 1992).
+  out.restitution = fast.restitution;
+  out.steps_per_contact_1ms = out.t_contact_1ms / c.time.dt;
+  out.steps_per_contact_10ms = out.t_contact_10ms / c.time.dt;
+  return out;
+}
+
+Schedule schedule(const Config& c) {
+  Schedule s;
+  const double dt = c.time.dt;
+  const auto steps = [&](double interval, const std::string& key) -> std::uint64_t {
+    const double n = std::round(interval / dt);
+    if (n < 1.0) {
+      throw InputError(key + " = " + num(interval) + " is shorter than one step; valid: " + key +
+                       " >= time.dt = " + num(dt));
+    }
+    if (n > 9.0e18) out_of_range(key, interval, key + " / time.dt < 9e18 steps");
+    return static_cast<std::uint64_t>(n);
+  };
+  s.n_steps = steps(c.time.t_end, "time.t_end");
+  s.sample_every_steps = steps(c.output.sample_every, "output.sample_every");
+  s.profile_every_steps = steps(c.output.profile_every, "output.profile_every");
+  if (s.profile_every_steps % s.sample_every_steps != 0) {
+    throw InputError("output.profile_every = " + num(c.output.profile_every) +
+                     " is not a whole number of samples; valid: a multiple of "
+                     "output.sample_every = " +
+                     num(c.output.sample_every));
+  }
+  for (std::size_t i = 0; i < c.output.snapshots.size(); ++i) {
+    const std::string key = "output.snapshots[" + std::to_string(i) + "]";
+    const double t = c.output.snapshots[i];
+    if (!(t >= 0.0 && t <= c.time.t_end)) {
+      out_of_range(key, t, "0 <= " + key + " <= time.t_end = " + num(c.time.t_end));
+    }
+    const auto n = static_cast<std::uint64_t>(std::round(t / dt));
+    if (!s.snapshot_steps.empty() && n <= s.snapshot_steps.back()) {
+      throw InputError(key + " = " + num(t) +
+                       " is not after the previous snapshot (at step resolution); valid: "
+                       "strictly increasing times at least time.dt apart");
+    }
+    s.snapshot_steps.push_back(n);
+  }
+  return s;
+}
+
+void validate(const Config& c) {
+  const auto& b = c.box;
+  const auto& p = c.particles;
+  positive("particles.diameter", p.diameter, "m");
+  if (!(p.polydispersity >= 0.0 && p.polydispersity < 1.0)) {
+    out_of_range("particles.polydispersity", p.polydispersity,
+                 "0 <= particles.polydispersity < 1 (diameters in [d(1-p), d(1+p)])");
+  }
+  positive("particles.density", p.density, "kg/m^3");
+  non_negative("particles.release_speed", p.release_speed, "m/s");
+  const double d_max = p.diameter * (1.0 + p.polydispersity);
+
+  positive("bumpy.diameter", c.bumpy.diameter, "m");
+  positive("bumpy.spacing", c.bumpy.spacing, "m");
+
+  // The periodic directions hold at least four of the largest particles, so cell lists with
+  // the minimum-image convention (three cells of one interaction range) fit.
+  for (const auto& [key, len] : {std::pair{"box.lx", b.lx}, std::pair{"box.ly", b.ly}}) {
+    if (!(len >= 4.0 * d_max)) {
+      out_of_range(key, len,
+                   std::string(key) + " >= 4 d(1+p) = " + num(4.0 * d_max) +
+                       " m (four of the largest particles across the periodic box)");
+    }
+  }
+  const double clear = wall_clearance(c.walls.lo, c.bumpy) + wall_clearance(c.walls.hi, c.bumpy);
+  if (!(b.lz > d_max + clear)) {
+    out_of_range("box.lz", b.lz,
+                 "box.lz > " + num(d_max + clear) +
+                     " m (the largest particle, d(1+p), plus d_w/2 per bumpy-smooth wall)");
+  }
+  for (const auto& [key, len] : {std::pair{"box.lx", b.lx}, std::pair{"box.ly", b.ly}}) {
+    if (!(c.bumpy.spacing <= 0.5 * len)) {
+      out_of_range("bumpy.spacing", c.bumpy.spacing,
+                   "0 < bumpy.spacing <= " + std::string(key) + "/2 = " + num(0.5 * len) + " m");
+    }
+  }
+
+  if (p.phi && p.initial_file) {
+    throw InputError(
+        "particles.phi and particles.initial.file are both given; valid: exactly one of them "
+        "(a target solid fraction, or the particles themselves)");
+  }
+  if (!p.phi && !p.initial_file) {
+    throw InputError(
+        "particles.phi is missing; valid: a target solid fraction 0 < particles.phi < 0.74048, "
+        "or particles.initial: {file: particles.csv | run.h5}");
+  }
+  if (p.phi) {
+    const double phi = *p.phi;
+    if (!(phi > 0.0 && phi < phi_max)) {
+      out_of_range("particles.phi", phi,
+                   "0 < particles.phi < 0.74048 (densest sphere packing, pi/(3 sqrt 2))");
+    }
+    // <d^3> = d^3 (1 + p^2) for diameters uniform in [d(1-p), d(1+p)].
+    const double v_mean = std::numbers::pi / 6.0 * std::pow(p.diameter, 3) *
+                          (1.0 + p.polydispersity * p.polydispersity);
+    const double n = phi * b.lx * b.ly * b.lz / v_mean;
+    if (n > max_particles) {
+      throw InputError("particles.phi = " + num(phi) + " in box " + num(b.lx) + " x " + num(b.ly) +
+                       " x " + num(b.lz) + " m means about " + num(std::round(n)) +
+                       " particles; valid: at most 5e6 (check box and particles.diameter)");
+    }
+  }
+  if (p.initial_file) {
+    const std::string& f = *p.initial_file;
+    const auto ends = [&](const char* ext) {
+      const std::string e(ext);
+      return f.size() > e.size() && f.compare(f.size() - e.size(), e.size(), e) == 0;
+    };
+    if (!(ends(".csv") || ends(".h5") || ends(".hdf5"))) {
+      throw InputError("particles.initial.file = '" + f +
+                       "' is of no known kind; valid: a .csv particles file (header "
+                       "x,y,z,vx,vy,vz,wx,wy,wz,radius) or an .h5 run or checkpoint");
+    }
+  }
+
+  const auto& k = c.contact;
+  positive("contact.kappa_n", k.kappa_n, "N/m^1.5");
+  non_negative("contact.kappa_t", k.kappa_t, "N/m^1.5");
+  non_negative("contact.gamma_n", k.gamma_n, "N s/m^1.25");
+  non_negative("contact.gamma_t", k.gamma_t, "N s/m^1.25");
+  non_negative("contact.mu", k.mu, "");
+
+  positive("time.dt", c.time.dt, "s");
+  positive("time.t_end", c.time.t_end, "s");
+  // Design §2: dt at most a tenth of the Hertz contact time at 1 m/s.
+  const Derived dv = derive(c);
+  const double dt_max = dv.t_contact_1ms / 10.0;
+  if (c.time.dt > dt_max) {
+    throw InputError(
+        "time.dt = " + num(c.time.dt) + " s is above t_c(1 m/s)/10 = " + num(dt_max) +
+        " s (t_c = " + num(dv.t_contact_1ms) +
+        " s, head-on contact of two nominal spheres); valid: 0 < time.dt <= " + num(dt_max));
+  }
+
+  const auto& o = c.output;
+  positive("output.sample_every", o.sample_every, "s");
+  positive("output.profile_every", o.profile_every, "s");
+  positive("output.checkpoint_every", o.checkpoint_every, "s");
+  if (!(o.wall_layer > 0.0 && o.wall_layer <= 0.5 * b.lz)) {
+    out_of_range("output.wall_layer", o.wall_layer,
+                 "0 < output.wall_layer <= box.lz/2 = " + num(0.5 * b.lz) + " m");
+  }
+  if (!(o.profile_bins >= 1 && o.profile_bins <= 100000)) {
+    throw InputError("output.profile_bins = " + std::to_string(o.profile_bins) +
+                     " is out of range; valid: 1 <= output.profile_bins <= 100000");
+  }
+  schedule(c);  // intervals in whole steps, snapshot times inside the run
+}
+
+}  // namespace chutewave
