@@ -146,3 +146,12 @@ def test_toy_workflow_through_profile(slurm, tmp_path):
         assert len(result["resumed_at"]) == 1 and 0 < result["resumed_at"][0] < 2000, (
             f"{s}: not resumed from a checkpoint: {result}")
         assert not (run_dir[s] / "run.json.checkpoint.json").exists(), f"{s}: checkpoint left behind"
+
+
+def test_submit_reads_slurm_time_limits():
+    import submit
+
+    cases = {"infinite": None, "UNLIMITED": None, "2-00:00:00": 2880, "12:00:00": 720,
+             "30:00": 30, "45": 45, "1-12": 2160, "1-12:30": 2190, "0:30": 1}
+    for text, minutes in cases.items():
+        assert submit.slurm_minutes(text) == minutes, f"{text!r} -> {submit.slurm_minutes(text)}, expected {minutes}"

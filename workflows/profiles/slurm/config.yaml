@@ -18,3 +18,10 @@ default-resources:
   - mem_mb=1000
   - runtime=30*attempt          # minutes; simulate gets its own from estimate.py
   - cw_attempt=attempt          # lets submit.py scale simulate's wall time on a retry
+# Rules whose threads or memory the workflow sizes for one machine (threads: workflow.cores).
+set-threads:
+  - build_chute=2
+  - build_chute_analyze=2
+set-resources:
+  - build_chute:mem_mb=4000
+  - build_chute_analyze:mem_mb=2000

@@ -5,8 +5,13 @@ Used by submit.py (one `simulate` job at a time) and from the command line for a
 
     /usr/bin/python3 workflows/profiles/slurm/estimate.py params/paper.yaml [--threads 16]
 
-prints, per wall configuration x phi, the particle count, memory and wall time of one run
-and the study's total core-hours.
+prints, per phi, the particle count, memory and wall time of one run and the study's total
+core-hours, and
+
+    /usr/bin/python3 workflows/profiles/slurm/estimate.py measure --chute build/bin/chute
+
+measures the engine's throughput on this machine (run it on a compute node, then copy the
+numbers into throughput.yaml).
 
 Cost model (numbers in throughput.yaml, measured with the engine itself):
     wall time = overhead_s + steps * N / (rate(phi) * threads * efficiency(threads))
@@ -19,7 +24,10 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import yaml
@@ -162,7 +170,68 @@ def study_table(study_path: str | Path, threads: int | None = None) -> tuple[lis
     return rows, core_hours
 
 
+def cpu_seconds(argv: list[str], log: Path) -> float:
+    """User + system CPU seconds of one command (CPU time, not wall time, so that a machine
+    shared with other work still measures what one core costs)."""
+    with open(log, "w") as out:
+        proc = subprocess.Popen(argv, stdout=out, stderr=subprocess.STDOUT)
+        _, status, usage = os.wait4(proc.pid, 0)
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise EstimateError(f"{' '.join(argv)} failed; see {log}")
+    return usage.ru_utime + usage.ru_stime
+
+
+def measure(chute: str, phis: list[float], box_m: float, steps: tuple[int, int], workdir: Path) -> dict:
+    """Particle-steps per core-second of `chute --threads 1` at each phi: two runs of the same
+    config that differ only in their number of steps, so packing and I/O cancel:
+    rate = N (s2 - s1) / (cpu2 - cpu1). Returns {phi: (N, rate, cpu of the shorter run)}."""
+    out = {}
+    for phi in phis:
+        cpu, n = [], None
+        for s in steps:
+            t_end = s * 1.0e-6
+            cfg = {"seed": 1, "box": {"lx": box_m, "ly": box_m, "lz": box_m},
+                   "particles": {"phi": phi}, "time": {"dt": 1.0e-6, "t_end": t_end},
+                   "output": {"sample_every": t_end / 10, "profile_every": t_end / 2,
+                              "snapshots": [t_end], "checkpoint_every": 1.0e6}}
+            path = workdir / f"measure-{phi:.2f}-{s}.yaml"
+            path.write_text(yaml.safe_dump(cfg))
+            cpu.append(cpu_seconds([chute, "run", str(path), "--out", str(path.with_suffix(".h5")),
+                                    "--threads", "1"], path.with_suffix(".log")))
+            if n is None:
+                import h5py
+                with h5py.File(path.with_suffix(".h5"), "r") as f:
+                    n = int(f.attrs["n_particles"])
+        if cpu[1] <= cpu[0]:
+            raise EstimateError(f"phi {phi}: the longer run took no more CPU ({cpu}); use more steps")
+        out[phi] = (n, n * (steps[1] - steps[0]) / (cpu[1] - cpu[0]), cpu[0])
+    return out
+
+
+def main_measure(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="estimate.py measure",
+                                 description="measure chute's throughput (for throughput.yaml)")
+    ap.add_argument("--chute", default="build/bin/chute")
+    ap.add_argument("--phi", type=float, nargs="+", default=[0.20, 0.35, 0.62])
+    ap.add_argument("--box", type=float, default=0.025, help="cube side, m (default 0.025)")
+    ap.add_argument("--steps", type=int, nargs=2, default=[200, 1200])
+    args = ap.parse_args(argv)
+    with tempfile.TemporaryDirectory(prefix="cw-measure-") as tmp:
+        try:
+            res = measure(args.chute, args.phi, args.box, tuple(args.steps), Path(tmp))
+        except (OSError, EstimateError) as e:
+            print(f"estimate: {e}", file=sys.stderr)
+            return 1
+    print(f"# {args.chute}, {args.box * 1000:g} mm box, {args.steps[0]} vs {args.steps[1]} steps, 1 thread")
+    print("particle_steps_per_core_second:")
+    for phi, (n, rate, cpu0) in res.items():
+        print(f"  {phi:.2f}: {rate:.3g}    # N = {n}; {cpu0:.1f} CPU s for the {args.steps[0]}-step run")
+    return 0
+
+
 def main(argv: list[str]) -> int:
+    if argv and argv[0] == "measure":
+        return main_measure(argv[1:])
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("study", help="params/<study>.yaml")
     ap.add_argument("--threads", type=int, help="threads per run (default: the study's 'threads')")

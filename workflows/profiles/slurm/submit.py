@@ -41,6 +41,34 @@ def job_name(props: dict) -> str:
     return re.sub(r"[^A-Za-z0-9._=+-]", "_", "cw." + ".".join(parts))
 
 
+def slurm_minutes(text: str) -> int | None:
+    """A SLURM time limit ("infinite", "2-00:00:00", "12:00:00", "30:00", "45") in minutes."""
+    text = text.strip()
+    if text.lower() in ("infinite", "unlimited", "n/a", ""):
+        return None
+    days, _, hms = text.rpartition("-")
+    parts = [int(x) for x in hms.split(":")]
+    if days:  # days-hours[:minutes[:seconds]]
+        h, m, sec = (parts + [0, 0])[:3]
+    elif len(parts) == 3:  # hours:minutes:seconds
+        h, m, sec = parts
+    else:  # minutes[:seconds]
+        h, m, sec = 0, parts[0], (parts + [0])[1]
+    return (int(days or 0) * 24 + h) * 60 + m + math.ceil(sec / 60)
+
+
+def partition_max_minutes(partition: str | None) -> int | None:
+    """MaxTime of the partition the job goes to (the default one when none is named)."""
+    r = subprocess.run(["sinfo", "-h", "-o", "%P %l"], capture_output=True, text=True)
+    if r.returncode != 0:
+        return None
+    for line in r.stdout.splitlines():
+        name, limit = line.split()
+        if (partition and name.rstrip("*") == partition) or (not partition and name.endswith("*")):
+            return slurm_minutes(limit)
+    return None
+
+
 def resources_for(props: dict) -> tuple[int, int, str]:
     """(minutes, MB, where the numbers came from)."""
     res = props.get("resources") or {}
@@ -56,7 +84,13 @@ def resources_for(props: dict) -> tuple[int, int, str]:
                 continue
             # The estimate wins over runtime/mem_mb: those are the profile's defaults here.
             minutes, mem_mb = estimate.slurm_request(est, attempt)
-            return minutes, mem_mb, f"estimate N={est['n']} steps={est['steps']} attempt={attempt}"
+            note = f"estimate N={est['n']} steps={est['steps']} attempt={attempt}"
+            # Longer than the partition allows: run to its limit; the time limit's SIGTERM
+            # makes chute checkpoint and the retry resumes (rule simulate's `retries`).
+            cap = partition_max_minutes(res.get("slurm_partition") or os.environ.get("SBATCH_PARTITION"))
+            if cap is not None and minutes > cap:
+                minutes, note = cap, note + f", capped at the partition's MaxTime {cap} min"
+            return minutes, mem_mb, note
     minutes = int(res.get("runtime", 60))
     mem_mb = int(res.get("mem_mb", 1000))
     return max(1, math.ceil(minutes)), mem_mb, "resources"
