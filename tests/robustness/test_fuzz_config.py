@@ -4,14 +4,13 @@ or hang; every invalid one is a bad-input error whose message names the key that
 the file. All configs go through chute-config-fuzz (the loader of `chute validate`, many files
 in one process), and a sample of them through real `chute validate` processes (exit code 2)."""
 import copy
-import math
 import random
 import subprocess
 
 import pytest
 import yaml
 
-from conftest import write
+from robustlib import write
 
 # The design §2 example with its defaults: deleting any key but particles.phi leaves a config
 # that means the same, so deletions never mask or create the error a mutation targets.

@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from conftest import (assert_identical_runs, checkpoint_step, finish, kill, looks_complete, run,
+from robustlib import (assert_identical_runs, checkpoint_step, finish, kill, looks_complete, run,
                       run_config_text, start, wait_for, write)
 
 TARGET_SECONDS = 3.0  # wall time of the reference run: long enough to be killed several times
@@ -52,14 +52,19 @@ def test_sigkill_at_several_points_then_resume_is_bit_identical(study, chute, tm
     ckpt = str(out) + ".checkpoint.h5"
     ref, ref_wall = study["refs"][1]
     rng = random.Random(5)
-    last_step = -1
-    # Kill points: right after a checkpoint landed, then at random moments between checkpoints.
+    # Kill 0 lands before the first checkpoint can exist (--resume then starts afresh); the
+    # others right after a checkpoint landed and at random moments between checkpoints.
+    proc = start(chute, config, out)
+    time.sleep(0.05)
+    rc, _, _ = kill(proc)
+    assert rc == -signal.SIGKILL and not looks_complete(out)
+    last_step = checkpoint_step(ckpt) or -1
     delays = [0.0, rng.uniform(0.05, 0.25) * ref_wall, rng.uniform(0.05, 0.25) * ref_wall]
     finished = False
-    for k, delay in enumerate(delays):
-        proc = start(chute, config, out, resume=k > 0)
+    for k, delay in enumerate(delays, start=1):
+        proc = start(chute, config, out, resume=True)
         wait_for(lambda: (checkpoint_step(ckpt) or -1) > last_step, 60, proc,
-                 f"a new checkpoint after kill {k}")
+                 f"a new checkpoint after kill {k - 1}")
         time.sleep(delay)
         if proc.poll() is not None:  # finished before this kill point
             rc, _, err = finish(proc)

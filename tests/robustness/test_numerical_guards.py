@@ -3,12 +3,12 @@ diagnostic naming step, time, particle and what happened, and leaves no run.h5 t
 complete (the last good checkpoint is kept)."""
 import hashlib
 import os
+import re
 
 import h5py
 import numpy as np
-import pytest
 
-from conftest import (checkpoint_step, finish, kill, looks_complete, run, run_config_text, start,
+from robustlib import (checkpoint_step, kill, looks_complete, run, run_config_text, start,
                       wait_for, write)
 
 R = 0.001  # particle radius, m (d = 2 mm)
@@ -43,6 +43,7 @@ def assert_guard(rc, err, out, *words):
     low = err.lower()
     for w in ("step", "particle") + words:
         assert w in low, f"diagnostic lacks '{w}':\n{err[-2000:]}"
+    assert re.search(r"\bt\s*=\s*[-+0-9.e]+", low), f"diagnostic does not name the time:\n{err[-2000:]}"
     assert not looks_complete(out), "a run.h5 that looks complete was left after exit 4"
 
 
@@ -76,6 +77,7 @@ def test_coincident_particles(chute, tmp_path):
     rows = bulk() + [[0.006, 0.0105, 0.004, 0, 0, 0, 0, 0, 0, R]] * 2
     rc, err, out = run_csv(chute, tmp_path, rows)
     assert_guard(rc, err, out)
+    assert any(w in err.lower() for w in ("nan", "finite", "overlap")), err[-2000:]
 
 
 def test_nan_in_a_checkpoint_stops_the_resumed_run_and_keeps_the_checkpoint(chute, tmp_path):

@@ -9,7 +9,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import REPO, run, run_config_text, write
+from robustlib import REPO, run, run_config_text, write
 
 sys.path.insert(0, str(REPO / "tests" / "output"))
 import check_run_h5  # noqa: E402
