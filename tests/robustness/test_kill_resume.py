@@ -6,9 +6,11 @@ import random
 import signal
 import time
 
+import h5py
+import numpy as np
 import pytest
 
-from robustlib import (assert_identical_runs, checkpoint_step, finish, kill, looks_complete, run,
+from robustlib import (assert_identical_runs, datasets, checkpoint_step, finish, kill, looks_complete, run,
                       run_config_text, start, wait_for, write)
 
 TARGET_SECONDS = 3.0  # wall time of the reference run: long enough to be killed several times
@@ -131,3 +133,23 @@ def test_signal_writes_checkpoint_exits_3_and_resume_is_identical(study, chute, 
     rc, _, err = run(chute, config, out, threads=threads, resume=True)
     assert rc == 0, f"resume failed (exit {rc}):\n{err[-2000:]}"
     assert_identical_runs(ref, out)
+
+
+def test_one_ulp_change_in_a_checkpoint_is_detected(study, chute, tmp_path):
+    """The comparison above is exact, not lenient: nudging one velocity component of the
+    checkpointed state by one unit in the last place makes the finished run differ."""
+    config = write(tmp_path / "config.yaml", study["text"])
+    out = tmp_path / "run.h5"
+    ckpt = str(out) + ".checkpoint.h5"
+    proc = start(chute, config, out)
+    wait_for(lambda: checkpoint_step(ckpt) is not None, 60, proc, "a checkpoint")
+    kill(proc)
+    with h5py.File(ckpt, "r+") as f:
+        v = f["state/velocity"][()]
+        v[0, 2] = np.nextafter(v[0, 2], np.inf)
+        f["state/velocity"][...] = v
+    rc, _, err = run(chute, config, out, resume=True)
+    assert rc == 0, err[-2000:]
+    a, b = datasets(study["refs"][1][0]), datasets(out)
+    assert sorted(a) == sorted(b)
+    assert any(a[k] != b[k] for k in a), "a 1-ulp perturbation went unnoticed by the comparison"
