@@ -9,7 +9,7 @@ import h5py
 import numpy as np
 import pytest
 
-from robustlib import REPO, run, run_config_text, write
+from robustlib import REPO, checkpoint_step, kill, run, run_config_text, start, wait_for, write
 
 sys.path.insert(0, str(REPO / "tests" / "output"))
 import check_run_h5  # noqa: E402
@@ -87,3 +87,33 @@ def test_early_flow_falls_freely(run_file):
     assert g == pytest.approx(9.81)
     np.testing.assert_allclose(vy - vy[0], -g * (t - t[0]), atol=0.02 * g * T_END,
                                err_msg="mean vy does not follow free fall")
+
+
+@pytest.mark.parametrize("source", ["run", "checkpoint"])
+def test_run_starts_from_the_last_snapshot_of_a_run_or_a_checkpoint(run_file, chute, tmp_path,
+                                                                    source):
+    """particles.initial.file = an HDF5 run (its last snapshot) or checkpoint (its state)."""
+    if source == "run":
+        start_file = run_file
+        with h5py.File(run_file, "r") as f:
+            last = max(f["snapshots"], key=lambda k: f["snapshots"][k].attrs["t"])
+            want = {n: f["snapshots"][last][n][()] for n in ("position", "velocity", "omega", "radius")}
+    else:
+        config = write(tmp_path / "long.yaml", run_config_text(1.0, checkpoint_every=0.05))
+        out = tmp_path / "long.h5"
+        start_file = str(out) + ".checkpoint.h5"
+        proc = start(chute, config, out)
+        wait_for(lambda: checkpoint_step(start_file) is not None, 60, proc, "a checkpoint")
+        kill(proc)
+        with h5py.File(start_file, "r") as f:
+            want = {n: f["state"][n][()] for n in ("position", "velocity", "omega", "radius")}
+    config = write(tmp_path / "config.yaml",
+                   run_config_text(0.001, initial_file=start_file, snapshots=[0.0, 0.001]))
+    rc, _, err = run(chute, config, tmp_path / "run.h5")
+    assert rc == 0, err[-2000:]
+    with h5py.File(tmp_path / "run.h5", "r") as f:
+        assert int(f.attrs["n_particles"]) == len(want["radius"])
+        first = f["snapshots/0"]
+        assert first.attrs["t"] == 0.0
+        for name, value in want.items():
+            assert np.array_equal(first[name][()], value), f"{name} not carried over from {source}"
