@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -103,8 +104,21 @@ void write_spectrum_file(const std::string& path, const SpectrumRecord& r) {
     h5::write_string_attribute(f, "git_commit", build::git_commit);
     h5::write_int_attribute(f, "git_dirty", build::git_dirty ? 1 : 0);
     h5::write_string_attribute(f, "created", utc_now());
-    h5::write_doubles(f, "frequency", s.frequency, {s.frequency.size()});
-    h5::write_doubles(f, "power", s.power, {s.power.size()});
+    // The stored spectrum is for plots: every stride-th padded bin (spacing about half the native
+    // resolution) up to max(sqrt(g/d), 4 f_peak). Collective waves lie far below the particle
+    // frequency sqrt(g/d); a 400 s run would otherwise store millions of padded bins.
+    const std::size_t stride =
+        std::max<std::size_t>(1, s.n_fft / (2 * std::max<std::size_t>(1, s.n_samples)));
+    const double f_max = std::max(std::sqrt(r.g / r.d), 4.0 * s.frequency_hz);
+    std::vector<double> freq, power;
+    for (std::size_t k = 0; k < s.frequency.size() && s.frequency[k] <= f_max; k += stride) {
+      freq.push_back(s.frequency[k]);
+      power.push_back(s.power[k]);
+    }
+    h5::write_int_attribute(f, "stored_stride", static_cast<std::int64_t>(stride));
+    h5::write_double_attribute(f, "stored_max_frequency_hz", freq.empty() ? 0.0 : freq.back());
+    h5::write_doubles(f, "frequency", freq, {freq.size()});
+    h5::write_doubles(f, "power", power, {power.size()});
   } catch (...) {
     std::remove(tmp.c_str());
     throw;

@@ -211,7 +211,16 @@ TEST(SpectrumFile, RoundTripsPeakWindowAndArrays) {
   EXPECT_DOUBLE_EQ(back.window.t_start, rec.window.t_start);
   EXPECT_EQ(back.window.count, rec.window.count);
   EXPECT_EQ(back.run_sha256, "abc");
-  EXPECT_EQ(back.spectrum.power, rec.spectrum.power);
+  // Stored for plots: every 4th padded bin (pad_factor 8 -> spacing ~ half the native
+  // resolution) up to sqrt(g/d) = 70 Hz, here cut by the Nyquist frequency of 10 ms sampling.
+  const std::size_t stride = rec.spectrum.n_fft / (2 * rec.spectrum.n_samples);
+  EXPECT_EQ(stride, 4u);
+  ASSERT_GT(back.spectrum.power.size(), 100u);
+  EXPECT_NEAR(back.spectrum.frequency.back(), 50.0, 4 * rec.spectrum.bin_spacing_hz);
+  for (std::size_t k = 0; k < back.spectrum.power.size(); ++k) {
+    ASSERT_EQ(back.spectrum.power[k], rec.spectrum.power[k * stride]) << "bin " << k;
+    ASSERT_EQ(back.spectrum.frequency[k], rec.spectrum.frequency[k * stride]) << "bin " << k;
+  }
   // The scaled frequency attribute is f sqrt(d/g) of the run.
   const hid_t f = H5Fopen(dir.file("spectrum.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   const hid_t a = H5Aopen(f, "scaled_frequency", H5P_DEFAULT);
