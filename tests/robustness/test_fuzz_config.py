@@ -261,13 +261,18 @@ def test_at_least_1000_mutated_configs_are_refused_cleanly(corpus, config_fuzz):
     d, cases = corpus
     assert len(cases) >= 1000
     listing = write(d / "list.txt", "\n".join(p for p, _ in cases) + "\n")
-    proc = subprocess.run([config_fuzz, "--list", listing], capture_output=True, text=True,
-                          errors="replace", timeout=300)
-    lines = proc.stdout.split("\n")[:-1]  # not splitlines(): messages may echo \x1c, \x85 ...
+    try:
+        proc = subprocess.run([config_fuzz, "--list", listing], capture_output=True, timeout=120)
+    except subprocess.TimeoutExpired as e:
+        done = (e.stdout or b"").count(b"\n")
+        pytest.fail(f"chute-config-fuzz hung (> 120 s) after {done} configs; "
+                    f"stuck on {cases[min(done, len(cases) - 1)][0]}")
+    stdout = proc.stdout.decode("utf-8", errors="replace")
+    lines = stdout.split("\n")[:-1]  # not splitlines(): messages may echo \x1c, \x85 ...
     if proc.returncode != 0 or len(lines) != len(cases):
         culprit = cases[len(lines)][0] if len(lines) < len(cases) else "?"
         pytest.fail(f"chute-config-fuzz died (exit {proc.returncode}) after {len(lines)} of "
-                    f"{len(cases)} configs; first unanswered: {culprit}\n{proc.stderr[-2000:]}")
+                    f"{len(cases)} configs; first unanswered: {culprit}\n{proc.stderr[-2000:]!r}")
     problems = []
     for (path, expect), line in zip(cases, lines):
         got_path, status, message = (line.split("\t") + ["", ""])[:3]

@@ -14,14 +14,15 @@ from robustlib import REPO, checkpoint_step, kill, run, run_config_text, start, 
 sys.path.insert(0, str(REPO / "tests" / "output"))
 import check_run_h5  # noqa: E402
 
-T_END, SAMPLE, DENSITY, LAYER = 0.004, 5.0e-4, 2500.0, 0.004
+T_END, SAMPLE, PROFILE, DENSITY, LAYER = 0.004, 5.0e-4, 0.002, 2500.0, 0.004
 
 
 @pytest.fixture(scope="module")
 def run_file(chute, tmp_path_factory):
     d = tmp_path_factory.mktemp("runfile")
     config = write(d / "config.yaml",
-                   run_config_text(T_END, sample_every=SAMPLE, snapshots=[0.0, 0.002, T_END]))
+                   run_config_text(T_END, sample_every=SAMPLE, profile_every=PROFILE,
+                                   snapshots=[0.0, 0.002, T_END]))
     rc, _, err = run(chute, config, d / "run.h5")
     assert rc == 0, err[-2000:]
     return str(d / "run.h5")
@@ -30,7 +31,7 @@ def run_file(chute, tmp_path_factory):
 def test_layout_and_xdmf(run_file):
     with h5py.File(run_file, "r") as f:
         n = int(f.attrs["n_particles"])
-    errors = check_run_h5.check(run_file, snapshots=3, particles=n, bins=6)
+    errors = check_run_h5.check(run_file, snapshots=3, particles=n, bins=6, windows=2)
     assert not errors, "\n".join(errors)
 
 
@@ -87,6 +88,26 @@ def test_early_flow_falls_freely(run_file):
     assert g == pytest.approx(9.81)
     np.testing.assert_allclose(vy - vy[0], -g * (t - t[0]), atol=0.02 * g * T_END,
                                err_msg="mean vy does not follow free fall")
+
+
+def test_profiles_conserve_volume_and_fall_with_the_flow(run_file):
+    """Exact sphere-slab volumes: the bins' mean solid fraction is phi_actual (only the slivers of
+    spheres pressed into a wall are lost). Each window's vy is that of free fall at the mean time
+    of the samples it averages (samples after the window's start up to its end)."""
+    with h5py.File(run_file, "r") as f:
+        phi, t_win, vy = f["profiles/phi"][()], f["profiles/t"][()], f["profiles/vy"][()]
+        phi_actual, g = float(f.attrs["phi_actual"]), float(f.attrs["g"])
+    np.testing.assert_allclose(t_win, [PROFILE, 2 * PROFILE], rtol=1e-12)
+    np.testing.assert_allclose(phi.mean(axis=1), phi_actual, rtol=2e-3,
+                               err_msg="bin-averaged solid fraction differs from phi_actual")
+    for w, t_end in enumerate(t_win):
+        samples = np.arange(t_end - PROFILE + SAMPLE, t_end + SAMPLE / 2, SAMPLE)
+        # Per bin, ~20 particles keep the random release velocities (scale 0.01 m/s) about the
+        # fall; across the 6 bins that noise averages down to ~1 mm/s.
+        want = -g * samples.mean()
+        np.testing.assert_allclose(vy[w], want, atol=0.01, err_msg=f"window {w}: vy profile")
+        assert abs(vy[w].mean() - want) < 0.003, (
+            f"window {w}: bin-mean vy {vy[w].mean():.5f} m/s, free fall {want:.5f} m/s")
 
 
 @pytest.mark.parametrize("source", ["run", "checkpoint"])
