@@ -79,9 +79,25 @@ void Handle::reset() {
 
 void silence_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
+namespace {
+
+// File access without HDF5's advisory file locks: every file here is written once under a
+// temporary name and renamed, so no two processes ever share one open for writing, and the
+// locks fail on many cluster file systems (Lustre, some NFS) where SLURM jobs write.
+Handle access_plist() {
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+#if H5_VERSION_GE(1, 10, 7)
+  if (fapl.valid()) H5Pset_file_locking(fapl, false, true);
+#endif
+  return fapl;
+}
+
+}  // namespace
+
 Handle create_file(const std::string& path) {
   silence_errors();
-  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  Handle fapl = access_plist();
+  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose);
   if (!f.valid())
     throw InputError("cannot create output file " + path +
                      ": check that its directory exists and is writable");
@@ -159,7 +175,8 @@ Handle open_file(const std::string& path) {
   silence_errors();
   if (H5Fis_hdf5(path.c_str()) <= 0)
     read_fail(path, "does not exist, cannot be read, or is not an HDF5 file");
-  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  Handle fapl = access_plist();
+  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl), H5Fclose);
   if (!f.valid()) read_fail(path, "cannot be opened as HDF5 (truncated or damaged?)");
   return f;
 }
