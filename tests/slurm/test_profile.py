@@ -121,8 +121,8 @@ def test_toy_workflow_through_profile(slurm, tmp_path):
     for name in expected:
         last = [r for r in sim if r["name"] == name][-1]
         assert last["state"] == "COMPLETED", f"{name}: last sacct record {last}"
-    # Every job the workflow ran (bar `all`) was a SLURM job.
-    assert {r["name"].split(".")[1] for r in rows} == {"run_config", "simulate", "aggregate"}
+    # The local rules (run_config, aggregate) stayed off the cluster.
+    assert {r["name"].split(".")[1] for r in rows} == {"simulate"}, rows
 
     # Resources: CPUs = the rule's threads; wall time and memory from estimate.py.
     for r in sim:
