@@ -106,6 +106,8 @@ std::vector<double> ProfileAccumulator::z_edges() const {
 }
 
 void ProfileAccumulator::add(const Particles& p) {
+  if (bins <= 0 || phi_sum.size() != static_cast<std::size_t>(bins))
+    throw std::logic_error("ProfileAccumulator::add on an accumulator without bins");
   const auto nb = static_cast<std::size_t>(bins);
   const double dz = box.lz / bins;
   const double bin_volume = box.lx * box.ly * dz;

@@ -176,6 +176,14 @@ TEST(Profiles, VelocityAndTemperatureAreWindowAveragesAboutEachSamplesBinMean) {
   EXPECT_EQ(empty.vy[0], 0.0);
 }
 
+TEST(Profiles, AccumulatorWithoutBinsRefusesSamples) {
+  Particles p;
+  add(p, 0.01, 0.01, 0.01, 0, 0, 0);
+  ProfileAccumulator none;
+  EXPECT_THROW(none.add(p), std::logic_error);
+  EXPECT_THROW(ProfileAccumulator(Box{}, 0), std::invalid_argument);
+}
+
 TEST(Profiles, ZEdgesSpanTheGap) {
   ProfileAccumulator acc(Box{0.05, 0.05, 0.05}, OutputSpec{});
   const auto e = acc.z_edges();
