@@ -1,7 +1,6 @@
 """The study's tables: tables/regimes.csv (one row per run) and tables/frequencies.csv (one row
 per wall configuration x phi, statistics over seeds of the runs that oscillate)."""
 
-from __future__ import annotations
 
 import csv
 import io

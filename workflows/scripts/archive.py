@@ -4,7 +4,6 @@ run simulation and per run analysis with inputs, outputs and times) holding the 
 figures, tables, configs and provenance records, with a SHA256SUMS file (`sha256sum -c`
 format); reports/<study>.tar.gz holds that directory."""
 
-from __future__ import annotations
 
 import json
 import os

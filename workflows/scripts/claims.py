@@ -4,7 +4,6 @@ paper's statement, what this study measured, and a verdict.
 Verdicts: "supported", "partly supported", "contradicted", "not testable" (the grid lacks the
 wall configurations or regimes the claim is about)."""
 
-from __future__ import annotations
 
 OSC = ("oscillatory", "decaying")
 # Paper §3: decreasing phi goes from jammed through steady and oscillatory to accelerated.

@@ -2,7 +2,6 @@
 provenance records. Imported by the Snakefile's rules and by the scripts; no defaults live here
 (they are in workflows/schemas/study.schema.yaml)."""
 
-from __future__ import annotations
 
 import copy
 import datetime as _dt

@@ -3,7 +3,6 @@ its own metadata: PNG tEXt chunks and PDF info entries `Provenance` (JSON: git c
 configs and inputs with their sha256, the engine that made the runs) and `Command` (the one
 command that rebuilds it)."""
 
-from __future__ import annotations
 
 import json
 import os
@@ -221,7 +220,7 @@ def fig2_regime_map(frequencies_csv: str, walls_order, phis, png, pdf, prov):
     """Regime map: wall configuration x phi, one colour per regime (paper fig. 2b)."""
     rows = aggregate.read_csv(frequencies_csv)
     cell = {(r["walls"], r["phi"]): r for r in rows}
-    fig, ax = plt.subplots(figsize=(1.2 + 0.55 * len(phis), 0.9 + 0.6 * len(walls_order)))
+    fig, ax = plt.subplots(figsize=(max(6.0, 1.6 + 0.6 * len(phis)), 2.2 + 0.6 * len(walls_order)))
     for j, walls in enumerate(walls_order):
         for i, phi in enumerate(phis):
             r = cell.get((walls, phi))
@@ -233,14 +232,13 @@ def fig2_regime_map(frequencies_csv: str, walls_order, phis, png, pdf, prov):
                 ax.text(i, j, f"{n_major}/{r['n_runs']}", ha="center", va="center", fontsize=7, color="white")
     ax.set_xlim(-0.6, len(phis) - 0.4)
     ax.set_ylim(-0.6, len(walls_order) - 0.4)
-    ax.set_xticks(range(len(phis)), phis, rotation=60 if len(phis) > 8 else 0)
+    ax.set_xticks(range(len(phis)), phis, rotation=60 if len(phis) > 10 else 0)
     ax.set_yticks(range(len(walls_order)), walls_order)
     ax.set_xlabel(r"solid fraction $\bar\phi$")
-    ax.set_title("flow regimes (majority over seeds; n/m where seeds disagree)", fontsize=9)
+    ax.set_title("flow regime, majority over seeds (n/m: seeds disagree)", fontsize=9)
     handles = [Patch(color=REGIME_COLOURS[k], label=REGIME_LABELS[k]) for k in REGIME_COLOURS]
-    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.35 if len(phis) <= 8 else -0.45),
-              ncol=3, fontsize=7, frameon=False)
-    fig.tight_layout()
+    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False)
+    fig.tight_layout(rect=(0, 0.14, 1, 1))
     save_figure(fig, png, pdf, prov)
 
 
@@ -283,7 +281,7 @@ def fig4_snapshots(h5, times, walls, png, pdf, prov):
     chosen = [min(snaps, key=lambda s: abs(s["t"] - t)) for t in times]
     fig, axes = plt.subplots(1, len(chosen), figsize=(1.9 * len(chosen) + 0.8, 3.6), sharey=True, squeeze=False)
     vmax = max(float(np.abs(s["velocity"][:, 2]).max()) for s in chosen) or 1.0
-    slab = min(lx, 4 * d)
+    slab = min(lx / 2, 4 * d)  # a few layers: deeper slabs hide the structure behind overlaps
     for ax, t_want, s in zip(axes[0], times, chosen):
         x, y, z = s["position"].T
         keep = np.abs(np.mod(x, lx) - lx / 2) <= slab / 2
@@ -296,7 +294,7 @@ def fig4_snapshots(h5, times, walls, png, pdf, prov):
         ax.set_xlim(0, lz * 1e3)
         ax.set_ylim(0, ly * 1e3)
         ax.set_aspect("equal")
-        ax.set_title(f"t = {s['t']:.3g} s" + ("" if abs(s["t"] - t_want) < 1e-9 * max(1, t_want) else f"\n(wanted {t_want:.3g})"), fontsize=8)
+        ax.set_title(f"t = {s['t']:.3g} s" + ("" if abs(s["t"] - t_want) <= 1e-3 * max(t_want, 1e-3) else f"\n(wanted {t_want:.3g})"), fontsize=8)
         ax.set_xlabel("z (mm)")
     axes[0, 0].set_ylabel("y (mm)")
     fig.colorbar(coll, ax=axes[0].tolist(), label=r"$v_z$ (m/s)", shrink=0.8)

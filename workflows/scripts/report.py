@@ -1,7 +1,6 @@
 """reports/<study>/index.html: a self-contained report (figures embedded as base64, no external
 resource) built with jinja2, because Snakemake 7.21's --report needs the internet."""
 
-from __future__ import annotations
 
 import base64
 import json

@@ -1,6 +1,5 @@
 """provenance.json of one run: what made run.h5 (design §5, Provenance)."""
 
-from __future__ import annotations
 
 import os
 

@@ -1,0 +1,219 @@
+"""The workflow for real: Debian's Snakemake 7.21 runs the smoke study in a copy of this
+repository (built from scratch there), then the incremental-rerun cases of issue 4 are checked
+against the jobs Snakemake reports. The tests of this module build on each other and run in
+file order; the copy lives in a temporary directory, so the working tree is never touched."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import time
+
+import pytest
+import yaml
+from conftest import REPO
+
+import cwflow
+import figures
+
+SNAKEMAKE = "/usr/bin/snakemake"
+SMOKE = "params/smoke.yaml"
+N_RUNS = 3 * 3 * 2  # smoke grid: walls x phi x seeds
+
+pytestmark = pytest.mark.e2e
+
+
+def copy_repo(dst):
+    """A clone of HEAD with the working tree's tracked and untracked (not ignored) files laid
+    over it, so that what is tested is what is in the tree now."""
+    subprocess.run(["git", "clone", "-q", "--no-hardlinks", str(REPO), str(dst)], check=True)
+    files = subprocess.run(["git", "-C", str(REPO), "ls-files", "-z", "-co", "--exclude-standard"],
+                           capture_output=True, check=True).stdout.decode().split("\0")
+    for f in filter(None, files):
+        src = REPO / f
+        if src.is_file():
+            (dst / f).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dst / f)
+
+
+def snakemake(repo, *args, timeout=900):
+    t0 = time.monotonic()
+    res = subprocess.run([SNAKEMAKE, "--cores", "2", *args], cwd=repo, capture_output=True, text=True, timeout=timeout)
+    res.wall = time.monotonic() - t0
+    res.text = res.stdout + res.stderr
+    return res
+
+
+def job_counts(text: str) -> dict:
+    """The 'Job stats' table Snakemake prints before running (or planning) jobs."""
+    m = re.search(r"Job stats:\n(.*?)\n\s*\n", text, re.S)
+    if not m:
+        return {}
+    out = {}
+    for line in m.group(1).splitlines():
+        parts = line.split()
+        if len(parts) >= 2 and parts[1].isdigit() and parts[0] not in ("job", "total"):
+            out[parts[0]] = int(parts[1])
+    return out
+
+
+def planned_outputs(text: str, rule: str) -> list[str]:
+    """Outputs of every job of `rule` in Snakemake's job listing."""
+    return re.findall(rf"^(?:local)?rule {rule}:\n(?:    .*\n)*?    output: (\S+?)(?:,|\n)", text, re.M)
+
+
+def edit_yaml(path, fn):
+    cfg = yaml.safe_load(open(path))
+    fn(cfg)
+    with open(path, "w") as f:
+        yaml.safe_dump(cfg, f, sort_keys=False)
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    repo = tmp_path_factory.mktemp("wf") / "chutewave"
+    copy_repo(repo)
+    res = snakemake(repo, "--configfile", SMOKE)
+    print(f"\nsmoke study, first run (build included): {res.wall:.1f} s wall on 2 cores")
+    assert res.returncode == 0, f"smoke study failed:\n{res.text[-6000:]}"
+    return {"repo": repo, "first": res}
+
+
+def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
+    repo, res = smoke["repo"], smoke["first"]
+    jobs = job_counts(res.text)
+    for rule in ("simulate", "spectrum", "classify", "provenance", "run_config"):
+        assert jobs.get(rule) == N_RUNS, f"{rule}: {jobs.get(rule)} jobs, expected {N_RUNS}"
+    for rule in ("build_chute", "build_chute_analyze", "aggregate", "report", "archive", "fig2_regime_map",
+                 "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature"):
+        assert jobs.get(rule) == 1, f"{rule}: {jobs.get(rule)} jobs, expected 1"
+    r = repo / "results/smoke"
+    rows = list(__import__("csv").DictReader(open(r / "tables/regimes.csv")))
+    assert len(rows) == N_RUNS
+    regimes = {"accelerated", "jammed", "oscillatory", "decaying", "steady"}
+    for row in rows:
+        assert row["regime"] in regimes, row
+        # N as design §2 defines it: the packing reaches phi within a particle's volume of the target
+        n, phi, lx = int(row["n_particles"]), float(row["phi"]), 0.012
+        v_mean = (3.14159265 / 6) * 0.002 ** 3 * (1 + 0.1 ** 2)  # <d^3> of the uniform diameter law
+        assert abs(float(row["phi_actual"]) - phi) < 2 * v_mean / lx ** 3, row
+        assert abs(n - phi * lx ** 3 / v_mean) < 0.1 * n, row
+        assert float(row["wall_time_s"]) > 0
+    freq = list(__import__("csv").DictReader(open(r / "tables/frequencies.csv")))
+    assert len(freq) == 9
+    # each figure carries its provenance; the recorded sha256 of its inputs match the files
+    commit = cwflow.git_info(repo)["commit"]
+    for name in ("fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature"):
+        for meta in (figures.read_png_text(r / f"figures/{name}.png"), figures.read_pdf_info(r / f"figures/{name}.pdf")):
+            prov = json.loads(meta["Provenance"])
+            assert prov["figure"] == name and prov["git"]["commit"] == commit
+            assert meta["Command"] == f"snakemake --cores 1 --configfile {SMOKE} --force results/smoke/figures/{name}.png"
+            assert prov["inputs"] and {c["path"] for c in prov["configs"]} >= {SMOKE, "results/smoke/study.yaml", "results/smoke/analysis.yaml"}
+            for rec in prov["inputs"] + prov["configs"]:
+                assert rec["sha256"] == cwflow.sha256_file(repo / rec["path"]), f"{name}: stale sha256 of {rec['path']}"
+    # every run's provenance holds the hash of its run.h5
+    for w, p, s in cwflow.grid_runs(yaml.safe_load(open(repo / "results/smoke/study.yaml"))):
+        d = repo / cwflow.run_dir("smoke", w, p, s)
+        prov = json.load(open(d / "provenance.json"))
+        assert prov["outputs"][0]["sha256"] == cwflow.sha256_file(d / "run.h5")
+        assert prov["config"]["file"]["sha256"] == cwflow.sha256_file(d / "config.yaml")
+        assert prov["engine"]["compiler"] and prov["engine"]["git_commit"] and prov["wall_time_s"] > 0
+    html = (repo / "reports/smoke/index.html").read_text()
+    assert html.count('src="data:image/png;base64,') == 6, "report must embed the regime map and all five figures"
+    assert html.count('<td class="r-') >= N_RUNS
+    res = subprocess.run(["sha256sum", "-c", "--quiet", "SHA256SUMS"], cwd=repo / "reports/smoke", capture_output=True, text=True)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert (repo / "reports/smoke.tar.gz").stat().st_size > 10000
+
+
+def test_rerun_does_nothing(smoke):
+    res = snakemake(smoke["repo"], "--configfile", SMOKE)
+    assert res.returncode == 0, res.text[-3000:]
+    assert "Nothing to be done" in res.text, f"a second run did work:\n{res.text[-3000:]}"
+
+
+def test_threshold_change_reruns_analysis_and_no_simulation(smoke):
+    repo = smoke["repo"]
+    edit_yaml(repo / SMOKE, lambda c: c["analysis"].update(min_prominence=25.0))
+    res = snakemake(repo, "--configfile", SMOKE)
+    assert res.returncode == 0, res.text[-3000:]
+    jobs = job_counts(res.text)
+    assert jobs.get("classify") == N_RUNS and jobs.get("aggregate") == 1 and jobs.get("report") == 1, jobs
+    for fig in ("fig2_regime_map", "fig3_zcom", "fig5_scaled_frequency", "fig6_wall_temperature"):
+        assert jobs.get(fig) == 1, f"{fig} not rerun: {jobs}"
+    for rule in ("simulate", "run_config", "build_chute", "build_chute_analyze", "provenance"):
+        assert rule not in jobs, f"{rule} rerun after a threshold change: {jobs}"
+    metrics = json.load(open(repo / cwflow.run_dir("smoke", "FR-FR", 0.25, 1) / "metrics.json"))
+    assert metrics["thresholds"]["min_prominence"] == 25.0
+
+
+def test_touching_analysis_source_rebuilds_only_chute_analyze(smoke):
+    repo = smoke["repo"]
+    chute_mtime = os.path.getmtime(repo / "build/bin/chute")
+    src = sorted((repo / "engine/analysis").glob("*.cpp"))[0]
+    os.utime(src)
+    res = snakemake(repo, "--configfile", SMOKE)
+    assert res.returncode == 0, res.text[-3000:]
+    jobs = job_counts(res.text)
+    assert jobs.get("build_chute_analyze") == 1 and jobs.get("spectrum") == N_RUNS and jobs.get("classify") == N_RUNS, jobs
+    assert "build_chute" not in jobs and "simulate" not in jobs, f"touching {src.name} reran {jobs}"
+    assert os.path.getmtime(repo / "build/bin/chute") == chute_mtime, "chute was relinked"
+
+
+def test_adding_a_phi_runs_only_the_new_simulations(smoke):
+    repo = smoke["repo"]
+    edit_yaml(repo / SMOKE, lambda c: c["grid"]["phi"].append(0.30))
+    plan = snakemake(repo, "--configfile", SMOKE, "-n")
+    assert plan.returncode == 0, plan.text[-3000:]
+    new = sorted(planned_outputs(plan.text, "simulate"))
+    assert new == sorted(f"results/smoke/runs/{w}/phi0.30/seed{s}/run.h5" for w in ("FR-FR", "BS-BS", "FR-BS") for s in (1, 2)), new
+    res = snakemake(repo, "--configfile", SMOKE)
+    assert res.returncode == 0, res.text[-3000:]
+    jobs = job_counts(res.text)
+    assert jobs.get("simulate") == 6 and jobs.get("classify") == 6 and "build_chute" not in jobs, jobs
+    rows = list(__import__("csv").DictReader(open(repo / "results/smoke/tables/regimes.csv")))
+    assert len(rows) == N_RUNS + 6
+
+
+def test_failing_simulation_leaves_no_run_file_and_is_named(smoke):
+    repo = smoke["repo"]
+    cfg = yaml.safe_load(open(repo / SMOKE))
+    cfg["study"] = "smoke-fail"
+    cfg["grid"] = {"walls": ["FR-FR"], "phi": [0.25], "seeds": [7]}
+    # particles released at 60 m/s overlap by more than the engine's bound within a few steps:
+    # chute stops with exit code 4 (numerical failure) in the middle of the run
+    cfg["run"].setdefault("particles", {})["release_speed"] = 60.0
+    with open(repo / "params/smoke-fail.yaml", "w") as f:
+        yaml.safe_dump(cfg, f)
+    res = snakemake(repo, "--configfile", "params/smoke-fail.yaml")
+    assert res.returncode != 0, "the workflow succeeded although its only simulation must fail"
+    assert "Error in rule simulate" in res.text
+    assert "simulate FAILED for run walls=FR-FR phi=0.25 seed=7: chute exit code 4" in res.text, res.text[-4000:]
+    run = repo / "results/smoke-fail/runs/FR-FR/phi0.25/seed7"
+    assert not (run / "run.h5").exists(), "a failed simulation left run.h5 behind"
+    leftovers = [p.name for p in run.iterdir() if ".h5" in p.name and not p.name.endswith(".checkpoint.h5")]
+    assert not leftovers, f"partial HDF5 files left behind: {leftovers}"
+    assert "numerical failure" in (run / "simulate.log").read_text()
+
+
+def test_paper_study_plans_exactly_the_paper_grid():
+    """`snakemake -n --configfile params/paper.yaml` in the repository itself (a dry run writes
+    nothing but Snakemake's own .snakemake/ bookkeeping)."""
+    cfg = yaml.safe_load(open(REPO / "params/paper.yaml"))
+    g = cfg["grid"]
+    assert g["walls"] == ["FR-FR", "BS-BS", "FR-BS"]
+    assert min(g["phi"]) == 0.20 and max(g["phi"]) == 0.62 and len(g["seeds"]) >= 2
+    assert cfg["run"]["box"] == {"lx": 0.05, "ly": 0.05, "lz": 0.05} and cfg["run"]["time"]["t_end"] == 400.0
+    res = subprocess.run([SNAKEMAKE, "-n", "--configfile", "params/paper.yaml"], cwd=REPO, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    text = res.stdout + res.stderr
+    planned = set(planned_outputs(text, "simulate"))
+    # on a machine where runs exist already, only missing ones are planned: count those too
+    done = {f"results/paper/runs/{w}/phi{p:.2f}/seed{s}/run.h5" for w in g["walls"] for p in g["phi"] for s in g["seeds"]
+            if (REPO / f"results/paper/runs/{w}/phi{p:.2f}/seed{s}/run.h5").exists()}
+    expect = {f"results/paper/runs/{w}/phi{p:.2f}/seed{s}/run.h5" for w in g["walls"] for p in g["phi"] for s in g["seeds"]}
+    assert planned | done == expect and not planned & done, f"planned {len(planned)} simulations, grid has {len(expect)}"
+    assert job_counts(text).get("simulate", 0) == len(expect) - len(done)
