@@ -209,6 +209,12 @@ def test_claim_bumpy_wall_hotter_uses_the_near_wall_temperatures(tmp_path):
     write_metrics(mf[0], "FR-BS", 0.35, 1, "steady", t_lo=30.0, t_hi=2.0)
     aggregate.aggregate(runs, mf, pf, d / "r.csv", d / "f.csv")
     assert claims.bumpy_hotter(aggregate.read_csv(d / "r.csv"))["verdict"] == "contradicted"
+    # a run still in free fall says nothing about the settled flow the paper describes
+    d = tmp_path / "falling"
+    runs, mf, pf = _study_files(d, [("FR-BS", 0.35, 1, "accelerated", None)])
+    aggregate.aggregate(runs, mf, pf, d / "r.csv", d / "f.csv")
+    falling = claims.bumpy_hotter(aggregate.read_csv(d / "r.csv"))
+    assert falling["verdict"] == "not testable" and "still accelerating" in falling["finding"]
 
 
 # ---- figures --------------------------------------------------------------------------------

@@ -133,16 +133,22 @@ def bumpy_hotter(runs, phi_target=0.35):
     if not rs:
         return _claim("bs-hotter", paper, "FR-BS is not in this study's grid.", "not testable")
     phi = min({r["phi"] for r in rs}, key=lambda p: abs(float(p) - phi_target))
-    pairs = [(int(r["seed"]), _f(r["temperature_lo_final"]), _f(r["temperature_hi_final"])) for r in rs if r["phi"] == phi]
-    pairs = [(s, lo, hi) for s, lo, hi in pairs if lo is not None and hi is not None]
+    at = [r for r in rs if r["phi"] == phi]
+    pairs = [(int(r["seed"]), _f(r["temperature_lo_final"]), _f(r["temperature_hi_final"]), r["regime"]) for r in at]
+    pairs = [(s, lo, hi, reg) for s, lo, hi, reg in pairs if lo is not None and hi is not None]
     if not pairs:
         return _claim("bs-hotter", paper, f"FR-BS at phi {phi}: no near-wall temperatures recorded.", "not testable")
     # FR-BS: lo is the flat-rough wall, hi the bumpy-smooth one.
-    hotter = [s for s, lo, hi in pairs if hi > lo]
     found = f"FR-BS at phi {phi}, final near-wall temperature (m²/s²): " + "; ".join(
-        f"seed {s}: flat-rough {lo:.3g}, bumpy-smooth {hi:.3g}" for s, lo, hi in pairs) + "."
-    verdict = "supported" if len(hotter) == len(pairs) else ("contradicted" if not hotter else "partly supported")
-    return _claim("bs-hotter", paper, found, verdict, phi=phi, pairs=pairs)
+        f"seed {s}: flat-rough {lo:.3g}, bumpy-smooth {hi:.3g} ({reg})" for s, lo, hi, reg in pairs) + "."
+    # The paper's statement is about the flow once it has settled; a run still in free fall says nothing about it.
+    settled = [(s, lo, hi) for s, lo, hi, reg in pairs if reg != "accelerated"]
+    if not settled:
+        return _claim("bs-hotter", paper, found + " Every run is still accelerating at the end.", "not testable",
+                      phi=phi, pairs=[p[:3] for p in pairs])
+    hotter = [s for s, lo, hi in settled if hi > lo]
+    verdict = "supported" if len(hotter) == len(settled) else ("contradicted" if not hotter else "partly supported")
+    return _claim("bs-hotter", paper, found, verdict, phi=phi, pairs=settled)
 
 
 def evaluate(runs: list[dict], freq: list[dict]) -> list[dict]:
