@@ -7,7 +7,9 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -90,13 +92,32 @@ int cmd_validate(const std::vector<std::string>& args) {
   const cw::Config cfg = cw::load_config(args[0]);
   const cw::Derived der = cw::derive(cfg);
   const cw::Packing pk = cw::initial_state(cfg);
+  double dmax = 0.0;
+  for (double r : pk.particles.radius) dmax = std::max(dmax, 2.0 * r);
+  cw::Simulation::check_geometry(cfg, dmax);
   std::cout << cw::describe(cfg, der, pk.particles.size(), pk.phi_actual);
   return cw::exit_code::ok;
+}
+
+// OpenMP threads that spin at barriers starve the working threads whenever the machine has
+// fewer free cores than threads (a shared login node, CI, several runs per node): measured 27
+// against 387 steps/s for 2 threads on a loaded 2-core machine (10k particles). So chute waits
+// passively unless the user chose a policy. libgomp reads the variable when it is loaded, before
+// main(), so chute re-executes itself once with it set (same pid: signals still reach the run).
+void default_passive_openmp_waiting(int argc, char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
+  bool threaded = false;
+  for (int k = 1; k + 1 < argc; ++k)
+    threaded = threaded || (std::string(argv[k]) == "--threads" && std::string(argv[k + 1]) != "1");
+  if (!threaded) return;
+  setenv("OMP_WAIT_POLICY", "passive", 1);
+  execv("/proc/self/exe", argv);  // returns only on failure: then run with the default policy
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  default_passive_openmp_waiting(argc, argv);
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (args.empty()) throw cw::InputError(std::string("no command\n") + usage);

@@ -100,6 +100,9 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
     wall_before = cp.info.wall_time_s;
     resumed = true;
   } else {
+    if (opt.resume && opt.progress)
+      *opt.progress << "chute: --resume: no checkpoint " << cp_path
+                    << " yet, starting from the initial state\n";
     Packing pk = initial_state(cfg);
     sim = std::make_unique<Simulation>(cfg, std::move(pk.particles), true);
     RunInfo& info = cp.info;

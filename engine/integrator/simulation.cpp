@@ -68,6 +68,13 @@ Simulation::Simulation(const Config& c, Particles particles, bool initial_forces
   if (initial_forces) compute_forces();
 }
 
+void Simulation::check_geometry(const Config& c, double dmax) {
+  const NeighborList probe(
+      c.box, std::max(dmax, c.particles.diameter * (1.0 + c.particles.polydispersity)),
+      skin_fraction * c.particles.diameter);
+  const WallSet walls(c, 0);
+}
+
 void Simulation::step() {
   const std::size_t n = p.size();
   const double dt = cfg.time.dt, h = 0.5 * dt;
@@ -152,11 +159,13 @@ void Simulation::compute_forces() {
         const double rs = ri + p.radius[j];
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= rs * rs) {
-          nl.f_x[q] = nl.f_y[q] = nl.f_z[q] = 0.0;
-          nl.c_x[q] = nl.c_y[q] = nl.c_z[q] = 0.0;
-          nl.xi_x[q] = nl.xi_y[q] = nl.xi_z[q] = 0.0;  // contact lost: spring forgotten
+          if (nl.touch[q]) {  // contact lost: spring forgotten
+            nl.touch[q] = 0;
+            nl.xi_x[q] = nl.xi_y[q] = nl.xi_z[q] = 0.0;
+          }
           continue;
         }
+        nl.touch[q] = 1;
         const double dist = std::sqrt(d2);
         const double delta = rs - dist;
         const double inv = 1.0 / dist;
@@ -183,7 +192,10 @@ void Simulation::compute_forces() {
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
+      // Only touching pairs: the sum then runs over the contacts in index order, whatever the
+      // list holds besides them.
       for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
+        if (!nl.touch[q]) continue;
         f[0] += nl.f_x[q];
         f[1] += nl.f_y[q];
         f[2] += nl.f_z[q];
@@ -193,6 +205,7 @@ void Simulation::compute_forces() {
       }
       for (std::size_t k = nl.rev_start[i]; k < nl.rev_start[i + 1]; ++k) {
         const std::size_t q = nl.rev_pair[k];
+        if (!nl.touch[q]) continue;
         f[0] -= nl.f_x[q];
         f[1] -= nl.f_y[q];
         f[2] -= nl.f_z[q];

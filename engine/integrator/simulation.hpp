@@ -42,6 +42,9 @@ class Simulation {
   // initial state are computed unless initial_forces is false (resume: they are in the
   // checkpoint, and recomputing would advance the springs a second time).
   Simulation(const Config& cfg, Particles particles, bool initial_forces = true);
+  // The geometry checks of the constructor without particles (for `chute validate`): the
+  // periodic box must hold the neighbour cutoff twice, a bumpy wall its lattice. InputError.
+  static void check_geometry(const Config& cfg, double max_diameter);
 
   void step();  // one velocity Verlet step; throws NumericalError with a diagnostic
   void advance(std::uint64_t n) {

@@ -149,6 +149,9 @@ void NeighborList::build(const Particles& p) {
   xi_x.swap(nxx);
   xi_y.swap(nxy);
   xi_z.swap(nxz);
+  touch.resize(np);
+  for (std::size_t q = 0; q < np; ++q)
+    touch[q] = (xi_x[q] != 0.0 || xi_y[q] != 0.0 || xi_z[q] != 0.0) ? 1 : 0;
   f_x.assign(np, 0.0);
   f_y.assign(np, 0.0);
   f_z.assign(np, 0.0);
@@ -244,6 +247,8 @@ void NeighborList::import_history(const std::vector<ContactHistoryEntry>& in) {
     xi_y[q] = e.xi[1];
     xi_z[q] = e.xi[2];
   }
+  for (std::size_t q = 0; q < partner.size(); ++q)
+    touch[q] = (xi_x[q] != 0.0 || xi_y[q] != 0.0 || xi_z[q] != 0.0) ? 1 : 0;
 }
 
 }  // namespace chutewave

@@ -58,6 +58,10 @@ class NeighborList {
   std::vector<std::size_t> row_start;    // N + 1
   std::vector<std::int32_t> partner;     // j > i
   std::vector<double> xi_x, xi_y, xi_z;  // spring per pair
+  // 1 while the pair overlaps (set by each force evaluation; after a build or an import: 1 where
+  // the spring is non-zero). Pairs at 0 have a zero spring and contribute no force, so the
+  // force loop skips their f/c/xi entries: most listed pairs are not touching.
+  std::vector<std::uint8_t> touch;
   std::vector<double> f_x, f_y, f_z;     // force on i of the last evaluation
   std::vector<double> c_x, c_y, c_z;     // n x F_t of the last evaluation
   // Reverse index: pairs in which particle j is the second member, sorted by first member.
