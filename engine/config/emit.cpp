@@ -96,7 +96,7 @@ std::string describe(const Config& c, const Derived& dv, std::size_t n, double p
       "box:                %g x %g x %g m, walls lo = %s, hi = %s\n"
       "particles:          N = %zu, phi reached = %.6f (%s)\n"
       "particle mass:      %.6g kg (nominal d = %g m, density %g kg/m^3)\n"
-      "contact time t_c:   %.4g us at 1 m/s, %.4g us at 10 m/s\n"
+      "contact time t_c:   %.1f us at 1 m/s, %.1f us at 10 m/s\n"
       "restitution:        %.4f (normal, head-on, any impact speed)\n"
       "steps per contact:  %.1f at 1 m/s, %.1f at 10 m/s (dt = %g s, limit t_c(1 m/s)/10 = %g s)\n"
       "schedule:           %llu steps to t_end = %g s; /series every %llu steps, /profiles every "

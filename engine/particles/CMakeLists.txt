@@ -1,0 +1,4 @@
+# Particle state, random packings and particles read from files (design §2).
+add_library(chutewave_particles STATIC packing.cpp initial.cpp)
+# read_last_snapshot() comes from the output library (an .h5 run or checkpoint as initial state).
+target_link_libraries(chutewave_particles PUBLIC chutewave_common chutewave_config chutewave_output)
