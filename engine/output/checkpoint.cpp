@@ -1,8 +1,5 @@
 // Checkpoint files: the full state of a run, so that a resumed run continues bit-for-bit.
-#include <chrono>
-#include <cstdlib>
 #include <stdexcept>
-#include <thread>
 
 #include "common/errors.hpp"
 #include "output/files.hpp"
@@ -48,14 +45,6 @@ void read_column(hid_t g, const char* name, const std::string& file, std::size_t
   if (rows != n)
     throw InputError("file " + file + ": /state/" + name + " has " + std::to_string(rows) +
                      " rows, /state/radius has " + std::to_string(n));
-}
-
-// Sleep requested by the robustness tests (see output.hpp), so that a kill lands mid-write.
-void test_pause() {
-  const char* s = std::getenv("CHUTEWAVE_TEST_CHECKPOINT_PAUSE");
-  if (!s) return;
-  const double seconds = std::strtod(s, nullptr);
-  if (seconds > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
 }
 
 }  // namespace
@@ -119,7 +108,6 @@ void write_checkpoint(const std::string& path, const Checkpoint& cp) {
       h5::dataset_doubles(g, "fluctuation_sum", acc.fluctuation_sum.data(), nb);
     }
     detail::fault_point("checkpoint:record");
-    test_pause();
     detail::write_record(f, cp.record);
     if (f.close() < 0) throw std::runtime_error("HDF5: closing " + tmp + " failed");
     detail::fault_point("checkpoint:before-rename");

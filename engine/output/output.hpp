@@ -111,10 +111,10 @@ Particles read_last_snapshot(const std::string& h5_path, double density);
 
 // Fault injection for the atomicity tests. The writers call the hook at named stages
 // ("run:datasets", "checkpoint:state", "checkpoint:record", "checkpoint:before-rename");
-// a hook that throws simulates a writer that dies there. In addition, the environment variable
-// CHUTEWAVE_TEST_CHECKPOINT_PAUSE=<seconds> makes write_checkpoint sleep at
-// "checkpoint:record" (temp file half-written), so the robustness tests can SIGKILL a real run
-// in the middle of a checkpoint write.
+// a hook that throws simulates a writer that dies there. In addition, the environment variables
+// CHUTEWAVE_TEST_CHECKPOINT_PAUSE=<seconds> and CHUTEWAVE_TEST_RUN_FILE_PAUSE=<seconds> make
+// the writers sleep at "checkpoint:record" and "run:datasets" (temporary file half-written), so
+// the robustness tests can SIGKILL a real run in the middle of writing either file.
 namespace output_testing {
 extern std::function<void(std::string_view stage)> fault_hook;
 }

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "chutewave_version.hpp"
 #include "common/errors.hpp"
@@ -41,6 +43,14 @@ namespace fs = std::filesystem;
 
 void fault_point(std::string_view stage) {
   if (output_testing::fault_hook) output_testing::fault_hook(stage);
+  // Pauses requested by the robustness tests, so that a SIGKILL lands in a half-written file.
+  const char* var = stage == "checkpoint:record" ? "CHUTEWAVE_TEST_CHECKPOINT_PAUSE"
+                    : stage == "run:datasets"    ? "CHUTEWAVE_TEST_RUN_FILE_PAUSE"
+                                                 : nullptr;
+  if (const char* s = var ? std::getenv(var) : nullptr) {
+    const double seconds = std::strtod(s, nullptr);
+    if (seconds > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  }
 }
 
 namespace {

@@ -153,3 +153,29 @@ def test_one_ulp_change_in_a_checkpoint_is_detected(study, chute, tmp_path):
     a, b = datasets(study["refs"][1][0]), datasets(out)
     assert sorted(a) == sorted(b)
     assert any(a[k] != b[k] for k in a), "a 1-ulp perturbation went unnoticed by the comparison"
+
+
+def test_sigkill_while_writing_run_file_leaves_no_run_file_and_resume_finishes(study, chute,
+                                                                              tmp_path):
+    """The final run.h5 is written under run.h5.tmp and renamed: killed half-way (the writer is
+    held after the root attributes), there is no run.h5, the last checkpoint is still there,
+    and --resume produces the run file bit-identically."""
+    config = write(tmp_path / "config.yaml", study["text"])
+    out = tmp_path / "run.h5"
+    ckpt = str(out) + ".checkpoint.h5"
+    proc = start(chute, config, out, env={"CHUTEWAVE_TEST_RUN_FILE_PAUSE": "30"})
+    wait_for(lambda: os.path.exists(str(out) + ".tmp"), 120, proc, "run.h5.tmp to appear")
+    rc, _, _ = kill(proc)
+    assert rc == -signal.SIGKILL
+    assert not os.path.exists(out), "run.h5 exists although its writer was killed half-way"
+    assert checkpoint_step(ckpt) is not None, "the last checkpoint is gone"
+    rc, _, err = run(chute, config, out, resume=True)
+    assert rc == 0, err[-2000:]
+    assert not os.path.exists(str(out) + ".tmp")
+    assert_identical_runs(study["refs"][1][0], out)
+
+
+def test_results_do_not_depend_on_thread_count(study):
+    """engine/integrator/simulation.hpp: each particle sums its pair forces in a fixed order,
+    so 1 and 2 threads give the same bits (README: results match across thread counts)."""
+    assert_identical_runs(study["refs"][1][0], study["refs"][2][0])
