@@ -28,8 +28,8 @@ struct WallLoads {
 double granular_temperature(const Particles& p, double z_min, double z_max);
 
 // One /series row (design §3). temperature_lo/hi: particles whose centre is within
-// out.wall_layer of z = 0 and of z = box.lz; d_nominal is not used for the values passed in
-// already as fractions but kept so that callers state which d the fractions refer to.
+// out.wall_layer of z = 0 and of z = box.lz. max_overlap_fraction is stored as given; d_nominal
+// names the d it is a fraction of (the agreed call states it; no value here depends on it).
 SeriesRow measure_series(double t, const Particles& p, const Box& box, const OutputSpec& out,
                          double d_nominal, const WallLoads& loads, std::int64_t contacts,
                          double max_overlap_fraction);
