@@ -2,21 +2,17 @@
 
 import os
 import shutil
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 
 HERE = Path(__file__).resolve().parent
-TOP = HERE.parent.parent
 sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(TOP / "workflows" / "profiles" / "slurm"))
+sys.path.insert(0, str(HERE.parent.parent / "workflows" / "profiles" / "slurm"))
 
 from localcluster import LocalSlurm  # noqa: E402
 
-PROFILE = TOP / "workflows" / "profiles" / "slurm"
 DAEMONS = ("mariadb-install-db", "mariadbd", "munged", "mungekey", "slurmdbd", "slurmctld",
            "slurmd", "sbatch", "sacct", "snakemake")
 
@@ -31,17 +27,3 @@ def slurm():
     assert not missing, f"missing {missing}: run workflows/setup-debian.sh (slurm-wlm, munge, slurmdbd, mariadb-server)"
     with LocalSlurm() as cluster:
         yield cluster
-
-
-def run_snakemake(args, cwd, env, timeout, log_name="snakemake.log"):
-    """snakemake ARGS in CWD; returns the CompletedProcess, its output saved in CWD/LOG_NAME."""
-    t0 = time.monotonic()
-    r = subprocess.run(["snakemake", *args], cwd=cwd, env=env, capture_output=True, text=True,
-                       timeout=timeout)
-    (Path(cwd) / log_name).write_text(r.stdout + r.stderr)
-    r.elapsed = time.monotonic() - t0
-    return r
-
-
-def tail(text, n=60):
-    return "\n".join(text.splitlines()[-n:])

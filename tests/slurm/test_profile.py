@@ -15,7 +15,7 @@ from pathlib import Path
 
 import estimate
 import status
-from conftest import HERE, PROFILE, run_snakemake, tail
+from slurm_helpers import HERE, PROFILE, run_snakemake, tail
 
 TOY = HERE / "toy"
 SLOW = ["0.35/1", "0.35/2"]  # interrupted below: 0.35/1 requeued, 0.35/2 killed and retried

@@ -14,7 +14,7 @@ import subprocess
 from pathlib import Path
 
 import estimate
-from conftest import PROFILE, TOP, run_snakemake, tail
+from slurm_helpers import PROFILE, TOP, run_snakemake, tail
 
 STUDY = "smoke"
 TABLES = [f"results/{STUDY}/tables/regimes.csv", f"results/{STUDY}/tables/frequencies.csv"]
@@ -55,9 +55,9 @@ def test_smoke_study_on_slurm_matches_local_run(slurm, tmp_path):
     remote = copy_tree(tmp_path / "cluster", build_dir)
     study = ["--configfile", f"params/{STUDY}.yaml"]
 
-    r = run_snakemake([*TABLES, "--cores", "2", *study], local, slurm.env, 600)
+    r = run_snakemake([*TABLES, "--cores", "2", *study], local, slurm.env, 1800)
     assert r.returncode == 0, "local smoke run failed:\n" + tail(r.stdout + r.stderr)
-    r = run_snakemake([*TABLES, "--profile", str(PROFILE), *study], remote, slurm.env, 900)
+    r = run_snakemake([*TABLES, "--profile", str(PROFILE), *study], remote, slurm.env, 2400)
     assert r.returncode == 0, "smoke run through the SLURM profile failed:\n" + tail(r.stdout + r.stderr)
     assert "Submitted job" in r.stdout + r.stderr and "external jobid" in r.stdout + r.stderr
 

@@ -14,7 +14,8 @@ measures the engine's throughput on this machine (run it on a compute node, then
 numbers into throughput.yaml).
 
 Cost model (numbers in throughput.yaml, measured with the engine itself):
-    wall time = overhead_s + steps * N / (rate(phi) * threads * efficiency(threads))
+    wall time = overhead_s + packing_s_per_particle * N
+                + steps * N / (rate(phi) * threads * efficiency(threads))
 with steps = t_end / dt and rate(phi) the particle-steps per second of one core, linearly
 interpolated between the measured phi values (denser packings have more contacts per
 particle, so a step costs more).
@@ -28,6 +29,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import yaml
@@ -72,14 +74,17 @@ def expected_particles(phi: float, box: dict, diameter: float, polydispersity: f
 
 
 def rate_at(phi: float, tp: dict) -> float:
-    """Particle-steps per core-second at phi: linear between measured points, flat outside."""
+    """Particle-steps per core-second at phi: linear between measured points; below the
+    first, that point's rate; above the last (the densest packings cannot be made in the
+    small measuring box), the last two points' line, but never below half the last rate."""
     pts = tp["points"]
-    if phi <= pts[0][0]:
-        return pts[0][1]
+    if phi <= pts[0][0] or len(pts) == 1:
+        return pts[0][1] if phi <= pts[0][0] else pts[-1][1]
     for (p0, r0), (p1, r1) in zip(pts, pts[1:]):
         if phi <= p1:
             return r0 + (r1 - r0) * (phi - p0) / (p1 - p0)
-    return pts[-1][1]
+    (p0, r0), (p1, r1) = pts[-2], pts[-1]
+    return max(0.5 * r1, r1 + (r1 - r0) * (phi - p1) / (p1 - p0))
 
 
 def efficiency(threads: int, tp: dict) -> float:
@@ -126,7 +131,8 @@ def estimate_run(cfg: dict, threads: int, tp: dict | None = None) -> dict:
     steps = int(math.ceil(t_end / dt))
     threads = max(1, int(threads))
     compute_s = steps * n / (rate_at(float(phi), tp) * threads * efficiency(threads, tp))
-    seconds = float(tp.get("overhead_s", 10.0)) + compute_s
+    # start-up: packing grows with N (and with phi: the densest packings are slowest)
+    seconds = float(tp.get("overhead_s", 10.0)) + n * float(tp.get("packing_s_per_particle", 0.0)) + compute_s
     # Memory: the run keeps its whole record until it writes run.h5 (design §3).
     rows = t_end / float(_get(cfg, "output", "sample_every"))
     snaps = len(_get(cfg, "output", "snapshots") or [])
@@ -170,21 +176,27 @@ def study_table(study_path: str | Path, threads: int | None = None) -> tuple[lis
     return rows, core_hours
 
 
-def cpu_seconds(argv: list[str], log: Path) -> float:
-    """User + system CPU seconds of one command (CPU time, not wall time, so that a machine
-    shared with other work still measures what one core costs)."""
+def timed(argv: list[str], log: Path) -> tuple[float, float]:
+    """(CPU seconds, wall seconds) of one command. CPU time (user + system) measures what one
+    core costs even on a machine shared with other work; wall time is needed for threads > 1
+    and means something only on an otherwise idle node."""
+    t0 = time.monotonic()
     with open(log, "w") as out:
         proc = subprocess.Popen(argv, stdout=out, stderr=subprocess.STDOUT)
         _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.monotonic() - t0
     if os.waitstatus_to_exitcode(status) != 0:
-        raise EstimateError(f"{' '.join(argv)} failed; see {log}")
-    return usage.ru_utime + usage.ru_stime
+        last = "\n".join(Path(log).read_text(errors="replace").splitlines()[-5:])
+        raise EstimateError(f"{' '.join(argv)} failed:\n{last}")
+    return usage.ru_utime + usage.ru_stime, wall
 
 
-def measure(chute: str, phis: list[float], box_m: float, steps: tuple[int, int], workdir: Path) -> dict:
-    """Particle-steps per core-second of `chute --threads 1` at each phi: two runs of the same
-    config that differ only in their number of steps, so packing and I/O cancel:
-    rate = N (s2 - s1) / (cpu2 - cpu1). Returns {phi: (N, rate, cpu of the shorter run)}."""
+def measure(chute: str, phis: list[float], box_m: float, steps: tuple[int, int], workdir: Path,
+            threads: int = 1, wall: bool = False) -> dict:
+    """Throughput of `chute --threads T` at each phi from two runs of the same config that
+    differ only in their number of steps, so packing and I/O cancel:
+    rate = N (s2 - s1) / (t2 - t1), with t the CPU time, or the wall time if `wall`.
+    Returns {phi: (N, rate, seconds of the shorter run)}."""
     out = {}
     for phi in phis:
         cpu, n = [], None
@@ -196,8 +208,9 @@ def measure(chute: str, phis: list[float], box_m: float, steps: tuple[int, int],
                               "snapshots": [t_end], "checkpoint_every": 1.0e6}}
             path = workdir / f"measure-{phi:.2f}-{s}.yaml"
             path.write_text(yaml.safe_dump(cfg))
-            cpu.append(cpu_seconds([chute, "run", str(path), "--out", str(path.with_suffix(".h5")),
-                                    "--threads", "1"], path.with_suffix(".log")))
+            c, w = timed([chute, "run", str(path), "--out", str(path.with_suffix(".h5")),
+                          "--threads", str(threads)], path.with_suffix(".log"))
+            cpu.append(w if wall else c)
             if n is None:
                 import h5py
                 with h5py.File(path.with_suffix(".h5"), "r") as f:
@@ -214,18 +227,31 @@ def main_measure(argv: list[str]) -> int:
     ap.add_argument("--chute", default="build/bin/chute")
     ap.add_argument("--phi", type=float, nargs="+", default=[0.20, 0.35, 0.62])
     ap.add_argument("--box", type=float, default=0.025, help="cube side, m (default 0.025)")
-    ap.add_argument("--steps", type=int, nargs=2, default=[200, 1200])
+    ap.add_argument("--steps", type=int, nargs=2, default=[1000, 5000])
+    ap.add_argument("--threads", type=int, nargs="+", default=[1],
+                    help="thread counts; more than 1 gives parallel efficiencies from wall "
+                         "time, so run it alone on a node (e.g. as an exclusive SLURM job)")
     args = ap.parse_args(argv)
+    results = {}
     with tempfile.TemporaryDirectory(prefix="cw-measure-") as tmp:
         try:
-            res = measure(args.chute, args.phi, args.box, tuple(args.steps), Path(tmp))
+            results[1] = measure(args.chute, args.phi, args.box, tuple(args.steps), Path(tmp))
+            walls = {}
+            for t in sorted(set([1] + args.threads)) if len(set(args.threads) - {1}) else []:
+                walls[t] = measure(args.chute, args.phi, args.box, tuple(args.steps), Path(tmp), t, True)
         except (OSError, EstimateError) as e:
             print(f"estimate: {e}", file=sys.stderr)
             return 1
-    print(f"# {args.chute}, {args.box * 1000:g} mm box, {args.steps[0]} vs {args.steps[1]} steps, 1 thread")
+    print(f"# {args.chute}, {args.box * 1000:g} mm box, {args.steps[0]} vs {args.steps[1]} steps")
     print("particle_steps_per_core_second:")
-    for phi, (n, rate, cpu0) in res.items():
-        print(f"  {phi:.2f}: {rate:.3g}    # N = {n}; {cpu0:.1f} CPU s for the {args.steps[0]}-step run")
+    for phi, (n, rate, t0) in results[1].items():
+        print(f"  {phi:.2f}: {rate:.3g}    # N = {n}; {t0:.1f} CPU s for the {args.steps[0]}-step run")
+    if walls:
+        print("parallel_efficiency:    # wall-time rate over threads x the 1-thread wall-time rate, mean over phi")
+        print("  1: 1.0")
+        for t in sorted(walls)[1:]:
+            eff = [walls[t][p][1] / (t * walls[1][p][1]) for p in args.phi]
+            print(f"  {t}: {sum(eff) / len(eff):.2f}")
     return 0
 
 
