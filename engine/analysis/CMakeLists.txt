@@ -11,7 +11,7 @@ add_library(chutewave_analysis
   spectrum_file.cpp)
 target_link_libraries(chutewave_analysis
   PUBLIC chutewave_common HDF5::HDF5 nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::FFTW3 yaml-cpp Eigen3::Eigen)
+  PRIVATE PkgConfig::FFTW3 yaml-cpp)
 
 add_executable(chute-analyze chute_analyze.cpp)
 target_link_libraries(chute-analyze PRIVATE chutewave_analysis)

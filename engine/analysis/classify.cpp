@@ -26,7 +26,7 @@ nlohmann::json criterion_json(const Criterion& c) {
 
 }  // namespace
 
-Classification classify(const RunSeries& run, const Spectrum& peak, const AnalysisConfig& c) {
+Classification classify(const RunSeries& run, const AnalysisConfig& c) {
   Classification k;
   k.window = analysis_window(run.t, c, run.path);
   const std::size_t first = k.window.first, n = k.window.count;
@@ -61,55 +61,65 @@ Classification classify(const RunSeries& run, const Spectrum& peak, const Analys
                 false};
   jam.met = jam.value < jam.threshold;
 
-  // Oscillation: a prominent spectral peak, windows long enough to hold it, and its amplitude
-  // in successive windows (least-squares fit at the peak frequency).
+  // Oscillation, from the amplitude history: the dominant peak of each successive window. The
+  // strongest window must show a clear oscillation (prominent peak, enough periods, amplitude);
+  // it is sustained if the last window still shows a clear peak whose amplitude is above the
+  // threshold and has kept decay_ratio of the largest earlier one.
+  k.windows = window_peaks(run.t.data() + first, run.com_z.data() + first, n, c.windows, c.window,
+                           c.pad_factor);
+  std::size_t strongest = 0;
+  double a_max_earlier = 0.0;
+  for (std::size_t i = 0; i < k.windows.size(); ++i) {
+    if (k.windows[i].amplitude > k.windows[strongest].amplitude) strongest = i;
+    if (i + 1 < k.windows.size()) a_max_earlier = std::max(a_max_earlier, k.windows[i].amplitude);
+  }
+  k.strongest_window = strongest;
+  const WindowPeak& top = k.windows[strongest];
+  const WindowPeak& end = k.windows.back();
+  const double window_length = (k.window.t_end - k.window.t_start) / static_cast<double>(c.windows);
+
   Criterion prom{"peak_prominence",
-                 peak.peak_found ? peak.prominence : 0.0,
+                 top.prominence,
                  c.min_prominence,
                  "value >= threshold",
-                 "spectral peak power / median power around it (threshold: "
+                 "peak power / median power around it in the strongest window (threshold: "
                  "analysis.min_prominence)",
                  false};
-  prom.met = peak.peak_found && prom.value >= prom.threshold;
-  const double window_length = (k.window.t_end - k.window.t_start) / static_cast<double>(c.windows);
+  prom.met = top.peak_found && prom.value >= prom.threshold;
   Criterion periods{"periods_per_window",
-                    peak.peak_found ? peak.frequency_hz * window_length : 0.0,
+                    top.frequency_hz * window_length,
                     c.min_periods,
                     "value >= threshold",
-                    "periods of the peak frequency in each amplitude window (threshold: "
+                    "periods of the strongest window's peak frequency in one window (threshold: "
                     "analysis.min_periods)",
                     false};
-  periods.met = peak.peak_found && periods.value >= periods.threshold;
-
-  double a_max = 0.0, a_max_earlier = 0.0, a_last = 0.0;
-  if (peak.peak_found && peak.frequency_hz > 0.0) {
-    k.amplitudes = window_amplitudes(run.t.data() + first, run.com_z.data() + first, n,
-                                     peak.frequency_hz, c.windows);
-    for (std::size_t i = 0; i < k.amplitudes.size(); ++i) {
-      a_max = std::max(a_max, k.amplitudes[i].amplitude);
-      if (i + 1 < k.amplitudes.size())
-        a_max_earlier = std::max(a_max_earlier, k.amplitudes[i].amplitude);
-    }
-    a_last = k.amplitudes.back().amplitude;
-  }
+  periods.met = top.peak_found && periods.value >= periods.threshold;
   Criterion amp{"max_window_amplitude",
-                a_max / run.d,
+                top.amplitude / run.d,
                 c.oscillation_amplitude,
                 "value >= threshold",
-                "largest z_COM amplitude over the windows, in d (threshold: "
+                "z_COM amplitude of the strongest window, in d (threshold: "
                 "analysis.oscillation_amplitude)",
                 false};
   amp.met = amp.value >= amp.threshold;
+  Criterion end_prom{"final_window_prominence",
+                     end.prominence,
+                     c.min_prominence,
+                     "value >= threshold",
+                     "peak power / median power around it in the last window (threshold: "
+                     "analysis.min_prominence)",
+                     false};
+  end_prom.met = end.peak_found && end_prom.value >= end_prom.threshold;
   Criterion last{"final_window_amplitude",
-                 a_last / run.d,
+                 end.amplitude / run.d,
                  c.oscillation_amplitude,
                  "value >= threshold",
-                 "z_COM amplitude in the last window, in d (threshold: "
+                 "z_COM amplitude of the last window, in d (threshold: "
                  "analysis.oscillation_amplitude)",
                  false};
   last.met = last.value >= last.threshold;
   Criterion ratio{"amplitude_ratio",
-                  a_max_earlier > 0.0 ? a_last / a_max_earlier : 0.0,
+                  a_max_earlier > 0.0 ? end.amplitude / a_max_earlier : 0.0,
                   c.decay_ratio,
                   "value >= threshold",
                   "last-window amplitude / largest earlier one (threshold: analysis.decay_ratio)",
@@ -117,7 +127,7 @@ Classification classify(const RunSeries& run, const Spectrum& peak, const Analys
   ratio.met = ratio.value >= ratio.threshold;
 
   const bool clear = prom.met && periods.met && amp.met;
-  const bool sustained = last.met && ratio.met;
+  const bool sustained = end_prom.met && last.met && ratio.met;
   if (accel.met) {
     k.regime = "accelerated";
   } else if (jam.met) {
@@ -129,7 +139,7 @@ Classification classify(const RunSeries& run, const Spectrum& peak, const Analys
   } else {
     k.regime = "steady";
   }
-  k.criteria = {accel, jam, prom, periods, amp, last, ratio};
+  k.criteria = {accel, jam, prom, periods, amp, end_prom, last, ratio};
   return k;
 }
 
@@ -162,8 +172,12 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
   m["temperature_hi_final"] = k.temperature_hi_final;
 
   json amps = json::array();
-  for (const auto& a : k.amplitudes)
-    amps.push_back({{"t_start", a.t_start}, {"t_end", a.t_end}, {"amplitude_m", a.amplitude}});
+  for (const auto& w : k.windows)
+    amps.push_back({{"t_start", w.t_start},
+                    {"t_end", w.t_end},
+                    {"frequency_hz", w.peak_found ? json(w.frequency_hz) : json(nullptr)},
+                    {"amplitude_m", w.amplitude},
+                    {"prominence", w.prominence}});
   m["window"] = {
       {"t_start", k.window.t_start},
       {"t_end", k.window.t_end},
@@ -172,6 +186,7 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
       {"final",
        {{"t_start", k.final_t_start}, {"t_end", k.window.t_end}, {"n_samples", k.final_count}}},
       {"amplitude_windows", amps},
+      {"strongest_window", k.strongest_window},
   };
   m["thresholds"] = {
       {"skip", c.skip},
@@ -197,8 +212,9 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
   m["criteria_order"] = order;
   m["regime_rule"] =
       "accelerated if criteria.accelerated; else jammed if criteria.jammed; else oscillatory if "
-      "peak_prominence, periods_per_window, max_window_amplitude, final_window_amplitude and "
-      "amplitude_ratio are all met; else decaying if the first three are met; else steady";
+      "peak_prominence, periods_per_window, max_window_amplitude (the strongest window: a clear "
+      "oscillation) and final_window_prominence, final_window_amplitude, amplitude_ratio (it is "
+      "sustained) are all met; else decaying if the first three are met; else steady";
   m["provenance"] = {{"tool", "chute-analyze"},         {"engine_version", build::version},
                      {"git_commit", build::git_commit}, {"git_dirty", build::git_dirty},
                      {"compiler", build::compiler},     {"flags", build::flags}};

@@ -31,12 +31,14 @@ struct Classification {
   double mean_vy_final = 0.0;                                     // m/s
   double slope_vy_final = 0.0;                                    // m/s^2
   double temperature_lo_final = 0.0, temperature_hi_final = 0.0;  // m^2/s^2
-  std::vector<WindowAmplitude> amplitudes;  // z_COM amplitude at the peak frequency, per window
-  std::vector<Criterion> criteria;          // in the order they were tested
+  std::vector<WindowPeak> windows;   // dominant z_COM peak of each successive window
+  std::size_t strongest_window = 0;  // index of the window with the largest amplitude
+  std::vector<Criterion> criteria;   // in the order they were tested
 };
 
-// Classifies a run given the dominant peak of its z_COM spectrum (frequency, prominence).
-Classification classify(const RunSeries& run, const Spectrum& peak, const AnalysisConfig& c);
+// Classifies a run. The peak of the whole window's spectrum is reported, not tested: the tests
+// use the amplitude history of successive windows (window_peaks).
+Classification classify(const RunSeries& run, const AnalysisConfig& c);
 
 // metrics.json (design §4): walls, phi, phi_target, seed, regime, frequency_hz,
 // scaled_frequency, amplitude_m, mean_vy_final, temperature_lo_final, temperature_hi_final,

@@ -2,7 +2,6 @@
 
 #include <fftw3.h>
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -98,8 +97,9 @@ AnalysisWindow analysis_window(const std::vector<double>& t, const AnalysisConfi
   const double start = t0 + w.skip_used - 1e-9 * span;
   w.first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), start) - t.begin());
   w.count = t.size() - std::min(w.first, t.size());
-  const std::size_t need = std::max({min_window_samples, static_cast<std::size_t>(4 * c.windows),
-                                     static_cast<std::size_t>(std::ceil(3.0 / c.final_window))});
+  const std::size_t need =
+      std::max({min_window_samples, min_window_samples * static_cast<std::size_t>(c.windows),
+                static_cast<std::size_t>(std::ceil(3.0 / c.final_window))});
   if (w.count < need) {
     throw InputError(where + ": series shorter than the analysis window: /series/t spans " +
                      fmt(t0) + " .. " + fmt(t.back()) + " s (" + std::to_string(t.size()) +
@@ -235,28 +235,25 @@ Spectrum compute_spectrum(const double* x, std::size_t count, double dt, WindowF
   return s;
 }
 
-std::vector<WindowAmplitude> window_amplitudes(const double* t, const double* x, std::size_t count,
-                                               double f, int windows) {
-  std::vector<WindowAmplitude> out;
+std::vector<WindowPeak> window_peaks(const double* t, const double* x, std::size_t count,
+                                     int windows, WindowFunction window, int pad_factor) {
+  std::vector<WindowPeak> out;
   const std::size_t nw = static_cast<std::size_t>(windows);
   for (std::size_t k = 0; k < nw; ++k) {
     const std::size_t lo = k * count / nw, hi = (k + 1) * count / nw;
     const std::size_t n = hi - lo;
-    const double tm = 0.5 * (t[lo] + t[hi - 1]);
-    // Model: x = c0 + c1 (t - tm) + c2 cos(2 pi f t) + c3 sin(2 pi f t), least squares by QR.
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(n), 4);
-    Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto r = static_cast<Eigen::Index>(i);
-      const double ti = t[lo + i] - tm;
-      m(r, 0) = 1.0;
-      m(r, 1) = ti;
-      m(r, 2) = std::cos(two_pi * f * ti);
-      m(r, 3) = std::sin(two_pi * f * ti);
-      rhs(r) = x[lo + i];
+    WindowPeak p;
+    p.t_start = t[lo];
+    p.t_end = t[hi - 1];
+    if (n >= 2) {
+      const double dt = (p.t_end - p.t_start) / static_cast<double>(n - 1);
+      const Spectrum s = compute_spectrum(x + lo, n, dt, window, pad_factor);
+      p.peak_found = s.peak_found;
+      p.frequency_hz = s.frequency_hz;
+      p.amplitude = s.amplitude;
+      p.prominence = s.peak_found ? s.prominence : 0.0;
     }
-    const Eigen::VectorXd c = m.colPivHouseholderQr().solve(rhs);
-    out.push_back({t[lo], t[hi - 1], std::hypot(c(2), c(3))});
+    out.push_back(p);
   }
   return out;
 }

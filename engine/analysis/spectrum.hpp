@@ -53,12 +53,15 @@ struct Line {
 };
 Line fit_line(const double* t, const double* y, std::size_t n);
 
-// Amplitude of the sinusoid at frequency f in each of `windows` successive equal parts of the
-// samples, fitted by least squares together with a local mean and linear trend.
-struct WindowAmplitude {
-  double t_start = 0.0, t_end = 0.0, amplitude = 0.0;
+// The dominant peak of each of `windows` successive equal parts of the samples (uniform spacing
+// taken from t), each analysed like the whole window: the amplitude history of design §4 that
+// tells a sustained oscillation from a decaying one, robust to a drifting frequency.
+struct WindowPeak {
+  double t_start = 0.0, t_end = 0.0;  // first and last sample time of the part, s
+  bool peak_found = false;
+  double frequency_hz = 0.0, amplitude = 0.0, prominence = 0.0;
 };
-std::vector<WindowAmplitude> window_amplitudes(const double* t, const double* x, std::size_t count,
-                                               double f, int windows);
+std::vector<WindowPeak> window_peaks(const double* t, const double* x, std::size_t count,
+                                     int windows, WindowFunction window, int pad_factor);
 
 }  // namespace chutewave::analysis

@@ -21,9 +21,7 @@ constexpr double dt = 0.01;
 constexpr double f_wave = 1.3;  // Hz: 14 periods per window
 
 Classification run_classify(const testing::SyntheticRun& r, const AnalysisConfig& c) {
-  const RunSeries s = testing::to_series(r);
-  const SpectrumRecord spec = spectrum_of_run(s, c);
-  return classify(s, spec.spectrum, c);
+  return classify(testing::to_series(r), c);
 }
 
 const Criterion& criterion(const Classification& k, const std::string& name) {
@@ -134,10 +132,28 @@ TEST(ClassifyThresholds, JammedSpeedFlipsJammedAndSteady) {
   expect_flip(r, {"jammed", &AnalysisConfig::jammed_speed, "steady", "jammed"});
 }
 
-TEST(ClassifyThresholds, MinProminenceFlipsOscillatoryAndSteady) {
-  // A weak tone (0.3 d) in strong noise (0.6 d) keeps a finite prominence.
+TEST(ClassifyThresholds, MinProminenceFlipsOscillatoryDecayingAndSteady) {
+  // A weak tone (0.3 d) in strong noise (0.6 d) keeps a finite prominence in every window.
   const auto r = wave_run(0.3 * d, constant, steady_flow, 0.6 * d);
-  expect_flip(r, {"peak_prominence", &AnalysisConfig::min_prominence, "oscillatory", "steady"});
+  AnalysisConfig c;
+  const auto k = run_classify(r, c);
+  const double top = criterion(k, "peak_prominence").value;
+  const double end = criterion(k, "final_window_prominence").value;
+  ASSERT_GT(top, 10.0);
+  ASSERT_GT(end, 10.0);
+  c.min_prominence = 0.98 * std::min(top, end);
+  EXPECT_EQ(run_classify(r, c).regime, "oscillatory") << "threshold " << c.min_prominence;
+  // Past the strongest window's prominence there is no clear oscillation at all.
+  c.min_prominence = 1.02 * top;
+  EXPECT_EQ(run_classify(r, c).regime, "steady") << "threshold " << c.min_prominence;
+  // Past the last window's alone, the oscillation was clear but has not held up.
+  if (end < 0.98 * top) {
+    c.min_prominence = 0.5 * (end + top);
+    EXPECT_EQ(run_classify(r, c).regime, "decaying") << "threshold " << c.min_prominence;
+  } else {
+    c.min_prominence = 1.02 * end;
+    EXPECT_EQ(run_classify(r, c).regime, top > c.min_prominence ? "decaying" : "steady");
+  }
 }
 
 TEST(ClassifyThresholds, OscillationAmplitudeFlipsDecayingAndSteady) {
@@ -212,7 +228,7 @@ TEST(Classify, MetricsHoldTheDesignKeys) {
   s.phi_target = 0.35;
   const AnalysisConfig c;
   const SpectrumRecord spec = spectrum_of_run(s, c);
-  const auto k = classify(s, spec.spectrum, c);
+  const auto k = classify(s, c);
   const auto m = metrics_json(s, spec.spectrum, c, k);
   for (const char* key :
        {"walls", "phi", "phi_target", "seed", "regime", "frequency_hz", "scaled_frequency",
@@ -227,8 +243,9 @@ TEST(Classify, MetricsHoldTheDesignKeys) {
   EXPECT_NEAR(m["frequency_hz"].get<double>(), f_wave, 0.005 * f_wave);
   EXPECT_NEAR(m["scaled_frequency"].get<double>(), f_wave * std::sqrt(d / g), 1e-4);
   EXPECT_NEAR(m["amplitude_m"].get<double>(), 0.75 * d, 0.05 * 0.75 * d);
-  for (const char* name : {"accelerated", "jammed", "peak_prominence", "periods_per_window",
-                           "max_window_amplitude", "final_window_amplitude", "amplitude_ratio"}) {
+  for (const char* name :
+       {"accelerated", "jammed", "peak_prominence", "periods_per_window", "max_window_amplitude",
+        "final_window_prominence", "final_window_amplitude", "amplitude_ratio"}) {
     ASSERT_TRUE(m["criteria"].contains(name)) << name;
     EXPECT_TRUE(m["criteria"][name].contains("value")) << name;
     EXPECT_TRUE(m["criteria"][name].contains("threshold")) << name;

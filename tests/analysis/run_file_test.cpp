@@ -190,11 +190,14 @@ TEST(AnalysisWindow, SeriesShorterThanTheWindowIsRejected) {
   const std::string msg = input_error([&] { analysis_window(t, c, "run.h5"); });
   EXPECT_NE(msg.find("run.h5: series shorter than the analysis window"), std::string::npos) << msg;
   EXPECT_NE(msg.find("analysis.skip = 2 s"), std::string::npos) << msg;
-  c.skip = 0.9;  // leaves 11 samples, fewer than 16
-  EXPECT_NE(input_error([&] { analysis_window(t, c, "run.h5"); }).find("leaves 11 samples"),
+  // The default 5 windows of at least 16 samples need 80.
+  c.skip = 0.3;
+  EXPECT_NE(input_error([&] {
+              analysis_window(t, c, "run.h5");
+            }).find("leaves 71 samples, need at least 80"),
             std::string::npos);
-  c.skip = 0.8;  // leaves 21 samples: enough
-  EXPECT_EQ(analysis_window(t, c, "run.h5").count, 21u);
+  c.skip = 0.2;
+  EXPECT_EQ(analysis_window(t, c, "run.h5").count, 81u);
 }
 
 TEST(SpectrumFile, RoundTripsPeakWindowAndArrays) {

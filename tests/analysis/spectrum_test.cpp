@@ -156,22 +156,41 @@ TEST(Spectrum, FitLineIsExactOnALine) {
   EXPECT_NEAR(l.intercept, 4.0, 1e-6);
 }
 
-TEST(Spectrum, WindowAmplitudesFollowAnEnvelope) {
-  // A(t) = A0 exp(-t / tau): each window's fitted amplitude is close to the envelope at its
-  // centre (to second order in window length / tau).
-  const double dt = 0.01, f = 2.0, a0 = 1e-3, tau = 20.0;
+std::vector<WindowPeak> peaks_of(double f0, double beta, double tau, int windows) {
+  // z = A0 exp(-s / tau) sin(2 pi (f0 s + beta s^2 / 2)) over 40 s from t = 5 s, s = t - 5.
+  const double dt = 0.01, a0 = 1e-3;
   const std::size_t n = 4000;
   std::vector<double> t(n), x(n);
   for (std::size_t i = 0; i < n; ++i) {
     t[i] = 5.0 + static_cast<double>(i) * dt;
-    x[i] = 0.02 + 1e-4 * t[i] + a0 * std::exp(-(t[i] - 5.0) / tau) * std::sin(two_pi * f * t[i]);
+    const double s = t[i] - 5.0;
+    x[i] = 0.02 + 1e-4 * t[i] +
+           a0 * std::exp(-s / tau) * std::sin(two_pi * (f0 * s + 0.5 * beta * s * s));
   }
-  const auto w = window_amplitudes(t.data(), x.data(), n, f, 4);
+  return window_peaks(t.data(), x.data(), n, windows, WindowFunction::hann, 8);
+}
+
+TEST(Spectrum, WindowPeaksFollowAnEnvelope) {
+  // Each window's amplitude is the Hann-weighted mean of the envelope, exp(-t_c / tau)
+  // (1 + var / (2 tau^2)) with var = L^2 (1/12 - 1/(2 pi^2)): +0.4 % for L = 10 s, tau = 20 s.
+  const auto w = peaks_of(2.0, 0.0, 20.0, 4);
   ASSERT_EQ(w.size(), 4u);
-  for (const auto& wa : w) {
-    const double centre = 0.5 * (wa.t_start + wa.t_end);
-    EXPECT_NEAR(wa.amplitude, a0 * std::exp(-(centre - 5.0) / tau), 0.01 * a0)
-        << "window at " << centre << " s";
+  EXPECT_NEAR(w[0].t_start, 5.0, 1e-12);
+  EXPECT_NEAR(w[3].t_end, 5.0 + 3999 * 0.01, 1e-9);
+  for (const auto& p : w) {
+    const double centre = 0.5 * (p.t_start + p.t_end) - 5.0;
+    ASSERT_TRUE(p.peak_found);
+    EXPECT_NEAR(p.amplitude, 1e-3 * std::exp(-centre / 20.0), 1e-5) << "window at " << centre;
+    EXPECT_NEAR(p.frequency_hz, 2.0, 0.002) << "window at " << centre;
+  }
+}
+
+TEST(Spectrum, WindowPeaksFollowADriftingFrequency) {
+  // f(t) = f0 + beta s: each window reports the frequency at its centre.
+  const auto w = peaks_of(2.0, 0.02, 1e9, 4);
+  for (const auto& p : w) {
+    const double centre = 0.5 * (p.t_start + p.t_end) - 5.0;
+    EXPECT_NEAR(p.frequency_hz, 2.0 + 0.02 * centre, 0.005 * 2.0) << "window at " << centre;
   }
 }
 
