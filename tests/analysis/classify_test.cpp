@@ -222,6 +222,32 @@ TEST(Classify, ThresholdsHoldAtAnotherScale) {
         << name;
 }
 
+TEST(Classify, TimeOriginDoesNotChangeTheAnalysis) {
+  // The same record starting at t = 0 and at t = 1234.5 s (e.g. a run continued from a file).
+  const auto make = [](double t0) {
+    auto zn = std::make_shared<testing::Noise>(0.05 * d, 11);
+    return testing::make_run(
+        n, dt, t0,
+        [=](double t) {
+          return 0.025 + 0.75 * d * std::sin(two_pi * f_wave * (t - t0) + 0.3) + (*zn)();
+        },
+        steady_flow);
+  };
+  const RunSeries a = testing::to_series(make(0.0)), b = testing::to_series(make(1234.5));
+  const AnalysisConfig c;
+  const auto sa = spectrum_of_run(a, c), sb = spectrum_of_run(b, c);
+  EXPECT_NEAR(sb.window.t_start - sa.window.t_start, 1234.5, 1e-6);
+  EXPECT_NEAR(sa.spectrum.frequency_hz, sb.spectrum.frequency_hz, 1e-6 * f_wave);
+  EXPECT_NEAR(sa.spectrum.amplitude, sb.spectrum.amplitude, 1e-6 * d);
+  const auto ka = classify(a, c), kb = classify(b, c);
+  EXPECT_EQ(ka.regime, "oscillatory");
+  EXPECT_EQ(kb.regime, "oscillatory");
+  for (std::size_t i = 0; i < ka.criteria.size(); ++i)
+    EXPECT_NEAR(ka.criteria[i].value, kb.criteria[i].value,
+                1e-5 * (1.0 + std::abs(ka.criteria[i].value)))
+        << ka.criteria[i].name;
+}
+
 TEST(Classify, MetricsHoldTheDesignKeys) {
   const auto r = wave_run(0.75 * d, constant, steady_flow);
   RunSeries s = testing::to_series(r);
