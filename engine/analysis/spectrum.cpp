@@ -103,10 +103,12 @@ AnalysisWindow analysis_window(const std::vector<double>& t, const AnalysisConfi
   if (w.count < need) {
     throw InputError(where + ": series shorter than the analysis window: /series/t spans " +
                      fmt(t0) + " .. " + fmt(t.back()) + " s (" + std::to_string(t.size()) +
-                     " samples); skipping " + fmt(w.skip_used) +
-                     " s (analysis.skip = " + fmt(c.skip) +
-                     " s, analysis.skip_fraction = " + fmt(c.skip_fraction) + ") leaves " +
-                     std::to_string(w.count) + " samples, need at least " + std::to_string(need));
+                     " samples); skipping " + fmt(w.skip_used) + " s (analysis.skip = " +
+                     fmt(c.skip) + " s, analysis.skip_fraction = " + fmt(c.skip_fraction) +
+                     ") leaves " + std::to_string(w.count) + " samples, need at least " +
+                     std::to_string(need) + " (" + std::to_string(min_window_samples) +
+                     " in each of analysis.windows = " + std::to_string(c.windows) +
+                     " parts, 3 in the final window)");
   }
   w.t_start = t[w.first];
   w.t_end = t.back();
