@@ -26,7 +26,7 @@ nlohmann::json criterion_json(const Criterion& c) {
 
 }  // namespace
 
-Classification classify(const RunSeries& run, const AnalysisConfig& c) {
+Classification classify(const RunSeries& run, const AnalysisConfig& c, double dominant_hz) {
   Classification k;
   k.window = analysis_window(run.t, c, run.path);
   const std::size_t first = k.window.first, n = k.window.count;
@@ -65,7 +65,15 @@ Classification classify(const RunSeries& run, const AnalysisConfig& c) {
   // strongest window must show a clear oscillation (prominent peak, enough periods, amplitude);
   // it is sustained if the last window still shows a clear peak whose amplitude is above the
   // threshold and has kept decay_ratio of the largest earlier one.
-  k.windows = window_peaks(run.t.data() + first, run.com_z.data() + first, n, c.windows, c.window,
+  // A short record gets fewer parts (down to 2) so that each can still hold min_periods periods
+  // of the dominant frequency of the whole window.
+  const double span = k.window.t_end - k.window.t_start;
+  k.parts = c.windows;
+  if (dominant_hz > 0.0) {
+    const double fit = std::floor(dominant_hz * span / c.min_periods);
+    k.parts = static_cast<int>(std::clamp(fit, 2.0, static_cast<double>(c.windows)));
+  }
+  k.windows = window_peaks(run.t.data() + first, run.com_z.data() + first, n, k.parts, c.window,
                            c.pad_factor);
   std::size_t strongest = 0;
   double a_max_earlier = 0.0;
@@ -76,7 +84,7 @@ Classification classify(const RunSeries& run, const AnalysisConfig& c) {
   k.strongest_window = strongest;
   const WindowPeak& top = k.windows[strongest];
   const WindowPeak& end = k.windows.back();
-  const double window_length = (k.window.t_end - k.window.t_start) / static_cast<double>(c.windows);
+  const double window_length = span / static_cast<double>(k.parts);
 
   Criterion prom{"peak_prominence",
                  top.prominence,
@@ -187,6 +195,7 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
        {{"t_start", k.final_t_start}, {"t_end", k.window.t_end}, {"n_samples", k.final_count}}},
       {"amplitude_windows", amps},
       {"strongest_window", k.strongest_window},
+      {"parts", k.parts},
   };
   m["thresholds"] = {
       {"skip", c.skip},

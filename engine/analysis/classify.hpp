@@ -33,12 +33,15 @@ struct Classification {
   double temperature_lo_final = 0.0, temperature_hi_final = 0.0;  // m^2/s^2
   std::vector<WindowPeak> windows;   // dominant z_COM peak of each successive window
   std::size_t strongest_window = 0;  // index of the window with the largest amplitude
+  int parts = 0;                     // number of successive windows used
   std::vector<Criterion> criteria;   // in the order they were tested
 };
 
-// Classifies a run. The peak of the whole window's spectrum is reported, not tested: the tests
-// use the amplitude history of successive windows (window_peaks).
-Classification classify(const RunSeries& run, const AnalysisConfig& c);
+// Classifies a run. The tests use the amplitude history of successive parts of the analysis
+// window (window_peaks); dominant_hz, the peak of the whole window's spectrum (0 if none), only
+// sets how many parts there are: analysis.windows, or fewer (at least 2) if the window holds
+// fewer than windows x min_periods periods of it.
+Classification classify(const RunSeries& run, const AnalysisConfig& c, double dominant_hz);
 
 // metrics.json (design §4): walls, phi, phi_target, seed, regime, frequency_hz,
 // scaled_frequency, amplitude_m, mean_vy_final, temperature_lo_final, temperature_hi_final,

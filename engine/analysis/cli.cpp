@@ -90,7 +90,8 @@ int classify_cmd(const Args& a, const std::vector<std::string>& argv, std::ostre
     throw InputError(a.positional[1] + ": computed from a run with sha256 " + spec.run_sha256 +
                      ", but " + run.path + " has sha256 " + run_sha +
                      "; rerun `chute-analyze spectrum` on this run");
-  const Classification k = classify(run, c);
+  const Classification k =
+      classify(run, c, spec.spectrum.peak_found ? spec.spectrum.frequency_hz : 0.0);
   if (k.window.count != spec.window.count ||
       std::abs(k.window.t_start - spec.window.t_start) > 1e-9 * (1.0 + std::abs(k.window.t_start)))
     throw InputError(

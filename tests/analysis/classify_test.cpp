@@ -21,7 +21,9 @@ constexpr double dt = 0.01;
 constexpr double f_wave = 1.3;  // Hz: 14 periods per window
 
 Classification run_classify(const testing::SyntheticRun& r, const AnalysisConfig& c) {
-  return classify(testing::to_series(r), c);
+  const RunSeries s = testing::to_series(r);
+  const Spectrum& peak = spectrum_of_run(s, c).spectrum;
+  return classify(s, c, peak.peak_found ? peak.frequency_hz : 0.0);
 }
 
 const Criterion& criterion(const Classification& k, const std::string& name) {
@@ -185,9 +187,42 @@ TEST(ClassifyThresholds, DecayRatioFlipsOscillatoryAndDecaying) {
   expect_flip(r, {"amplitude_ratio", &AnalysisConfig::decay_ratio, "oscillatory", "decaying"});
 }
 
-TEST(ClassifyThresholds, MinPeriodsFlipsOscillatoryAndSteady) {
+TEST(ClassifyThresholds, MinPeriodsSetsThePartsThenFlipsOscillatoryAndSteady) {
+  // 1.3 Hz over 54 s: 70.2 periods. With min_periods up to 70.2 / 5 there are 5 parts; above it
+  // fewer, down to 2 parts of 35.1 periods; above that no part can hold the wave.
   const auto r = wave_run(0.75 * d, constant, steady_flow);
-  expect_flip(r, {"periods_per_window", &AnalysisConfig::min_periods, "oscillatory", "steady"});
+  AnalysisConfig c;
+  EXPECT_EQ(run_classify(r, c).parts, 5);
+  c.min_periods = 20.0;  // floor(70.2 / 20) = 3 parts of 23.4 periods
+  const auto k3 = run_classify(r, c);
+  EXPECT_EQ(k3.parts, 3);
+  EXPECT_EQ(k3.regime, "oscillatory");
+  EXPECT_NEAR(criterion(k3, "periods_per_window").value, f_wave * 54.0 / 3.0, 0.05);
+  // Past 2 parts' worth, the wave cannot be resolved: the regime flips at 35.1 periods.
+  c.min_periods = 0.98 * f_wave * 54.0 / 2.0;
+  auto k = run_classify(r, c);
+  EXPECT_EQ(k.parts, 2);
+  EXPECT_EQ(k.regime, "oscillatory") << "min_periods " << c.min_periods;
+  const double two_parts = criterion(k, "periods_per_window").value;
+  EXPECT_NEAR(two_parts, f_wave * 54.0 / 2.0, 0.05);
+  c.min_periods = 1.02 * two_parts;
+  k = run_classify(r, c);
+  EXPECT_EQ(k.parts, 2);
+  EXPECT_EQ(k.regime, "steady") << "min_periods " << c.min_periods;
+}
+
+TEST(Classify, ShortRecordUsesFewerParts) {
+  // 3 Hz over a 1.8 s window: 5.4 periods, too few for 5 parts of 2 periods; 2 parts of 2.7.
+  auto zn = std::make_shared<testing::Noise>(0.01 * d, 3);
+  const auto r = testing::make_run(
+      2001, 1e-3, 0.0, [=](double t) { return 0.006 + d * std::sin(two_pi * 3.0 * t) + (*zn)(); },
+      steady_flow);
+  AnalysisConfig c;
+  c.skip = 0.2;
+  const auto k = run_classify(r, c);
+  EXPECT_EQ(k.parts, 2);
+  EXPECT_EQ(k.regime, "oscillatory");
+  EXPECT_NEAR(criterion(k, "periods_per_window").value, 2.7, 0.02);
 }
 
 TEST(Classify, FinalWindowMeansAreThoseOfTheLastQuarter) {
@@ -239,7 +274,8 @@ TEST(Classify, TimeOriginDoesNotChangeTheAnalysis) {
   EXPECT_NEAR(sb.window.t_start - sa.window.t_start, 1234.5, 1e-6);
   EXPECT_NEAR(sa.spectrum.frequency_hz, sb.spectrum.frequency_hz, 1e-6 * f_wave);
   EXPECT_NEAR(sa.spectrum.amplitude, sb.spectrum.amplitude, 1e-6 * d);
-  const auto ka = classify(a, c), kb = classify(b, c);
+  const auto ka = classify(a, c, sa.spectrum.frequency_hz),
+             kb = classify(b, c, sb.spectrum.frequency_hz);
   EXPECT_EQ(ka.regime, "oscillatory");
   EXPECT_EQ(kb.regime, "oscillatory");
   for (std::size_t i = 0; i < ka.criteria.size(); ++i)
@@ -254,7 +290,7 @@ TEST(Classify, MetricsHoldTheDesignKeys) {
   s.phi_target = 0.35;
   const AnalysisConfig c;
   const SpectrumRecord spec = spectrum_of_run(s, c);
-  const auto k = classify(s, c);
+  const auto k = classify(s, c, spec.spectrum.frequency_hz);
   const auto m = metrics_json(s, spec.spectrum, c, k);
   for (const char* key :
        {"walls", "phi", "phi_target", "seed", "regime", "frequency_hz", "scaled_frequency",
