@@ -186,12 +186,14 @@ def hertz_comparison(d: float = 0.002) -> tuple[list[str], dict]:
 def run_config(*, t_end: float, walls: tuple[str, str] = ("flat-rough", "flat-rough"),
                phi: float | None = None, initial: Path | None = None, seed: int = 1,
                box: tuple[float, float, float] = BOX, sample_every: float | None = None,
-               snapshots: list[float] | None = None) -> str:
+               snapshots: list[float] | None = None, release_speed: float | None = None) -> str:
     """A run config (design §2 keys). Output is kept to a minimum in timed runs so that
     the timing measures the dynamics, not HDF5."""
     if (phi is None) == (initial is None):
         raise ValueError("give exactly one of phi and initial")
     particles = f"{{diameter: 0.002, polydispersity: 0.10, density: {DENSITY:g}, "
+    if release_speed is not None:
+        particles += f"release_speed: {release_speed!r}, "
     particles += f"phi: {phi!r}}}" if phi is not None else f"initial: {{file: '{initial}'}}}}"
     sample = sample_every if sample_every is not None else t_end
     snaps = snapshots if snapshots is not None else [t_end]
@@ -210,14 +212,17 @@ def run_config(*, t_end: float, walls: tuple[str, str] = ("flat-rough", "flat-ro
 
 
 _RSS_RE = re.compile(r"Maximum resident set size \(kbytes\):\s*(\d+)")
+_USER_RE = re.compile(r"User time \(seconds\):\s*([0-9.]+)")
+_SYS_RE = re.compile(r"System time \(seconds\):\s*([0-9.]+)")
 _LOOP_RE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 _BUILDS_RE = re.compile(r"Neighbor list builds = (\d+)")
+_PART_RE = re.compile(r"^(Pair|Neigh|Comm|Outpt|Other|Modify)\s+time \(%\) = \S+ \(([0-9.eE+-]+)\)", re.M)
 
 
 def run_timed(cmd: list[str], cwd: str | os.PathLike | None = None,
               env: dict | None = None, timeout: float | None = None) -> dict:
     """Runs cmd under /usr/bin/time -v; returns wall seconds (perf_counter around the
-    process), peak RSS in MiB, exit code and the captured output."""
+    process), user + sys CPU seconds, peak RSS in MiB, exit code and the captured output."""
     with tempfile.NamedTemporaryFile("r", suffix=".time", delete=False) as tf:
         time_file = tf.name
     try:
@@ -229,8 +234,10 @@ def run_timed(cmd: list[str], cwd: str | os.PathLike | None = None,
     finally:
         os.unlink(time_file)
     m = _RSS_RE.search(report)
+    u, s = _USER_RE.search(report), _SYS_RE.search(report)
     return {
         "wall_s": wall,
+        "cpu_s": float(u.group(1)) + float(s.group(1)) if u and s else float("nan"),
         "rss_mib": int(m.group(1)) / 1024.0 if m else float("nan"),
         "rc": proc.returncode,
         "stdout": proc.stdout,
@@ -246,7 +253,28 @@ def parse_liggghts_log(text: str) -> dict:
                          + text[-2000:])
     b = _BUILDS_RE.search(text)
     return {"loop_s": float(m.group(1)), "procs": int(m.group(2)), "steps": int(m.group(3)),
-            "atoms": int(m.group(4)), "neigh_builds": int(b.group(1)) if b else None}
+            "atoms": int(m.group(4)), "neigh_builds": int(b.group(1)) if b else None,
+            "breakdown_pct": {k: float(v) for k, v in _PART_RE.findall(text)}}
+
+
+def perf_profile(cmd: list[str], data_file: str | os.PathLike, env: dict | None = None,
+                 limit: float = 1.0) -> list[tuple[float, str]]:
+    """Flat profile of one process with `perf record` (sampling, no call graphs):
+    [(percent, symbol)] for symbols above limit percent."""
+    rec = subprocess.run(["perf", "record", "-q", "-F", "499", "-o", str(data_file), "--"] + cmd,
+                         capture_output=True, text=True, env=env)
+    if rec.returncode != 0:
+        raise BenchError(f"perf record {' '.join(cmd)} failed (exit {rec.returncode}):\n{rec.stderr[-2000:]}")
+    rep = subprocess.run(["perf", "report", "-i", str(data_file), "--stdio", "--sort", "symbol",
+                          "--percent-limit", str(limit)], capture_output=True, text=True)
+    acc: dict[str, float] = {}
+    for line in rep.stdout.splitlines():
+        m = re.match(r"\s*([0-9.]+)%\s+\[[.k]\]\s+(.*\S)", line)
+        if m:
+            # Same-named clones (OpenMP outlined bodies) are summed; perf's empty columns dropped.
+            sym = re.sub(r"(\s+-)+$", "", m.group(2))
+            acc[sym] = acc.get(sym, 0.0) + float(m.group(1))
+    return sorted(((p, s) for s, p in acc.items()), reverse=True)
 
 
 def stats(values: list[float]) -> dict:

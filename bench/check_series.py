@@ -120,7 +120,7 @@ def check(chute: Path, threads: list[int], workdir: Path | None = None, rtol: fl
     return {"ok": ok_all, "max_rel": worst_all, "rtol": rtol, "threads": threads, "lines": lines}
 
 
-def make_reference(chute: Path, force: bool) -> None:
+def make_reference(chute: Path, force: bool, note: str = "") -> None:
     if REFERENCE.exists() and not force:
         raise benchlib.BenchError(f"{REFERENCE} exists: it is the engine before optimisation; "
                                   "pass --force to replace it")
@@ -142,7 +142,7 @@ def make_reference(chute: Path, force: bool) -> None:
     print("\n".join(lines))
     version = subprocess.run([str(chute), "--version"], capture_output=True, text=True).stdout.strip()
     doc = {
-        "meta": {"engine": version, "created": dt_.datetime.now(dt_.timezone.utc).isoformat(timespec="seconds"),
+        "meta": {"engine": version + (f" [{note}]" if note else ""), "created": dt_.datetime.now(dt_.timezone.utc).isoformat(timespec="seconds"),
                  "threads": 1, "steps": REF_STEPS, "sample_every": REF_SAMPLE, "box": REF_BOX,
                  "walls": REF_WALLS, "initial": f"{INITIAL.name}: phi {REF_PHI} packing run {REF_SPINUP} s "
                  f"(snapshot t = {t})", "n_particles": int(state["radius"].size),
@@ -161,11 +161,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rtol", type=float, default=RTOL)
     ap.add_argument("--make-reference", action="store_true")
     ap.add_argument("--force", action="store_true", help="with --make-reference: replace the reference")
+    ap.add_argument("--note", default="", help="with --make-reference: what engine source made it")
     args = ap.parse_args(argv)
     if not args.chute.exists():
         raise benchlib.BenchError(f"{args.chute}: no chute binary (build it or pass --chute)")
     if args.make_reference:
-        make_reference(args.chute.resolve(), args.force)
+        make_reference(args.chute.resolve(), args.force, args.note)
         return 0
     res = check(args.chute.resolve(), [int(t) for t in args.threads.split(",") if t], rtol=args.rtol)
     print("\n".join(res["lines"]))

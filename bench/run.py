@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import datetime as dt_
+import hashlib
 import json
 import os
 import platform
@@ -26,6 +27,7 @@ import shutil
 import socket
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -43,11 +45,16 @@ FAST_VY = -20.0
 
 # name -> recipe. "phi": spun up by chute from a packing at that solid fraction;
 # "from" + "boost_vy": another state with a uniform v_y added.
+# Released at the default 0.01 m/s, a phi = 0.35 packing stays a cold gas in free fall
+# (about 50 contacts among 10^4 particles after 0.05 s); the developed flow is collisional.
+# The spin-up therefore starts agitated (release_speed, a run-config key) and lets collisions
+# and walls work on it for --spinup seconds.
+RELEASE_SPEED = 0.5  # m/s
 STATES = {
-    "phi0.35": {"phi": 0.35},
-    "phi0.55": {"phi": 0.55},
+    "phi0.35": {"phi": 0.35, "release_speed": RELEASE_SPEED},
+    "phi0.55": {"phi": 0.55, "release_speed": RELEASE_SPEED},
     "fast": {"from": "phi0.35", "boost_vy": FAST_VY},
-    "phi0.62": {"phi": 0.62},
+    "phi0.62": {"phi": 0.62, "release_speed": RELEASE_SPEED},
 }
 
 
@@ -100,6 +107,10 @@ def prepare_states(names: list[str], chute: Path | None, states_dir: Path, spinu
         recipe = dict(STATES[name])
         if "phi" in recipe:
             recipe["spinup_s"] = spinup
+        else:
+            # A derived state is remade whenever the state it comes from changes.
+            make(recipe["from"])
+            recipe["from_sha256"] = hashlib.sha256((states_dir / f"{recipe['from']}.csv").read_bytes()).hexdigest()
         csv, meta_path = states_dir / f"{name}.csv", states_dir / f"{name}.json"
         if not rebuild and csv.exists() and meta_path.exists():
             meta = json.loads(meta_path.read_text())
@@ -110,7 +121,7 @@ def prepare_states(names: list[str], chute: Path | None, states_dir: Path, spinu
                 return meta
             log(f"bench: state {name}: cached recipe {meta.get('recipe')} differs from {recipe}, remaking")
         if "from" in recipe:
-            base = make(recipe["from"])
+            base = metas[recipe["from"]]
             state = benchlib.boosted(benchlib.read_state_csv(states_dir / f"{recipe['from']}.csv"),
                                      recipe["boost_vy"])
             meta = {"recipe": recipe, "made_by": f"state {recipe['from']} with v_y + {recipe['boost_vy']} m/s",
@@ -120,11 +131,19 @@ def prepare_states(names: list[str], chute: Path | None, states_dir: Path, spinu
                 raise benchlib.BenchError(f"state {name} must be made by chute; none given")
             cfg = states_dir / f"spinup-{name}.yaml"
             h5 = states_dir / f"spinup-{name}.h5"
-            cfg.write_text(benchlib.run_config(t_end=spinup, phi=recipe["phi"], sample_every=spinup / 20,
-                                      snapshots=[spinup]))
+            cfg.write_text(benchlib.run_config(t_end=spinup, phi=recipe["phi"], sample_every=spinup / 50,
+                                               snapshots=[spinup], release_speed=recipe["release_speed"]))
+            run_log = states_dir / f"spinup-{name}.log"
             log(f"bench: state {name}: spinning up phi = {recipe['phi']} for {spinup} s with chute "
-                f"({threads} threads; one-off, cached afterwards)")
-            res = run_chute(chute, cfg, h5, threads)
+                f"({threads} threads; one-off, cached afterwards; progress in {run_log.relative_to(TOP)})")
+            with run_log.open("w") as lf:
+                t0 = time.perf_counter()
+                rc = subprocess.run([str(chute), "run", str(cfg), "--out", str(h5), "--threads", str(threads)],
+                                    stdout=lf, stderr=subprocess.STDOUT,
+                                    env=dict(os.environ, OMP_NUM_THREADS=str(threads))).returncode
+                res = {"wall_s": time.perf_counter() - t0}
+            if rc != 0:
+                raise benchlib.BenchError(f"chute run {cfg} failed (exit {rc}); see {run_log}")
             state, t = benchlib.export_last_snapshot(h5)
             meta = {"recipe": recipe, "made_by": f"chute run {cfg.name} (last snapshot, t = {t} s)",
                     "engine": chute_version(chute), "spinup_wall_s": res["wall_s"],
@@ -175,6 +194,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--threads", default="1,2", help="chute thread counts (default 1,2)")
     ap.add_argument("--states", default=",".join(STATES), help=f"states to time (default {','.join(STATES)})")
     ap.add_argument("--spinup", type=float, default=0.05, help="spin-up time of the states, s (default 0.05)")
+    ap.add_argument("--spinup-threads", type=int, default=1,
+                    help="threads of the one-off spin-up runs (default 1: the machine may be shared)")
     ap.add_argument("--rebuild-states", action="store_true", help="remake the cached states")
     ap.add_argument("--chute", type=Path, help="use this chute binary instead of building build-bench/")
     ap.add_argument("--build-dir", type=Path, default=TOP / "build-bench")
@@ -186,6 +207,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-chute", action="store_true",
                     help="time LIGGGHTS only, on states already cached in bench/states/")
     ap.add_argument("--skip-check", action="store_true", help="skip the /series reference check")
+    ap.add_argument("--prepare-only", action="store_true", help="make the states, time nothing")
+    ap.add_argument("--profile", action="store_true",
+                    help="after timing, a perf profile of one 1-thread chute run per state")
     ap.add_argument("--out", type=Path, default=BENCH / "out")
     args = ap.parse_args(argv)
 
@@ -236,15 +260,20 @@ def main(argv: list[str] | None = None) -> int:
         for line in check["lines"]:
             log(line)
 
-    metas = prepare_states(names, chute, BENCH / "states", args.spinup, max(threads, default=1),
+    metas = prepare_states(names, chute, BENCH / "states", args.spinup, args.spinup_threads,
                            args.rebuild_states)
 
-    # Timed-run inputs, written once.
-    t_end = args.steps * DT
+    if args.prepare_only:
+        return 0
+
+    # Timed-run inputs, written once: the timed run and a 1-step run that measures start-up
+    # (reading the state, building lists, writing output; LIGGGHTS: MPI and input parsing).
     cfgs, datas = {}, {}
     for n in names:
-        cfgs[n] = out / f"{n}.yaml"
-        cfgs[n].write_text(benchlib.run_config(t_end=t_end, initial=BENCH / "states" / f"{n}.csv"))
+        for steps in (1, args.steps):
+            cfgs[(n, steps)] = out / f"{n}-{steps}.yaml"
+            cfgs[(n, steps)].write_text(benchlib.run_config(t_end=steps * DT,
+                                                            initial=BENCH / "states" / f"{n}.csv"))
         if liggghts:
             datas[n] = out / f"{n}.data"
             benchlib.write_liggghts_data(datas[n], benchlib.read_state_csv(BENCH / "states" / f"{n}.csv"),
@@ -253,52 +282,69 @@ def main(argv: list[str] | None = None) -> int:
     engines = [f"chute-t{t}" for t in threads] + (["liggghts"] if liggghts else [])
     if not engines:
         raise benchlib.BenchError("nothing to time: no chute (--no-chute) and no LIGGGHTS")
+
+    def run_engine(e: str, n: str, steps: int) -> dict:
+        npart = metas[n]["summary"]["n"]
+        if e == "liggghts":
+            res = benchlib.run_timed([liggghts, "-in", str(BENCH / "liggghts" / "in.bench"),
+                                      "-var", "data", str(datas[n]), "-var", "steps", str(steps),
+                                      "-var", "skin", repr(args.liggghts_skin), "-var", "dt", repr(DT),
+                                      "-var", "lz", repr(BOX[2]), "-log", "none"],
+                                     cwd=out, env=dict(os.environ, OMP_NUM_THREADS="1"))
+            if res["rc"] != 0:
+                raise benchlib.BenchError(f"LIGGGHTS on {datas[n]} failed (exit {res['rc']}):\n"
+                                          + (res["stdout"] + res["stderr"])[-3000:])
+            lg = benchlib.parse_liggghts_log(res["stdout"])
+            if lg["atoms"] != npart:
+                raise benchlib.BenchError(f"LIGGGHTS on {n} ended with {lg['atoms']} atoms, started with {npart}")
+            res.update(liggghts_loop_s=lg["loop_s"], neigh_builds=lg["neigh_builds"],
+                       breakdown_pct=lg["breakdown_pct"])
+        else:
+            h5 = out / f"{n}-{e}-{steps}.h5"
+            res = run_chute(chute, cfgs[(n, steps)], h5, int(e.split("-t")[1]))
+            h5.unlink()
+            h5.with_suffix(".xdmf").unlink(missing_ok=True)
+        del res["stdout"], res["stderr"]
+        return res
+
     runs: dict[tuple[str, str], list[dict]] = {(n, e): [] for n in names for e in engines}
-    log(f"bench: timing {args.steps} steps x {args.repeats} repeats, interleaved over "
-        f"{len(names)} states x {len(engines)} engines")
+    startups: dict[tuple[str, str], list[dict]] = {(n, e): [] for n in names for e in engines}
+    log(f"bench: timing {args.steps} steps (and 1 step for start-up) x {args.repeats} repeats, interleaved "
+        f"over {len(names)} states x {len(engines)} engines")
     for rep in range(args.repeats):
         for n in names:
             npart = metas[n]["summary"]["n"]
             for e in engines:
-                if e == "liggghts":
-                    res = benchlib.run_timed([liggghts, "-in", str(BENCH / "liggghts" / "in.bench"),
-                                              "-var", "data", str(datas[n]), "-var", "steps", str(args.steps),
-                                              "-var", "skin", repr(args.liggghts_skin), "-var", "dt", repr(DT),
-                                              "-var", "lz", repr(BOX[2]), "-log", "none"],
-                                             cwd=out, env=dict(os.environ, OMP_NUM_THREADS="1"))
-                    if res["rc"] != 0:
-                        raise benchlib.BenchError(f"LIGGGHTS on {datas[n]} failed (exit {res['rc']}):\n"
-                                                  + (res["stdout"] + res["stderr"])[-3000:])
-                    lg = benchlib.parse_liggghts_log(res["stdout"])
-                    if lg["atoms"] != npart:
-                        raise benchlib.BenchError(f"LIGGGHTS ended with {lg['atoms']} atoms, started with {npart}")
-                    rec = {"loop_s": lg["loop_s"], "wall_s": res["wall_s"], "rss_mib": res["rss_mib"],
-                           "neigh_builds": lg["neigh_builds"]}
-                else:
-                    t = int(e.split("-t")[1])
-                    h5 = out / f"{n}-{e}.h5"
-                    res = run_chute(chute, cfgs[n], h5, t)
-                    # The engine's own wall time of the run (RunInfo.wall_time_s) where it
-                    # records one; otherwise the whole process.
-                    loop = run_attr(h5, "wall_time_s")
-                    rec = {"loop_s": loop if loop is not None else res["wall_s"], "wall_s": res["wall_s"],
-                           "rss_mib": res["rss_mib"], "loop_from": "wall_time_s" if loop is not None else "process"}
-                    h5.unlink()
-                    h5.with_suffix(".xdmf").unlink(missing_ok=True)
-                rec["psps"] = npart * args.steps / rec["loop_s"]
+                startups[(n, e)].append(run_engine(e, n, 1))
+                rec = run_engine(e, n, args.steps)
                 runs[(n, e)].append(rec)
-                log(f"  [{rep + 1}/{args.repeats}] {n:8s} {e:9s} {rec['psps']:10.4g} particle-steps/s "
-                    f"(loop {rec['loop_s']:.3f} s, process {rec['wall_s']:.3f} s, RSS {rec['rss_mib']:.0f} MiB)")
+                log(f"  [{rep + 1}/{args.repeats}] {n:8s} {e:9s} process {rec['wall_s']:7.3f} s "
+                    f"(1 step: {startups[(n, e)][-1]['wall_s']:.3f} s), CPU {rec['cpu_s']:7.3f} s, "
+                    f"RSS {rec['rss_mib']:.0f} MiB, {npart * args.steps / rec['wall_s']:.4g} particle-steps/s "
+                    "before start-up subtraction")
 
-    results = summarise(names, engines, runs, metas, args)
-    report = format_report(results, hertz, collision, check, version, args)
+    results = summarise(names, engines, runs, startups, metas, args)
+    profiles = {}
+    if args.profile and chute is not None:
+        if shutil.which("perf") is None:
+            log("bench: --profile skipped: perf is not installed (Debian: linux-perf)")
+        else:
+            for n in names:
+                h5 = out / f"{n}-profile.h5"
+                profiles[n] = benchlib.perf_profile(
+                    [str(chute), "run", str(cfgs[(n, args.steps)]), "--out", str(h5), "--threads", "1"],
+                    out / f"{n}.perf.data", env=dict(os.environ, OMP_NUM_THREADS="1"))
+                h5.unlink(missing_ok=True)
+                h5.with_suffix(".xdmf").unlink(missing_ok=True)
+    report = format_report(results, hertz, collision, check, version, args, profiles)
     (out / "report.md").write_text(report)
     (out / "results.json").write_text(json.dumps({
         "host": socket.gethostname(), "platform": platform.platform(), "cpu_count": os.cpu_count(),
         "chute": version, "steps": args.steps, "repeats": args.repeats, "dt": DT,
         "liggghts_skin": args.liggghts_skin, "states": {n: metas[n] for n in names},
         "hertz": hertz, "collision": collision, "series_check": check and {k: v for k, v in check.items() if k != "lines"},
-        "results": results, "raw": {f"{n}/{e}": r for (n, e), r in runs.items()},
+        "results": results, "profiles": profiles, "raw": {f"{n}/{e}": {"runs": r, "startup": startups[(n, e)]}
+                                    for (n, e), r in runs.items()},
         "load_end": os.getloadavg(),
     }, indent=1) + "\n")
     log("")
@@ -307,53 +353,82 @@ def main(argv: list[str] | None = None) -> int:
     return 0 if check is None or check["ok"] else 1
 
 
-def summarise(names, engines, runs, metas, args) -> list[dict]:
+def summarise(names, engines, runs, startups, metas, args) -> list[dict]:
+    """Per state and engine: throughput = N x (steps - 1) / (wall(steps) - median wall(1 step)),
+    the same start-up subtraction for both engines; CPU time (user + sys) likewise."""
     rows = []
     for n in names:
-        lig = runs.get((n, "liggghts"))
-        lig_med = benchlib.stats([r["psps"] for r in lig])["median"] if lig else None
-        t1 = runs.get((n, "chute-t1"))
-        t1_med = benchlib.stats([r["psps"] for r in t1])["median"] if t1 else None
+        npart = metas[n]["summary"]["n"]
+        per: dict[str, dict] = {}
         for e in engines:
-            rs = runs[(n, e)]
-            st = benchlib.stats([r["psps"] for r in rs])
-            row = {"state": n, "n": metas[n]["summary"]["n"], "engine": e, "psps": st,
-                   "rss_mib_max": max(r["rss_mib"] for r in rs),
-                   "process_psps_median": benchlib.stats([metas[n]["summary"]["n"] * args.steps / r["wall_s"]
-                                                          for r in rs])["median"]}
-            if e != "liggghts" and lig_med:
-                row["ratio_vs_liggghts"] = st["median"] / lig_med
-            if e.startswith("chute-t") and e != "chute-t1" and t1_med:
-                row["speedup_vs_t1"] = st["median"] / t1_med
+            st_wall = benchlib.stats([r["wall_s"] for r in startups[(n, e)]])["median"]
+            st_cpu = benchlib.stats([r["cpu_s"] for r in startups[(n, e)]])["median"]
+            work = npart * (args.steps - 1)
+            psps = [work / (r["wall_s"] - st_wall) for r in runs[(n, e)] if r["wall_s"] > st_wall]
+            cpu = [work / (r["cpu_s"] - st_cpu) for r in runs[(n, e)] if r["cpu_s"] > st_cpu]
+            if not psps:
+                raise benchlib.BenchError(f"{n}/{e}: no timed run took longer than its start-up; "
+                                          "raise --steps")
+            row = {"state": n, "n": npart, "engine": e, "psps": benchlib.stats(psps),
+                   "cpu_psps": benchlib.stats(cpu)["median"] if cpu else float("nan"),
+                   "startup_s": st_wall, "rss_mib_max": max(r["rss_mib"] for r in runs[(n, e)]),
+                   "valid_runs": len(psps)}
             if e == "liggghts":
-                row["neigh_builds"] = rs[0]["neigh_builds"]
+                row["liggghts_loop_psps"] = benchlib.stats(
+                    [npart * args.steps / r["liggghts_loop_s"] for r in runs[(n, e)]])["median"]
+                row["neigh_builds"] = runs[(n, e)][0]["neigh_builds"]
+                row["breakdown_pct"] = runs[(n, e)][0]["breakdown_pct"]
+            per[e] = row
             rows.append(row)
+        lig = per.get("liggghts")
+        for e, row in per.items():
+            if e == "liggghts":
+                continue
+            if lig:
+                row["ratio_vs_liggghts"] = row["psps"]["median"] / lig["psps"]["median"]
+                row["cpu_ratio_vs_liggghts"] = row["cpu_psps"] / lig["cpu_psps"]
+            if e != "chute-t1" and "chute-t1" in per:
+                row["speedup_vs_t1"] = row["psps"]["median"] / per["chute-t1"]["psps"]["median"]
     return rows
 
 
-def format_report(results, hertz, collision, check, version, args) -> str:
+def format_report(results, hertz, collision, check, version, args, profiles) -> str:
     out = [f"# chutewave benchmark ({dt_.datetime.now(dt_.timezone.utc):%Y-%m-%d %H:%M} UTC)", "",
-           f"chute: {version}; host {socket.gethostname()} ({os.cpu_count()} CPUs, shared: timings are noisy); "
-           f"{args.steps} steps of {DT:g} s, {args.repeats} interleaved repeats; LIGGGHTS skin "
-           f"{args.liggghts_skin:g} m.", "",
+           f"chute: {version}; host {socket.gethostname()} ({os.cpu_count()} CPUs; load average at the end "
+           f"{os.getloadavg()[0]:.2f}: a shared machine makes timings noisy); {args.steps} steps of {DT:g} s, "
+           f"{args.repeats} interleaved repeats; LIGGGHTS: one process, skin {args.liggghts_skin:g} m.", "",
            "| state | N | engine | particle-steps/s median | min | max | ours / LIGGGHTS | 2 thr / 1 thr "
-           "| peak RSS MiB |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "| CPU-time p-s/s | ours / LIGGGHTS (CPU) | start-up s | peak RSS MiB |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         p = r["psps"]
         ratio = f"{r['ratio_vs_liggghts']:.2f}" if "ratio_vs_liggghts" in r else ""
+        cratio = f"{r['cpu_ratio_vs_liggghts']:.2f}" if "cpu_ratio_vs_liggghts" in r else ""
         sp = f"{r['speedup_vs_t1']:.2f}" if "speedup_vs_t1" in r else ""
         out.append(f"| {r['state']} | {r['n']} | {r['engine']} | {p['median']:.4g} | {p['min']:.4g} | "
-                   f"{p['max']:.4g} | {ratio} | {sp} | {r['rss_mib_max']:.0f} |")
-    out += ["", "Throughput = N x steps / loop time (LIGGGHTS: its 'Loop time'; chute: its recorded "
-            "wall_time_s where present, else the whole process).", ""]
+                   f"{p['max']:.4g} | {ratio} | {sp} | {r['cpu_psps']:.4g} | {cratio} | {r['startup_s']:.2f} | "
+                   f"{r['rss_mib_max']:.0f} |")
+    out += ["", "particle-steps/s = N x (steps - 1) / (process wall time - median wall time of a 1-step run), "
+            "the same start-up subtraction for both engines; CPU-time column: the same with user + sys time "
+            "(less sensitive to other jobs on the machine). Peak RSS from /usr/bin/time -v."]
+    lig = [r for r in results if r["engine"] == "liggghts"]
+    if lig:
+        out.append("LIGGGHTS's own 'Loop time' gives " + ", ".join(
+            f"{r['state']} {r['liggghts_loop_psps']:.4g}" for r in lig) + " particle-steps/s; neighbour-list builds "
+            "per run: " + ", ".join(f"{r['state']} {r['neigh_builds']}" for r in lig) + ".")
+    if lig:
+        out.append("Where LIGGGHTS's time goes (its timer breakdown, %): " + "; ".join(
+            f"{r['state']}: " + ", ".join(f"{k} {v:.0f}" for k, v in r["breakdown_pct"].items()) for r in lig))
+    for n, rows in profiles.items():
+        out.append(f"Where chute's time goes, {n}, 1 thread (perf, % of samples): "
+                   + ", ".join(f"{sym} {p:.1f}" for p, sym in rows[:8]))
+    out.append("")
     if check is not None:
         out.append(f"/series reference check: {'PASS' if check['ok'] else 'FAIL'} "
                    f"(largest relative difference {check['max_rel']:.3g}, tolerance {check['rtol']:g})")
-    if collision:
-        for c in collision:
-            out.append(f"Head-on collision at {c['v0']:g} m/s: t_c LIGGGHTS {c['tc_liggghts'] * 1e6:.2f} us vs our law "
-                       f"{c['tc_ours'] * 1e6:.2f} us; e {c['e_liggghts']:.4f} vs {c['e_ours']:.4f}")
+    for c in collision:
+        out.append(f"Head-on collision at {c['v0']:g} m/s: t_c LIGGGHTS {c['tc_liggghts'] * 1e6:.2f} us vs our law "
+                   f"{c['tc_ours'] * 1e6:.2f} us; e {c['e_liggghts']:.4f} vs {c['e_ours']:.4f}")
     rel = hertz["rel_diff_pair"]
     out.append("LIGGGHTS constants vs table 1: " + ", ".join(f"{k} {100 * v:+.2f}%" for k, v in rel.items()))
     return "\n".join(out) + "\n"

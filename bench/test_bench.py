@@ -127,3 +127,19 @@ def test_series_compare_tolerance():
 
 def test_stats_median_min_max():
     assert benchlib.stats([3.0, 1.0, 2.0, 5.0, 4.0]) == {"median": 3.0, "min": 1.0, "max": 5.0, "n": 5}
+
+
+def _chute() -> Path | None:
+    import os
+
+    for p in (os.environ.get("CHUTE"), BENCH.parent / "build" / "bin" / "chute",
+              BENCH.parent / "build-bench" / "bin" / "chute"):
+        if p and Path(p).exists():
+            return Path(p)
+    return None
+
+
+@pytest.mark.skipif(_chute() is None, reason="no chute binary (build/ or build-bench/, or $CHUTE)")
+def test_series_matches_engine_before_optimisation(tmp_path):
+    res = check_series.check(_chute(), threads=[1, 2], workdir=tmp_path)
+    assert res["ok"], "\n".join(res["lines"])
