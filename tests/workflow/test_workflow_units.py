@@ -369,3 +369,23 @@ def test_archive_is_an_ro_crate_with_checksums_and_a_tarball(in_tmp):
     for line in sums:
         assert "unit/" + line.split("  ", 1)[1] in names
     assert {"unit/SHA256SUMS", "unit/ro-crate-metadata.json", "unit/index.html"} <= names
+
+
+# ---- the Snakefile refuses bad study configs before planning anything ------------------------
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda c: c["grid"].update(walls=["FR-XX"]), "wall code 'XX' in 'FR-XX' is not in wall_kinds"),
+    (lambda c: c["run"]["time"].update(t_end="long"), "'long' is not of type 'number'"),
+    (lambda c: c.update(gird=c["grid"]), "'gird' was unexpected"),
+])
+def test_snakemake_refuses_a_bad_study_config_naming_the_key(tmp_path, edit, message):
+    cfg = yaml.safe_load((REPO / "params" / "smoke.yaml").read_text())
+    edit(cfg)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(cfg))
+    res = subprocess.run(["/usr/bin/snakemake", "-n", "--configfile", str(bad), "--directory", str(tmp_path),
+                          "--snakefile", str(REPO / "Snakefile")], capture_output=True, text=True, timeout=300)
+    assert res.returncode != 0, "snakemake accepted a bad study config"
+    assert message in res.stdout + res.stderr, res.stdout[-2000:] + res.stderr[-2000:]
+    assert not (tmp_path / "results").exists(), "a refused config must not produce outputs"
