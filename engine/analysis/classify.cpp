@@ -86,43 +86,43 @@ Classification classify(const RunSeries& run, const AnalysisConfig& c, double do
   const WindowPeak& end = k.windows.back();
   const double window_length = span / static_cast<double>(k.parts);
 
-  Criterion prom{"peak_prominence",
+  Criterion prom{"strongest_part_prominence",
                  top.prominence,
                  c.min_prominence,
                  "value >= threshold",
-                 "peak power / median power around it in the strongest window (threshold: "
+                 "peak power / median power around it in the strongest part (threshold: "
                  "analysis.min_prominence)",
                  false};
   prom.met = top.peak_found && prom.value >= prom.threshold;
-  Criterion periods{"periods_per_window",
+  Criterion periods{"periods_per_part",
                     top.frequency_hz * window_length,
                     c.min_periods,
                     "value >= threshold",
-                    "periods of the strongest window's peak frequency in one window (threshold: "
+                    "periods of the strongest part's peak frequency in one part (threshold: "
                     "analysis.min_periods)",
                     false};
   periods.met = top.peak_found && periods.value >= periods.threshold;
-  Criterion amp{"max_window_amplitude",
+  Criterion amp{"strongest_part_amplitude",
                 top.amplitude / run.d,
                 c.oscillation_amplitude,
                 "value >= threshold",
-                "z_COM amplitude of the strongest window, in d (threshold: "
+                "z_COM amplitude of the strongest part, in d (threshold: "
                 "analysis.oscillation_amplitude)",
                 false};
   amp.met = amp.value >= amp.threshold;
-  Criterion end_prom{"final_window_prominence",
+  Criterion end_prom{"last_part_prominence",
                      end.prominence,
                      c.min_prominence,
                      "value >= threshold",
-                     "peak power / median power around it in the last window (threshold: "
+                     "peak power / median power around it in the last part (threshold: "
                      "analysis.min_prominence)",
                      false};
   end_prom.met = end.peak_found && end_prom.value >= end_prom.threshold;
-  Criterion last{"final_window_amplitude",
+  Criterion last{"last_part_amplitude",
                  end.amplitude / run.d,
                  c.oscillation_amplitude,
                  "value >= threshold",
-                 "z_COM amplitude of the last window, in d (threshold: "
+                 "z_COM amplitude of the last part, in d (threshold: "
                  "analysis.oscillation_amplitude)",
                  false};
   last.met = last.value >= last.threshold;
@@ -130,7 +130,7 @@ Classification classify(const RunSeries& run, const AnalysisConfig& c, double do
                   a_max_earlier > 0.0 ? end.amplitude / a_max_earlier : 0.0,
                   c.decay_ratio,
                   "value >= threshold",
-                  "last-window amplitude / largest earlier one (threshold: analysis.decay_ratio)",
+                  "last-part amplitude / largest earlier one (threshold: analysis.decay_ratio)",
                   false};
   ratio.met = ratio.value >= ratio.threshold;
 
@@ -193,9 +193,9 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
       {"n_samples", k.window.count},
       {"final",
        {{"t_start", k.final_t_start}, {"t_end", k.window.t_end}, {"n_samples", k.final_count}}},
-      {"amplitude_windows", amps},
-      {"strongest_window", k.strongest_window},
-      {"parts", k.parts},
+      {"parts", amps},
+      {"strongest_part", k.strongest_window},
+      {"n_parts", k.parts},
   };
   m["thresholds"] = {
       {"skip", c.skip},
@@ -221,8 +221,8 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
   m["criteria_order"] = order;
   m["regime_rule"] =
       "accelerated if criteria.accelerated; else jammed if criteria.jammed; else oscillatory if "
-      "peak_prominence, periods_per_window, max_window_amplitude (the strongest window: a clear "
-      "oscillation) and final_window_prominence, final_window_amplitude, amplitude_ratio (it is "
+      "strongest_part_prominence, periods_per_part, strongest_part_amplitude (a clear "
+      "oscillation) and last_part_prominence, last_part_amplitude, amplitude_ratio (it is "
       "sustained) are all met; else decaying if the first three are met; else steady";
   m["provenance"] = {{"tool", "chute-analyze"},         {"engine_version", build::version},
                      {"git_commit", build::git_commit}, {"git_dirty", build::git_dirty},

@@ -49,20 +49,20 @@ const testing::Signal steady_flow = [](double) { return -3.0; };
 TEST(Classify, ConstantAmplitudeOscillationIsOscillatory) {
   const auto k = run_classify(wave_run(0.75 * d, constant, steady_flow), AnalysisConfig{});
   EXPECT_EQ(k.regime, "oscillatory");
-  EXPECT_NEAR(criterion(k, "final_window_amplitude").value, 0.75, 0.02);
+  EXPECT_NEAR(criterion(k, "last_part_amplitude").value, 0.75, 0.02);
   EXPECT_NEAR(criterion(k, "amplitude_ratio").value, 1.0, 0.05);
   EXPECT_NEAR(k.mean_vy_final, -3.0, 0.01);
-  EXPECT_NEAR(criterion(k, "periods_per_window").value, f_wave * 54.0 / 5.0, 0.02);
+  EXPECT_NEAR(criterion(k, "periods_per_part").value, f_wave * 54.0 / 5.0, 0.02);
 }
 
 TEST(Classify, ExponentiallyDecayingEnvelopeIsDecaying) {
   const auto env = [](double t) { return std::exp(-(t - 6.0) / 8.0); };
   const auto k = run_classify(wave_run(1.5 * d, env, steady_flow), AnalysisConfig{});
   EXPECT_EQ(k.regime, "decaying");
-  EXPECT_TRUE(criterion(k, "max_window_amplitude").met);
+  EXPECT_TRUE(criterion(k, "strongest_part_amplitude").met);
   EXPECT_FALSE(criterion(k, "amplitude_ratio").met);
   // Last window centred at 54.6 s: envelope 1.5 d exp(-48.6 / 8) = 0.0034 d.
-  EXPECT_LT(criterion(k, "final_window_amplitude").value, 0.05);
+  EXPECT_LT(criterion(k, "last_part_amplitude").value, 0.05);
 }
 
 TEST(Classify, FreeFallIsAccelerated) {
@@ -87,7 +87,7 @@ TEST(Classify, NoisyFlowWithoutToneIsSteady) {
   EXPECT_EQ(k.regime, "steady");
   EXPECT_FALSE(criterion(k, "accelerated").met);
   EXPECT_FALSE(criterion(k, "jammed").met);
-  EXPECT_FALSE(criterion(k, "peak_prominence").met);
+  EXPECT_FALSE(criterion(k, "strongest_part_prominence").met);
 }
 
 TEST(Classify, ConstantZcomIsSteadyNotAnError) {
@@ -95,7 +95,7 @@ TEST(Classify, ConstantZcomIsSteadyNotAnError) {
       n, dt, 0.0, [](double) { return 0.025; }, steady_flow);
   const auto k = run_classify(r, AnalysisConfig{});
   EXPECT_EQ(k.regime, "steady");
-  EXPECT_EQ(criterion(k, "peak_prominence").value, 0.0);
+  EXPECT_EQ(criterion(k, "strongest_part_prominence").value, 0.0);
 }
 
 // Near each threshold the regime flips when the threshold moves past the measured value.
@@ -139,8 +139,8 @@ TEST(ClassifyThresholds, MinProminenceFlipsOscillatoryDecayingAndSteady) {
   const auto r = wave_run(0.3 * d, constant, steady_flow, 0.6 * d);
   AnalysisConfig c;
   const auto k = run_classify(r, c);
-  const double top = criterion(k, "peak_prominence").value;
-  const double end = criterion(k, "final_window_prominence").value;
+  const double top = criterion(k, "strongest_part_prominence").value;
+  const double end = criterion(k, "last_part_prominence").value;
   ASSERT_GT(top, 10.0);
   ASSERT_GT(end, 10.0);
   c.min_prominence = 0.98 * std::min(top, end);
@@ -166,15 +166,15 @@ TEST(ClassifyThresholds, OscillationAmplitudeFlipsDecayingAndSteady) {
   EXPECT_EQ(run_classify(r, AnalysisConfig{}).regime, "oscillatory");
   AnalysisConfig c;
   const auto k = run_classify(r, c);
-  const double a_max = criterion(k, "max_window_amplitude").value;
-  const double a_last = criterion(k, "final_window_amplitude").value;
+  const double a_max = criterion(k, "strongest_part_amplitude").value;
+  const double a_last = criterion(k, "last_part_amplitude").value;
   ASSERT_LT(a_last, 0.9 * a_max);
   // Between the last and the largest amplitude: the wave was clear but has not held up.
   c.oscillation_amplitude = 0.5 * (a_last + a_max);
   EXPECT_EQ(run_classify(r, c).regime, "decaying");
-  expect_flip(
-      r, {"max_window_amplitude", &AnalysisConfig::oscillation_amplitude, "decaying", "steady"});
-  expect_flip(r, {"final_window_amplitude", &AnalysisConfig::oscillation_amplitude, "oscillatory",
+  expect_flip(r, {"strongest_part_amplitude", &AnalysisConfig::oscillation_amplitude, "decaying",
+                  "steady"});
+  expect_flip(r, {"last_part_amplitude", &AnalysisConfig::oscillation_amplitude, "oscillatory",
                   "decaying"});
 }
 
@@ -197,13 +197,13 @@ TEST(ClassifyThresholds, MinPeriodsSetsThePartsThenFlipsOscillatoryAndSteady) {
   const auto k3 = run_classify(r, c);
   EXPECT_EQ(k3.parts, 3);
   EXPECT_EQ(k3.regime, "oscillatory");
-  EXPECT_NEAR(criterion(k3, "periods_per_window").value, f_wave * 54.0 / 3.0, 0.05);
+  EXPECT_NEAR(criterion(k3, "periods_per_part").value, f_wave * 54.0 / 3.0, 0.05);
   // Past 2 parts' worth, the wave cannot be resolved: the regime flips at 35.1 periods.
   c.min_periods = 0.98 * f_wave * 54.0 / 2.0;
   auto k = run_classify(r, c);
   EXPECT_EQ(k.parts, 2);
   EXPECT_EQ(k.regime, "oscillatory") << "min_periods " << c.min_periods;
-  const double two_parts = criterion(k, "periods_per_window").value;
+  const double two_parts = criterion(k, "periods_per_part").value;
   EXPECT_NEAR(two_parts, f_wave * 54.0 / 2.0, 0.05);
   c.min_periods = 1.02 * two_parts;
   k = run_classify(r, c);
@@ -222,7 +222,7 @@ TEST(Classify, ShortRecordUsesFewerParts) {
   const auto k = run_classify(r, c);
   EXPECT_EQ(k.parts, 2);
   EXPECT_EQ(k.regime, "oscillatory");
-  EXPECT_NEAR(criterion(k, "periods_per_window").value, 2.7, 0.02);
+  EXPECT_NEAR(criterion(k, "periods_per_part").value, 2.7, 0.02);
 }
 
 TEST(Classify, FinalWindowMeansAreThoseOfTheLastQuarter) {
@@ -251,7 +251,7 @@ TEST(Classify, ThresholdsHoldAtAnotherScale) {
   big.d = d * s;
   const auto a = run_classify(small, AnalysisConfig{}), b = run_classify(big, AnalysisConfig{});
   EXPECT_EQ(a.regime, b.regime);
-  for (const auto& name : {"jammed", "periods_per_window", "final_window_amplitude"})
+  for (const auto& name : {"jammed", "periods_per_part", "last_part_amplitude"})
     EXPECT_NEAR(criterion(a, name).value, criterion(b, name).value,
                 1e-3 * std::abs(criterion(a, name).value))
         << name;
@@ -305,15 +305,15 @@ TEST(Classify, MetricsHoldTheDesignKeys) {
   EXPECT_NEAR(m["frequency_hz"].get<double>(), f_wave, 0.005 * f_wave);
   EXPECT_NEAR(m["scaled_frequency"].get<double>(), f_wave * std::sqrt(d / g), 1e-4);
   EXPECT_NEAR(m["amplitude_m"].get<double>(), 0.75 * d, 0.05 * 0.75 * d);
-  for (const char* name :
-       {"accelerated", "jammed", "peak_prominence", "periods_per_window", "max_window_amplitude",
-        "final_window_prominence", "final_window_amplitude", "amplitude_ratio"}) {
+  for (const char* name : {"accelerated", "jammed", "strongest_part_prominence", "periods_per_part",
+                           "strongest_part_amplitude", "last_part_prominence",
+                           "last_part_amplitude", "amplitude_ratio"}) {
     ASSERT_TRUE(m["criteria"].contains(name)) << name;
     EXPECT_TRUE(m["criteria"][name].contains("value")) << name;
     EXPECT_TRUE(m["criteria"][name].contains("threshold")) << name;
   }
   EXPECT_DOUBLE_EQ(m["criteria"]["accelerated"]["threshold"].get<double>(), c.accel_slope);
-  EXPECT_EQ(m["window"]["amplitude_windows"].size(), 5u);
+  EXPECT_EQ(m["window"]["parts"].size(), 5u);
   EXPECT_DOUBLE_EQ(m["thresholds"]["decay_ratio"].get<double>(), c.decay_ratio);
 }
 
