@@ -9,6 +9,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import time
 
@@ -39,11 +40,24 @@ def copy_repo(dst):
             shutil.copy2(src, dst / f)
 
 
-def snakemake(repo, *args, timeout=900):
+def snakemake(repo, *args, timeout=1800):
+    """Runs Snakemake in its own process group, so that a timeout stops its jobs too."""
     t0 = time.monotonic()
-    res = subprocess.run([SNAKEMAKE, "--cores", "2", *args], cwd=repo, capture_output=True, text=True, timeout=timeout)
+    proc = subprocess.Popen([SNAKEMAKE, "--cores", "2", *args], cwd=repo, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGTERM)  # Snakemake cancels its jobs; chute checkpoints
+        try:
+            out, err = proc.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            out, err = proc.communicate()
+        raise AssertionError(f"snakemake {' '.join(args)} ran past {timeout} s:\n{(out + err)[-4000:]}")
+    res = subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
     res.wall = time.monotonic() - t0
-    res.text = res.stdout + res.stderr
+    res.text = out + err
     return res
 
 
@@ -76,7 +90,7 @@ def edit_yaml(path, fn):
 def smoke(tmp_path_factory):
     repo = tmp_path_factory.mktemp("wf") / "chutewave"
     copy_repo(repo)
-    res = snakemake(repo, "--configfile", SMOKE)
+    res = snakemake(repo, "--configfile", SMOKE, timeout=3600)  # builds chute and chute-analyze from scratch
     print(f"\nsmoke study, first run (build included): {res.wall:.1f} s wall on 2 cores")
     assert res.returncode == 0, f"smoke study failed:\n{res.text[-6000:]}"
     return {"repo": repo, "first": res}
