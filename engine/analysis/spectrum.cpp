@@ -158,6 +158,12 @@ Spectrum compute_spectrum(const double* x, std::size_t count, double dt, WindowF
   const bool flat = residual <= 1e-12 * scale;
 
   s.n_fft = next_pow2(static_cast<std::size_t>(pad_factor) * count);
+  // Padding beyond 2^27 points (2 GiB of buffers) buys nothing the sub-bin refinement does not
+  // already give; FFTW's plan size is an int.
+  constexpr std::size_t max_fft = std::size_t{1} << 27;
+  while (s.n_fft > max_fft && s.n_fft / 2 >= count) s.n_fft /= 2;
+  if (s.n_fft > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw InputError("series of " + std::to_string(count) + " samples is too long to transform");
   const std::size_t nb = s.n_fft / 2 + 1;
   std::unique_ptr<double, FftwFree> in(fftw_alloc_real(s.n_fft));
   std::unique_ptr<fftw_complex, FftwFree> out(fftw_alloc_complex(nb));
