@@ -145,45 +145,56 @@ void Simulation::compute_forces() {
   const double gx = cfg.gravity[0], gy = cfg.gravity[1], gz = cfg.gravity[2];
   std::int64_t count = 0;
   double worst = 0.0;
+  // Raw pointers: the stores into the pair arrays would otherwise make the compiler reload every
+  // vector's data pointer in each iteration.
+  const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *pr = p.radius.data();
+  const double *pvx = p.vx.data(), *pvy = p.vy.data(), *pvz = p.vz.data();
+  const double *pwx = p.wx.data(), *pwy = p.wy.data(), *pwz = p.wz.data();
+  const std::size_t* row = nl.row_start.data();
+  const std::int32_t* partner = nl.partner.data();
+  const std::size_t *rev = nl.rev_start.data(), *rev_pair = nl.rev_pair.data();
+  std::uint8_t* touch = nl.touch.data();
+  double *xix = nl.xi_x.data(), *xiy = nl.xi_y.data(), *xiz = nl.xi_z.data();
+  double *fx = nl.f_x.data(), *fy = nl.f_y.data(), *fz = nl.f_z.data();
+  double *cx = nl.c_x.data(), *cy = nl.c_y.data(), *cz = nl.c_z.data();
 #pragma omp parallel reduction(+ : count) reduction(max : worst) if (n >= tuning::parallel_min_particles)
   {
     // Pass 1: pair forces (geometry here, the law in contact_law.hpp).
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      const double xi_ = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
-      const Vec3 vi{p.vx[i], p.vy[i], p.vz[i]};
-      const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
-      for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
-        const auto j = static_cast<std::size_t>(nl.partner[q]);
-        const double dx = nl.wrap_dx(p.x[j] - xi_), dy = nl.wrap_dy(p.y[j] - yi), dz = p.z[j] - zi;
-        const double rs = ri + p.radius[j];
+      const double xi_ = px[i], yi = py[i], zi = pz[i], ri = pr[i];
+      for (std::size_t q = row[i]; q < row[i + 1]; ++q) {
+        const auto j = static_cast<std::size_t>(partner[q]);
+        const double dx = nl.wrap_dx(px[j] - xi_), dy = nl.wrap_dy(py[j] - yi), dz = pz[j] - zi;
+        const double rs = ri + pr[j];
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= rs * rs) {
-          if (nl.touch[q]) {  // contact lost: spring forgotten
-            nl.touch[q] = 0;
-            nl.xi_x[q] = nl.xi_y[q] = nl.xi_z[q] = 0.0;
+          if (touch[q]) {  // contact lost: spring forgotten
+            touch[q] = 0;
+            xix[q] = xiy[q] = xiz[q] = 0.0;
           }
           continue;
         }
-        nl.touch[q] = 1;
+        touch[q] = 1;
         const double dist = std::sqrt(d2);
         const double delta = rs - dist;
         const double inv = 1.0 / dist;
         const Vec3 nrm{dx * inv, dy * inv, dz * inv};
-        const Vec3 w{ri * wi.x + p.radius[j] * p.wx[j], ri * wi.y + p.radius[j] * p.wy[j],
-                     ri * wi.z + p.radius[j] * p.wz[j]};
-        const Vec3 v = vi - Vec3{p.vx[j], p.vy[j], p.vz[j]} + cross(w, nrm);
-        Vec3 sp{nl.xi_x[q], nl.xi_y[q], nl.xi_z[q]};
+        const double rj = pr[j];
+        const Vec3 w{ri * pwx[i] + rj * pwx[j], ri * pwy[i] + rj * pwy[j],
+                     ri * pwz[i] + rj * pwz[j]};
+        const Vec3 v = Vec3{pvx[i], pvy[i], pvz[i]} - Vec3{pvx[j], pvy[j], pvz[j]} + cross(w, nrm);
+        Vec3 sp{xix[q], xiy[q], xiz[q]};
         const ContactForce c = contact_force(delta, nrm, v, sp, dt, law, true);
-        nl.xi_x[q] = sp.x;
-        nl.xi_y[q] = sp.y;
-        nl.xi_z[q] = sp.z;
-        nl.f_x[q] = c.force.x;
-        nl.f_y[q] = c.force.y;
-        nl.f_z[q] = c.force.z;
-        nl.c_x[q] = c.n_x_ft.x;
-        nl.c_y[q] = c.n_x_ft.y;
-        nl.c_z[q] = c.n_x_ft.z;
+        xix[q] = sp.x;
+        xiy[q] = sp.y;
+        xiz[q] = sp.z;
+        fx[q] = c.force.x;
+        fy[q] = c.force.y;
+        fz[q] = c.force.z;
+        cx[q] = c.n_x_ft.x;
+        cy[q] = c.n_x_ft.y;
+        cz[q] = c.n_x_ft.z;
         ++count;
         worst = std::max(worst, delta);
       }
@@ -194,24 +205,24 @@ void Simulation::compute_forces() {
       double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
       // Only touching pairs: the sum then runs over the contacts in index order, whatever the
       // list holds besides them.
-      for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
-        if (!nl.touch[q]) continue;
-        f[0] += nl.f_x[q];
-        f[1] += nl.f_y[q];
-        f[2] += nl.f_z[q];
-        c[0] += nl.c_x[q];
-        c[1] += nl.c_y[q];
-        c[2] += nl.c_z[q];
+      for (std::size_t q = row[i]; q < row[i + 1]; ++q) {
+        if (!touch[q]) continue;
+        f[0] += fx[q];
+        f[1] += fy[q];
+        f[2] += fz[q];
+        c[0] += cx[q];
+        c[1] += cy[q];
+        c[2] += cz[q];
       }
-      for (std::size_t k = nl.rev_start[i]; k < nl.rev_start[i + 1]; ++k) {
-        const std::size_t q = nl.rev_pair[k];
-        if (!nl.touch[q]) continue;
-        f[0] -= nl.f_x[q];
-        f[1] -= nl.f_y[q];
-        f[2] -= nl.f_z[q];
-        c[0] += nl.c_x[q];
-        c[1] += nl.c_y[q];
-        c[2] += nl.c_z[q];
+      for (std::size_t k = rev[i]; k < rev[i + 1]; ++k) {
+        const std::size_t q = rev_pair[k];
+        if (!touch[q]) continue;
+        f[0] -= fx[q];
+        f[1] -= fy[q];
+        f[2] -= fz[q];
+        c[0] += cx[q];
+        c[1] += cy[q];
+        c[2] += cz[q];
       }
       const double ri = p.radius[i];
       double t[3] = {ri * c[0], ri * c[1], ri * c[2]};

@@ -49,8 +49,8 @@ NeighborList::NeighborList(const Box& box, double max_diameter, double skin_)
       << " m wide in x and y";
     throw InputError(m.str());
   }
-  inv_lx = 1.0 / lx;
-  inv_ly = 1.0 / ly;
+  half_lx = 0.5 * lx;
+  half_ly = 0.5 * ly;
   ncx = std::max(1, static_cast<int>(std::floor(lx / cell)));
   ncy = std::max(1, static_cast<int>(std::floor(ly / cell)));
   ncz = std::max(1, static_cast<int>(std::floor(lz / cell)));

@@ -50,9 +50,14 @@ class NeighborList {
   void export_history(std::vector<ContactHistoryEntry>& out) const;
   void import_history(const std::vector<ContactHistoryEntry>& in);  // throws InputError
 
-  // Minimum-image separation in the periodic directions.
-  double wrap_dx(double dx) const { return dx - lx * std::nearbyint(dx * inv_lx); }
-  double wrap_dy(double dy) const { return dy - ly * std::nearbyint(dy * inv_ly); }
+  // Minimum-image separation in the periodic directions, for positions wrapped into [0, L)
+  // (so |dx| < L): two compares instead of a rounding call in the hot loop.
+  double wrap_dx(double dx) const {
+    return dx > half_lx ? dx - lx : (dx < -half_lx ? dx + lx : dx);
+  }
+  double wrap_dy(double dy) const {
+    return dy > half_ly ? dy - ly : (dy < -half_ly ? dy + ly : dy);
+  }
 
   // CSR (public: the force loop streams over these).
   std::vector<std::size_t> row_start;    // N + 1
@@ -62,8 +67,8 @@ class NeighborList {
   // the spring is non-zero). Pairs at 0 have a zero spring and contribute no force, so the
   // force loop skips their f/c/xi entries: most listed pairs are not touching.
   std::vector<std::uint8_t> touch;
-  std::vector<double> f_x, f_y, f_z;     // force on i of the last evaluation
-  std::vector<double> c_x, c_y, c_z;     // n x F_t of the last evaluation
+  std::vector<double> f_x, f_y, f_z;  // force on i of the last evaluation
+  std::vector<double> c_x, c_y, c_z;  // n x F_t of the last evaluation
   // Reverse index: pairs in which particle j is the second member, sorted by first member.
   std::vector<std::size_t> rev_start;  // N + 1
   std::vector<std::size_t> rev_pair;
@@ -73,7 +78,7 @@ class NeighborList {
   double skin = 0.0;
 
  private:
-  double lx = 0.0, ly = 0.0, lz = 0.0, inv_lx = 0.0, inv_ly = 0.0;
+  double lx = 0.0, ly = 0.0, lz = 0.0, half_lx = 0.0, half_ly = 0.0;
   double cell = 0.0;
   int ncx = 1, ncy = 1, ncz = 1;
   std::uint64_t n_builds = 0;
