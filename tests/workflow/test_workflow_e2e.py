@@ -164,16 +164,19 @@ def test_threshold_change_reruns_analysis_and_no_simulation(smoke):
     assert metrics["thresholds"]["min_prominence"] == 25.0
 
 
-def test_touching_analysis_source_rebuilds_only_chute_analyze(smoke):
+def test_changing_analysis_source_rebuilds_only_chute_analyze(smoke):
+    """A change to analysis code (here a comment appended to a source file: Snakemake 7.21
+    compares the checksum of inputs under 100 kB, so a bare `touch` is not a change)."""
     repo = smoke["repo"]
     chute_mtime = os.path.getmtime(repo / "build/bin/chute")
     src = sorted((repo / "engine/analysis").glob("*.cpp"))[0]
-    os.utime(src)
+    with open(src, "a") as f:
+        f.write("// changed by tests/workflow/test_workflow_e2e.py\n")
     res = snakemake(repo, "--configfile", SMOKE)
     assert res.returncode == 0, res.text[-3000:]
     jobs = job_counts(res.text)
     assert jobs.get("build_chute_analyze") == 1 and jobs.get("spectrum") == N_RUNS and jobs.get("classify") == N_RUNS, jobs
-    assert "build_chute" not in jobs and "simulate" not in jobs, f"touching {src.name} reran {jobs}"
+    assert "build_chute" not in jobs and "simulate" not in jobs, f"changing {src.name} reran {jobs}"
     assert os.path.getmtime(repo / "build/bin/chute") == chute_mtime, "chute was relinked"
 
 
