@@ -317,7 +317,8 @@ def test_report_is_self_contained_and_shows_runs_claims_and_provenance(in_tmp):
     ctx = report.build_report(str(REPO / "reports/index.html.j2"), out, study_cfg=s["cfg"], configfiles=["params/unit.yaml"],
                               study_yaml="results/unit/study.yaml", analysis_yaml="results/unit/analysis.yaml",
                               regimes_csv=s["tables"][0], frequencies_csv=s["tables"][1], figure_files=s["figures"],
-                              provenance_files=s["provenance"], chute="/bin/true", analyze="/bin/true")
+                              provenance_files=s["provenance"], chute="/bin/true", analyze="/bin/true",
+                              metrics_files=s["metrics"])
     html = out.read_text()
     assert html.count('src="data:image/png;base64,') == 3  # regime map on top + both figures
     import re
@@ -331,7 +332,7 @@ def test_report_is_self_contained_and_shows_runs_claims_and_provenance(in_tmp):
     # the asymmetric claim is evaluated from the two runs: one decays, one does not
     asym = [c for c in ctx["claims"] if c["id"] == "asymmetric-decays"][0]
     assert asym["verdict"] == "partly supported" and asym["finding"] in html
-    for p in [*s["tables"], "results/unit/analysis.yaml", "params/unit.yaml"]:
+    for p in [*s["tables"], *s["metrics"], "results/unit/analysis.yaml", "params/unit.yaml"]:
         assert cwflow.sha256_file(p) in html, f"sha256 of {p} missing from the report"
     assert "0123456789abcdef0123456789abcdef01234567" in html and "GNU-12.2.0" in html
 

@@ -15,6 +15,7 @@ rule report:
         frequencies=R + "/tables/frequencies.csv",
         figures=FIGURES,
         provenance=PROVENANCE,
+        metrics=METRICS,
         chute=CHUTE,
         analyze=ANALYZE,
     output:

@@ -33,13 +33,15 @@ def _figure_entry(png: str, pdf: str) -> dict:
 
 
 def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regimes_csv, frequencies_csv,
-                  figure_files, provenance_files, chute, analyze) -> dict:
+                  figure_files, provenance_files, chute, analyze, metrics_files=()) -> dict:
     runs = aggregate.read_csv(regimes_csv)
     freq = aggregate.read_csv(frequencies_csv)
     provs = []
-    for p in provenance_files:
+    for k, p in enumerate(provenance_files):
         with open(p) as f:
             provs.append(json.load(f))
+        # the table rows come from metrics.json: its hash belongs to the run's record
+        provs[-1]["metrics"] = cwflow.file_record(metrics_files[k]) if k < len(metrics_files) else None
     engines = {}
     for p in provs:
         e = p["engine"]
@@ -90,4 +92,5 @@ if __name__ == "__main__":
     build_report(sm.input.template, sm.output[0], study_cfg=sm.params.config, configfiles=sm.params.configfiles,
                  study_yaml=sm.input.study, analysis_yaml=sm.input.analysis, regimes_csv=sm.input.regimes,
                  frequencies_csv=sm.input.frequencies, figure_files=list(sm.input.figures),
-                 provenance_files=list(sm.input.provenance), chute=sm.input.chute, analyze=sm.input.analyze)
+                 provenance_files=list(sm.input.provenance), chute=sm.input.chute, analyze=sm.input.analyze,
+                 metrics_files=list(sm.input.metrics))
