@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <limits>
+
 #include "common/errors.hpp"
 #include "helpers.hpp"
 #include "integrator/simulation.hpp"
@@ -119,4 +121,37 @@ TEST(Guards, ParticleDeepInWallIsNumericalError) {
     EXPECT_NE(m.find("overlap"), std::string::npos) << m;
     EXPECT_NE(m.find("step 1"), std::string::npos) << m;
   }
+}
+
+TEST(Guards, NaNInTheStateIsNumericalErrorNamingParticle) {
+  cw::Config c = chute_cell();
+  cw::Simulation s(c, cw::testing::make_particles({{0.004, 0.004, 0.004}, {0.01, 0.01, 0.01}}));
+  s.advance(10);
+  s.particles().vy[1] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    s.step();
+    FAIL() << "expected NumericalError";
+  } catch (const cw::NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("particle 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("not finite"), std::string::npos) << m;
+    EXPECT_NE(m.find("step 11"), std::string::npos) << m;
+  }
+}
+
+TEST(Guards, OverlapAboveTenPercentWarnsOnceAndRunContinues) {
+  // Head-on at 30 m/s: Hertz peak overlap (5 m_eff v^2 / (4 kappa_n))^(2/5) = 0.21 d, between the
+  // warning (0.1 d) and the failure bound (0.3 d).
+  cw::Config c = cw::testing::free_space();
+  cw::Simulation s(c, cw::testing::make_particles({{0.02 - 0.00101, 0.025, 0.025, 15.0},
+                                                   {0.02 + 0.00101, 0.025, 0.025, -15.0}}));
+  double peak = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    s.step();
+    peak = std::max(peak, s.max_overlap());
+  }
+  EXPECT_NEAR(peak / 0.002, 0.21, 0.02);
+  ASSERT_EQ(s.warnings.size(), 1u) << "exactly one warning expected";
+  EXPECT_NE(s.warnings[0].find("largest overlap"), std::string::npos) << s.warnings[0];
+  EXPECT_LT(s.particles().vx[0], 0.0) << "the spheres should have bounced";
 }
