@@ -60,17 +60,21 @@ TEST(FlatRoughWall, SlidingSphereDeceleratesAtMuGThenRollsAtFiveSevenths) {
   EXPECT_NEAR(w.lo[2], -m * 9.81, 0.01 * m * 9.81);
 }
 
-TEST(BumpySmoothWall, NoTangentialForceOrTorqueAtAnyContact) {
+// A spinning sphere on the bumpy wall, pressed by gravity: set down at rest in the hollow of the
+// bumps (0, 0), (ax, 0), (ax/2, ay) (above their circumcentre (ax/2, y0), at the height where it
+// touches all three), or launched sliding from there at v0 along x across the bumps.
+class BumpyLaunch : public ::testing::TestWithParam<double> {};
+
+TEST_P(BumpyLaunch, NoTangentialForceOrTorqueAtAnyContact) {
+  const double v0 = GetParam();
   const cw::Config c = pressed_onto(cw::WallKind::bumpy_smooth);
   const cw::WallSet ws(c, 1);
   const cw::BumpyLattice& lat = ws.side[0].lattice;
-  // A spinning sphere set down in the hollow of the bumps (0, 0), (ax, 0),
-  // (ax/2, ay): above their circumcentre (ax/2, y0) at the height where it touches all three.
   const double r = 0.001;
   const double y0 = (lat.ay * lat.ay - 0.25 * lat.ax * lat.ax) / (2.0 * lat.ay);
   const double rc = lat.ay - y0;
   const double rest = std::sqrt(std::pow(r + lat.radius, 2) - rc * rc);
-  Sphere s{0.5 * lat.ax, y0, rest - 1e-7, 0.0, 0.0, 0.0, 20.0, -7.0, 3.0, r};
+  Sphere s{0.5 * lat.ax, y0, rest - 1e-7, v0, 0.0, 0.0, 20.0, -7.0, 3.0, r};
   cw::Simulation sim(c, cw::testing::make_particles({s}));
   const auto& p = sim.particles();
   int touching_steps = 0, max_contacts = 0;
@@ -86,16 +90,37 @@ TEST(BumpySmoothWall, NoTangentialForceOrTorqueAtAnyContact) {
     }
     touching_steps += bc.empty() ? 0 : 1;
     max_contacts = std::max(max_contacts, static_cast<int>(bc.size()));
-    ASSERT_EQ(p.tx[0], 0.0);
-    ASSERT_EQ(p.ty[0], 0.0);
-    ASSERT_EQ(p.tz[0], 0.0);
+    ASSERT_EQ(p.tx[0], 0.0) << "step " << k;
+    ASSERT_EQ(p.ty[0], 0.0) << "step " << k;
+    ASSERT_EQ(p.tz[0], 0.0) << "step " << k;
   }
-  EXPECT_GT(touching_steps, 1000);
-  EXPECT_EQ(max_contacts, 3) << "the sphere should have sat in a hollow between three bumps";
+  if (v0 == 0.0) {
+    EXPECT_EQ(touching_steps, 20000) << "a sphere at rest in a hollow stays in contact";
+    EXPECT_EQ(max_contacts, 3) << "the sphere should sit in a hollow between three bumps";
+  } else {
+    EXPECT_GT(touching_steps, 100);
+    EXPECT_GT(p.x[0] - s.x, lat.ax) << "the launched sphere should cross a bump";
+  }
   // No torque at all: the spin is exactly what it was.
   EXPECT_EQ(p.wx[0], 20.0);
   EXPECT_EQ(p.wy[0], -7.0);
   EXPECT_EQ(p.wz[0], 3.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(RestingAndSliding, BumpyLaunch, ::testing::Values(0.0, 0.3));
+
+TEST(FlatRoughWall, HiWallSlidingAlsoEndsRollingAtFiveSevenths) {
+  cw::Config c = pressed_onto(cw::WallKind::flat_rough);
+  c.gravity = {0.0, 0.0, 9.81};  // pressed onto the hi wall
+  const double r = 0.001, v0 = 0.4, m = 2500.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  cw::Simulation sim(c, cw::testing::make_particles({Sphere{
+                            0.01, 0.01, c.box.lz - r + static_overlap(c, m), 0.0, v0, 0.0}}));
+  sim.advance(static_cast<std::uint64_t>(2.0 * v0 / (7.0 * 0.5 * 9.81) * 2.0 / c.time.dt));
+  const auto& p = sim.particles();
+  EXPECT_NEAR(p.vy[0], 5.0 / 7.0 * v0, 0.01 * 5.0 / 7.0 * v0);
+  // Contact point (0, 0, +r) at rest: vy + (w x r z)_y = vy - wx r = 0.
+  EXPECT_NEAR(p.vy[0] - p.wx[0] * r, 0.0, 0.01 * v0);
+  EXPECT_NEAR(sim.wall_loads().hi[2], m * 9.81, 0.01 * m * 9.81) << "weight on the hi wall";
 }
 
 TEST(BumpySmoothWall, LatticeIsStretchedLeastAndPeriodic) {
