@@ -7,6 +7,7 @@ cluster-status: status.py       # sacct, falling back on scontrol
 cluster-cancel: scancel         # Ctrl-C cancels the submitted jobs
 cluster-cancel-nargs: 50
 jobs: 200                       # jobs queued at once
+cores: 1024                     # cores in use at once over all jobs (also what workflow.cores is)
 max-jobs-per-second: 5
 max-status-checks-per-second: 5
 latency-wait: 60                # shared file systems show outputs late

@@ -152,7 +152,7 @@ def slurm_request(est: dict, attempt: int = 1, tp: dict | None = None) -> tuple[
     safety = float(tp.get("safety_factor", 2.0))
     minutes = math.ceil(est["seconds"] * safety * 2 ** (max(1, attempt) - 1) / 60.0)
     mem_mb = max(int(tp.get("memory", {}).get("min_mb", 1000)), int(math.ceil(est["mem_mb"] * 1.5)))
-    return max(1, minutes), mem_mb
+    return max(int(tp.get("min_minutes", 5)), minutes), mem_mb
 
 
 def study_table(study_path: str | Path, threads: int | None = None) -> tuple[list[dict], float]:

@@ -17,6 +17,7 @@ Jobs are requeueable (`--requeue`): a preempted simulate job restarts and resume
 checkpoint, as a retried one does.
 """
 
+import json
 import math
 import os
 import re
@@ -25,13 +26,23 @@ import subprocess
 import sys
 from pathlib import Path
 
-from snakemake.utils import read_job_properties
-
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import estimate  # noqa: E402  (the profile's own module, beside this file)
 
 ESTIMATED = {"simulate"}
 LOG_DIR = Path(".snakemake") / "slurm-logs"
+
+
+def read_job_properties(jobscript: str) -> dict:
+    """The job's properties, from the `# properties = {json}` line Snakemake writes into
+    every job script (what snakemake.utils.read_job_properties reads, without importing
+    Snakemake for each of a study's thousands of submissions)."""
+    with open(jobscript) as f:
+        for line in f:
+            m = re.match(r"# properties = (.*)", line)
+            if m:
+                return json.loads(m.group(1))
+    raise SystemExit(f"submit.py: {jobscript} has no '# properties = ' line")
 
 
 def job_name(props: dict) -> str:
@@ -79,7 +90,7 @@ def resources_for(props: dict) -> tuple[int, int, str]:
             try:
                 cfg = estimate.run_config_from(path, props.get("wildcards"))
                 est = estimate.estimate_run(cfg, int(props.get("threads", 1)))
-            except (OSError, estimate.EstimateError) as e:
+            except (OSError, ValueError, estimate.EstimateError, estimate.yaml.YAMLError) as e:
                 print(f"submit.py: no estimate from {path}: {e}", file=sys.stderr)
                 continue
             # The estimate wins over runtime/mem_mb: those are the profile's defaults here.

@@ -23,6 +23,7 @@ parallel_efficiency:
 overhead_s: 10
 packing_s_per_particle: 0.015
 safety_factor: 2.0        # the time limit asked for, over the estimate
+min_minutes: 5            # never ask for less: a slow file system or a busy node should not kill a tiny run
 memory:                   # a run keeps its record in memory until it writes run.h5
   base_mb: 200
   per_particle_kb: 4
