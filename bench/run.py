@@ -201,8 +201,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--build-dir", type=Path, default=TOP / "build-bench")
     ap.add_argument("--jobs", type=int, default=2, help="build jobs (default 2)")
     ap.add_argument("--liggghts", default="liggghts", help="LIGGGHTS binary (default: liggghts on PATH)")
-    ap.add_argument("--liggghts-skin", type=float, default=2.0e-4,
-                    help="LIGGGHTS neighbour skin, m (default 2e-4 = 0.1 d)")
+    # 0.4 mm was LIGGGHTS's fastest of 0.1, 0.2, 0.4 and 0.8 mm on the fast and phi = 0.55
+    # states (CPU time of 500 steps): the comparison gives LIGGGHTS its best skin.
+    ap.add_argument("--liggghts-skin", type=float, default=4.0e-4,
+                    help="LIGGGHTS neighbour skin, m (default 4e-4 = 0.2 d)")
     ap.add_argument("--no-liggghts", action="store_true", help="time chute only")
     ap.add_argument("--no-chute", action="store_true",
                     help="time LIGGGHTS only, on states already cached in bench/states/")
