@@ -15,6 +15,7 @@
 
 #include "common/errors.hpp"
 #include "config/load.hpp"
+#include "walls/walls.hpp"
 
 namespace chutewave {
 
@@ -32,15 +33,17 @@ constexpr double rsa_phi = 0.2;
 // Overlap allowed while the radii grow, and at the end (fractions of the nominal d). Growing
 // against 1 % overlaps is a fast compression; the end state is relaxed to 1e-5 d.
 constexpr double grow_tolerance = 1.0e-2;
-constexpr double final_tolerance = 1.0e-5;
+// 1e-4 d releases less elastic energy per contact, 0.4 kn delta^{5/2}, than the release
+// velocities carry (1e-11 J against 5e-10 J at 0.01 m/s).
+constexpr double final_tolerance = 1.0e-4;
 // The packing is called jammed when the radius scale grows by less than stall_growth over a
 // window of FIRE iterations, or when at full size the overlaps do not relax within
 // full_size_iterations.
 constexpr std::uint64_t window = 5000;
 constexpr double stall_growth = 2.0e-5;
-constexpr std::uint64_t full_size_iterations = 50000;
-// At full size, overlaps that do not halve over a window mean the packing is jammed there.
-constexpr double full_size_decay = 0.5;
+constexpr std::uint64_t full_size_iterations = 100000;
+// At full size, overlaps that shrink by less than 10 % over a window mean a jammed packing.
+constexpr double full_size_decay = 0.9;
 
 std::string num(double v, int digits = 6) {
   char buf[32];
@@ -118,13 +121,44 @@ struct Grid {
   }
 };
 
+// Fixed spheres the particles must not overlap: the wall spheres of bumpy-smooth walls.
+struct Obstacles {
+  std::vector<double> x, y, z;
+  double radius = 0.0;
+};
+
+// The spheres of a bumpy-smooth wall in plane z_w: the lattice the engine's walls use
+// (walls/walls.hpp), sphere (m + k%2 / 2) ax, k ay for rows k < ny and columns m < nx.
+void add_wall_spheres(Obstacles& o, const Config& c, double z_w) {
+  const BumpyLattice lat = make_bumpy_lattice(c.box, c.bumpy);
+  o.radius = lat.radius;
+  for (int k = 0; k < lat.ny; ++k) {
+    for (int m = 0; m < lat.nx; ++m) {
+      o.x.push_back((m + (k % 2 ? 0.5 : 0.0)) * lat.ax);
+      o.y.push_back(k * lat.ay);
+      o.z.push_back(z_w);
+    }
+  }
+}
+
 // Soft-sphere relaxation with growing radii: energy (1/2) sum delta^2 over overlapping pairs
-// and wall contacts, all masses one (only the minimum matters, not the dynamics).
+// (particle-particle and particle-wall sphere), all masses one (only the minimum matters, not
+// the dynamics). Wall planes are hard constraints (projection).
 class Relaxer {
  public:
   Relaxer(std::vector<double>& x, std::vector<double>& y, std::vector<double>& z,
-          const std::vector<double>& r, double lx, double ly, double z_lo, double z_hi, double d)
-      : x_(x), y_(y), z_(z), r_(r), lx_(lx), ly_(ly), zlo_(z_lo), zhi_(z_hi), d_(d) {
+          const std::vector<double>& r, const Obstacles& obstacles, double lx, double ly,
+          double z_lo, double z_hi, double d)
+      : x_(x),
+        y_(y),
+        z_(z),
+        r_(r),
+        ob_(obstacles),
+        lx_(lx),
+        ly_(ly),
+        zlo_(z_lo),
+        zhi_(z_hi),
+        d_(d) {
     n_ = r.size();
     r_max_ = *std::max_element(r.begin(), r.end());
     r_min_ = *std::min_element(r.begin(), r.end());
@@ -145,17 +179,17 @@ class Relaxer {
     forces();
     // FIRE 2.0 constants (Guenole et al., Comput. Mater. Sci. 175, 109584, 2020), time in
     // units of sqrt(m/k) with m = k = 1.
-    const double dt_max = 0.2, dt_min = 0.002, f_inc = 1.1, f_dec = 0.5, a0 = 0.1, f_a = 0.99;
+    const double dt_max = 0.3, dt_min = 0.002, f_inc = 1.1, f_dec = 0.5, a0 = 0.1, f_a = 0.99;
     const int n_delay = 5;
     double dt = 0.05, alpha = a0;
     int n_pos = 0;
     double s_window = s_, worst_window = 0.0;
     std::uint64_t full_since = 0;
     for (std::uint64_t it = 0;; ++it) {
-      const double worst = max_pair_;
-      // Shrinking every radius by worst/2 would remove every overlap: a scale certainly
-      // reachable without overlap, the honest "phi reached" when the packing jams.
-      res.scale_ok = std::max(res.scale_ok, s_ - worst / (2.0 * r_min_));
+      const double worst = std::max(max_pair_, max_obstacle_);
+      // Shrinking every radius by max(pair overlap / 2, wall sphere overlap) would remove every
+      // overlap: a scale certainly reachable, the honest "phi reached" when the packing jams.
+      res.scale_ok = std::max(res.scale_ok, s_ - std::max(0.5 * max_pair_, max_obstacle_) / r_min_);
       if (s_ >= 1.0 && worst <= final_tolerance * d_) {
         res.reached = true;
         res.scale_ok = 1.0;
@@ -257,27 +291,42 @@ class Relaxer {
     z0_ = z_;
     s_build_ = s_;
     // Skin: a fifth of d, less where the box is so small that three cells must still fit.
-    const double reach = 2.0 * s_ * r_max_;
+    const double reach = s_ * r_max_ + std::max(s_ * r_max_, ob_.radius);
     skin_ = std::min({0.2 * d_, lx_ / 3.0 - reach, ly_ / 3.0 - reach});
     skin_ = std::max(skin_, 1e-3 * d_);
     Grid g(lx_, ly_, zlo_, zhi_, reach + skin_);
-    g.fill(x_, y_, z_, n_);
+    // Particles first, then the wall spheres (indices n_ and up).
+    std::vector<double> ax(x_), ay(y_), az(z_);
+    ax.insert(ax.end(), ob_.x.begin(), ob_.x.end());
+    ay.insert(ay.end(), ob_.y.begin(), ob_.y.end());
+    az.insert(az.end(), ob_.z.begin(), ob_.z.end());
+    g.fill(ax, ay, az, ax.size());
     first_.assign(n_ + 1, 0);
+    first_ob_.assign(n_ + 1, 0);
     list_.clear();
+    list_ob_.clear();
     for (std::size_t i = 0; i < n_; ++i) {
       first_[i] = list_.size();
+      first_ob_[i] = list_ob_.size();
       g.around(g.cx(x_[i]), g.cy(y_[i]), g.cz(z_[i]), [&](int jj) {
         const auto j = static_cast<std::size_t>(jj);
         if (j <= i) return;
-        const double dx = min_image(x_[j] - x_[i], lx_), dy = min_image(y_[j] - y_[i], ly_);
-        const double dz = z_[j] - z_[i];
-        const double cut = s_ * (r_[i] + r_[j]) + skin_;
-        if (dx * dx + dy * dy + dz * dz < cut * cut) list_.push_back(static_cast<int>(j));
+        const double dx = min_image(ax[j] - x_[i], lx_), dy = min_image(ay[j] - y_[i], ly_);
+        const double dz = az[j] - z_[i];
+        const double cut = s_ * r_[i] + (j < n_ ? s_ * r_[j] : ob_.radius) + skin_;
+        if (dx * dx + dy * dy + dz * dz >= cut * cut) return;
+        if (j < n_) {
+          list_.push_back(static_cast<int>(j));
+        } else {
+          list_ob_.push_back(static_cast<int>(j - n_));
+        }
       });
       // Neighbours in ascending order: the force sum does not depend on the cell layout.
       std::sort(list_.begin() + static_cast<std::ptrdiff_t>(first_[i]), list_.end());
+      std::sort(list_ob_.begin() + static_cast<std::ptrdiff_t>(first_ob_[i]), list_ob_.end());
     }
     first_[n_] = list_.size();
+    first_ob_[n_] = list_ob_.size();
   }
 
   void forces() {
@@ -285,8 +334,24 @@ class Relaxer {
     std::fill(fy_.begin(), fy_.end(), 0.0);
     std::fill(fz_.begin(), fz_.end(), 0.0);
     max_pair_ = 0.0;
+    max_obstacle_ = 0.0;
     for (std::size_t i = 0; i < n_; ++i) {
       const double ri = s_ * r_[i];
+      for (std::size_t k = first_ob_[i]; k < first_ob_[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(list_ob_[k]);
+        const double dx = min_image(ob_.x[j] - x_[i], lx_), dy = min_image(ob_.y[j] - y_[i], ly_);
+        const double dz = ob_.z[j] - z_[i];
+        const double sum = ri + ob_.radius;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 >= sum * sum) continue;
+        const double dist = std::sqrt(d2);
+        const double delta = sum - dist;
+        max_obstacle_ = std::max(max_obstacle_, delta);
+        const double f = dist > 0.0 ? delta / dist : 0.0;
+        fx_[i] -= f * dx;
+        fy_[i] -= f * dy;
+        fz_[i] -= f * dz;
+      }
       for (std::size_t k = first_[i]; k < first_[i + 1]; ++k) {
         const auto j = static_cast<std::size_t>(list_[k]);
         const double dx = min_image(x_[j] - x_[i], lx_), dy = min_image(y_[j] - y_[i], ly_);
@@ -319,15 +384,18 @@ class Relaxer {
   std::vector<double>& y_;
   std::vector<double>& z_;
   const std::vector<double>& r_;
+  const Obstacles& ob_;
   double lx_, ly_, zlo_, zhi_, d_;
   std::size_t n_ = 0;
   // CHUTEWAVE_PACKING_TRACE=1 prints the progress of the relaxation (for tuning).
   bool trace_ = std::getenv("CHUTEWAVE_PACKING_TRACE") != nullptr;
   double r_max_ = 0.0, r_min_ = 0.0, s_ = 1.0, s_build_ = 1.0, skin_ = 0.0;
-  double max_pair_ = 0.0;
+  double max_pair_ = 0.0, max_obstacle_ = 0.0;
   std::vector<double> vx_, vy_, vz_, fx_, fy_, fz_, x0_, y0_, z0_;
   std::vector<std::size_t> first_;
   std::vector<int> list_;
+  std::vector<std::size_t> first_ob_;  // wall spheres near each particle
+  std::vector<int> list_ob_;
 };
 
 // Random sequential addition at radii scale*r: each particle tries random spots until one is
@@ -411,16 +479,21 @@ Packing make_packing(const Config& c) {
   const double scale0 = phi_between <= rsa_phi ? 1.0 : std::cbrt(rsa_phi / phi_between);
   std::vector<double> x(n), y(n), z(n);
   place_rsa(x, y, z, r, scale0, lx, ly, z_lo, z_hi, rng);
-  Relaxer relax(x, y, z, r, lx, ly, z_lo, z_hi, d);
+  // The relaxation lets particles settle into the hollows of a bumpy wall: hard planes at
+  // z = 0 and lz, the wall spheres as fixed obstacles.
+  Obstacles wall_spheres;
+  if (c.walls.lo == WallKind::bumpy_smooth) add_wall_spheres(wall_spheres, c, 0.0);
+  if (c.walls.hi == WallKind::bumpy_smooth) add_wall_spheres(wall_spheres, c, lz);
+  Relaxer relax(x, y, z, r, wall_spheres, lx, ly, 0.0, lz, d);
   const Relaxer::Result res = relax.run(scale0);
   if (!res.reached) {
     const double reached = std::pow(res.scale_ok, 3) * out.phi_actual;
-    throw InputError(
-        "particles.phi = " + num(phi) + " cannot be reached: the random packing of " +
-        std::to_string(n) + " particles jammed at phi = " + num(reached, 4) + " (walls lo = " +
-        to_string(c.walls.lo) + ", hi = " + to_string(c.walls.hi) + ", box " + num(lx) + " x " +
-        num(ly) + " x " + num(lz) + " m); valid: particles.phi below about " + num(reached, 3) +
-        " for this box (bumpy-smooth walls keep centres d_w/2 further from their plane)");
+    throw InputError("particles.phi = " + num(phi) + " cannot be reached: the random packing of " +
+                     std::to_string(n) + " particles jammed at phi = " + num(reached, 4) +
+                     " (walls lo = " + to_string(c.walls.lo) + ", hi = " + to_string(c.walls.hi) +
+                     ", box " + num(lx) + " x " + num(ly) + " x " + num(lz) +
+                     " m); valid: particles.phi below about " + num(reached, 3) +
+                     " for this box (the spheres of a bumpy-smooth wall take room from it)");
   }
   for (std::size_t i = 0; i < n; ++i) {
     x[i] = wrap(x[i], lx);
@@ -459,40 +532,52 @@ OverlapReport measure_overlaps(const Particles& pt, const Config& c) {
   OverlapReport rep;
   const std::size_t n = pt.size();
   if (n == 0) return rep;
-  const double lx = c.box.lx, ly = c.box.ly;
-  const double z_lo = wall_clearance(c.walls.lo, c.bumpy);
-  const double z_hi = c.box.lz - wall_clearance(c.walls.hi, c.bumpy);
-  std::vector<double> x(n), y(n);
+  const double lx = c.box.lx, ly = c.box.ly, lz = c.box.lz;
+  Obstacles ob;
+  if (c.walls.lo == WallKind::bumpy_smooth) add_wall_spheres(ob, c, 0.0);
+  if (c.walls.hi == WallKind::bumpy_smooth) add_wall_spheres(ob, c, lz);
+  // Particles first, wall spheres after (index n and up), all wrapped into the box.
+  std::vector<double> x(n + ob.x.size()), y(n + ob.x.size()), z(pt.z);
+  std::vector<double> r(pt.radius);
   for (std::size_t i = 0; i < n; ++i) {
     x[i] = wrap(pt.x[i], lx);
     y[i] = wrap(pt.y[i], ly);
   }
-  const double r_max = *std::max_element(pt.radius.begin(), pt.radius.end());
-  Grid g(lx, ly, z_lo, z_hi, std::min({2.0 * r_max, lx / 3.0, ly / 3.0}));
+  for (std::size_t k = 0; k < ob.x.size(); ++k) {
+    x[n + k] = wrap(ob.x[k], lx);
+    y[n + k] = wrap(ob.y[k], ly);
+    z.push_back(ob.z[k]);
+    r.push_back(ob.radius);
+  }
+  const double r_max = *std::max_element(r.begin(), r.end());
+  Grid g(lx, ly, 0.0, lz, std::min({2.0 * r_max, lx / 3.0, ly / 3.0}));
   // A cell narrower than 2 r_max (tiny boxes, or file particles larger than expected) would
   // miss pairs; those cases fall back to all pairs.
-  const bool grid_ok = g.wx >= 2.0 * r_max && g.wy >= 2.0 * r_max && g.wz >= 2.0 * r_max;
-  g.fill(x, y, pt.z, n);
+  const bool grid_ok =
+      g.wx >= 2.0 * r_max && g.wy >= 2.0 * r_max && (g.nz == 1 || g.wz >= 2.0 * r_max);
+  g.fill(x, y, z, x.size());
   const auto pair = [&](std::size_t i, std::size_t j) {
     const double dx = min_image(x[j] - x[i], lx), dy = min_image(y[j] - y[i], ly);
-    const double dz = pt.z[j] - pt.z[i];
-    const double sum = pt.radius[i] + pt.radius[j];
+    const double dz = z[j] - z[i];
+    const double sum = r[i] + r[j];
     const double d2 = dx * dx + dy * dy + dz * dz;
-    if (d2 < sum * sum) {
+    if (d2 >= sum * sum) return;
+    if (j < n) {
       rep.max_pair = std::max(rep.max_pair, sum - std::sqrt(d2));
       ++rep.pairs_in_contact;
+    } else {
+      rep.max_wall = std::max(rep.max_wall, sum - std::sqrt(d2));
     }
   };
   for (std::size_t i = 0; i < n; ++i) {
     if (grid_ok) {
-      g.around(g.cx(x[i]), g.cy(y[i]), g.cz(pt.z[i]), [&](int j) {
+      g.around(g.cx(x[i]), g.cy(y[i]), g.cz(z[i]), [&](int j) {
         if (static_cast<std::size_t>(j) > i) pair(i, static_cast<std::size_t>(j));
       });
     } else {
-      for (std::size_t j = i + 1; j < n; ++j) pair(i, j);
+      for (std::size_t j = i + 1; j < x.size(); ++j) pair(i, j);
     }
-    rep.max_wall =
-        std::max({rep.max_wall, z_lo + pt.radius[i] - pt.z[i], pt.z[i] - (z_hi - pt.radius[i])});
+    rep.max_wall = std::max({rep.max_wall, r[i] - z[i], z[i] - (lz - r[i])});
   }
   return rep;
 }

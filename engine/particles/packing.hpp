@@ -2,12 +2,11 @@
 // Initial state of a run (design §2): a random non-overlapping packing at a target solid
 // fraction, or particles read from a file.
 //
-// "Between the walls" means: a particle of radius r has its centre at
-//   c_lo + r <= z <= lz - c_hi - r,   c = 0 for a flat-rough wall, d_w/2 for a bumpy-smooth one
-// (wall_clearance()). A bumpy wall's spheres have their centres in the wall plane, so a
-// particle whose centre is at least r + d_w/2 from that plane cannot overlap any of them,
-// wherever the lattice sits; particles may settle into the hollows once the run starts.
-// x and y are periodic: 0 <= x < lx, 0 <= y < ly. phi is always (particle volume) / (lx ly lz).
+// "Between the walls" means: a particle of radius r has its centre at r <= z <= lz - r (it
+// touches a wall plane at most) and overlaps no sphere of a bumpy-smooth wall, whose spheres
+// sit on the lattice of walls/walls.hpp with centres in the wall plane; particles next to a
+// bumpy wall fill the hollows between its spheres. x and y are periodic: 0 <= x < lx,
+// 0 <= y < ly. phi is always (particle volume) / (lx ly lz), wall spheres not counted.
 #include <cstddef>
 #include <cstdint>
 #include <random>
@@ -31,12 +30,13 @@ inline double uniform01(std::mt19937_64& rng) {
 // Random packing at config.particles.phi, deterministic from config.seed (std::mt19937_64):
 //  1. diameters uniform in [d(1-p), d(1+p)] are drawn until the total volume reaches
 //     phi lx ly lz (the last one crosses it, so phi_actual - phi < one particle's share);
-//  2. positions by random sequential addition at the final size when the solid fraction of
-//     the space between the walls is at most 0.2; above that at radii scaled down to 0.2, then
+//  2. positions by random sequential addition (centres at least r + d_w/2 from a bumpy wall's
+//     plane, clear of its spheres wherever they sit) at the final size when the solid fraction
+//     of that space is at most 0.2; above that at radii scaled down to 0.2, then
 //     the radii grow back while overlaps are relaxed by FIRE minimisation of the harmonic
 //     overlap energy (Bitzek et al., PRL 97, 170201, 2006), the usual soft-sphere route to
 //     dense random packings (O'Hern et al., PRE 68, 011306, 2003);
-//  3. no overlap between particles or with a wall above 1e-5 d at the end;
+//  3. no overlap between particles or with a wall sphere above 1e-5 d at the end;
 //  4. velocities: each component uniform in [-release_speed, release_speed], minus the
 //     mass-weighted mean (no net momentum); spins zero. Masses rho pi d^3/6, inertia 2/5 m r^2.
 // Throws InputError naming particles.phi and the solid fraction reached when the packing
@@ -54,8 +54,8 @@ Particles read_particles_csv(const std::string& path, double density);
 // particle outside the walls is left there for the run's guards to report).
 Packing initial_state(const Config& config);
 
-// Largest overlap between any two particles (periodic in x, y) and of any particle with a wall
-// plane, in m; uses a cell grid, so it is linear in N. Walls count with their clearance.
+// Largest overlap between any two particles (periodic in x, y), and of any particle with a wall
+// plane or a bumpy wall's sphere, in m; uses a cell grid, so it is linear in N.
 struct OverlapReport {
   double max_pair = 0.0;
   double max_wall = 0.0;

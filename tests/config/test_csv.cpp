@@ -9,6 +9,8 @@
 
 #include "common/errors.hpp"
 #include "config/load.hpp"
+#include "observables/observables.hpp"
+#include "output/output.hpp"
 #include "particles/packing.hpp"
 
 namespace cw = chutewave;
@@ -122,5 +124,45 @@ TEST_F(CsvFile, InitialStateFromConfigFileReportsAnUnreadableParticlesFile) {
     FAIL() << "a missing particles file must be an InputError";
   } catch (const cw::InputError& e) {
     EXPECT_MENTIONS(std::string(e.what()), (dir_ / "nothere.csv").string());
+  }
+}
+
+TEST_F(CsvFile, InitialStateFromARunFileTakesItsLastSnapshot) {
+  cw::Config c;
+  c.particles.phi = 0.3;
+  c.box = {0.012, 0.012, 0.012};
+  const cw::Packing pk = cw::make_packing(c);
+  cw::Particles later = pk.particles;
+  for (std::size_t i = 0; i < later.size(); ++i) later.vy[i] -= 0.5;  // as if it had fallen
+  cw::RunRecord rec;
+  rec.snapshots = {cw::take_snapshot(0.0, pk.particles), cw::take_snapshot(0.05, later)};
+  cw::RunInfo info;
+  info.config_yaml = cw::resolved_yaml(c);
+  info.n_particles = static_cast<std::int64_t>(later.size());
+  info.box = {c.box.lx, c.box.ly, c.box.lz};
+  const std::string run = (dir_ / "run.h5").string();
+  cw::write_run_file(run, info, rec);
+
+  cw::Config from_file = c;
+  from_file.particles.phi.reset();
+  from_file.particles.initial_file = run;
+  from_file.particles.density = 1000.0;
+  cw::validate(from_file);
+  const cw::Packing back = cw::initial_state(from_file);
+  ASSERT_EQ(back.particles.size(), later.size());
+  for (std::size_t i = 0; i < later.size(); ++i) {
+    ASSERT_EQ(back.particles.x[i], later.x[i]) << "particle " << i;
+    ASSERT_EQ(back.particles.vy[i], later.vy[i]) << "particle " << i;
+    ASSERT_EQ(back.particles.radius[i], later.radius[i]) << "particle " << i;
+    ASSERT_NEAR(back.particles.mass[i], later.mass[i] * 1000.0 / 2500.0, 1e-12 * later.mass[i]);
+  }
+  EXPECT_NEAR(back.phi_actual, pk.phi_actual, 1e-12);
+
+  from_file.particles.initial_file = (dir_ / "absent.h5").string();
+  try {
+    cw::initial_state(from_file);
+    FAIL() << "a missing run file must be an InputError";
+  } catch (const cw::InputError& e) {
+    EXPECT_MENTIONS(std::string(e.what()), "absent.h5");
   }
 }

@@ -11,6 +11,7 @@
 #include "common/errors.hpp"
 #include "config/load.hpp"
 #include "particles/packing.hpp"
+#include "walls/walls.hpp"
 
 namespace cw = chutewave;
 
@@ -36,6 +37,31 @@ double brute_force_max_overlap(const cw::Particles& p, double lx, double ly) {
       const double sum = p.radius[i] + p.radius[j];
       const double d2 = dx * dx + dy * dy + dz * dz;
       if (d2 < sum * sum) worst = std::max(worst, sum - std::sqrt(d2));
+    }
+  }
+  return worst;
+}
+
+// Largest overlap of a particle with a sphere of a bumpy-smooth wall (brute force over the
+// engine's lattice: sphere (m + k%2 / 2) ax, k ay in the wall plane).
+double brute_force_wall_sphere_overlap(const cw::Particles& p, const cw::Config& c) {
+  double worst = 0.0;
+  const cw::BumpyLattice lat = cw::make_bumpy_lattice(c.box, c.bumpy);
+  for (int side = 0; side < 2; ++side) {
+    if ((side == 0 ? c.walls.lo : c.walls.hi) != cw::WallKind::bumpy_smooth) continue;
+    const double zw = side == 0 ? 0.0 : c.box.lz;
+    for (int k = 0; k < lat.ny; ++k) {
+      for (int m = 0; m < lat.nx; ++m) {
+        const double bx = (m + 0.5 * (k % 2)) * lat.ax, by = k * lat.ay;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          double dx = p.x[i] - bx, dy = p.y[i] - by;
+          dx -= c.box.lx * std::round(dx / c.box.lx);
+          dy -= c.box.ly * std::round(dy / c.box.ly);
+          const double dz = p.z[i] - zw, sum = p.radius[i] + lat.radius;
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          if (d2 < sum * sum) worst = std::max(worst, sum - std::sqrt(d2));
+        }
+      }
     }
   }
   return worst;
@@ -72,8 +98,11 @@ void check_packing(const cw::Config& c, const cw::Packing& pk) {
   const cw::OverlapReport rep = cw::measure_overlaps(p, c);
   EXPECT_NEAR(rep.max_pair, overlap, 1e-15) << "cell-grid overlap check disagrees with brute force";
 
-  const double lo = cw::wall_clearance(c.walls.lo, c.bumpy);
-  const double hi = c.box.lz - cw::wall_clearance(c.walls.hi, c.bumpy);
+  const double bump = brute_force_wall_sphere_overlap(p, c);
+  EXPECT_LE(bump, 1e-3 * d) << "largest overlap with a bumpy wall's sphere " << bump / d << " d";
+  EXPECT_NEAR(rep.max_wall, bump, 1e-15)
+      << "cell-grid wall sphere check disagrees with brute force";
+  const double lo = 0.0, hi = c.box.lz;
   double px = 0.0, py = 0.0, pz = 0.0, vmax = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     ASSERT_GE(p.z[i], lo + p.radius[i]) << "particle " << i << " crosses the lo wall";
@@ -107,17 +136,20 @@ TEST(Packing, Phi020FlatRough) {
   EXPECT_NEAR(static_cast<double>(pk.particles.size()), 5909.0, 60.0);
 }
 
-TEST(Packing, Phi035BumpyWallKeepsCentresHalfAWallSphereAway) {
-  const cw::Config c = packing_config(0.35, cw::WallKind::flat_rough, cw::WallKind::bumpy_smooth);
+TEST(Packing, Phi045BumpyWallParticlesFillItsHollowsWithoutOverlap) {
+  cw::Config c = packing_config(0.45, cw::WallKind::flat_rough, cw::WallKind::bumpy_smooth);
+  c.box = {0.02, 0.02, 0.02};
   const cw::Packing pk = cw::make_packing(c);
   check_packing(c, pk);
-  double top = 0.0, bottom = 1.0;
+  // Some centres sit closer to the bumpy plane than r + d_w/2: in the hollows of the lattice
+  // (for touching spheres of equal size, sqrt((2r)^2 - a^2/3) = 0.82 (r + d_w/2) above it).
+  std::size_t nestled = 0;
   for (std::size_t i = 0; i < pk.particles.size(); ++i) {
-    top = std::max(top, pk.particles.z[i] + pk.particles.radius[i]);
-    bottom = std::min(bottom, pk.particles.z[i] - pk.particles.radius[i]);
+    if (c.box.lz - pk.particles.z[i] < pk.particles.radius[i] + 0.5 * c.bumpy.diameter - 1e-4) {
+      ++nestled;
+    }
   }
-  EXPECT_LE(top, c.box.lz - 0.5 * c.bumpy.diameter);
-  EXPECT_GE(bottom, 0.0);
+  EXPECT_GT(nestled, 10u);
 }
 
 TEST(Packing, Phi062FlatRoughIn30Seconds) {
