@@ -115,7 +115,6 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
         v_mean = (3.14159265 / 6) * 0.002 ** 3 * (1 + 0.1 ** 2)  # <d^3> of the uniform diameter law
         assert abs(float(row["phi_actual"]) - phi) < 2 * v_mean / lx ** 3, row
         assert abs(n - phi * lx ** 3 / v_mean) < 0.1 * n, row
-        assert float(row["wall_time_s"]) > 0
     freq = list(__import__("csv").DictReader(open(r / "tables/frequencies.csv")))
     assert len(freq) == 9
     # each figure carries its provenance; the recorded sha256 of its inputs match the files

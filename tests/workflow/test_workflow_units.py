@@ -134,7 +134,8 @@ def test_aggregate_tables_hold_each_run_and_statistics_over_oscillating_seeds(tm
     rows, freq = aggregate.aggregate(runs, mf, pf, tmp_path / "regimes.csv", tmp_path / "frequencies.csv")
     back = list(csv.DictReader(open(tmp_path / "regimes.csv")))
     assert [r["regime"] for r in back] == ["oscillatory", "oscillatory", "steady", "accelerated"]
-    assert back[1]["n_particles"] == "102" and back[1]["wall_time_s"] == "4.0" and back[3]["frequency_hz"] == ""
+    assert back[1]["n_particles"] == "102" and back[3]["frequency_hz"] == ""
+    assert "wall_time_s" not in back[0], "tables must not hold machine-dependent values"
     f = {(r["walls"], r["phi"]): r for r in csv.DictReader(open(tmp_path / "frequencies.csv"))}
     fr = f[("FR-FR", "0.35")]
     s = math.sqrt(0.002 / 9.81)
@@ -329,6 +330,8 @@ def test_report_is_self_contained_and_shows_runs_claims_and_provenance(in_tmp):
     for r in s["runs"]:
         assert f"<td>{r[0]}</td><td class=\"num\">{r[1]}</td>" in html
     assert html.count("<td class=\"r-decaying\">decaying</td>") == 1 and "oscillatory" in html
+    # wall time per run (7.25 s in the synthetic run files) comes from provenance.json
+    assert html.count('<td class="num">7.2</td></tr>') == 2 * len(s["runs"]), "per-run wall time missing"
     # the asymmetric claim is evaluated from the two runs: one decays, one does not
     asym = [c for c in ctx["claims"] if c["id"] == "asymmetric-decays"][0]
     assert asym["verdict"] == "partly supported" and asym["finding"] in html

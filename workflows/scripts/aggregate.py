@@ -1,5 +1,7 @@
 """The study's tables: tables/regimes.csv (one row per run) and tables/frequencies.csv (one row
-per wall configuration x phi, statistics over seeds of the runs that oscillate)."""
+per wall configuration x phi, statistics over seeds of the runs that oscillate). The tables hold
+results only (no wall times or hosts), so that the same runs give byte-identical tables on any
+machine or scheduler; how long a run took is in its provenance.json."""
 
 
 import csv
@@ -13,7 +15,7 @@ import cwflow
 REGIMES = ["accelerated", "jammed", "oscillatory", "decaying", "steady"]  # design §4 test order
 OSCILLATING = ("oscillatory", "decaying")
 RUN_COLUMNS = ["walls", "phi", "seed", "n_particles", "phi_actual", "regime", "frequency_hz", "scaled_frequency",
-               "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final", "wall_time_s", "threads"]
+               "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final"]
 FREQ_COLUMNS = ["walls", "phi", "n_runs", "regime", "regime_counts", "n_oscillating", "scaled_frequency_mean",
                 "scaled_frequency_std", "scaled_frequency_min", "scaled_frequency_max", "frequency_hz_mean"]
 
@@ -43,7 +45,6 @@ def run_rows(runs, metrics_files, provenance_files) -> list[dict]:
             "frequency_hz": m.get("frequency_hz"), "scaled_frequency": m.get("scaled_frequency"),
             "amplitude_m": m.get("amplitude_m"), "mean_vy_final": m.get("mean_vy_final"),
             "temperature_lo_final": m.get("temperature_lo_final"), "temperature_hi_final": m.get("temperature_hi_final"),
-            "wall_time_s": p.get("wall_time_s"), "threads": p.get("threads"),
         })
     return rows
 

@@ -49,6 +49,9 @@ def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regim
         engines[(e.get("engine_version"), e.get("git_commit"), e.get("compiler"), e.get("flags"))] += 1
     pngs = [f for f in figure_files if f.endswith(".png")]
     figs = [_figure_entry(png, png[:-4] + ".pdf") for png in pngs]
+    by_run = {(p["run"]["walls"], f"{float(p['run']['phi']):.2f}", int(p["run"]["seed"])): p for p in provs}
+    for r in runs:  # the wall time of each run comes from its provenance record, not the table
+        r["wall_time_s"] = by_run.get((r["walls"], r["phi"], int(r["seed"])), {}).get("wall_time_s")
     wall_times = [float(r["wall_time_s"]) for r in runs if r["wall_time_s"] not in ("", None)]
     return {
         "study": study_cfg["study"],
