@@ -6,14 +6,16 @@
 2. Checks the physics: a short run's /series against bench/reference (check_series.py).
 3. Prepares the states once (cached in bench/states/, reused by every later invocation so
    every run starts from the same particles): the paper's system (50 mm box, FR-FR) spun up
-   by `chute` from phi = 0.35, 0.55 and 0.62 (18541 particles, for peak memory), and a fast
-   flow: the phi = 0.35 state with v_y shifted by -20 m/s, the speed the developed flow
-   reaches (design §2: what a rebuild criterion on absolute displacement suffers from).
+   by `chute` from packings at phi = 0.35, 0.55 and 0.62 (N = 18298 with seed 1, the paper's
+   18541 within 1.3 %: the state for peak memory), and a fast flow: the phi = 0.35 state with
+   v_y shifted by -20 m/s, the speed the developed flow reaches (design §2: what a rebuild
+   criterion on absolute displacement suffers from).
 4. Times a fixed number of steps of `chute` on 1 and 2 threads and of LIGGGHTS (one core,
    same particles, same dt, through a data file written from the state), interleaved:
    every repeat runs every engine once on every state.
 5. Prints and writes bench/out/<stamp>/report.md and results.json: particle-steps/s (median,
-   min, max), peak RSS, ours / LIGGGHTS.
+   min, max; wall and CPU time, start-up subtracted), peak RSS, ours / LIGGGHTS, 2 / 1 threads,
+   and with --profile where the time goes.
 """
 from __future__ import annotations
 
