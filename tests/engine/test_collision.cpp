@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include "helpers.hpp"
 #include "integrator/simulation.hpp"
@@ -72,6 +74,13 @@ Outcome engine(double v0, double dt, const cw::ContactParams& law) {
   return {(p.vx[1] - p.vx[0]) / v0, static_cast<double>(last - first + 1) * dt};
 }
 
+std::string sci(double x) {
+  std::ostringstream o;
+  o.precision(3);
+  o << std::scientific << x;
+  return o.str();
+}
+
 const double m_nominal = 2500.0 * std::numbers::pi * 0.002 * 0.002 * 0.002 / 6.0;
 
 }  // namespace
@@ -88,10 +97,16 @@ TEST_P(HeadOn, RestitutionAndDurationMatchTheOde) {
   const Outcome run = engine(v0, 1.0e-6, law);
   EXPECT_NEAR(run.restitution, ref.restitution, 0.005 * ref.restitution)
       << "v0 = " << v0 << " m/s, dt = 1 us";
-  const double fine = ref.duration / 1000.0;
+  const double fine = ref.duration / 1234.5;  // not a divisor of t_c: steps do not fit it exactly
   const Outcome f = engine(v0, fine, law);
   EXPECT_NEAR(f.restitution, ref.restitution, 0.005 * ref.restitution) << "v0 = " << v0;
   EXPECT_NEAR(f.duration, ref.duration, 0.02 * ref.duration) << "v0 = " << v0 << " m/s";
+  // The measured numbers, in the XML report (--gtest_output=xml).
+  RecordProperty("e_ode", std::to_string(ref.restitution));
+  RecordProperty("e_engine_dt1us", std::to_string(run.restitution));
+  RecordProperty("e_engine_fine", std::to_string(f.restitution));
+  RecordProperty("tc_ode_us", std::to_string(ref.duration * 1e6));
+  RecordProperty("tc_engine_us", std::to_string(f.duration * 1e6));
 }
 
 INSTANTIATE_TEST_SUITE_P(ImpactSpeeds, HeadOn, ::testing::Values(0.1, 1.0, 10.0));
@@ -119,6 +134,8 @@ TEST(HeadOn, WithoutDampingKineticEnergyIsConserved) {
     const Outcome o = engine(v0, dt, law);
     // Equal masses: KE after / KE before = e^2.
     EXPECT_NEAR(o.restitution * o.restitution, 1.0, 1e-6) << "v0 = " << v0 << " m/s";
+    RecordProperty("ke_ratio_minus_1_at_" + std::to_string(v0),
+                   sci(o.restitution * o.restitution - 1.0));
   }
 }
 

@@ -47,10 +47,12 @@ TEST(FlatRoughWall, SlidingSphereDeceleratesAtMuGThenRollsAtFiveSevenths) {
   const double t2 = sim.time(), v2 = p.vx[0];
   const double decel = (v1 - v2) / (t2 - t1);
   EXPECT_NEAR(decel, mu_g, 0.01 * mu_g) << "sliding deceleration should be mu g";
+  RecordProperty("deceleration_over_mu_g", std::to_string(decel / mu_g));
   // Spin-up while sliding: friction -x at the contact point (0, 0, -r) gives a torque along +y.
   EXPECT_GT(p.wy[0], 0.0);
   sim.advance(static_cast<std::uint64_t>(1.0 * t_roll / c.time.dt));
   EXPECT_NEAR(p.vx[0], 5.0 / 7.0 * v0, 0.01 * 5.0 / 7.0 * v0) << "rolling speed should be 5/7 v0";
+  RecordProperty("rolling_speed_over_5_7_v0", std::to_string(p.vx[0] / (5.0 / 7.0 * v0)));
   // Rolling without slipping: the contact point v + w x (0, 0, -r) is at rest, vx = wy r.
   EXPECT_NEAR(p.vx[0] - p.wy[0] * r, 0.0, 0.01 * v0);
   EXPECT_NEAR(p.vy[0], 0.0, 1e-12);
