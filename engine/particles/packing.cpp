@@ -30,20 +30,23 @@ namespace {
 
 // Random sequential addition is fast up to this solid fraction of the space between the walls.
 constexpr double rsa_phi = 0.2;
-// Overlap allowed while the radii grow, and at the end (fractions of the nominal d). Growing
-// against 1 % overlaps is a fast compression; the end state is relaxed to 1e-5 d.
+// Overlap allowed while the radii grow (fraction of the nominal d): growing against 1 % overlaps
+// is a fast compression.
 constexpr double grow_tolerance = 1.0e-2;
-// 1e-4 d releases less elastic energy per contact, 0.4 kn delta^{5/2}, than the release
-// velocities carry (1e-11 J against 5e-10 J at 0.01 m/s).
+// At full size the overlaps are relaxed to 1e-4 d, whose elastic energy, 0.4 kn delta^{5/2},
+// is below what the release velocities carry (1e-11 J against 5e-10 J at 0.01 m/s). Close to
+// jamming that relaxation is slow: after full_size_patience iterations at full size the
+// packing is accepted once they are within 1e-3 d (design bound); it is jammed if they are not
+// after full_size_iterations, or if they shrink by less than 10 % over a window.
 constexpr double final_tolerance = 1.0e-4;
-// The packing is called jammed when the radius scale grows by less than stall_growth over a
-// window of FIRE iterations, or when at full size the overlaps do not relax within
-// full_size_iterations.
+constexpr double accept_tolerance = 1.0e-3;
+constexpr std::uint64_t full_size_patience = 10000;
+constexpr std::uint64_t full_size_iterations = 50000;
+constexpr double full_size_decay = 0.9;
+// Below full size the packing is jammed when the radius scale grows by less than stall_growth
+// over a window of FIRE iterations.
 constexpr std::uint64_t window = 5000;
 constexpr double stall_growth = 2.0e-5;
-constexpr std::uint64_t full_size_iterations = 100000;
-// At full size, overlaps that shrink by less than 10 % over a window mean a jammed packing.
-constexpr double full_size_decay = 0.9;
 
 std::string num(double v, int digits = 6) {
   char buf[32];
@@ -167,7 +170,7 @@ class Relaxer {
 
   struct Result {
     bool reached = false;
-    double scale_ok = 0.0;  // largest radius scale at which overlaps were within tolerance
+    double scale_ok = 0.0;  // largest radius scale certainly reachable without overlap
     std::uint64_t iterations = 0;
   };
 
@@ -190,7 +193,9 @@ class Relaxer {
       // Shrinking every radius by max(pair overlap / 2, wall sphere overlap) would remove every
       // overlap: a scale certainly reachable, the honest "phi reached" when the packing jams.
       res.scale_ok = std::max(res.scale_ok, s_ - std::max(0.5 * max_pair_, max_obstacle_) / r_min_);
-      if (s_ >= 1.0 && worst <= final_tolerance * d_) {
+      const bool patience_over = s_ >= 1.0 && it - full_since >= full_size_patience;
+      if (s_ >= 1.0 &&
+          (worst <= final_tolerance * d_ || (patience_over && worst <= accept_tolerance * d_))) {
         res.reached = true;
         res.scale_ok = 1.0;
         res.iterations = it;

@@ -36,7 +36,8 @@ inline double uniform01(std::mt19937_64& rng) {
 //     the radii grow back while overlaps are relaxed by FIRE minimisation of the harmonic
 //     overlap energy (Bitzek et al., PRL 97, 170201, 2006), the usual soft-sphere route to
 //     dense random packings (O'Hern et al., PRE 68, 011306, 2003);
-//  3. no overlap between particles or with a wall sphere above 1e-5 d at the end;
+//  3. overlaps between particles or with a wall sphere relaxed to 1e-4 d, or at most 1e-3 d
+//     where the packing is so close to jamming that relaxing further would take long;
 //  4. velocities: each component uniform in [-release_speed, release_speed], minus the
 //     mass-weighted mean (no net momentum); spins zero. Masses rho pi d^3/6, inertia 2/5 m r^2.
 // Throws InputError naming particles.phi and the solid fraction reached when the packing
