@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -236,10 +237,15 @@ void validate(const Config& c) {
   const Derived dv = derive(c);
   const double dt_max = dv.t_contact_1ms / 10.0;
   if (c.time.dt > dt_max) {
-    throw InputError(
-        "time.dt = " + num(c.time.dt) + " s is above t_c(1 m/s)/10 = " + num(dt_max) +
-        " s (t_c = " + num(dv.t_contact_1ms) +
-        " s, head-on contact of two nominal spheres); valid: 0 < time.dt <= " + num(dt_max));
+    // The limit is shown rounded down to 4 digits, so the value printed is itself valid.
+    const double scale = std::pow(10.0, std::floor(std::log10(dt_max)) - 3.0);
+    const double shown = std::floor(dt_max / scale) * scale;
+    char tc[32], lim[32];
+    std::snprintf(tc, sizeof tc, "%.4g", dv.t_contact_1ms);
+    std::snprintf(lim, sizeof lim, "%.4g", shown);
+    throw InputError("time.dt = " + num(c.time.dt) + " s is above t_c(1 m/s)/10 (t_c = " + tc +
+                     " s, head-on contact of two nominal spheres); valid: 0 < time.dt <= " + lim +
+                     " s");
   }
 
   const auto& o = c.output;

@@ -43,8 +43,9 @@ constexpr double accept_tolerance = 1.0e-3;
 constexpr std::uint64_t full_size_patience = 10000;
 constexpr std::uint64_t full_size_iterations = 50000;
 constexpr double full_size_decay = 0.9;
-// Below full size the packing is jammed when the radius scale grows by less than stall_growth
-// over a window of FIRE iterations.
+// Below full size the packing is jammed when, over a window of FIRE iterations, the radius
+// scale grows by less than stall_growth or by less than a quarter of what is left to grow
+// (a packing creeping against 1 % overlaps is jammed, not slow).
 constexpr std::uint64_t window = 5000;
 constexpr double stall_growth = 2.0e-5;
 
@@ -171,6 +172,8 @@ class Relaxer {
   struct Result {
     bool reached = false;
     double scale_ok = 0.0;  // largest radius scale certainly reachable without overlap
+    double scale = 0.0;     // radius scale at the end
+    double overlap = 0.0;   // largest overlap left at the end, m
     std::uint64_t iterations = 0;
   };
 
@@ -211,11 +214,14 @@ class Relaxer {
         }
       }
       const bool boundary = it > 0 && it % window == 0;
-      const bool stalled = boundary && s_ < 1.0 && s_ - s_window < stall_growth;
+      const bool stalled =
+          boundary && s_ < 1.0 && s_ - s_window < std::max(stall_growth, 0.25 * (1.0 - s_));
       const bool stuck = boundary && s_ >= 1.0 && it - full_since >= window &&
                          worst > full_size_decay * worst_window;
       if (stalled || stuck || (s_ >= 1.0 && it - full_since > full_size_iterations)) {
         res.iterations = it;
+        res.scale = s_;
+        res.overlap = worst;
         return res;
       }
       if (it % window == 0) {
@@ -492,13 +498,20 @@ Packing make_packing(const Config& c) {
   Relaxer relax(x, y, z, r, wall_spheres, lx, ly, 0.0, lz, d);
   const Relaxer::Result res = relax.run(scale0);
   if (!res.reached) {
-    const double reached = std::pow(res.scale_ok, 3) * out.phi_actual;
-    throw InputError("particles.phi = " + num(phi) + " cannot be reached: the random packing of " +
-                     std::to_string(n) + " particles jammed at phi = " + num(reached, 4) +
-                     " (walls lo = " + to_string(c.walls.lo) + ", hi = " + to_string(c.walls.hi) +
-                     ", box " + num(lx) + " x " + num(ly) + " x " + num(lz) +
-                     " m); valid: particles.phi below about " + num(reached, 3) +
-                     " for this box (the spheres of a bumpy-smooth wall take room from it)");
+    // Where it jammed (with the overlaps left there), and what is certainly free of overlap.
+    const double jammed = std::pow(res.scale, 3) * out.phi_actual;
+    const double safe = std::pow(std::max(res.scale_ok, 0.0), 3) * out.phi_actual;
+    const bool bumpy = c.walls.lo == WallKind::bumpy_smooth || c.walls.hi == WallKind::bumpy_smooth;
+    const std::string bumpy_note =
+        bumpy ? "; the spheres of a bumpy-smooth wall take room from the box" : "";
+    throw InputError(
+        "particles.phi = " + num(phi) + " cannot be reached: the random packing of " +
+        std::to_string(n) + " particles jammed at phi = " + num(jammed, 4) +
+        " with overlaps up to " + num(100.0 * res.overlap / d, 2) +
+        " % of d left (walls lo = " + to_string(c.walls.lo) + ", hi = " + to_string(c.walls.hi) +
+        ", box " + num(lx) + " x " + num(ly) + " x " + num(lz) + " m" + bumpy_note +
+        "); valid: a lower particles.phi (without any overlap this packing held phi = " +
+        num(safe, 3) + ")");
   }
   for (std::size_t i = 0; i < n; ++i) {
     x[i] = wrap(x[i], lx);

@@ -196,7 +196,12 @@ TEST(ConfigErrors, TimeStepAboveATenthOfTheContactTimeIsRefused) {
   // t_c(1 m/s) = 83.8 us for the table-1 constants, so the limit is 8.38 us.
   const std::string msg = error_of(base + "time: {dt: 1.0e-5}\n");
   EXPECT_MENTIONS(msg, "time.dt = 1e-05");
-  EXPECT_MENTIONS(msg, "t_c(1 m/s)/10 = 8.3");
+  EXPECT_MENTIONS(msg, "above t_c(1 m/s)/10 (t_c = 8.38e-05 s");
+  EXPECT_MENTIONS(msg, "valid: 0 < time.dt <= 8.379e-06 s");
+  // The limit printed is itself accepted.
+  EXPECT_EQ(error_of(base + "time: {dt: 8.379e-06, t_end: 0.008379}\noutput: {sample_every: "
+                            "8.379e-04, profile_every: 8.379e-03, snapshots: []}\n"),
+            "");
   EXPECT_EQ(error_of(base + "time: {dt: 8.0e-6, t_end: 0.008}\noutput: {sample_every: 8.0e-4, "
                             "profile_every: 8.0e-3}\n"),
             "");
