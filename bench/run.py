@@ -207,6 +207,9 @@ def main(argv: list[str] | None = None) -> int:
     # states (CPU time of 500 steps): the comparison gives LIGGGHTS its best skin.
     ap.add_argument("--liggghts-skin", type=float, default=4.0e-4,
                     help="LIGGGHTS neighbour skin, m (default 4e-4 = 0.2 d)")
+    ap.add_argument("--baseline-chute", type=Path,
+                    help="also time this chute binary (1 thread, engine 'base-t1'), e.g. a build "
+                         "from before an optimisation, interleaved with the others")
     ap.add_argument("--no-liggghts", action="store_true", help="time chute only")
     ap.add_argument("--no-chute", action="store_true",
                     help="time LIGGGHTS only, on states already cached in bench/states/")
@@ -284,6 +287,12 @@ def main(argv: list[str] | None = None) -> int:
                                          BOX, DENSITY)
 
     engines = [f"chute-t{t}" for t in threads] + (["liggghts"] if liggghts else [])
+    baseline = args.baseline_chute.resolve() if args.baseline_chute else None
+    if baseline is not None:
+        if not baseline.exists():
+            raise benchlib.BenchError(f"--baseline-chute {baseline}: no such binary")
+        engines.insert(len(threads), "base-t1")
+        log(f"bench: baseline chute: {baseline} ({chute_version(baseline)})")
     if not engines:
         raise benchlib.BenchError("nothing to time: no chute (--no-chute) and no LIGGGHTS")
 
@@ -305,7 +314,8 @@ def main(argv: list[str] | None = None) -> int:
                        breakdown_pct=lg["breakdown_pct"])
         else:
             h5 = out / f"{n}-{e}-{steps}.h5"
-            res = run_chute(chute, cfgs[(n, steps)], h5, int(e.split("-t")[1]))
+            res = run_chute(baseline if e.startswith("base-") else chute, cfgs[(n, steps)], h5,
+                            int(e.split("-t")[1]))
             h5.unlink()
             h5.with_suffix(".xdmf").unlink(missing_ok=True)
         del res["stdout"], res["stderr"]
@@ -391,8 +401,10 @@ def summarise(names, engines, runs, startups, metas, args) -> list[dict]:
             if lig:
                 row["ratio_vs_liggghts"] = row["psps"]["median"] / lig["psps"]["median"]
                 row["cpu_ratio_vs_liggghts"] = row["cpu_psps"] / lig["cpu_psps"]
-            if e != "chute-t1" and "chute-t1" in per:
+            if e.startswith("chute-t") and e != "chute-t1" and "chute-t1" in per:
                 row["speedup_vs_t1"] = row["psps"]["median"] / per["chute-t1"]["psps"]["median"]
+            if e == "chute-t1" and "base-t1" in per:
+                row["speedup_vs_baseline"] = row["psps"]["median"] / per["base-t1"]["psps"]["median"]
     return rows
 
 
@@ -415,6 +427,10 @@ def format_report(results, hertz, collision, check, version, args, profiles) -> 
     out += ["", "particle-steps/s = N x (steps - 1) / (process wall time - median wall time of a 1-step run), "
             "the same start-up subtraction for both engines; CPU-time column: the same with user + sys time "
             "(less sensitive to other jobs on the machine). Peak RSS from /usr/bin/time -v."]
+    base = [r for r in results if "speedup_vs_baseline" in r]
+    if base:
+        out.append("chute-t1 / base-t1 (this engine against the baseline binary): " + ", ".join(
+            f"{r['state']} {r['speedup_vs_baseline']:.2f}" for r in base) + ".")
     lig = [r for r in results if r["engine"] == "liggghts"]
     if lig:
         out.append("LIGGGHTS's own 'Loop time' gives " + ", ".join(
