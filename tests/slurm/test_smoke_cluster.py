@@ -57,6 +57,8 @@ def test_smoke_study_on_slurm_matches_local_run(slurm, tmp_path):
 
     r = run_snakemake([*TABLES, "--cores", "2", *study], local, slurm.env, 1800)
     assert r.returncode == 0, "local smoke run failed:\n" + tail(r.stdout + r.stderr)
+    # the session's cluster may have run other tests' jobs: count only those after this point
+    before = max([int(j) for j in slurm.sacct("-X", "-n", "-P", "-o", "JobIDRaw").split()] or [0])
     r = run_snakemake([*TABLES, "--profile", str(PROFILE), *study], remote, slurm.env, 2400)
     assert r.returncode == 0, "smoke run through the SLURM profile failed:\n" + tail(r.stdout + r.stderr)
     assert "Submitted job" in r.stdout + r.stderr and "external jobid" in r.stdout + r.stderr
@@ -76,6 +78,8 @@ def test_smoke_study_on_slurm_matches_local_run(slurm, tmp_path):
     jobs = {}
     for line in out.splitlines():
         jobid, name, state, cpus, limit, elapsed = line.split("|")
+        if int(jobid) <= before:
+            continue
         jobs.setdefault(name, []).append((jobid, state, int(cpus), int(limit), int(elapsed)))
     expected = {f"cw.simulate.{w}.{p}.{s}" for w, p, s in runs}
     got = {n for n in jobs if n.startswith("cw.simulate.")}

@@ -8,6 +8,7 @@ Integrates a damped, driven oscillator x'' = -w^2 x - c x' + sin(t) with velocit
 `toy.step_sleep` seconds a step so a test can stop it midway. On SIGTERM it writes
 <OUT>.checkpoint.json (atomically) and exits 3, like chute; `--resume` continues from that
 checkpoint, so a resumed run ends with bit-identical numbers (floats kept as hex).
+`toy.checkpoint_delay` seconds pass before the checkpoint is written, as for a big run.
 """
 
 import argparse
@@ -58,6 +59,8 @@ def main(argv):
     x, v = float.fromhex(state["x"]), float.fromhex(state["v"])
     for k in range(state["step"], steps):
         if stop:
+            # as slow as a real checkpoint of a big run: the batch script must wait for it
+            time.sleep(float(cfg.get("toy", {}).get("checkpoint_delay", 0.0)))
             state.update(step=k, x=x.hex(), v=v.hex())
             save(ckpt, state)
             print(f"toysim: SIGTERM at step {k}, checkpoint written", flush=True)

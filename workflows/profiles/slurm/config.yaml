@@ -4,6 +4,7 @@
 # SBATCH_PARTITION=...); see README.md, "Cluster (SLURM)", for why --cluster and not --slurm.
 cluster: submit.py              # sbatch wrapper: threads, memory, wall time per job
 cluster-status: status.py       # sacct, falling back on scontrol
+jobscript: jobscript.sh         # outlives the job's processes, so chute's SIGTERM checkpoint completes
 cluster-cancel: scancel         # Ctrl-C cancels the submitted jobs
 cluster-cancel-nargs: 50
 jobs: 200                       # jobs queued at once
