@@ -58,8 +58,10 @@ struct Schedule {
 // not a whole number of samples, or two snapshot times fall on the same step.
 Schedule schedule(const Config& config);
 
-// Distance a particle centre keeps from a wall plane beyond its own radius: 0 for a
-// flat-rough wall, d_w/2 for a bumpy-smooth wall (its spheres' centres lie in the plane).
+// Room a wall takes beyond its plane: 0 for a flat-rough wall, d_w/2 for a bumpy-smooth wall
+// (its spheres' centres lie in the plane). A centre at least r + wall_clearance from the plane
+// touches no wall sphere wherever the lattice sits (used for the minimum box.lz and for the
+// first placement of a packing, which then lets particles into the hollows).
 double wall_clearance(WallKind kind, const BumpySpec& bumpy);
 
 // Every key with its value, defaults filled, in the order of design §2; doubles written in

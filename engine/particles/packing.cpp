@@ -490,6 +490,24 @@ Packing make_packing(const Config& c) {
   const double scale0 = phi_between <= rsa_phi ? 1.0 : std::cbrt(rsa_phi / phi_between);
   std::vector<double> x(n), y(n), z(n);
   place_rsa(x, y, z, r, scale0, lx, ly, z_lo, z_hi, rng);
+  // Number the particles cell by cell (neighbours close in memory: the relaxation's pair loop
+  // runs several times faster); the order is a function of the positions, so still of the seed.
+  {
+    Grid g(lx, ly, 0.0, lz, 2.0 * d);
+    g.fill(x, y, z, n);
+    std::vector<double> xs(n), ys(n), zs(n), rs(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(g.items[k]);
+      xs[k] = x[i];
+      ys[k] = y[i];
+      zs[k] = z[i];
+      rs[k] = r[i];
+    }
+    x.swap(xs);
+    y.swap(ys);
+    z.swap(zs);
+    r.swap(rs);
+  }
   // The relaxation lets particles settle into the hollows of a bumpy wall: hard planes at
   // z = 0 and lz, the wall spheres as fixed obstacles.
   Obstacles wall_spheres;
