@@ -41,7 +41,11 @@ inline double uniform01(std::mt19937_64& rng) {
 //  4. velocities: each component uniform in [-release_speed, release_speed], minus the
 //     mass-weighted mean (no net momentum); spins zero. Masses rho pi d^3/6, inertia 2/5 m r^2.
 // Throws InputError naming particles.phi and the solid fraction reached when the packing
-// jams before the target.
+// jams before the target. Measured with seed 1 (one core): 50 mm box, FR-FR at 0.62 in about
+// 6 s, FR-BS at 0.62 in about 40 s (overlaps up to 1e-3 d), BS-BS jams at about 0.616; 20 mm
+// box (10 d between the walls), FR-FR and FR-BS reach 0.59, BS-BS 0.56 (jams at about 0.58).
+// Wall spheres of a bumpy wall fill about 0.6 mm of the box each, and random packings of
+// spheres jam near 0.64 at most, less next to walls.
 Packing make_packing(const Config& config);
 
 // CSV with the header x,y,z,vx,vy,vz,wx,wy,wz,radius (SI units), one particle a row; blank
