@@ -179,13 +179,6 @@ def series_end(h5: Path) -> dict:
         return out
 
 
-def run_attr(h5: Path, key: str) -> float | None:
-    import h5py
-
-    with h5py.File(h5, "r") as f:
-        return float(f.attrs[key]) if key in f.attrs else None
-
-
 # ------------------------------------------------------------------------------- main
 
 
