@@ -10,6 +10,11 @@ grid:
   walls: [FR-FR, BS-BS, FR-BS]
   phi: [0.20, 0.27, 0.35, 0.42, 0.49, 0.56, 0.62]
   seeds: [1]
+  # the spheres of bumpy-smooth walls take room from a 20 mm box: chute validate finds the
+  # packing jammed below 0.62 there (FR-BS at 0.604), so those two runs are left out
+  exclude:
+    - {walls: BS-BS, phi: 0.62}
+    - {walls: FR-BS, phi: 0.62}
 threads: 1
 run:
   box: {lx: 0.02, ly: 0.02, lz: 0.02}

@@ -227,9 +227,14 @@ def test_paper_study_plans_exactly_the_paper_grid():
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     text = res.stdout + res.stderr
     planned = set(planned_outputs(text, "simulate"))
+    from snakemake.utils import validate
+
+    validate(cfg, str(REPO / "workflows/schemas/study.schema.yaml"))
+    grid = cwflow.grid_runs(cfg)  # walls x phi x seeds less grid.exclude
+    assert len(grid) == len(g["walls"]) * len(g["phi"]) * len(g["seeds"]) - sum(
+        len(g["seeds"]) if "seed" not in x else 1 for x in g.get("exclude", []))
+    expect = {f"results/paper/runs/{w}/phi{p}/seed{s}/run.h5" for w, p, s in grid}
     # on a machine where runs exist already, only missing ones are planned: count those too
-    done = {f"results/paper/runs/{w}/phi{p:.2f}/seed{s}/run.h5" for w in g["walls"] for p in g["phi"] for s in g["seeds"]
-            if (REPO / f"results/paper/runs/{w}/phi{p:.2f}/seed{s}/run.h5").exists()}
-    expect = {f"results/paper/runs/{w}/phi{p:.2f}/seed{s}/run.h5" for w in g["walls"] for p in g["phi"] for s in g["seeds"]}
+    done = {f for f in expect if (REPO / f).exists()}
     assert planned | done == expect and not planned & done, f"planned {len(planned)} simulations, grid has {len(expect)}"
     assert job_counts(text).get("simulate", 0) == len(expect) - len(done)

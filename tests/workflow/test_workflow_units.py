@@ -94,6 +94,21 @@ def test_grid_expansion_and_unknown_wall_code():
         cwflow.grid_runs(cfg)
 
 
+def test_grid_exclude_leaves_out_exactly_the_listed_combinations():
+    cfg = smoke()
+    cfg["grid"]["exclude"] = [{"walls": "BS-BS", "phi": 0.45}, {"walls": "FR-BS", "phi": 0.25, "seed": 2}]
+    runs = cwflow.grid_runs(cfg)
+    assert len(runs) == 18 - 2 - 1
+    assert ("BS-BS", "0.45", 1) not in runs and ("BS-BS", "0.45", 2) not in runs and ("FR-BS", "0.25", 2) not in runs
+    assert ("FR-BS", "0.25", 1) in runs and ("FR-FR", "0.45", 1) in runs
+    cfg["grid"]["exclude"] = [{"walls": "BS-FR"}]
+    with pytest.raises(cwflow.StudyError, match="grid.exclude: walls 'BS-FR'"):
+        cwflow.grid_runs(cfg)
+    cfg["grid"]["exclude"] = [{"phi": 0.5}]
+    with pytest.raises(cwflow.StudyError, match="grid.exclude: phi 0.5"):
+        cwflow.grid_runs(cfg)
+
+
 def test_scaled_snapshot_times_and_nearest_grid_value():
     assert cwflow.scaled_times([0, 20, 35, 60], 4.0, 400) == pytest.approx([0, 0.2, 0.35, 0.6])
     assert cwflow.nearest(["0.25", "0.33", "0.45"], 0.35) == "0.33"

@@ -55,10 +55,24 @@ def grid_phis():
     return sorted({p for _, p, _ in RUNS}, key=float)
 
 
-def runs_of(walls=None, phi=None, seeds=None):
+def runs_of(walls=None, phi=None):
     return [r for r in RUNS if (walls is None or r[0] == walls) and (phi is None or r[1] == phi)]
 
 
 def pick_phi(target):
     """The grid phi nearest a figure's target, as its directory string."""
     return cwflow.nearest(grid_phis(), target)
+
+
+def pick_run(walls, target):
+    """The run a one-run figure shows for a wall configuration: the phi nearest the target
+    among that configuration's runs (grid.exclude may leave some out), its first seed."""
+    runs = runs_of(walls)
+    if not runs:
+        return None
+    phi = cwflow.nearest({p for _, p, _ in runs}, target)
+    return runs_of(walls, phi)[0]
+
+
+def one_run_files(name, walls_list, target):
+    return [f"{R}/runs/{w}/phi{p}/seed{s}/{name}" for w, p, s in filter(None, (pick_run(w, target) for w in walls_list))]

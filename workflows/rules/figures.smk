@@ -1,6 +1,5 @@
 # Figures fig2-fig6 of design §5, PNG and PDF, each with its provenance in its own metadata.
 FIGCFG = config["figures"]
-SEED0 = config["grid"]["seeds"][0]
 T_END = config["run"]["time"]["t_end"]
 FIG_CONFIGS = [R + "/study.yaml", R + "/analysis.yaml"]
 
@@ -16,8 +15,9 @@ def fig_params(name):
     )
 
 
-def _in_grid(walls):
-    return walls in config["grid"]["walls"]
+# fig6 shows every seed of one wall configuration at the phi nearest figures.fig6_phi.
+_fig6 = pick_run(FIGCFG["fig6_walls"], FIGCFG["fig6_phi"])
+FIG6_RUNS = runs_of(FIGCFG["fig6_walls"], _fig6[1]) if _fig6 else []
 
 
 # fig2: regime map, wall configuration x phi.
@@ -41,8 +41,8 @@ rule fig2_regime_map:
 # fig3: z_COM(t) of each wall configuration at the phi nearest figures.fig3_phi.
 rule fig3_zcom:
     input:
-        h5=[f"{R}/runs/{w}/phi{pick_phi(FIGCFG['fig3_phi'])}/seed{SEED0}/run.h5" for w in config["grid"]["walls"]],
-        metrics=[f"{R}/runs/{w}/phi{pick_phi(FIGCFG['fig3_phi'])}/seed{SEED0}/metrics.json" for w in config["grid"]["walls"]],
+        h5=one_run_files("run.h5", config["grid"]["walls"], FIGCFG["fig3_phi"]),
+        metrics=one_run_files("metrics.json", config["grid"]["walls"], FIGCFG["fig3_phi"]),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig3_zcom.png",
@@ -51,7 +51,7 @@ rule fig3_zcom:
         R + "/logs/fig3_zcom.log",
     params:
         **fig_params("fig3_zcom"),
-        walls=config["grid"]["walls"],
+        walls=[w for w in config["grid"]["walls"] if pick_run(w, FIGCFG["fig3_phi"])],
     script:
         "../scripts/figures.py"
 
@@ -60,7 +60,7 @@ rule fig3_zcom:
 # times scaled to this study's t_end.
 rule fig4_snapshots:
     input:
-        h5=[f"{R}/runs/{FIGCFG['fig4_walls']}/phi{pick_phi(FIGCFG['fig4_phi'])}/seed{SEED0}/run.h5"] if _in_grid(FIGCFG["fig4_walls"]) else [],
+        h5=one_run_files("run.h5", [FIGCFG["fig4_walls"]], FIGCFG["fig4_phi"]),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig4_snapshots.png",
@@ -96,8 +96,8 @@ rule fig5_scaled_frequency:
 # fig6: near-wall granular temperature against t for figures.fig6_walls, every seed.
 rule fig6_wall_temperature:
     input:
-        h5=[f"{R}/runs/{w}/phi{p}/seed{s}/run.h5" for w, p, s in runs_of(FIGCFG["fig6_walls"], pick_phi(FIGCFG["fig6_phi"]))],
-        metrics=[f"{R}/runs/{w}/phi{p}/seed{s}/metrics.json" for w, p, s in runs_of(FIGCFG["fig6_walls"], pick_phi(FIGCFG["fig6_phi"]))],
+        h5=[f"{R}/runs/{w}/phi{p}/seed{s}/run.h5" for w, p, s in FIG6_RUNS],
+        metrics=[f"{R}/runs/{w}/phi{p}/seed{s}/metrics.json" for w, p, s in FIG6_RUNS],
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig6_wall_temperature.png",
@@ -107,6 +107,6 @@ rule fig6_wall_temperature:
     params:
         **fig_params("fig6_wall_temperature"),
         walls=FIGCFG["fig6_walls"],
-        seeds=[s for _, _, s in runs_of(FIGCFG["fig6_walls"], pick_phi(FIGCFG["fig6_phi"]))],
+        seeds=[s for _, _, s in FIG6_RUNS],
     script:
         "../scripts/figures.py"

@@ -41,6 +41,21 @@ properties:
         uniqueItems: true
         items: {type: integer, minimum: 0}
         description: seeds of the random packing and initial velocities
+      exclude:
+        type: array
+        default: []
+        description: >
+          combinations left out of the grid, e.g. {walls: BS-BS, phi: 0.62} where the spheres of
+          bumpy-smooth walls leave too little room for that solid fraction (chute validate says
+          which phi a packing reaches); a missing phi or walls key matches every value
+        items:
+          type: object
+          additionalProperties: false
+          minProperties: 1
+          properties:
+            walls: {type: string}
+            phi: {type: number}
+            seed: {type: integer}
   wall_kinds:
     type: object
     additionalProperties: {type: string}

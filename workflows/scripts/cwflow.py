@@ -43,7 +43,13 @@ def grid_runs(config: dict) -> list[tuple[str, str, int]]:
     """Every run of the grid as (walls, phi string with 2 decimals, seed), in grid order."""
     check_grid(config)
     g = config["grid"]
-    return [(w, f"{float(p):.2f}", int(s)) for w in g["walls"] for p in g["phi"] for s in g["seeds"]]
+    return [(w, f"{float(p):.2f}", int(s)) for w in g["walls"] for p in g["phi"] for s in g["seeds"]
+            if not any(_excluded(x, w, p, s) for x in g.get("exclude", []))]
+
+
+def _excluded(rule: dict, walls: str, phi, seed) -> bool:
+    return (rule.get("walls", walls) == walls and f"{float(rule.get('phi', phi)):.2f}" == f"{float(phi):.2f}"
+            and int(rule.get("seed", seed)) == int(seed))
 
 
 def check_grid(config: dict) -> None:
@@ -56,6 +62,11 @@ def check_grid(config: dict) -> None:
                     f"grid.walls: wall code {code!r} in {w!r} is not in wall_kinds "
                     f"(known: {', '.join(sorted(kinds))})"
                 )
+    for x in config["grid"].get("exclude", []):
+        if "walls" in x and x["walls"] not in config["grid"]["walls"]:
+            raise StudyError(f"grid.exclude: walls {x['walls']!r} is not in grid.walls {config['grid']['walls']}")
+        if "phi" in x and f"{float(x['phi']):.2f}" not in {f"{float(p):.2f}" for p in config["grid"]["phi"]}:
+            raise StudyError(f"grid.exclude: phi {x['phi']} is not in grid.phi {config['grid']['phi']}")
     names = [f"{float(p):.2f}" for p in config["grid"]["phi"]]
     if len(set(names)) != len(names):
         raise StudyError(f"grid.phi: values {config['grid']['phi']} collide at 2 decimals (run directories phi<x.xx>)")
