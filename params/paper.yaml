@@ -9,6 +9,10 @@ grid:
   walls: [FR-FR, BS-BS, FR-BS]
   phi: [0.20, 0.23, 0.26, 0.29, 0.32, 0.35, 0.38, 0.41, 0.44, 0.47, 0.50, 0.53, 0.56, 0.59, 0.62]
   seeds: [1, 2, 3]
+  # chute validate: with both walls bumpy-smooth the wall spheres take room from the box and
+  # the packing of seed 1 jams at phi = 0.616, short of 0.62 (FR-BS reaches 0.62)
+  exclude:
+    - {walls: BS-BS, phi: 0.62}
 threads: 8
 run:
   box: {lx: 0.05, ly: 0.05, lz: 0.05}
