@@ -278,6 +278,18 @@ StorageLoc=slurm_acct_db
             raise ClusterError(f"sacct {' '.join(args)} failed: {r.stderr}")
         return r.stdout
 
+    def wait_accounted(self, timeout: float = 60) -> None:
+        """Wait until the queue is empty and slurmdbd has every job's final state (it is
+        written asynchronously, a moment after the controller knows)."""
+        busy = {"PENDING", "RUNNING", "COMPLETING", "CONFIGURING", "SUSPENDED", "RESIZING"}
+
+        def settled() -> bool:
+            q = subprocess.run(["squeue", "-h", "-o", "%i"], capture_output=True, text=True, env=self.env)
+            states = {line.split()[0] for line in self.sacct("-X", "-n", "-P", "-o", "State").splitlines() if line}
+            return q.returncode == 0 and not q.stdout.strip() and not (states & busy)
+
+        _wait_for("final job states in slurmdbd", settled, timeout, self.root / "log" / "slurmdbd.log")
+
     # ---- stop --------------------------------------------------------------------------
 
     def stop(self) -> None:

@@ -114,6 +114,7 @@ def test_toy_workflow_through_profile(slurm, tmp_path):
     assert (remote / table).read_bytes() == (local / table).read_bytes(), (
         f"tables differ:\nlocal:\n{(local / table).read_text()}\ncluster:\n{(remote / table).read_text()}")
 
+    slurm.wait_accounted()
     rows = sacct_records(slurm)
     sim = [r for r in rows if r["name"].startswith("cw.simulate.")]
     expected = {f"cw.simulate.{p}.{s}" for p in ("0.2", "0.35") for s in (1, 2)}

@@ -74,6 +74,7 @@ def test_smoke_study_on_slurm_matches_local_run(slurm, tmp_path):
     runs = [(row["walls"], row["phi"], row["seed"]) for row in
             csv.DictReader(io.StringIO((local / TABLES[0]).read_text()))]
     assert len(runs) == 18, f"smoke grid is 3 walls x 3 phi x 2 seeds, table has {len(runs)} rows"
+    slurm.wait_accounted()
     out = slurm.sacct("-X", "-n", "-P", "-o", "JobIDRaw,JobName%80,State,ReqCPUS,TimelimitRaw,ElapsedRaw")
     jobs = {}
     for line in out.splitlines():
