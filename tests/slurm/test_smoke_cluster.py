@@ -45,6 +45,23 @@ def table_rows(path: Path) -> list[dict]:
             for row in csv.DictReader(io.StringIO(path.read_text()))]
 
 
+def compare_tables(local: Path, remote: Path) -> None:
+    """Every results/<study>/tables/*.csv equal in both trees: byte for byte where the table
+    has no VARYING column, else row for row without it."""
+    tables = sorted(p.name for p in (local / f"results/{STUDY}/tables").glob("*.csv"))
+    assert tables == sorted(p.name for p in (remote / f"results/{STUDY}/tables").glob("*.csv"))
+    assert {Path(t).name for t in TABLES} <= set(tables), tables
+    for name in tables:
+        lo, cl = (d / f"results/{STUDY}/tables" / name for d in (local, remote))
+        columns = set(csv.DictReader(io.StringIO(lo.read_text())).fieldnames or [])
+        if columns & VARYING:
+            assert len(table_rows(lo)) > 0 and table_rows(lo) == table_rows(cl), (
+                f"{name} differs between the local and the SLURM run:\nlocal:\n{lo.read_text()}\nslurm:\n{cl.read_text()}")
+        else:
+            assert lo.read_bytes() == cl.read_bytes(), (
+                f"{name} differs between the local and the SLURM run:\nlocal:\n{lo.read_text()}\nslurm:\n{cl.read_text()}")
+
+
 def test_smoke_study_on_slurm_matches_local_run(slurm, tmp_path):
     build_dir = Path(os.environ.get("CHUTEWAVE_BUILD_DIR", TOP / "build"))
     for b in ("chute", "chute-analyze"):
@@ -63,12 +80,7 @@ def test_smoke_study_on_slurm_matches_local_run(slurm, tmp_path):
     assert r.returncode == 0, "smoke run through the SLURM profile failed:\n" + tail(r.stdout + r.stderr)
     assert "Submitted job" in r.stdout + r.stderr and "external jobid" in r.stdout + r.stderr
 
-    for t in TABLES:
-        lo, cl = table_rows(local / t), table_rows(remote / t)
-        assert len(lo) > 0 and lo == cl, f"{t} differs between the local and the SLURM run:\n" \
-            f"local:\n{(local / t).read_text()}\nslurm:\n{(remote / t).read_text()}"
-    if not (VARYING & set(csv.DictReader(io.StringIO((local / TABLES[1]).read_text())).fieldnames)):
-        assert (local / TABLES[1]).read_bytes() == (remote / TABLES[1]).read_bytes()
+    compare_tables(local, remote)
 
     # Every simulate job of the grid ran as a SLURM job, once, and completed.
     runs = [(row["walls"], row["phi"], row["seed"]) for row in
