@@ -519,9 +519,20 @@ Packing make_packing(const Config& c) {
     // Where it jammed (with the overlaps left there), and what is certainly free of overlap.
     const double jammed = std::pow(res.scale, 3) * out.phi_actual;
     const double safe = std::pow(std::max(res.scale_ok, 0.0), 3) * out.phi_actual;
-    const bool bumpy = c.walls.lo == WallKind::bumpy_smooth || c.walls.hi == WallKind::bumpy_smooth;
-    const std::string bumpy_note =
-        bumpy ? "; the spheres of a bumpy-smooth wall take room from the box" : "";
+    const int bumpy = (c.walls.lo == WallKind::bumpy_smooth ? 1 : 0) +
+                      (c.walls.hi == WallKind::bumpy_smooth ? 1 : 0);
+    std::string bumpy_note;
+    if (bumpy > 0) {
+      // The halves of a bumpy wall's spheres inside the box, (2/3) pi R^3 per lattice cell
+      // ax ay, take the place of particles: a random packing meshes with them as with more
+      // particles, so the particles' share of the box drops by that volume.
+      const BumpyLattice lat = make_bumpy_lattice(c.box, c.bumpy);
+      const double fill =
+          2.0 / 3.0 * std::numbers::pi * std::pow(lat.radius, 3) / (lat.ax * lat.ay);
+      bumpy_note = "; the half spheres of each bumpy-smooth wall fill " + num(1e3 * fill, 3) +
+                   " mm of the " + num(1e3 * lz, 4) + " mm between the walls, " +
+                   num(100.0 * bumpy * fill / lz, 2) + " % of the box in all";
+    }
     throw InputError(
         "particles.phi = " + num(phi) + " cannot be reached: the random packing of " +
         std::to_string(n) + " particles jammed at phi = " + num(jammed, 4) +

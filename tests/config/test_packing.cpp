@@ -200,3 +200,38 @@ TEST(Packing, UnreachableTargetNamesThePhiReached) {
     EXPECT_LT(reached, 0.68) << msg;
   }
 }
+
+// Both walls bumpy in a 20 mm box (10 d between the wall planes): the densest case the
+// packing can hold there (measured reach, seeds 1-3: 0.570), with margin.
+TEST(Packing, Phi056BumpyBothWallsIn20mmBox) {
+  cw::Config c = packing_config(0.56, cw::WallKind::bumpy_smooth, cw::WallKind::bumpy_smooth);
+  c.box = {0.02, 0.02, 0.02};
+  const cw::Packing pk = cw::make_packing(c);
+  check_packing(c, pk);
+}
+
+// 0.62 between two bumpy walls 6 d apart is above what a random packing holds there: the
+// error names the phi reached and the room the wall spheres take, (2/3) pi R^3 / (ax ay)
+// per wall, computed here from the engine's lattice.
+TEST(Packing, BumpyBothWallsUnreachableNamesPhiReachedAndWallSphereVolume) {
+  cw::Config c = packing_config(0.62, cw::WallKind::bumpy_smooth, cw::WallKind::bumpy_smooth);
+  c.box = {0.012, 0.012, 0.012};
+  try {
+    cw::make_packing(c);
+    FAIL() << "phi = 0.62 between bumpy walls in a 12 mm box must be refused";
+  } catch (const cw::InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("particles.phi = 0.62 cannot be reached"), std::string::npos) << msg;
+    const auto at = msg.find("jammed at phi = ");
+    ASSERT_NE(at, std::string::npos) << msg;
+    const double reached = std::stod(msg.substr(at + 16));
+    EXPECT_GT(reached, 0.45) << msg;
+    EXPECT_LT(reached, 0.62) << msg;
+    const cw::BumpyLattice lat = cw::make_bumpy_lattice(c.box, c.bumpy);
+    const double fill = 2.0 / 3.0 * std::numbers::pi * std::pow(lat.radius, 3) / (lat.ax * lat.ay);
+    char expected[64];
+    std::snprintf(expected, sizeof expected, "wall fill %.3g mm of the 12 mm", 1e3 * fill);
+    EXPECT_NE(msg.find(expected), std::string::npos)
+        << "expected \"" << expected << "\" in " << msg;
+  }
+}
