@@ -128,7 +128,9 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
     cp.rng_state = rng.str();
   }
   cp.info.threads = opt.threads;
-  Simulation& s = *sim;
+  Simulation& sim_ref = *sim;
+  // Read-only: particles() of a const Simulation is the original-order view, without reordering.
+  const Simulation& s = sim_ref;
   const double d = cfg.particles.diameter;
   std::size_t next_snap = 0;
   while (next_snap < sch.snapshot_steps.size() && sch.snapshot_steps[next_snap] < s.step_count())
@@ -192,7 +194,7 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
   };
 
   while (s.step_count() < sch.n_steps) {
-    s.step();
+    sim_ref.step();
     record_step();
     if (!s.warnings.empty() && opt.progress) {
       if (opt.progress_tty) *opt.progress << '\n';

@@ -64,8 +64,67 @@ Simulation::Simulation(const Config& c, Particles particles, bool initial_forces
     if (p.x[i] >= cfg.box.lx) p.x[i] = 0.0;  // -tiny wraps to lx after rounding
     if (p.y[i] >= cfg.box.ly) p.y[i] = 0.0;
   }
-  nl.build(p);
+  id.resize(n);
+  for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::int32_t>(i);
+  rebuild();
   if (initial_forces) compute_forces();
+}
+
+void Simulation::rebuild() {
+  if (tuning::spatial_sort)
+    reorder_and_build(nl.spatial_order(p));
+  else
+    nl.build(p, id);
+}
+
+void Simulation::reorder_and_build(const std::vector<std::int32_t>& order) {
+  const std::size_t n = p.size();
+  std::vector<double> tmp(n);
+  auto permute = [&](std::vector<double>& a) {
+    for (std::size_t k = 0; k < n; ++k) tmp[k] = a[static_cast<std::size_t>(order[k])];
+    a.swap(tmp);
+  };
+  for (auto* a : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
+                  &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.inertia})
+    permute(*a);
+  std::vector<std::int32_t> nid(n);
+  identity = true;
+  for (std::size_t k = 0; k < n; ++k) {
+    nid[k] = id[static_cast<std::size_t>(order[k])];
+    identity = identity && nid[k] == static_cast<std::int32_t>(k);
+  }
+  id.swap(nid);
+  view_valid = false;
+  nl.build(p, id);
+}
+
+const Particles& Simulation::particles() const {
+  if (identity) return p;
+  if (!view_valid) {
+    const std::size_t n = p.size();
+    view.resize(n);
+    auto copy = [&](const std::vector<double>& from, std::vector<double>& to) {
+      for (std::size_t k = 0; k < n; ++k) to[static_cast<std::size_t>(id[k])] = from[k];
+    };
+    copy(p.x, view.x), copy(p.y, view.y), copy(p.z, view.z);
+    copy(p.vx, view.vx), copy(p.vy, view.vy), copy(p.vz, view.vz);
+    copy(p.wx, view.wx), copy(p.wy, view.wy), copy(p.wz, view.wz);
+    copy(p.fx, view.fx), copy(p.fy, view.fy), copy(p.fz, view.fz);
+    copy(p.tx, view.tx), copy(p.ty, view.ty), copy(p.tz, view.tz);
+    copy(p.radius, view.radius), copy(p.mass, view.mass), copy(p.inertia, view.inertia);
+    view_valid = true;
+  }
+  return view;
+}
+
+Particles& Simulation::particles() {
+  if (!identity) {
+    std::vector<std::int32_t> back(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+      back[static_cast<std::size_t>(id[k])] = static_cast<std::int32_t>(k);
+    reorder_and_build(back);
+  }
+  return p;
 }
 
 void Simulation::check_geometry(const Config& c, double dmax) {
@@ -81,7 +140,8 @@ void Simulation::step() {
   const double lx = cfg.box.lx, ly = cfg.box.ly, lz = cfg.box.lz;
   const bool par = n >= tuning::parallel_min_particles;
   // First bad particle (smallest index) so that the diagnostic is deterministic.
-  std::size_t bad = n;
+  std::size_t bad = n;  // original index
+  view_valid = false;
 #pragma omp parallel for schedule(static) reduction(min : bad) if (par)
   for (std::size_t i = 0; i < n; ++i) {
     const double im = 1.0 / p.mass[i], ii = 1.0 / p.inertia[i];
@@ -107,15 +167,17 @@ void Simulation::step() {
     // more than one period in a step is a blow-up too.
     const bool ok = p.z[i] >= 0.0 && p.z[i] <= lz && x >= 0.0 && x < lx && y >= 0.0 && y < ly &&
                     std::isfinite(p.wx[i] + p.wy[i] + p.wz[i]);
-    if (!ok) bad = std::min(bad, i);
+    if (!ok) bad = std::min(bad, static_cast<std::size_t>(id[i]));
   }
   ++steps;
   if (bad < n) {
+    const std::size_t who = bad;
+    bad = static_cast<std::size_t>(nl.slot_of[who]);
     std::ostringstream m;
     m.precision(9);
     const bool finite = std::isfinite(p.x[bad] + p.y[bad] + p.z[bad] + p.vx[bad] + p.vy[bad] +
                                       p.vz[bad] + p.wx[bad] + p.wy[bad] + p.wz[bad]);
-    m << where(steps, time(), bad) << ": "
+    m << where(steps, time(), who) << ": "
       << (!finite ? "position, velocity or spin is not finite (NaN/Inf)"
                   : "left the box between the walls")
       << "; position (" << p.x[bad] << ", " << p.y[bad] << ", " << p.z[bad] << ") m, velocity ("
@@ -123,7 +185,7 @@ void Simulation::step() {
       << " m";
     throw NumericalError(m.str());
   }
-  if (nl.needs_rebuild()) nl.build(p);
+  if (nl.needs_rebuild()) rebuild();
   compute_forces();
 #pragma omp parallel for schedule(static) if (par)
   for (std::size_t i = 0; i < n; ++i) {
@@ -225,25 +287,26 @@ void Simulation::compute_forces() {
         c[2] += cz[q];
       }
       const double ri = p.radius[i];
+      const auto u = static_cast<std::size_t>(id[i]);
       double t[3] = {ri * c[0], ri * c[1], ri * c[2]};
       for (int s = 0; s < 2; ++s) {
         auto* load = s == 0 ? load_lo : load_hi;
         if (!ws.may_touch(s, p.z[i], ri)) {
-          load[0][i] = load[1][i] = load[2][i] = 0.0;
+          load[0][u] = load[1][u] = load[2][u] = 0.0;
           if (ws.side[s].kind == WallKind::flat_rough)
-            ws.xi[s][0][i] = ws.xi[s][1][i] = ws.xi[s][2][i] = 0.0;
+            ws.xi[s][0][u] = ws.xi[s][1][u] = ws.xi[s][2][u] = 0.0;
           continue;
         }
-        const WallEffect e = ws.apply(s, i, p, dt);
+        const WallEffect e = ws.apply(s, i, u, p, dt);
         f[0] += e.force.x;
         f[1] += e.force.y;
         f[2] += e.force.z;
         t[0] += e.torque.x;
         t[1] += e.torque.y;
         t[2] += e.torque.z;
-        load[0][i] = e.load.x;
-        load[1][i] = e.load.y;
-        load[2][i] = e.load.z;
+        load[0][u] = e.load.x;
+        load[1][u] = e.load.y;
+        load[2][u] = e.load.z;
         count += e.contacts;
         worst = std::max(worst, e.max_delta);
       }
@@ -273,12 +336,12 @@ void Simulation::check_overlap() const {
         const double dx = nl.wrap_dx(p.x[j] - p.x[i]), dy = nl.wrap_dy(p.y[j] - p.y[i]),
                      dz = p.z[j] - p.z[i];
         if (p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz) >= max_delta) {
-          who = i;
-          what = "particle " + std::to_string(j);
+          who = static_cast<std::size_t>(id[i]);
+          what = "particle " + std::to_string(id[j]);
         }
       }
       if (p.radius[i] - p.z[i] >= max_delta || p.radius[i] - (cfg.box.lz - p.z[i]) >= max_delta)
-        who = i;
+        who = static_cast<std::size_t>(id[i]);
     }
     std::ostringstream m;
     m.precision(4);
@@ -321,16 +384,19 @@ void Simulation::import_history(const std::vector<ContactHistoryEntry>& h) {
 
 double Simulation::kinetic_energy() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for (std::size_t u = 0; u < p.size(); ++u) {
+    const auto i = static_cast<std::size_t>(nl.slot_of[u]);
     e += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]) +
          0.5 * p.inertia[i] * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
+  }
   return e;
 }
 
 double Simulation::elastic_energy() const {
   const ContactParams& law = cfg.contact;
   double e = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t u = 0; u < p.size(); ++u) {
+    const auto i = static_cast<std::size_t>(nl.slot_of[u]);
     for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
       const auto j = static_cast<std::size_t>(nl.partner[q]);
       const double dx = nl.wrap_dx(p.x[j] - p.x[i]), dy = nl.wrap_dy(p.y[j] - p.y[i]),
@@ -343,11 +409,11 @@ double Simulation::elastic_energy() const {
     if (ws.side[0].kind == WallKind::flat_rough)
       e +=
           normal_elastic_energy(dlo, law) +
-          tangential_elastic_energy(Vec3{ws.xi[0][0][i], ws.xi[0][1][i], ws.xi[0][2][i]}, dlo, law);
+          tangential_elastic_energy(Vec3{ws.xi[0][0][u], ws.xi[0][1][u], ws.xi[0][2][u]}, dlo, law);
     if (ws.side[1].kind == WallKind::flat_rough)
       e +=
           normal_elastic_energy(dhi, law) +
-          tangential_elastic_energy(Vec3{ws.xi[1][0][i], ws.xi[1][1][i], ws.xi[1][2][i]}, dhi, law);
+          tangential_elastic_energy(Vec3{ws.xi[1][0][u], ws.xi[1][1][u], ws.xi[1][2][u]}, dhi, law);
     for (int s = 0; s < 2; ++s) {
       if (ws.side[s].kind != WallKind::bumpy_smooth) continue;
       std::vector<BumpyContact> bc;

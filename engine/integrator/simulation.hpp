@@ -12,6 +12,12 @@
 // independent of the thread count, and a run may be checkpointed at any step: on resume the list
 // is rebuilt from the stored positions and the stored springs are put back.
 //
+// Spatial sorting: at every neighbour rebuild the particles are stored in cell order (memory
+// locality of the force loop). The list keys pairs and sum orders by the particles' original
+// indices (neighbor_list.hpp), so every result is bit for bit that of the unsorted engine; the
+// public view particles() and everything exported (checkpoints, history, diagnostics) use the
+// original order and indices.
+//
 // run_simulation: samples /series every output.sample_every, accumulates profiles at each sample
 // and closes a window every output.profile_every, snapshots at output.snapshots, checkpoints
 // every output.checkpoint_every wall seconds and on SIGTERM/SIGINT, progress on stderr.
@@ -51,8 +57,10 @@ class Simulation {
     for (std::uint64_t k = 0; k < n; ++k) step();
   }
 
-  const Particles& particles() const { return p; }
-  Particles& particles() { return p; }
+  // The particles in their original order (a view refreshed on demand).
+  const Particles& particles() const;
+  // Mutable access (tests): puts the storage back into the original order first.
+  Particles& particles();
   std::uint64_t step_count() const { return steps; }
   double time() const { return static_cast<double>(steps) * cfg.time.dt; }
   void set_step(std::uint64_t s) { steps = s; }
@@ -70,6 +78,8 @@ class Simulation {
   const NeighborList& neighbors() const { return nl; }
   const WallSet& walls() const { return ws; }
   const Config& config() const { return cfg; }
+  // False while the storage is sorted (spatial sorting, above); for tests.
+  bool stored_in_original_order() const { return identity; }
   // Total energy: translational + rotational kinetic + elastic energy of every contact (J); the
   // potential energy of gravity is -sum m g.x. For energy balances in tests.
   double kinetic_energy() const;
@@ -81,6 +91,11 @@ class Simulation {
  private:
   void compute_forces();
   void check_overlap() const;
+  // Stores the particles in the order of slots `order` (new slot k = old slot order[k]) and
+  // rebuilds the neighbour list.
+  void reorder_and_build(const std::vector<std::int32_t>& order);
+  // Neighbour rebuild, sorting first when tuning::spatial_sort is on.
+  void rebuild();
 
   Config cfg;
   Particles p;
@@ -89,7 +104,11 @@ class Simulation {
   std::uint64_t steps = 0;
   std::int64_t n_contacts = 0;
   double max_delta = 0.0;
-  std::vector<double> load_lo[3], load_hi[3];  // per particle, summed in order on demand
+  std::vector<double> load_lo[3], load_hi[3];  // per original index, summed in order on demand
+  std::vector<std::int32_t> id;                // original index of the particle at each slot
+  bool identity = true;                        // storage in the original order
+  mutable Particles view;                      // particles() when the storage is sorted
+  mutable bool view_valid = false;
   mutable bool warned_overlap = false;
 };
 

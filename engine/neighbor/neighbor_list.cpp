@@ -56,18 +56,42 @@ NeighborList::NeighborList(const Box& box, double max_diameter, double skin_)
   ncz = std::max(1, static_cast<int>(std::floor(lz / cell)));
 }
 
+int NeighborList::cell_index(const Particles& p, std::size_t i) const {
+  const double sx = ncx / lx, sy = ncy / ly, sz = ncz / lz;
+  const int cx = std::clamp(static_cast<int>(p.x[i] * sx), 0, ncx - 1);
+  const int cy = std::clamp(static_cast<int>(p.y[i] * sy), 0, ncy - 1);
+  const int cz = std::clamp(static_cast<int>(p.z[i] * sz), 0, ncz - 1);
+  return (cz * ncy + cy) * ncx + cx;
+}
+
+std::vector<std::int32_t> NeighborList::spatial_order(const Particles& p) const {
+  const std::size_t n = p.size();
+  const auto ncells = static_cast<std::size_t>(ncx * ncy * ncz);
+  std::vector<int> cell_of(n);
+  std::vector<std::size_t> start(ncells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_of[i] = cell_index(p, i);
+    ++start[static_cast<std::size_t>(cell_of[i]) + 1];
+  }
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::int32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i)
+    order[start[static_cast<std::size_t>(cell_of[i])]++] = static_cast<std::int32_t>(i);
+  return order;
+}
+
 void NeighborList::build(const Particles& p) {
+  std::vector<std::int32_t> id(p.size());
+  std::iota(id.begin(), id.end(), 0);
+  build(p, id);
+}
+
+void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id) {
   const std::size_t n = p.size();
   const int ncells = ncx * ncy * ncz;
-  // Bin particles (counting sort; items of a cell in ascending index).
+  // Bin particles (counting sort; items of a cell in ascending slot).
   std::vector<int> cell_of(n);
-  const double sx = ncx / lx, sy = ncy / ly, sz = ncz / lz;
-  for (std::size_t i = 0; i < n; ++i) {
-    const int cx = std::clamp(static_cast<int>(p.x[i] * sx), 0, ncx - 1);
-    const int cy = std::clamp(static_cast<int>(p.y[i] * sy), 0, ncy - 1);
-    const int cz = std::clamp(static_cast<int>(p.z[i] * sz), 0, ncz - 1);
-    cell_of[i] = (cz * ncy + cy) * ncx + cx;
-  }
+  for (std::size_t i = 0; i < n; ++i) cell_of[i] = cell_index(p, i);
   cell_start.assign(static_cast<std::size_t>(ncells) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start[static_cast<std::size_t>(cell_of[i]) + 1];
   std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
@@ -101,7 +125,7 @@ void NeighborList::build(const Particles& p) {
             const auto cc = static_cast<std::size_t>((szs[a] * ncy + sys[bb]) * ncx + sxs[k]);
             for (std::size_t q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
               const std::int32_t j = cell_items[q];
-              if (static_cast<std::size_t>(j) <= i) continue;
+              if (id[static_cast<std::size_t>(j)] <= id[i]) continue;
               const double dx = wrap_dx(p.x[j] - p.x[i]);
               const double dy = wrap_dy(p.y[j] - p.y[i]);
               const double dz = p.z[j] - p.z[i];
@@ -111,15 +135,21 @@ void NeighborList::build(const Particles& p) {
           }
       // Sorted rows: history merges linearly and the force sums run in an order that does not
       // depend on when the list was built.
-      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(row0), mine.end());
+      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(row0), mine.end(),
+                [&](std::int32_t ja, std::int32_t jb) {
+                  return id[static_cast<std::size_t>(ja)] < id[static_cast<std::size_t>(jb)];
+                });
       count[i + 1] = mine.size() - row0;
     }
   }
   std::vector<std::size_t> new_start(n + 1, 0);
   std::partial_sum(count.begin(), count.end(), new_start.begin());
   const std::size_t np = new_start[n];
-  std::vector<std::int32_t> new_partner(np);
+  std::vector<std::int32_t> new_partner(np), new_pid(np);
   std::vector<double> nxx(np, 0.0), nxy(np, 0.0), nxz(np, 0.0);
+  std::vector<std::int32_t> new_slot_of(n);
+  for (std::size_t i = 0; i < n; ++i)
+    new_slot_of[static_cast<std::size_t>(id[i])] = static_cast<std::int32_t>(i);
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
@@ -128,16 +158,18 @@ void NeighborList::build(const Particles& p) {
     std::copy(mine.begin(), mine.end(),
               new_partner.begin() + static_cast<std::ptrdiff_t>(new_start[b]));
   }
-  // Carry history: merge of the sorted old and new rows.
-  const bool have_old = row_start.size() == n + 1;
+  for (std::size_t q = 0; q < np; ++q) new_pid[q] = id[static_cast<std::size_t>(new_partner[q])];
+  // Carry history: merge of the old and new rows of the same particle, both sorted by id.
+  const bool have_old = row_start.size() == n + 1 && slot_of.size() == n;
 #pragma omp parallel for schedule(static) num_threads(nt) if (have_old)
   for (std::size_t i = 0; i < n; ++i) {
     if (!have_old) continue;
-    std::size_t o = row_start[i];
-    const std::size_t oe = row_start[i + 1];
+    const auto old_i = static_cast<std::size_t>(slot_of[static_cast<std::size_t>(id[i])]);
+    std::size_t o = row_start[old_i];
+    const std::size_t oe = row_start[old_i + 1];
     for (std::size_t q = new_start[i]; q < new_start[i + 1] && o < oe; ++q) {
-      while (o < oe && partner[o] < new_partner[q]) ++o;
-      if (o < oe && partner[o] == new_partner[q]) {
+      while (o < oe && pid[o] < new_pid[q]) ++o;
+      if (o < oe && pid[o] == new_pid[q]) {
         nxx[q] = xi_x[o];
         nxy[q] = xi_y[o];
         nxz[q] = xi_z[o];
@@ -146,6 +178,8 @@ void NeighborList::build(const Particles& p) {
   }
   row_start.swap(new_start);
   partner.swap(new_partner);
+  pid.swap(new_pid);
+  slot_of.swap(new_slot_of);
   xi_x.swap(nxx);
   xi_y.swap(nxy);
   xi_z.swap(nxz);
@@ -159,14 +193,18 @@ void NeighborList::build(const Particles& p) {
   c_y.assign(np, 0.0);
   c_z.assign(np, 0.0);
 
-  // Reverse index in pair order, hence sorted by first member.
+  // Reverse index, first members visited in id order, hence sorted by first member's id.
   rev_start.assign(n + 1, 0);
   for (std::size_t q = 0; q < np; ++q) ++rev_start[static_cast<std::size_t>(partner[q]) + 1];
   std::partial_sum(rev_start.begin(), rev_start.end(), rev_start.begin());
   rev_pair.resize(np);
   {
     std::vector<std::size_t> fill(rev_start.begin(), rev_start.end() - 1);
-    for (std::size_t q = 0; q < np; ++q) rev_pair[fill[static_cast<std::size_t>(partner[q])]++] = q;
+    for (std::size_t u = 0; u < n; ++u) {
+      const auto i = static_cast<std::size_t>(slot_of[u]);
+      for (std::size_t q = row_start[i]; q < row_start[i + 1]; ++q)
+        rev_pair[fill[static_cast<std::size_t>(partner[q])]++] = q;
+    }
   }
   disp_x.assign(n, 0.0);
   disp_y.assign(n, 0.0);
@@ -205,18 +243,21 @@ bool NeighborList::needs_rebuild() const {
 }
 
 void NeighborList::export_history(std::vector<ContactHistoryEntry>& out) const {
+  // In original indices, ordered by (id i, id j): independent of how the particles are stored.
   const std::size_t n = particles();
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t u = 0; u < n; ++u) {
+    const auto i = static_cast<std::size_t>(slot_of[u]);
     for (std::size_t q = row_start[i]; q < row_start[i + 1]; ++q)
       if (xi_x[q] != 0.0 || xi_y[q] != 0.0 || xi_z[q] != 0.0) {
         ContactHistoryEntry e;
-        e.i = static_cast<std::int64_t>(i);
-        e.j = partner[q];
+        e.i = static_cast<std::int64_t>(u);
+        e.j = pid[q];
         e.xi[0] = xi_x[q];
         e.xi[1] = xi_y[q];
         e.xi[2] = xi_z[q];
         out.push_back(e);
       }
+  }
 }
 
 void NeighborList::import_history(const std::vector<ContactHistoryEntry>& in) {
@@ -232,9 +273,9 @@ void NeighborList::import_history(const std::vector<ContactHistoryEntry>& in) {
         << n;
       throw InputError(m.str());
     }
-    const auto i = static_cast<std::size_t>(e.i);
-    const auto b = partner.begin() + static_cast<std::ptrdiff_t>(row_start[i]);
-    const auto en = partner.begin() + static_cast<std::ptrdiff_t>(row_start[i + 1]);
+    const auto i = static_cast<std::size_t>(slot_of[static_cast<std::size_t>(e.i)]);
+    const auto b = pid.begin() + static_cast<std::ptrdiff_t>(row_start[i]);
+    const auto en = pid.begin() + static_cast<std::ptrdiff_t>(row_start[i + 1]);
     const auto it = std::lower_bound(b, en, static_cast<std::int32_t>(e.j));
     if (it == en || *it != e.j) {
       std::ostringstream m;
@@ -242,7 +283,7 @@ void NeighborList::import_history(const std::vector<ContactHistoryEntry>& in) {
         << ") is not a neighbour pair of the stored positions";
       throw InputError(m.str());
     }
-    const auto q = static_cast<std::size_t>(it - partner.begin());
+    const auto q = static_cast<std::size_t>(it - pid.begin());
     xi_x[q] = e.xi[0];
     xi_y[q] = e.xi[1];
     xi_z[q] = e.xi[2];

@@ -1,7 +1,10 @@
 #pragma once
 // Cell list + Verlet skin neighbour list, periodic in x and y, walls in z (design §2).
 //
-// Half list in CSR form: row i holds the partners j > i within r_i + r_j + skin, sorted by j.
+// Half list in CSR form over the particles' storage slots, keyed by their original indices
+// (id): row i holds the partners j with id[j] > id[i] within r_i + r_j + skin, sorted by id[j].
+// Pair roles and sum orders therefore follow the original indices, and the forces are bit for bit
+// the same however the particles are stored (the integrator sorts them spatially for locality).
 // Beside each pair: its tangential spring xi (contact history) and the pair's force of the last
 // evaluation (scratch for the gather pass). A rebuild carries xi over by merging the sorted old
 // and new rows; pairs are keyed by particle index, never by periodic image, so a pair keeps its
@@ -26,6 +29,9 @@ namespace tuning {
 // more on a loaded machine), more than a small system's whole step. Results do not depend on it
 // (see integrator/simulation.hpp); tests set it to 0 to exercise the threaded paths.
 inline std::size_t parallel_min_particles = 2000;
+// Store the particles in cell order at every rebuild (integrator/simulation.hpp). Results do not
+// depend on it either; tests switch it off to compare.
+inline bool spatial_sort = true;
 }  // namespace tuning
 
 class NeighborList {
@@ -37,7 +43,12 @@ class NeighborList {
 
   // Rebuilds the list from the current (wrapped) positions, carrying contact history over, and
   // zeroes the displacement accumulators. Linear in N.
-  void build(const Particles& p);
+  void build(const Particles& p);  // particles in their original order (id = slot)
+  // id[slot]: the original index of the particle stored at slot (a permutation of 0..N-1).
+  void build(const Particles& p, const std::vector<std::int32_t>& id);
+  // Slots in cell order (z, then y, then x; slot order within a cell): storing the particles in
+  // this order keeps neighbours close in memory.
+  std::vector<std::int32_t> spatial_order(const Particles& p) const;
   // True when the skin no longer guarantees completeness (criterion above).
   bool needs_rebuild() const;
 
@@ -61,7 +72,9 @@ class NeighborList {
 
   // CSR (public: the force loop streams over these).
   std::vector<std::size_t> row_start;    // N + 1
-  std::vector<std::int32_t> partner;     // j > i
+  std::vector<std::int32_t> partner;     // slot j, id[j] > id[i]
+  std::vector<std::int32_t> pid;         // id[j]
+  std::vector<std::int32_t> slot_of;     // slot of each original index at the last build
   std::vector<double> xi_x, xi_y, xi_z;  // spring per pair
   // 1 while the pair overlaps (set by each force evaluation; after a build or an import: 1 where
   // the spring is non-zero). Pairs at 0 have a zero spring and contribute no force, so the
@@ -69,7 +82,7 @@ class NeighborList {
   std::vector<std::uint8_t> touch;
   std::vector<double> f_x, f_y, f_z;  // force on i of the last evaluation
   std::vector<double> c_x, c_y, c_z;  // n x F_t of the last evaluation
-  // Reverse index: pairs in which particle j is the second member, sorted by first member.
+  // Reverse index: pairs in which particle j is the second member, sorted by first member's id.
   std::vector<std::size_t> rev_start;  // N + 1
   std::vector<std::size_t> rev_pair;
   // Displacement since the last build (unwrapped), advanced by the integrator's drift.
@@ -81,6 +94,7 @@ class NeighborList {
   double lx = 0.0, ly = 0.0, lz = 0.0, half_lx = 0.0, half_ly = 0.0;
   double cell = 0.0;
   int ncx = 1, ncy = 1, ncz = 1;
+  int cell_index(const Particles& p, std::size_t i) const;
   std::uint64_t n_builds = 0;
   std::vector<std::size_t> cell_start;
   std::vector<std::int32_t> cell_items;

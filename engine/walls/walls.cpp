@@ -83,15 +83,16 @@ WallSet::WallSet(const Config& cfg, std::size_t n) : law(cfg.contact) {
   }
 }
 
-WallEffect WallSet::apply(int s, std::size_t i, const Particles& p, double dt) const {
+WallEffect WallSet::apply(int s, std::size_t i, std::size_t hist, const Particles& p,
+                          double dt) const {
   WallEffect e;
   const WallSide& w = side[static_cast<std::size_t>(s)];
   const double r = p.radius[i];
   if (w.kind == WallKind::flat_rough) {
     const double delta = w.is_lo ? r - p.z[i] : r - (w.z - p.z[i]);
-    auto& x0 = xi[s][0][i];
-    auto& x1 = xi[s][1][i];
-    auto& x2 = xi[s][2][i];
+    auto& x0 = xi[s][0][hist];
+    auto& x1 = xi[s][1][hist];
+    auto& x2 = xi[s][2][hist];
     if (delta <= 0.0) {
       x0 = x1 = x2 = 0.0;  // contact lost: the spring is forgotten
       return e;

@@ -51,8 +51,13 @@ class WallSet {
   WallSet(const Config& cfg, std::size_t n_particles);
 
   // Contacts of particle i with wall side s (0 = lo, 1 = hi) at the current state; advances the
-  // flat-rough spring of (i, s). Call once per particle, side and step.
-  WallEffect apply(int s, std::size_t i, const Particles& p, double dt) const;
+  // flat-rough spring of (i, s), stored at index hist (the particle's original index: the
+  // springs do not move when the integrator reorders the particles). Call once per particle,
+  // side and step.
+  WallEffect apply(int s, std::size_t i, std::size_t hist, const Particles& p, double dt) const;
+  WallEffect apply(int s, std::size_t i, const Particles& p, double dt) const {
+    return apply(s, i, i, p, dt);
+  }
   // Cheap reject: can particle i (radius r, centre z) touch side s at all?
   bool may_touch(int s, double z, double r) const {
     return s == 0 ? z - r < reach[0] : (side[1].z - z) - r < reach[1];

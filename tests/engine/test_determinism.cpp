@@ -94,6 +94,55 @@ TEST(Determinism, RestartFromStateAndHistoryContinuesBitForBit) {
   EXPECT_EQ(full.contacts(), resumed.contacts());
 }
 
+// Spatial sorting (issue 7) stores the particles in cell order at each rebuild; pair roles and
+// sum orders follow the original indices, so a sorted run is bit-identical to an unsorted one,
+// and the public view, history and contacts are in the original indices.
+TEST(Determinism, SpatialSortingLeavesResultsBitIdentical) {
+  ThreadGuard g;
+  const cw::Config c = chute_cell();
+  const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 11, 0.05);
+  omp_set_num_threads(2);
+  const bool saved = cw::tuning::spatial_sort;
+  cw::tuning::spatial_sort = false;
+  cw::Simulation plain(c, init);
+  plain.advance(1200);
+  cw::tuning::spatial_sort = true;
+  cw::Simulation sorted(c, init);
+  sorted.advance(1200);
+  cw::tuning::spatial_sort = saved;
+  EXPECT_TRUE(plain.stored_in_original_order());
+  EXPECT_FALSE(sorted.stored_in_original_order()) << "test setup: the packing should be sorted";
+  EXPECT_GT(sorted.neighbors().builds(), 2u) << "test setup: the list should have been rebuilt";
+  ASSERT_GT(sorted.contacts(), 10) << "test setup: the packing should be colliding";
+  const cw::Simulation& ps = plain;
+  const cw::Simulation& ss = sorted;
+  expect_identical(ps.particles(), ss.particles());
+  EXPECT_EQ(plain.contacts(), sorted.contacts());
+  EXPECT_EQ(plain.max_overlap(), sorted.max_overlap());
+  EXPECT_EQ(plain.kinetic_energy(), sorted.kinetic_energy());
+  EXPECT_EQ(plain.elastic_energy(), sorted.elastic_energy());
+  const cw::WallLoads a = plain.wall_loads(), b = sorted.wall_loads();
+  EXPECT_EQ(a.lo, b.lo);
+  EXPECT_EQ(a.hi, b.hi);
+  const auto ha = plain.export_history(), hb = sorted.export_history();
+  ASSERT_EQ(ha.size(), hb.size());
+  for (std::size_t k = 0; k < ha.size(); ++k) {
+    EXPECT_EQ(ha[k].i, hb[k].i) << "history entry " << k;
+    EXPECT_EQ(ha[k].j, hb[k].j) << "history entry " << k;
+    for (int m = 0; m < 3; ++m) EXPECT_EQ(ha[k].xi[m], hb[k].xi[m]) << "history entry " << k;
+  }
+  // Resume of a sorted run from what a checkpoint holds (original order) continues bit-for-bit.
+  cw::tuning::spatial_sort = true;
+  cw::Simulation resumed(c, ss.particles(), /*initial_forces=*/false);
+  resumed.set_step(sorted.step_count());
+  resumed.import_history(hb);
+  resumed.advance(300);
+  sorted.advance(300);
+  cw::tuning::spatial_sort = saved;
+  const cw::Simulation& rs = resumed;
+  expect_identical(ss.particles(), rs.particles());
+}
+
 TEST(Guards, HugeTimeStepIsNumericalErrorNamingStepAndParticle) {
   cw::Config c = chute_cell();
   c.time.dt = 2.0e-4;  // above t_c: particles run through each other and the walls
