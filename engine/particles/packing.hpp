@@ -40,12 +40,21 @@ inline double uniform01(std::mt19937_64& rng) {
 //     where the packing is so close to jamming that relaxing further would take long;
 //  4. velocities: each component uniform in [-release_speed, release_speed], minus the
 //     mass-weighted mean (no net momentum); spins zero. Masses rho pi d^3/6, inertia 2/5 m r^2.
-// Throws InputError naming particles.phi and the solid fraction reached when the packing
-// jams before the target. Measured with seed 1 (one core): 50 mm box, FR-FR at 0.62 in about
-// 6 s, FR-BS at 0.62 in about 40 s (overlaps up to 1e-3 d), BS-BS jams at about 0.616; 20 mm
-// box (10 d between the walls), FR-FR and FR-BS reach 0.59, BS-BS 0.56 (jams at about 0.58).
-// Wall spheres of a bumpy wall fill about 0.6 mm of the box each, and random packings of
-// spheres jam near 0.64 at most, less next to walls.
+// Throws InputError naming particles.phi, the solid fraction reached when the packing jams
+// before the target and, with bumpy walls, the room their spheres take.
+// Reach (largest target accepted, overlaps <= 1e-3 d; seed 1, one core, CPU time):
+//   50 mm box: FR-FR 0.62 (about 6 s), FR-BS 0.62 (about 40 s), BS-BS 0.61 (about 41 s);
+//   20 mm box: FR-FR 0.619, FR-BS 0.595, BS-BS 0.570 (seeds 1-3), each in a few seconds.
+// Why BS-BS stops short of 0.62: the halves of a bumpy wall's spheres inside the box,
+// (2/3) pi R^3 per lattice cell ax ay, about 0.3 d (0.59 mm in the 50 mm box), mesh with the
+// random packing like more particles, so they take their full volume from the particles'
+// share; the 20 mm reaches fit phi ~ phi_b - (sum of wall costs) / lz with phi_b ~ 0.63
+// (random close packing with <= 1e-3 d overlaps), a flat wall costing ~0.05 d and a bumpy
+// wall 0.30 d. Reaching 0.62 between two bumpy walls 25 d apart would need phi_b ~ 0.643, at
+// or above random close packing for this polydispersity. Slower growth (tolerance 3e-3 d),
+// swap moves of neighbours' radii and random kicks during the growth were tried and did not
+// raise the 20 mm BS-BS reach (0.570); only an ordered (crystalline) layer at the bumpy walls
+// would, and that is not a random packing.
 Packing make_packing(const Config& config);
 
 // CSV with the header x,y,z,vx,vy,vz,wx,wy,wz,radius (SI units), one particle a row; blank
