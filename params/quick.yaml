@@ -4,17 +4,17 @@
 study: quick
 description: >
   Reduced version of the paper's study: a 20 mm chute (10 d across instead of 25 d), 7 solid
-  fractions from 0.20 to 0.62, walls FR-FR, BS-BS and FR-BS, one seed, 8 s of flow at dt = 2 us
+  fractions from 0.20 to 0.61, walls FR-FR, BS-BS and FR-BS, one seed, 8 s of flow at dt = 2 us
   instead of 400 s at 1 us.
 grid:
   walls: [FR-FR, BS-BS, FR-BS]
-  phi: [0.20, 0.27, 0.35, 0.42, 0.49, 0.56, 0.62]
+  phi: [0.20, 0.27, 0.35, 0.42, 0.49, 0.56, 0.61]
   seeds: [1]
-  # the spheres of bumpy-smooth walls take room from a 20 mm box: chute validate finds the
-  # packing jammed below 0.62 there (FR-BS at 0.604), so those two runs are left out
+  # what a random packing reaches in a 20 mm box (engine/particles/packing.hpp): FR-FR 0.619,
+  # FR-BS 0.595, BS-BS 0.570; the spheres of bumpy-smooth walls take room from the box
   exclude:
-    - {walls: BS-BS, phi: 0.62}
-    - {walls: FR-BS, phi: 0.62}
+    - {walls: BS-BS, phi: 0.61}
+    - {walls: FR-BS, phi: 0.61}
 threads: 1
 run:
   box: {lx: 0.02, ly: 0.02, lz: 0.02}
