@@ -25,4 +25,6 @@ run:
     snapshots: [0.0, 20.0, 35.0, 45.0, 50.0, 60.0, 100.0, 200.0, 300.0, 400.0]
     checkpoint_every: 600
 analysis:
-  skip: 100.0
+  # Start the analysis after the free-fall transient but well before ~50 s, when the paper's
+  # FR-BS waves die away: a later window could not see them decay.
+  skip: 10.0

@@ -148,16 +148,16 @@ properties:
       recorded in each run's metrics.json.
     properties:
       skip: {type: number, minimum: 0, description: "s of transient left out before the analysis window"}
-      skip_fraction: {type: number, minimum: 0, maximum: 1, description: "fraction of the recorded span left out (the larger of the two applies)"}
+      skip_fraction: {type: number, minimum: 0, exclusiveMaximum: 1, description: "fraction of the recorded span left out (the larger of the two applies)"}
       window: {enum: [hann, blackman, rectangular], description: "window function of the spectrum"}
       pad_factor: {type: integer, minimum: 1, description: "zero padding: FFT length >= pad_factor x samples"}
       final_window: {type: number, exclusiveMinimum: 0, maximum: 1, description: "fraction of the analysis window at its end used for v_y and T"}
       accel_slope: {type: number, minimum: 0, description: "accelerated if -d<v_y>/dt over the final window > accel_slope g"}
       jammed_speed: {type: number, minimum: 0, description: "jammed if |<v_y>| over the final window < jammed_speed sqrt(g d)"}
-      min_prominence: {type: number, minimum: 0, description: "peak power / median power around it for a clear peak"}
+      min_prominence: {type: number, minimum: 1, description: "peak power / median power around it for a clear peak"}
       oscillation_amplitude: {type: number, minimum: 0, description: "z_COM amplitude, in d, for a clear oscillation"}
       decay_ratio: {type: number, minimum: 0, description: "last-window amplitude / largest earlier one for a sustained oscillation"}
-      windows: {type: integer, minimum: 1, description: "successive windows of the amplitude history"}
+      windows: {type: integer, minimum: 2, description: "successive windows of the amplitude history"}
       min_periods: {type: number, minimum: 0, description: "periods of the peak frequency each window must hold"}
   figures:
     type: object
