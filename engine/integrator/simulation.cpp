@@ -94,12 +94,6 @@ void Simulation::reorder_and_build(const std::vector<std::int32_t>& order) {
     identity = identity && nid[k] == static_cast<std::int32_t>(k);
   }
   id.swap(nid);
-  inv_mass.resize(n);
-  inv_inertia.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    inv_mass[k] = 1.0 / p.mass[k];
-    inv_inertia[k] = 1.0 / p.inertia[k];
-  }
   view_valid = false;
   nl.build(p, id);
 }
@@ -124,7 +118,6 @@ const Particles& Simulation::particles() const {
 }
 
 Particles& Simulation::particles() {
-  inv_stale = true;  // the caller may change masses
   if (!identity) {
     std::vector<std::int32_t> back(p.size());
     for (std::size_t k = 0; k < p.size(); ++k)
@@ -147,20 +140,11 @@ void Simulation::step() {
   const double lx = cfg.box.lx, ly = cfg.box.ly, lz = cfg.box.lz;
   const bool par = n >= tuning::parallel_min_particles;
   // First bad particle (smallest index) so that the diagnostic is deterministic.
-  if (inv_stale) {
-    inv_mass.resize(n);
-    inv_inertia.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      inv_mass[k] = 1.0 / p.mass[k];
-      inv_inertia[k] = 1.0 / p.inertia[k];
-    }
-    inv_stale = false;
-  }
   std::size_t bad = n;  // original index
   view_valid = false;
 #pragma omp parallel for schedule(static) reduction(min : bad) if (par)
   for (std::size_t i = 0; i < n; ++i) {
-    const double im = inv_mass[i], ii = inv_inertia[i];
+    const double im = 1.0 / p.mass[i], ii = 1.0 / p.inertia[i];
     p.vx[i] += h * p.fx[i] * im;
     p.vy[i] += h * p.fy[i] * im;
     p.vz[i] += h * p.fz[i] * im;
@@ -205,7 +189,7 @@ void Simulation::step() {
   compute_forces();
 #pragma omp parallel for schedule(static) if (par)
   for (std::size_t i = 0; i < n; ++i) {
-    const double im = inv_mass[i], ii = inv_inertia[i];
+    const double im = 1.0 / p.mass[i], ii = 1.0 / p.inertia[i];
     p.vx[i] += h * p.fx[i] * im;
     p.vy[i] += h * p.fy[i] * im;
     p.vz[i] += h * p.fz[i] * im;
@@ -235,17 +219,12 @@ void Simulation::compute_forces() {
   double *xix = nl.xi_x.data(), *xiy = nl.xi_y.data(), *xiz = nl.xi_z.data();
   double *fx = nl.f_x.data(), *fy = nl.f_y.data(), *fz = nl.f_z.data();
   double *cx = nl.c_x.data(), *cy = nl.c_y.data(), *cz = nl.c_z.data();
-  double *pfx = p.fx.data(), *pfy = p.fy.data(), *pfz = p.fz.data();
-  double *ptx = p.tx.data(), *pty = p.ty.data(), *ptz = p.tz.data();
 #pragma omp parallel reduction(+ : count) reduction(max : worst) if (n >= tuning::parallel_min_particles)
   {
     // Pass 1: pair forces (geometry here, the law in contact_law.hpp).
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const double xi_ = px[i], yi = py[i], zi = pz[i], ri = pr[i];
-      // i's sums as first member, in the order pass 2 used to add them (touching pairs by
-      // ascending partner): kept here instead of re-read from the pair arrays.
-      double sf0 = 0.0, sf1 = 0.0, sf2 = 0.0, sc0 = 0.0, sc1 = 0.0, sc2 = 0.0;
       for (std::size_t q = row[i]; q < row[i + 1]; ++q) {
         const auto j = static_cast<std::size_t>(partner[q]);
         const double dx = nl.wrap_dx(px[j] - xi_), dy = nl.wrap_dy(py[j] - yi), dz = pz[j] - zi;
@@ -278,29 +257,25 @@ void Simulation::compute_forces() {
         cx[q] = c.n_x_ft.x;
         cy[q] = c.n_x_ft.y;
         cz[q] = c.n_x_ft.z;
-        sf0 += c.force.x;
-        sf1 += c.force.y;
-        sf2 += c.force.z;
-        sc0 += c.n_x_ft.x;
-        sc1 += c.n_x_ft.y;
-        sc2 += c.n_x_ft.z;
         ++count;
         worst = std::max(worst, delta);
       }
-      // Scratch until pass 2 of the same particle.
-      pfx[i] = sf0;
-      pfy[i] = sf1;
-      pfz[i] = sf2;
-      ptx[i] = sc0;
-      pty[i] = sc1;
-      ptz[i] = sc2;
     }
     // Pass 2: each particle gathers its pairs in the fixed order, then walls and gravity.
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      // Pairs as first member (summed in pass 1, touching pairs only: the sum runs over the
-      // contacts in order, whatever the list holds besides them), then as second member.
-      double f[3] = {pfx[i], pfy[i], pfz[i]}, c[3] = {ptx[i], pty[i], ptz[i]};
+      double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
+      // Only touching pairs: the sum then runs over the contacts in index order, whatever the
+      // list holds besides them.
+      for (std::size_t q = row[i]; q < row[i + 1]; ++q) {
+        if (!touch[q]) continue;
+        f[0] += fx[q];
+        f[1] += fy[q];
+        f[2] += fz[q];
+        c[0] += cx[q];
+        c[1] += cy[q];
+        c[2] += cz[q];
+      }
       for (std::size_t k = rev[i]; k < rev[i + 1]; ++k) {
         const std::size_t q = rev_pair[k];
         if (!touch[q]) continue;

@@ -105,11 +105,9 @@ class Simulation {
   std::int64_t n_contacts = 0;
   double max_delta = 0.0;
   std::vector<double> load_lo[3], load_hi[3];  // per original index, summed in order on demand
-  std::vector<double> inv_mass, inv_inertia;   // 1/m, 1/I per slot (the kicks divide by neither)
-  bool inv_stale = true;         // not yet computed, or after mutable access to the particles
-  std::vector<std::int32_t> id;  // original index of the particle at each slot
-  bool identity = true;          // storage in the original order
-  mutable Particles view;        // particles() when the storage is sorted
+  std::vector<std::int32_t> id;                // original index of the particle at each slot
+  bool identity = true;                        // storage in the original order
+  mutable Particles view;                      // particles() when the storage is sorted
   mutable bool view_valid = false;
   mutable bool warned_overlap = false;
 };
