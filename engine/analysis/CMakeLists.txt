@@ -6,11 +6,10 @@ add_library(chutewave_analysis
   cli.cpp
   h5io.cpp
   run_series.cpp
-  sha256.cpp
   spectrum.cpp
   spectrum_file.cpp)
 target_link_libraries(chutewave_analysis
-  PUBLIC chutewave_common HDF5::HDF5 nlohmann_json::nlohmann_json
+  PUBLIC chutewave_common chutewave_hash HDF5::HDF5 nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::FFTW3 yaml-cpp)
 
 add_executable(chute-analyze chute_analyze.cpp)

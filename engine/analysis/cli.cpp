@@ -6,10 +6,10 @@
 
 #include "analysis/classify.hpp"
 #include "analysis/run_series.hpp"
-#include "analysis/sha256.hpp"
 #include "analysis/spectrum_file.hpp"
 #include "chutewave_version.hpp"
 #include "common/errors.hpp"
+#include "common/sha256.hpp"
 
 namespace chutewave::analysis {
 

@@ -33,6 +33,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/sha256.hpp"  // sha256_hex, used for config_sha256
 #include "observables/observables.hpp"
 #include "observables/record.hpp"
 #include "particles/particles.hpp"
@@ -74,9 +75,6 @@ struct Checkpoint {
   ProfileAccumulator profiles;
   std::string config_yaml;  // the resolved config the run was started with
 };
-
-// SHA-256 (FIPS 180-4) of the bytes, as 64 lowercase hex digits.
-std::string sha256_hex(std::string_view bytes);
 
 // Current UTC time as ISO 8601 ("2026-12-15T00:12:34Z").
 std::string utc_now_iso8601();

@@ -1,4 +1,4 @@
-#include "analysis/sha256.hpp"
+#include "common/sha256.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 
 #include "common/errors.hpp"
 
-namespace chutewave::analysis {
+namespace chutewave {
 
 namespace {
 
@@ -125,4 +125,4 @@ std::string sha256_file(const std::string& path) {
   return s.hex();
 }
 
-}  // namespace chutewave::analysis
+}  // namespace chutewave
