@@ -40,6 +40,8 @@ Simulation::Simulation(const Config& c, Particles particles, bool initial_forces
     load_lo[k].assign(n, 0.0);
     load_hi[k].assign(n, 0.0);
   }
+  // 1: the first force evaluation clears whatever an imported history holds out of reach.
+  for (auto& f : near_wall) f.assign(n, 1);
   for (std::size_t i = 0; i < n; ++i) {
     if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0) || !(p.inertia[i] > 0.0)) {
       std::ostringstream m;
@@ -67,7 +69,7 @@ Simulation::Simulation(const Config& c, Particles particles, bool initial_forces
   id.resize(n);
   for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::int32_t>(i);
   rebuild();
-  if (initial_forces) compute_forces();
+  if (initial_forces) compute_forces(false);
 }
 
 void Simulation::rebuild() {
@@ -87,6 +89,11 @@ void Simulation::reorder_and_build(const std::vector<std::int32_t>& order) {
   for (auto* a : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
                   &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.inertia})
     permute(*a);
+  std::vector<std::uint8_t> flags(n);
+  for (auto& f : near_wall) {
+    for (std::size_t k = 0; k < n; ++k) flags[k] = f[static_cast<std::size_t>(order[k])];
+    f.swap(flags);
+  }
   std::vector<std::int32_t> nid(n);
   identity = true;
   for (std::size_t k = 0; k < n; ++k) {
@@ -138,36 +145,57 @@ void Simulation::step() {
   const std::size_t n = p.size();
   const double dt = cfg.time.dt, h = 0.5 * dt;
   const double lx = cfg.box.lx, ly = cfg.box.ly, lz = cfg.box.lz;
-  const bool par = n >= tuning::parallel_min_particles;
-  // First bad particle (smallest index) so that the diagnostic is deterministic.
-  std::size_t bad = n;  // original index
+  const int nt = n >= tuning::parallel_min_particles ? omp_get_max_threads() : 1;
+  // First bad particle (smallest original index) so that the diagnostic is deterministic.
+  std::size_t bad = n;
+  double worst = 0.0;  // largest squared displacement from the mean since the last build
+  disp_sums.assign(3 * static_cast<std::size_t>(nt), 0.0);
   view_valid = false;
-#pragma omp parallel for schedule(static) reduction(min : bad) if (par)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double im = 1.0 / p.mass[i], ii = 1.0 / p.inertia[i];
-    p.vx[i] += h * p.fx[i] * im;
-    p.vy[i] += h * p.fy[i] * im;
-    p.vz[i] += h * p.fz[i] * im;
-    p.wx[i] += h * p.tx[i] * ii;
-    p.wy[i] += h * p.ty[i] * ii;
-    p.wz[i] += h * p.tz[i] * ii;
-    const double ddx = dt * p.vx[i], ddy = dt * p.vy[i], ddz = dt * p.vz[i];
-    double x = p.x[i] + ddx, y = p.y[i] + ddy;
-    if (x < 0.0) x += lx;
-    if (x >= lx) x -= lx;
-    if (y < 0.0) y += ly;
-    if (y >= ly) y -= ly;
-    p.x[i] = x;
-    p.y[i] = y;
-    p.z[i] += ddz;
-    nl.disp_x[i] += ddx;
-    nl.disp_y[i] += ddy;
-    nl.disp_z[i] += ddz;
-    // NaN fails every comparison, so this also catches non-finite states; a particle that moved
-    // more than one period in a step is a blow-up too.
-    const bool ok = p.z[i] >= 0.0 && p.z[i] <= lz && x >= 0.0 && x < lx && y >= 0.0 && y < ly &&
-                    std::isfinite(p.wx[i] + p.wy[i] + p.wz[i]);
-    if (!ok) bad = std::min(bad, static_cast<std::size_t>(id[i]));
+  // Half kick, drift and the rebuild criterion in one parallel region with one barrier: each
+  // fork/join or barrier costs as much as thousands of particles' work, more when threads sleep.
+#pragma omp parallel num_threads(nt) reduction(min : bad) reduction(max : worst)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t b = NeighborList::block_begin(n, t, nt),
+                      e = NeighborList::block_begin(n, t + 1, nt);
+    double s[3] = {0.0, 0.0, 0.0};
+    for (std::size_t i = b; i < e; ++i) {
+      const double im = 1.0 / p.mass[i], ii = 1.0 / p.inertia[i];
+      p.vx[i] += h * p.fx[i] * im;
+      p.vy[i] += h * p.fy[i] * im;
+      p.vz[i] += h * p.fz[i] * im;
+      p.wx[i] += h * p.tx[i] * ii;
+      p.wy[i] += h * p.ty[i] * ii;
+      p.wz[i] += h * p.tz[i] * ii;
+      const double ddx = dt * p.vx[i], ddy = dt * p.vy[i], ddz = dt * p.vz[i];
+      double x = p.x[i] + ddx, y = p.y[i] + ddy;
+      if (x < 0.0) x += lx;
+      if (x >= lx) x -= lx;
+      if (y < 0.0) y += ly;
+      if (y >= ly) y -= ly;
+      p.x[i] = x;
+      p.y[i] = y;
+      p.z[i] += ddz;
+      s[0] += (nl.disp_x[i] += ddx);
+      s[1] += (nl.disp_y[i] += ddy);
+      s[2] += (nl.disp_z[i] += ddz);
+      // NaN fails every comparison, so this also catches non-finite states; a particle that
+      // moved more than one period in a step is a blow-up too.
+      const bool ok = p.z[i] >= 0.0 && p.z[i] <= lz && x >= 0.0 && x < lx && y >= 0.0 && y < ly &&
+                      std::isfinite(p.wx[i] + p.wy[i] + p.wz[i]);
+      if (!ok) bad = std::min(bad, static_cast<std::size_t>(id[i]));
+    }
+    for (int k = 0; k < 3; ++k) disp_sums[3 * static_cast<std::size_t>(t) + k] = s[k];
+#pragma omp barrier
+    // Every thread adds the block sums in thread order: the same mean on every thread.
+    double m[3] = {0.0, 0.0, 0.0};
+    for (int u = 0; u < nt; ++u)
+      for (int k = 0; k < 3; ++k) m[k] += disp_sums[3 * static_cast<std::size_t>(u) + k];
+    for (double& v : m) v /= static_cast<double>(n);
+    for (std::size_t i = b; i < e; ++i) {
+      const double dx = nl.disp_x[i] - m[0], dy = nl.disp_y[i] - m[1], dz = nl.disp_z[i] - m[2];
+      worst = std::max(worst, dx * dx + dy * dy + dz * dz);
+    }
   }
   ++steps;
   if (bad < n) {
@@ -185,24 +213,14 @@ void Simulation::step() {
       << " m";
     throw NumericalError(m.str());
   }
-  if (nl.needs_rebuild()) rebuild();
-  compute_forces();
-#pragma omp parallel for schedule(static) if (par)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double im = 1.0 / p.mass[i], ii = 1.0 / p.inertia[i];
-    p.vx[i] += h * p.fx[i] * im;
-    p.vy[i] += h * p.fy[i] * im;
-    p.vz[i] += h * p.fz[i] * im;
-    p.wx[i] += h * p.tx[i] * ii;
-    p.wy[i] += h * p.ty[i] * ii;
-    p.wz[i] += h * p.tz[i] * ii;
-  }
+  if (nl.skin_exceeded(worst)) rebuild();
+  compute_forces(true);  // and the second half kick
   check_overlap();
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(bool kick) {
   const std::size_t n = p.size();
-  const double dt = cfg.time.dt;
+  const double dt = cfg.time.dt, h = 0.5 * dt;
   const ContactParams& law = cfg.contact;
   const double gx = cfg.gravity[0], gy = cfg.gravity[1], gz = cfg.gravity[2];
   std::int64_t count = 0;
@@ -215,7 +233,8 @@ void Simulation::compute_forces() {
   const std::size_t* row = nl.row_start.data();
   const std::int32_t* partner = nl.partner.data();
   const std::size_t *rev = nl.rev_start.data(), *rev_pair = nl.rev_pair.data();
-  std::uint8_t* touch = nl.touch.data();
+  std::uint8_t *touch = nl.touch.data(), *touch_rev = nl.touch_rev.data();
+  const std::size_t* rev_pos = nl.rev_pos.data();
   double *xix = nl.xi_x.data(), *xiy = nl.xi_y.data(), *xiz = nl.xi_z.data();
   double *fx = nl.f_x.data(), *fy = nl.f_y.data(), *fz = nl.f_z.data();
   double *cx = nl.c_x.data(), *cy = nl.c_y.data(), *cz = nl.c_z.data();
@@ -232,12 +251,12 @@ void Simulation::compute_forces() {
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= rs * rs) {
           if (touch[q]) {  // contact lost: spring forgotten
-            touch[q] = 0;
+            touch[q] = touch_rev[rev_pos[q]] = 0;
             xix[q] = xiy[q] = xiz[q] = 0.0;
           }
           continue;
         }
-        touch[q] = 1;
+        if (!touch[q]) touch[q] = touch_rev[rev_pos[q]] = 1;
         const double dist = std::sqrt(d2);
         const double delta = rs - dist;
         const double inv = 1.0 / dist;
@@ -277,8 +296,8 @@ void Simulation::compute_forces() {
         c[2] += cz[q];
       }
       for (std::size_t k = rev[i]; k < rev[i + 1]; ++k) {
+        if (!touch_rev[k]) continue;
         const std::size_t q = rev_pair[k];
-        if (!touch[q]) continue;
         f[0] -= fx[q];
         f[1] -= fy[q];
         f[2] -= fz[q];
@@ -292,11 +311,17 @@ void Simulation::compute_forces() {
       for (int s = 0; s < 2; ++s) {
         auto* load = s == 0 ? load_lo : load_hi;
         if (!ws.may_touch(s, p.z[i], ri)) {
-          load[0][u] = load[1][u] = load[2][u] = 0.0;
-          if (ws.side[s].kind == WallKind::flat_rough)
-            ws.xi[s][0][u] = ws.xi[s][1][u] = ws.xi[s][2][u] = 0.0;
+          // Out of reach: the load and spring are zero, and stay so once cleared (most
+          // particles: no scattered stores for them).
+          if (near_wall[s][i]) {
+            near_wall[s][i] = 0;
+            load[0][u] = load[1][u] = load[2][u] = 0.0;
+            if (ws.side[s].kind == WallKind::flat_rough)
+              ws.xi[s][0][u] = ws.xi[s][1][u] = ws.xi[s][2][u] = 0.0;
+          }
           continue;
         }
+        near_wall[s][i] = 1;
         const WallEffect e = ws.apply(s, i, u, p, dt);
         f[0] += e.force.x;
         f[1] += e.force.y;
@@ -317,6 +342,15 @@ void Simulation::compute_forces() {
       p.tx[i] = t[0];
       p.ty[i] = t[1];
       p.tz[i] = t[2];
+      if (kick) {  // the step's second half kick, while the particle is in cache
+        const double im = 1.0 / m, ii = 1.0 / p.inertia[i];
+        p.vx[i] += h * p.fx[i] * im;
+        p.vy[i] += h * p.fy[i] * im;
+        p.vz[i] += h * p.fz[i] * im;
+        p.wx[i] += h * p.tx[i] * ii;
+        p.wy[i] += h * p.ty[i] * ii;
+        p.wz[i] += h * p.tz[i] * ii;
+      }
     }
   }
   n_contacts = count;
@@ -380,6 +414,7 @@ std::vector<ContactHistoryEntry> Simulation::export_history() const {
 void Simulation::import_history(const std::vector<ContactHistoryEntry>& h) {
   nl.import_history(h);
   ws.import_history(h);
+  for (auto& f : near_wall) std::fill(f.begin(), f.end(), std::uint8_t{1});
 }
 
 double Simulation::kinetic_energy() const {

@@ -89,7 +89,8 @@ class Simulation {
   mutable std::vector<std::string> warnings;
 
  private:
-  void compute_forces();
+  // Forces and torques at the current positions; kick: then the second half kick of a step.
+  void compute_forces(bool kick);
   void check_overlap() const;
   // Stores the particles in the order of slots `order` (new slot k = old slot order[k]) and
   // rebuilds the neighbour list.
@@ -105,6 +106,8 @@ class Simulation {
   std::int64_t n_contacts = 0;
   double max_delta = 0.0;
   std::vector<double> load_lo[3], load_hi[3];  // per original index, summed in order on demand
+  std::vector<std::uint8_t> near_wall[2];      // per slot: within reach of side s last time
+  std::vector<double> disp_sums;               // step(): per-thread displacement sums
   std::vector<std::int32_t> id;                // original index of the particle at each slot
   bool identity = true;                        // storage in the original order
   mutable Particles view;                      // particles() when the storage is sorted

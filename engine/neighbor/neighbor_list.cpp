@@ -13,11 +13,6 @@ namespace chutewave {
 
 namespace {
 
-// Contiguous block of [0, n) for thread t of nt: rows stay in order when the blocks are joined.
-std::size_t block_begin(std::size_t n, int t, int nt) {
-  return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
-}
-
 // Distinct cell indices of c-1, c, c+1 along a direction with nc cells (periodic or not):
 // with fewer than three cells the stencil would otherwise visit a cell twice.
 int stencil(int c, int nc, bool periodic, int out[3]) {
@@ -183,9 +178,6 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   xi_x.swap(nxx);
   xi_y.swap(nxy);
   xi_z.swap(nxz);
-  touch.resize(np);
-  for (std::size_t q = 0; q < np; ++q)
-    touch[q] = (xi_x[q] != 0.0 || xi_y[q] != 0.0 || xi_z[q] != 0.0) ? 1 : 0;
   f_x.assign(np, 0.0);
   f_y.assign(np, 0.0);
   f_z.assign(np, 0.0);
@@ -206,6 +198,9 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
         rev_pair[fill[static_cast<std::size_t>(partner[q])]++] = q;
     }
   }
+  rev_pos.resize(np);
+  for (std::size_t k = 0; k < np; ++k) rev_pos[rev_pair[k]] = k;
+  touch_from_springs();
   disp_x.assign(n, 0.0);
   disp_y.assign(n, 0.0);
   disp_z.assign(n, 0.0);
@@ -239,7 +234,7 @@ bool NeighborList::needs_rebuild() const {
     const double dx = disp_x[i] - m[0], dy = disp_y[i] - m[1], dz = disp_z[i] - m[2];
     worst = std::max(worst, dx * dx + dy * dy + dz * dz);
   }
-  return 4.0 * worst >= skin * skin;
+  return skin_exceeded(worst);
 }
 
 void NeighborList::export_history(std::vector<ContactHistoryEntry>& out) const {
@@ -288,8 +283,15 @@ void NeighborList::import_history(const std::vector<ContactHistoryEntry>& in) {
     xi_y[q] = e.xi[1];
     xi_z[q] = e.xi[2];
   }
-  for (std::size_t q = 0; q < partner.size(); ++q)
-    touch[q] = (xi_x[q] != 0.0 || xi_y[q] != 0.0 || xi_z[q] != 0.0) ? 1 : 0;
+  touch_from_springs();
+}
+
+void NeighborList::touch_from_springs() {
+  const std::size_t np = partner.size();
+  touch.resize(np);
+  touch_rev.resize(np);
+  for (std::size_t q = 0; q < np; ++q)
+    set_touch(q, (xi_x[q] != 0.0 || xi_y[q] != 0.0 || xi_z[q] != 0.0) ? 1 : 0);
 }
 
 }  // namespace chutewave

@@ -51,6 +51,13 @@ class NeighborList {
   std::vector<std::int32_t> spatial_order(const Particles& p) const;
   // True when the skin no longer guarantees completeness (criterion above).
   bool needs_rebuild() const;
+  // The same test from max_i |d_i - m|^2, for an integrator that computes it during its drift
+  // (over the blocks below, summing m in block order, as needs_rebuild() does).
+  bool skin_exceeded(double max_dev2) const { return 4.0 * max_dev2 >= skin * skin; }
+  // Contiguous block of [0, n) for thread t of nt: rows stay in order when blocks are joined.
+  static std::size_t block_begin(std::size_t n, int t, int nt) {
+    return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+  }
 
   std::size_t size() const { return partner.size(); }
   std::size_t particles() const { return row_start.empty() ? 0 : row_start.size() - 1; }
@@ -85,6 +92,15 @@ class NeighborList {
   // Reverse index: pairs in which particle j is the second member, sorted by first member's id.
   std::vector<std::size_t> rev_start;  // N + 1
   std::vector<std::size_t> rev_pair;
+  // touch in reverse-index order (touch_rev[rev_pos[q]] == touch[q]): the gather pass scans a
+  // particle's second-member flags contiguously instead of through rev_pair. Keep both in step
+  // with set_touch().
+  std::vector<std::uint8_t> touch_rev;
+  std::vector<std::size_t> rev_pos;
+  void set_touch(std::size_t q, std::uint8_t v) {
+    touch[q] = v;
+    touch_rev[rev_pos[q]] = v;
+  }
   // Displacement since the last build (unwrapped), advanced by the integrator's drift.
   std::vector<double> disp_x, disp_y, disp_z;
 
@@ -96,6 +112,7 @@ class NeighborList {
   int ncx = 1, ncy = 1, ncz = 1;
   int cell_index(const Particles& p, std::size_t i) const;
   std::uint64_t n_builds = 0;
+  void touch_from_springs();  // touch (and touch_rev) = 1 where a spring is stored
   std::vector<std::size_t> cell_start;
   std::vector<std::int32_t> cell_items;
 };
