@@ -14,6 +14,12 @@ option(CHUTEWAVE_BUILD_SIM "Build the simulation engine (chute)" ON)
 
 # Warnings on and clean for every target of ours.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# Code generation, neither of which changes a result: sqrt() as one instruction without the errno
+# branch (nothing reads errno); no floating-point traps (nothing enables them), so compares and
+# selects become branch-free and the integration loops vectorise.
+set(CHUTEWAVE_CODEGEN_FLAGS -fno-math-errno -fno-trapping-math)
+add_compile_options(${CHUTEWAVE_CODEGEN_FLAGS})
+string(JOIN " " CHUTEWAVE_CODEGEN_FLAGS_TEXT ${CHUTEWAVE_CODEGEN_FLAGS})
 
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -27,7 +33,7 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 add_custom_target(chutewave_version_header
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/chutewave_version.hpp
           -DVERSION=${PROJECT_VERSION} -DCOMPILER=${CMAKE_CXX_COMPILER_ID}-${CMAKE_CXX_COMPILER_VERSION}
-          "-DFLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}"
+          "-DFLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} ${CHUTEWAVE_CODEGEN_FLAGS_TEXT}"
           -P ${CMAKE_SOURCE_DIR}/engine/version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/chutewave_version.hpp)
 

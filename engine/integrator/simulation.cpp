@@ -26,6 +26,68 @@ std::string where(std::uint64_t step, double t, std::size_t i) {
   return m.str();
 }
 
+// Restrict pointers into the particle arrays: they never alias, and once the compiler knows it
+// the integration loops vectorise.
+using Out = double* __restrict;
+using In = const double* __restrict;
+
+// Half kick of the particles in [b, e): v += h F/m, w += h tau/I.
+void half_kick(Particles& p, double h, std::size_t b, std::size_t e) {
+  Out vx = p.vx.data(), vy = p.vy.data(), vz = p.vz.data();
+  Out wx = p.wx.data(), wy = p.wy.data(), wz = p.wz.data();
+  In fx = p.fx.data(), fy = p.fy.data(), fz = p.fz.data();
+  In tx = p.tx.data(), ty = p.ty.data(), tz = p.tz.data();
+  In m = p.mass.data(), in = p.inertia.data();
+#pragma omp simd
+  for (std::size_t i = b; i < e; ++i) {
+    const double im = 1.0 / m[i], ii = 1.0 / in[i];
+    vx[i] += h * fx[i] * im;
+    vy[i] += h * fy[i] * im;
+    vz[i] += h * fz[i] * im;
+    wx[i] += h * tx[i] * ii;
+    wy[i] += h * ty[i] * ii;
+    wz[i] += h * tz[i] * ii;
+  }
+}
+
+// Between the walls, inside the periodic cell and finite (NaN fails every comparison, w - w is
+// NaN for an infinite w): a particle that fails moved through a wall or blew up.
+inline bool sound(double x, double y, double z, double w, double lx, double ly, double lz) {
+  return (z >= 0.0) & (z <= lz) & (x >= 0.0) & (x < lx) & (y >= 0.0) & (y < ly) & (w - w == 0.0);
+}
+
+// Drift of [b, e) by dt v, wrapped into [0, L) in x and y, the displacements since the last
+// neighbour build accumulated. False when a particle is not sound().
+bool drift(Particles& p, NeighborList& nl, double dt, const Box& box, std::size_t b,
+           std::size_t e) {
+  const double lx = box.lx, ly = box.ly, lz = box.lz;
+  Out x = p.x.data(), y = p.y.data(), z = p.z.data();
+  In vx = p.vx.data(), vy = p.vy.data(), vz = p.vz.data();
+  In wx = p.wx.data(), wy = p.wy.data(), wz = p.wz.data();
+  Out sx = nl.disp_x.data(), sy = nl.disp_y.data(), sz = nl.disp_z.data();
+  double bad = 0.0;  // a count in a double: mixed int/double lanes would not vectorise
+#pragma omp simd reduction(+ : bad)
+  for (std::size_t i = b; i < e; ++i) {
+    const double ddx = dt * vx[i], ddy = dt * vy[i], ddz = dt * vz[i];
+    double xn = x[i] + ddx, yn = y[i] + ddy;
+    // Selects of constants and unconditional adds (x + 0 = x): no branch, so the loop
+    // vectorises.
+    xn += xn < 0.0 ? lx : 0.0;
+    xn -= xn >= lx ? lx : 0.0;
+    yn += yn < 0.0 ? ly : 0.0;
+    yn -= yn >= ly ? ly : 0.0;
+    const double zn = z[i] + ddz;
+    x[i] = xn;
+    y[i] = yn;
+    z[i] = zn;
+    sx[i] += ddx;
+    sy[i] += ddy;
+    sz[i] += ddz;
+    bad += sound(xn, yn, zn, wx[i] + wy[i] + wz[i], lx, ly, lz) ? 0.0 : 1.0;
+  }
+  return bad == 0.0;
+}
+
 }  // namespace
 
 Simulation::Simulation(const Config& c, Particles particles, bool initial_forces)
@@ -158,32 +220,16 @@ void Simulation::step() {
     const int t = omp_get_thread_num();
     const std::size_t b = NeighborList::block_begin(n, t, nt),
                       e = NeighborList::block_begin(n, t + 1, nt);
+    half_kick(p, h, b, e);
+    if (!drift(p, nl, dt, cfg.box, b, e))  // rare: find the first bad particle
+      for (std::size_t i = b; i < e; ++i)
+        if (!sound(p.x[i], p.y[i], p.z[i], p.wx[i] + p.wy[i] + p.wz[i], lx, ly, lz))
+          bad = std::min(bad, static_cast<std::size_t>(id[i]));
     double s[3] = {0.0, 0.0, 0.0};
     for (std::size_t i = b; i < e; ++i) {
-      const double im = 1.0 / p.mass[i], ii = 1.0 / p.inertia[i];
-      p.vx[i] += h * p.fx[i] * im;
-      p.vy[i] += h * p.fy[i] * im;
-      p.vz[i] += h * p.fz[i] * im;
-      p.wx[i] += h * p.tx[i] * ii;
-      p.wy[i] += h * p.ty[i] * ii;
-      p.wz[i] += h * p.tz[i] * ii;
-      const double ddx = dt * p.vx[i], ddy = dt * p.vy[i], ddz = dt * p.vz[i];
-      double x = p.x[i] + ddx, y = p.y[i] + ddy;
-      if (x < 0.0) x += lx;
-      if (x >= lx) x -= lx;
-      if (y < 0.0) y += ly;
-      if (y >= ly) y -= ly;
-      p.x[i] = x;
-      p.y[i] = y;
-      p.z[i] += ddz;
-      s[0] += (nl.disp_x[i] += ddx);
-      s[1] += (nl.disp_y[i] += ddy);
-      s[2] += (nl.disp_z[i] += ddz);
-      // NaN fails every comparison, so this also catches non-finite states; a particle that
-      // moved more than one period in a step is a blow-up too.
-      const bool ok = p.z[i] >= 0.0 && p.z[i] <= lz && x >= 0.0 && x < lx && y >= 0.0 && y < ly &&
-                      std::isfinite(p.wx[i] + p.wy[i] + p.wz[i]);
-      if (!ok) bad = std::min(bad, static_cast<std::size_t>(id[i]));
+      s[0] += nl.disp_x[i];
+      s[1] += nl.disp_y[i];
+      s[2] += nl.disp_z[i];
     }
     for (int k = 0; k < 3; ++k) disp_sums[3 * static_cast<std::size_t>(t) + k] = s[k];
 #pragma omp barrier
@@ -225,28 +271,32 @@ void Simulation::compute_forces(bool kick) {
   const double gx = cfg.gravity[0], gy = cfg.gravity[1], gz = cfg.gravity[2];
   std::int64_t count = 0;
   double worst = 0.0;
-  // Raw pointers: the stores into the pair arrays would otherwise make the compiler reload every
-  // vector's data pointer in each iteration.
-  const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *pr = p.radius.data();
-  const double *pvx = p.vx.data(), *pvy = p.vy.data(), *pvz = p.vz.data();
-  const double *pwx = p.wx.data(), *pwy = p.wy.data(), *pwz = p.wz.data();
-  const std::size_t* row = nl.row_start.data();
-  const std::int32_t* partner = nl.partner.data();
-  const std::size_t *rev = nl.rev_start.data(), *rev_pair = nl.rev_pair.data();
-  std::uint8_t *touch = nl.touch.data(), *touch_rev = nl.touch_rev.data();
-  const std::size_t* rev_pos = nl.rev_pos.data();
-  double *xix = nl.xi_x.data(), *xiy = nl.xi_y.data(), *xiz = nl.xi_z.data();
-  double *fx = nl.f_x.data(), *fy = nl.f_y.data(), *fz = nl.f_z.data();
-  double *cx = nl.c_x.data(), *cy = nl.c_y.data(), *cz = nl.c_z.data();
+  // Restrict pointers and local copies of the bounds and the box: a store through a byte pointer
+  // (touch) may alias anything, and without them the compiler reloads every vector's data, each
+  // row's end and the box after each one.
+  In px = p.x.data(), py = p.y.data(), pz = p.z.data(), pr = p.radius.data();
+  In pvx = p.vx.data(), pvy = p.vy.data(), pvz = p.vz.data();
+  In pwx = p.wx.data(), pwy = p.wy.data(), pwz = p.wz.data();
+  const std::size_t* __restrict row = nl.row_start.data();
+  const std::int32_t* __restrict partner = nl.partner.data();
+  const std::size_t* __restrict rev = nl.rev_start.data();
+  const std::size_t* __restrict rev_pair = nl.rev_pair.data();
+  std::uint8_t* __restrict touch = nl.touch.data();
+  std::uint8_t* __restrict touch_rev = nl.touch_rev.data();
+  const std::size_t* __restrict rev_pos = nl.rev_pos.data();
+  Out xix = nl.xi_x.data(), xiy = nl.xi_y.data(), xiz = nl.xi_z.data();
+  Out fx = nl.f_x.data(), fy = nl.f_y.data(), fz = nl.f_z.data();
+  Out cx = nl.c_x.data(), cy = nl.c_y.data(), cz = nl.c_z.data();
+  const NeighborList::MinimumImage image = nl.minimum_image();
 #pragma omp parallel reduction(+ : count) reduction(max : worst) if (n >= tuning::parallel_min_particles)
   {
     // Pass 1: pair forces (geometry here, the law in contact_law.hpp).
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const double xi_ = px[i], yi = py[i], zi = pz[i], ri = pr[i];
-      for (std::size_t q = row[i]; q < row[i + 1]; ++q) {
+      for (std::size_t q = row[i], qe = row[i + 1]; q < qe; ++q) {
         const auto j = static_cast<std::size_t>(partner[q]);
-        const double dx = nl.wrap_dx(px[j] - xi_), dy = nl.wrap_dy(py[j] - yi), dz = pz[j] - zi;
+        const double dx = image.dx(px[j] - xi_), dy = image.dy(py[j] - yi), dz = pz[j] - zi;
         const double rs = ri + pr[j];
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= rs * rs) {
@@ -280,13 +330,16 @@ void Simulation::compute_forces(bool kick) {
         worst = std::max(worst, delta);
       }
     }
-    // Pass 2: each particle gathers its pairs in the fixed order, then walls and gravity.
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    // Pass 2: each particle gathers its pairs in the fixed order, then walls and gravity, then
+    // (kick) its half kick; a contiguous block per thread and no barrier but the region's end.
+    const int th = omp_get_thread_num(), nth = omp_get_num_threads();
+    const std::size_t b = NeighborList::block_begin(n, th, nth),
+                      end = NeighborList::block_begin(n, th + 1, nth);
+    for (std::size_t i = b; i < end; ++i) {
       double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
       // Only touching pairs: the sum then runs over the contacts in index order, whatever the
       // list holds besides them.
-      for (std::size_t q = row[i]; q < row[i + 1]; ++q) {
+      for (std::size_t q = row[i], qe = row[i + 1]; q < qe; ++q) {
         if (!touch[q]) continue;
         f[0] += fx[q];
         f[1] += fy[q];
@@ -295,7 +348,7 @@ void Simulation::compute_forces(bool kick) {
         c[1] += cy[q];
         c[2] += cz[q];
       }
-      for (std::size_t k = rev[i]; k < rev[i + 1]; ++k) {
+      for (std::size_t k = rev[i], ke = rev[i + 1]; k < ke; ++k) {
         if (!touch_rev[k]) continue;
         const std::size_t q = rev_pair[k];
         f[0] -= fx[q];
@@ -342,16 +395,8 @@ void Simulation::compute_forces(bool kick) {
       p.tx[i] = t[0];
       p.ty[i] = t[1];
       p.tz[i] = t[2];
-      if (kick) {  // the step's second half kick, while the particle is in cache
-        const double im = 1.0 / m, ii = 1.0 / p.inertia[i];
-        p.vx[i] += h * p.fx[i] * im;
-        p.vy[i] += h * p.fy[i] * im;
-        p.vz[i] += h * p.fz[i] * im;
-        p.wx[i] += h * p.tx[i] * ii;
-        p.wy[i] += h * p.ty[i] * ii;
-        p.wz[i] += h * p.tz[i] * ii;
-      }
     }
+    if (kick) half_kick(p, h, b, end);  // the step's second half kick, on this thread's block
   }
   n_contacts = count;
   max_delta = worst;

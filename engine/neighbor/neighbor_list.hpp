@@ -70,12 +70,15 @@ class NeighborList {
 
   // Minimum-image separation in the periodic directions, for positions wrapped into [0, L)
   // (so |dx| < L): two compares instead of a rounding call in the hot loop.
-  double wrap_dx(double dx) const {
-    return dx > half_lx ? dx - lx : (dx < -half_lx ? dx + lx : dx);
-  }
-  double wrap_dy(double dy) const {
-    return dy > half_ly ? dy - ly : (dy < -half_ly ? dy + ly : dy);
-  }
+  struct MinimumImage {
+    double lx, ly, half_lx, half_ly;
+    double dx(double d) const { return d > half_lx ? d - lx : (d < -half_lx ? d + lx : d); }
+    double dy(double d) const { return d > half_ly ? d - ly : (d < -half_ly ? d + ly : d); }
+  };
+  // By value, for loops that keep the box in registers.
+  MinimumImage minimum_image() const { return {lx, ly, half_lx, half_ly}; }
+  double wrap_dx(double dx) const { return minimum_image().dx(dx); }
+  double wrap_dy(double dy) const { return minimum_image().dy(dy); }
 
   // CSR (public: the force loop streams over these).
   std::vector<std::size_t> row_start;    // N + 1
