@@ -284,6 +284,7 @@ void Simulation::compute_forces(bool kick) {
   std::uint8_t* __restrict touch = nl.touch.data();
   std::uint8_t* __restrict touch_rev = nl.touch_rev.data();
   const std::size_t* __restrict rev_pos = nl.rev_pos.data();
+  std::int32_t* __restrict contacts_of = nl.contacts_of.data();
   Out xix = nl.xi_x.data(), xiy = nl.xi_y.data(), xiz = nl.xi_z.data();
   Out fx = nl.f_x.data(), fy = nl.f_y.data(), fz = nl.f_z.data();
   Out cx = nl.c_x.data(), cy = nl.c_y.data(), cz = nl.c_z.data();
@@ -303,10 +304,20 @@ void Simulation::compute_forces(bool kick) {
           if (touch[q]) {  // contact lost: spring forgotten
             touch[q] = touch_rev[rev_pos[q]] = 0;
             xix[q] = xiy[q] = xiz[q] = 0.0;
+#pragma omp atomic update
+            --contacts_of[i];
+#pragma omp atomic update
+            --contacts_of[j];
           }
           continue;
         }
-        if (!touch[q]) touch[q] = touch_rev[rev_pos[q]] = 1;
+        if (!touch[q]) {  // contact made
+          touch[q] = touch_rev[rev_pos[q]] = 1;
+#pragma omp atomic update
+          ++contacts_of[i];
+#pragma omp atomic update
+          ++contacts_of[j];
+        }
         const double dist = std::sqrt(d2);
         const double delta = rs - dist;
         const double inv = 1.0 / dist;
@@ -338,25 +349,28 @@ void Simulation::compute_forces(bool kick) {
     for (std::size_t i = b; i < end; ++i) {
       double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
       // Only touching pairs: the sum then runs over the contacts in index order, whatever the
-      // list holds besides them.
-      for (std::size_t q = row[i], qe = row[i + 1]; q < qe; ++q) {
-        if (!touch[q]) continue;
-        f[0] += fx[q];
-        f[1] += fy[q];
-        f[2] += fz[q];
-        c[0] += cx[q];
-        c[1] += cy[q];
-        c[2] += cz[q];
-      }
-      for (std::size_t k = rev[i], ke = rev[i + 1]; k < ke; ++k) {
-        if (!touch_rev[k]) continue;
-        const std::size_t q = rev_pair[k];
-        f[0] -= fx[q];
-        f[1] -= fy[q];
-        f[2] -= fz[q];
-        c[0] += cx[q];
-        c[1] += cy[q];
-        c[2] += cz[q];
+      // list holds besides them; a particle without contacts (after the atomic updates above,
+      // complete once pass 1's barrier is passed) has none to scan.
+      if (contacts_of[i] != 0) {
+        for (std::size_t q = row[i], qe = row[i + 1]; q < qe; ++q) {
+          if (!touch[q]) continue;
+          f[0] += fx[q];
+          f[1] += fy[q];
+          f[2] += fz[q];
+          c[0] += cx[q];
+          c[1] += cy[q];
+          c[2] += cz[q];
+        }
+        for (std::size_t k = rev[i], ke = rev[i + 1]; k < ke; ++k) {
+          if (!touch_rev[k]) continue;
+          const std::size_t q = rev_pair[k];
+          f[0] -= fx[q];
+          f[1] -= fy[q];
+          f[2] -= fz[q];
+          c[0] += cx[q];
+          c[1] += cy[q];
+          c[2] += cz[q];
+        }
       }
       const double ri = p.radius[i];
       const auto u = static_cast<std::size_t>(id[i]);

@@ -287,11 +287,18 @@ void NeighborList::import_history(const std::vector<ContactHistoryEntry>& in) {
 }
 
 void NeighborList::touch_from_springs() {
-  const std::size_t np = partner.size();
+  const std::size_t np = partner.size(), n = particles();
   touch.resize(np);
   touch_rev.resize(np);
-  for (std::size_t q = 0; q < np; ++q)
-    set_touch(q, (xi_x[q] != 0.0 || xi_y[q] != 0.0 || xi_z[q] != 0.0) ? 1 : 0);
+  contacts_of.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t q = row_start[i]; q < row_start[i + 1]; ++q) {
+      const bool on = xi_x[q] != 0.0 || xi_y[q] != 0.0 || xi_z[q] != 0.0;
+      set_touch(q, on ? 1 : 0);
+      if (!on) continue;
+      ++contacts_of[i];
+      ++contacts_of[static_cast<std::size_t>(partner[q])];
+    }
 }
 
 }  // namespace chutewave

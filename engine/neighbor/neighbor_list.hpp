@@ -100,6 +100,10 @@ class NeighborList {
   // with set_touch().
   std::vector<std::uint8_t> touch_rev;
   std::vector<std::size_t> rev_pos;
+  // Touching pairs of each particle (slot), as either member: the gather pass skips the pair
+  // scans of a particle without contacts, most particles of a dilute flow. Changes only when a
+  // pair starts or stops touching (atomically: the partner may be another thread's).
+  std::vector<std::int32_t> contacts_of;
   void set_touch(std::size_t q, std::uint8_t v) {
     touch[q] = v;
     touch_rev[rev_pos[q]] = v;
@@ -115,7 +119,7 @@ class NeighborList {
   int ncx = 1, ncy = 1, ncz = 1;
   int cell_index(const Particles& p, std::size_t i) const;
   std::uint64_t n_builds = 0;
-  void touch_from_springs();  // touch (and touch_rev) = 1 where a spring is stored
+  void touch_from_springs();  // touch, touch_rev = 1 where a spring is stored; contacts_of
   std::vector<std::size_t> cell_start;
   std::vector<std::int32_t> cell_items;
 };
