@@ -44,10 +44,11 @@ def grid_runs(config: dict) -> list[tuple[str, str, int]]:
     check_grid(config)
     g = config["grid"]
     return [(w, f"{float(p):.2f}", int(s)) for w in g["walls"] for p in g["phi"] for s in g["seeds"]
-            if not any(_excluded(x, w, p, s) for x in g.get("exclude", []))]
+            if not any(excluded(x, w, p, s) for x in g.get("exclude", []))]
 
 
-def _excluded(rule: dict, walls: str, phi, seed) -> bool:
+def excluded(rule: dict, walls: str, phi, seed) -> bool:
+    """Whether one grid.exclude entry (walls, phi, seed; each optional) matches this run."""
     return (rule.get("walls", walls) == walls and f"{float(rule.get('phi', phi)):.2f}" == f"{float(phi):.2f}"
             and int(rule.get("seed", seed)) == int(seed))
 

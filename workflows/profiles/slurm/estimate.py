@@ -35,6 +35,8 @@ from pathlib import Path
 import yaml
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1] / "scripts"))
+import cwflow  # noqa: E402  (the workflow's own grid: grid.exclude applies here too)
 THROUGHPUT_FILE = HERE / "throughput.yaml"
 
 # Engine defaults (design §2, engine/config/config.hpp) for keys a config leaves out.
@@ -166,13 +168,18 @@ def study_table(study_path: str | Path, threads: int | None = None) -> tuple[lis
     threads = int(threads or study.get("threads", 1))
     tp = load_throughput()
     rows, core_hours = [], 0.0
+    excluded = grid.get("exclude") or []
     for phi in phis:
+        runs = sum(1 for w in walls for s in seeds
+                   if not any(cwflow.excluded(x, w, phi, s) for x in excluded))
+        if runs == 0:
+            continue
         cfg = run_config_from(study_path, {"phi": phi})
         est = estimate_run(cfg, threads, tp)
         minutes, mem_mb = slurm_request(est, 1, tp)
-        est.update(time_limit_min=minutes, request_mem_mb=mem_mb, runs=len(walls) * len(seeds))
+        est.update(time_limit_min=minutes, request_mem_mb=mem_mb, runs=runs)
         rows.append(est)
-        core_hours += est["seconds"] * threads / 3600.0 * len(walls) * len(seeds)
+        core_hours += est["seconds"] * threads / 3600.0 * runs
     return rows, core_hours
 
 
