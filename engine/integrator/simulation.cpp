@@ -186,7 +186,7 @@ const Particles& Simulation::particles() const {
   return view;
 }
 
-Particles& Simulation::particles() {
+Particles& Simulation::edit_particles() {
   if (!identity) {
     std::vector<std::int32_t> back(p.size());
     for (std::size_t k = 0; k < p.size(); ++k)

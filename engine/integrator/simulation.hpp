@@ -59,8 +59,10 @@ class Simulation {
 
   // The particles in their original order (a view refreshed on demand).
   const Particles& particles() const;
-  // Mutable access (tests): puts the storage back into the original order first.
-  Particles& particles();
+  // Mutable access (tests): puts the storage back into the original order first, which undoes
+  // the spatial sort until the next rebuild. A name of its own, so that no read goes through it
+  // by accident (a run once did, and ran unsorted).
+  Particles& edit_particles();
   std::uint64_t step_count() const { return steps; }
   double time() const { return static_cast<double>(steps) * cfg.time.dt; }
   void set_step(std::uint64_t s) { steps = s; }

@@ -94,6 +94,22 @@ TEST(Determinism, RestartFromStateAndHistoryContinuesBitForBit) {
   EXPECT_EQ(full.contacts(), resumed.contacts());
 }
 
+// Reading the particles of a non-const Simulation must not undo the sort: run_simulation once
+// read N through the mutable accessor, and a run that never rebuilt (a jammed packing) then ran
+// unsorted, 27 % slower on 1 thread and with one thread holding three times the other's pairs.
+TEST(Determinism, ReadingParticlesKeepsTheStorageSorted) {
+  const bool saved = cw::tuning::spatial_sort;
+  cw::tuning::spatial_sort = true;
+  const cw::Config c = chute_cell();
+  cw::Simulation s(c, cw::testing::lattice(c.box, 0.00205, 1.5, 11, 0.05));
+  ASSERT_FALSE(s.stored_in_original_order()) << "test setup: the constructor sorts";
+  EXPECT_GT(s.particles().size(), 100u);
+  EXPECT_FALSE(s.stored_in_original_order()) << "particles() must be a read-only view";
+  s.edit_particles();
+  EXPECT_TRUE(s.stored_in_original_order()) << "edit_particles() restores the original order";
+  cw::tuning::spatial_sort = saved;
+}
+
 // Spatial sorting (issue 7) stores the particles in cell order at each rebuild; pair roles and
 // sum orders follow the original indices, so a sorted run is bit-identical to an unsorted one,
 // and the public view, history and contacts are in the original indices.
@@ -176,7 +192,7 @@ TEST(Guards, NaNInTheStateIsNumericalErrorNamingParticle) {
   cw::Config c = chute_cell();
   cw::Simulation s(c, cw::testing::make_particles({{0.004, 0.004, 0.004}, {0.01, 0.01, 0.01}}));
   s.advance(10);
-  s.particles().vy[1] = std::numeric_limits<double>::quiet_NaN();
+  s.edit_particles().vy[1] = std::numeric_limits<double>::quiet_NaN();
   try {
     s.step();
     FAIL() << "expected NumericalError";
