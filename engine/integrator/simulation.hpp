@@ -57,7 +57,8 @@ class Simulation {
     for (std::uint64_t k = 0; k < n; ++k) step();
   }
 
-  // The particles in their original order (a view refreshed on demand).
+  // The particles in their original order: while the storage is sorted, a copy refreshed by
+  // each call, so fetch it again after stepping rather than keeping the reference.
   const Particles& particles() const;
   // Mutable access (tests): puts the storage back into the original order first, which undoes
   // the spatial sort until the next rebuild. A name of its own, so that no read goes through it

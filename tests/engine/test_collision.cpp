@@ -144,11 +144,12 @@ TEST(HeadOn, MomentumIsConservedExactlyAndForcesAreOpposite) {
   std::vector<Sphere> s{{0.02, 0.025, 0.025, 0.3, 0.1, 0.0, 0, 0, 50.0, 0.0011},
                         {0.0221, 0.0251, 0.0249, -0.4, 0.0, 0.05, 10.0, 0, 0, 0.00095}};
   cw::Simulation sim(c, cw::testing::make_particles(s));
-  const auto& p = sim.particles();
-  const double px0 = p.mass[0] * p.vx[0] + p.mass[1] * p.vx[1];
+  const double px0 = sim.particles().mass[0] * sim.particles().vx[0] +
+                     sim.particles().mass[1] * sim.particles().vx[1];
   bool touched = false;
   for (int k = 0; k < 400; ++k) {
     sim.step();
+    const auto& p = sim.particles();  // a view refreshed by each call: fetch it after each step
     if (sim.contacts() > 0) {
       touched = true;
       EXPECT_EQ(p.fx[0], -p.fx[1]);
@@ -157,5 +158,6 @@ TEST(HeadOn, MomentumIsConservedExactlyAndForcesAreOpposite) {
     }
   }
   ASSERT_TRUE(touched);
+  const auto& p = sim.particles();
   EXPECT_NEAR(p.mass[0] * p.vx[0] + p.mass[1] * p.vx[1], px0, 1e-15 * std::abs(px0) + 1e-20);
 }

@@ -38,14 +38,15 @@ void same_forces_across(int axis) {
   // Particle 0 starts 0.3 mm before the boundary: it crosses about 60 us into a ~110 us contact.
   cw::Simulation edge = pair(axis, l - 0.0003);
   cw::Simulation mid = pair(axis, 0.5 * l - 0.0003);
-  const auto& pe = edge.particles();
-  const auto& pm = mid.particles();
   bool crossed_in_contact = false;
   int contact_steps = 0, torque_steps = 0;
   for (int k = 0; k < 400; ++k) {
-    const double before = axis == 0 ? pe.x[0] : pe.y[0];
+    const double before = axis == 0 ? edge.particles().x[0] : edge.particles().y[0];
     edge.step();
     mid.step();
+    // particles() is a view refreshed by each call (the storage may be sorted): fetch it anew.
+    const auto& pe = edge.particles();
+    const auto& pm = mid.particles();
     const double after = axis == 0 ? pe.x[0] : pe.y[0];
     ASSERT_EQ(edge.contacts(), mid.contacts()) << "step " << k;
     if (edge.contacts() == 0) continue;
@@ -73,6 +74,8 @@ void same_forces_across(int axis) {
   EXPECT_GT(contact_steps, 50);
   // Friction acts throughout except where f_n = 0 at the very end (the law never pulls).
   EXPECT_GT(torque_steps, 0.9 * contact_steps) << "the sliding pair should feel friction torque";
+  const auto& pe = edge.particles();
+  const auto& pm = mid.particles();
   for (int q = 0; q < 2; ++q) {
     EXPECT_NEAR(pe.vz[q], pm.vz[q], 1e-12);
     EXPECT_NEAR(pe.wx[q], pm.wx[q], 1e-9 * std::abs(pm.wx[q]) + 1e-12);
