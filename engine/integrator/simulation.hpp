@@ -35,11 +35,8 @@
 namespace chutewave {
 
 // Verlet skin as a fraction of the nominal diameter: relative speeds in the developed flow are
-// ~1 m/s, so at dt = 1 us a skin of 0.1 d = 0.2 mm lasts ~100 steps between rebuilds (the test
-// is on displacement from the mean flow). Against 0.2 d it leaves fewer non-touching pairs to
-// scan each step: 1.12-1.14x at phi 0.35 and 1.3-1.7x in fast flow (bench/, 1 thread), results
-// unchanged (they do not depend on when the list is built).
-inline constexpr double skin_fraction = 0.1;
+// ~1 m/s, so at dt = 1 us a skin of 0.2 d = 0.4 mm lasts ~200 steps between rebuilds.
+inline constexpr double skin_fraction = 0.2;
 // Numerical guard (design §3): overlap beyond this fraction of d stops the run; above the
 // warning fraction the run warns once.
 inline constexpr double overlap_fail_fraction = 0.30;
