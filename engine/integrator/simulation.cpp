@@ -225,33 +225,11 @@ void Simulation::step() {
       for (std::size_t i = b; i < e; ++i)
         if (!sound(p.x[i], p.y[i], p.z[i], p.wx[i] + p.wy[i] + p.wz[i], lx, ly, lz))
           bad = std::min(bad, static_cast<std::size_t>(id[i]));
-    // Vector reductions reorder these sums, which only moves a rebuild by a step at most now and
-    // then; forces do not depend on when the list was built.
-    In sx = nl.disp_x.data(), sy = nl.disp_y.data(), sz = nl.disp_z.data();
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
-#pragma omp simd reduction(+ : s0, s1, s2)
-    for (std::size_t i = b; i < e; ++i) {
-      s0 += sx[i];
-      s1 += sy[i];
-      s2 += sz[i];
-    }
-    const std::size_t o = 3 * static_cast<std::size_t>(t);
-    disp_sums[o] = s0;
-    disp_sums[o + 1] = s1;
-    disp_sums[o + 2] = s2;
+    nl.displacement_sum(b, e, &disp_sums[3 * static_cast<std::size_t>(t)]);
 #pragma omp barrier
-    // Every thread adds the block sums in thread order: the same mean on every thread.
-    double m[3] = {0.0, 0.0, 0.0};
-    for (int u = 0; u < nt; ++u)
-      for (int k = 0; k < 3; ++k) m[k] += disp_sums[3 * static_cast<std::size_t>(u) + k];
-    for (double& v : m) v /= static_cast<double>(n);
-    double w = 0.0;
-#pragma omp simd reduction(max : w)
-    for (std::size_t i = b; i < e; ++i) {
-      const double dx = sx[i] - m[0], dy = sy[i] - m[1], dz = sz[i] - m[2];
-      w = std::max(w, dx * dx + dy * dy + dz * dz);
-    }
-    worst = std::max(worst, w);
+    double m[3];
+    nl.mean_displacement(disp_sums.data(), nt, m);
+    worst = nl.max_deviation2(b, e, m);
   }
   ++steps;
   if (bad < n) {

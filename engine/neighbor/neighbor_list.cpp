@@ -210,31 +210,57 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
 bool NeighborList::needs_rebuild() const {
   const std::size_t n = disp_x.size();
   if (n == 0) return row_start.empty();
-  // Mean displacement: per-thread partial sums over fixed blocks, added in thread order.
   const int nt = n >= tuning::parallel_min_particles ? omp_get_max_threads() : 1;
   std::vector<double> sums(3 * static_cast<std::size_t>(nt), 0.0);
-#pragma omp parallel num_threads(nt)
+  double worst = 0.0;
+#pragma omp parallel num_threads(nt) reduction(max : worst)
   {
     const int t = omp_get_thread_num();
-    double s[3] = {0.0, 0.0, 0.0};
-    for (std::size_t i = block_begin(n, t, nt); i < block_begin(n, t + 1, nt); ++i) {
-      s[0] += disp_x[i];
-      s[1] += disp_y[i];
-      s[2] += disp_z[i];
-    }
-    for (int k = 0; k < 3; ++k) sums[3 * static_cast<std::size_t>(t) + k] = s[k];
-  }
-  double m[3] = {0.0, 0.0, 0.0};
-  for (int t = 0; t < nt; ++t)
-    for (int k = 0; k < 3; ++k) m[k] += sums[3 * static_cast<std::size_t>(t) + k];
-  for (double& v : m) v /= static_cast<double>(n);
-  double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst) num_threads(nt)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = disp_x[i] - m[0], dy = disp_y[i] - m[1], dz = disp_z[i] - m[2];
-    worst = std::max(worst, dx * dx + dy * dy + dz * dz);
+    const std::size_t b = block_begin(n, t, nt), e = block_begin(n, t + 1, nt);
+    displacement_sum(b, e, &sums[3 * static_cast<std::size_t>(t)]);
+#pragma omp barrier
+    double m[3];
+    mean_displacement(sums.data(), nt, m);
+    worst = max_deviation2(b, e, m);
   }
   return skin_exceeded(worst);
+}
+
+// Vector reductions reorder these sums, which can move a rebuild by a step now and then; the
+// forces do not depend on when the list was built.
+void NeighborList::displacement_sum(std::size_t b, std::size_t e, double sum[3]) const {
+  const double *__restrict sx = disp_x.data(), *__restrict sy = disp_y.data(),
+               *__restrict sz = disp_z.data();
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+#pragma omp simd reduction(+ : s0, s1, s2)
+  for (std::size_t i = b; i < e; ++i) {
+    s0 += sx[i];
+    s1 += sy[i];
+    s2 += sz[i];
+  }
+  sum[0] = s0;
+  sum[1] = s1;
+  sum[2] = s2;
+}
+
+void NeighborList::mean_displacement(const double* block_sums, int blocks, double mean[3]) const {
+  mean[0] = mean[1] = mean[2] = 0.0;
+  for (int u = 0; u < blocks; ++u)
+    for (int k = 0; k < 3; ++k) mean[k] += block_sums[3 * static_cast<std::size_t>(u) + k];
+  for (int k = 0; k < 3; ++k) mean[k] /= static_cast<double>(disp_x.size());
+}
+
+double NeighborList::max_deviation2(std::size_t b, std::size_t e, const double mean[3]) const {
+  const double *__restrict sx = disp_x.data(), *__restrict sy = disp_y.data(),
+               *__restrict sz = disp_z.data();
+  const double m0 = mean[0], m1 = mean[1], m2 = mean[2];
+  double w = 0.0;
+#pragma omp simd reduction(max : w)
+  for (std::size_t i = b; i < e; ++i) {
+    const double dx = sx[i] - m0, dy = sy[i] - m1, dz = sz[i] - m2;
+    w = std::max(w, dx * dx + dy * dy + dz * dz);
+  }
+  return w;
 }
 
 void NeighborList::export_history(std::vector<ContactHistoryEntry>& out) const {

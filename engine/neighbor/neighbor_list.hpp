@@ -51,8 +51,13 @@ class NeighborList {
   std::vector<std::int32_t> spatial_order(const Particles& p) const;
   // True when the skin no longer guarantees completeness (criterion above).
   bool needs_rebuild() const;
-  // The same test from max_i |d_i - m|^2, for an integrator that computes it during its drift
-  // (over the blocks below, summing m in block order, as needs_rebuild() does).
+  // The same test in pieces, for an integrator that runs it inside its own parallel region:
+  // each thread sums the displacements of its block, the mean adds the blocks' sums in block
+  // order (the same on every thread), each thread takes max |d_i - m|^2 over its block, and
+  // skin_exceeded() judges the largest.
+  void displacement_sum(std::size_t b, std::size_t e, double sum[3]) const;
+  void mean_displacement(const double* block_sums, int blocks, double mean[3]) const;
+  double max_deviation2(std::size_t b, std::size_t e, const double mean[3]) const;
   bool skin_exceeded(double max_dev2) const { return 4.0 * max_dev2 >= skin * skin; }
   // Contiguous block of [0, n) for thread t of nt: rows stay in order when blocks are joined.
   static std::size_t block_begin(std::size_t n, int t, int nt) {
