@@ -13,6 +13,8 @@ import subprocess
 import time
 from pathlib import Path
 
+import pytest
+
 import estimate
 import status
 from slurm_helpers import HERE, PROFILE, run_snakemake, tail
@@ -67,6 +69,26 @@ def test_estimate_particle_count_matches_paper():
     for phi, n_paper in ((0.20, 5981), (0.62, 18541)):
         n = estimate.expected_particles(phi, box, 0.002, 0.10)
         assert abs(n - n_paper) / n_paper < 0.02, f"phi={phi}: N={n}, paper {n_paper}"
+
+
+def test_estimate_leaves_out_excluded_runs(tmp_path):
+    # 2 wall configurations x 2 seeds per phi; exclude BS-BS at 0.40 (2 runs) and every run at
+    # 0.50: the planned grid is 4 + 2 runs, and 0.50 gets no row.
+    study = tmp_path / "study.yaml"
+    study.write_text(
+        "grid:\n"
+        "  walls: [FR-FR, BS-BS]\n"
+        "  phi: [0.30, 0.40, 0.50]\n"
+        "  seeds: [1, 2]\n"
+        "  exclude:\n"
+        "    - {walls: BS-BS, phi: 0.40}\n"
+        "    - {phi: 0.50}\n"
+        "run:\n"
+        "  box: {lx: 0.02, ly: 0.02, lz: 0.02}\n"
+        "  time: {dt: 2.0e-6, t_end: 1.0}\n")
+    rows, core_hours = estimate.study_table(study, threads=1)
+    assert [(round(r["phi"], 2), r["runs"]) for r in rows] == [(0.30, 4), (0.40, 2)]
+    assert core_hours == pytest.approx(sum(r["seconds"] * r["runs"] for r in rows) / 3600.0)
 
 
 def test_toy_workflow_through_profile(slurm, tmp_path):

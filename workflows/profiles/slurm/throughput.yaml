@@ -1,6 +1,7 @@
 # The engine's throughput, for estimate.py (wall time and memory of a simulate job).
 # Measured with `estimate.py measure --chute build-bench/bin/chute --box 0.05 --phi 0.20 0.35
-# 0.50 0.58 --threads 1 2` (the paper's 50 mm box, packings released at rest, 1000 vs 5000 steps
+# 0.50 0.58 --threads 1 2`, then `--phi 0.62` alone (the paper's 50 mm box, packings released at
+# rest, 1000 vs 5000 steps
 # of 1 us, CPU time) on the 2-core development VM with nothing else running (GNU 12.2, -O3),
 # chute 0.1.0 of git bd22522. Re-measure on your own nodes.
 measured_on: "2-core Debian 12 VM, idle, chute 0.1.0 (bd22522), 2026-12-15"
