@@ -99,7 +99,7 @@ int cmd_validate(const std::vector<std::string>& args) {
   return cw::exit_code::ok;
 }
 
-// How OpenMP threads wait at barriers (a step has three). Spinning without end starves the
+// How OpenMP threads wait at barriers (a step has four). Spinning without end starves the
 // working threads whenever the machine has fewer free cores than threads (a shared login node,
 // CI, several runs per node): libgomp's default spin measured 27 against 387 steps/s on a loaded
 // 2-core machine (10k particles). Sleeping at once costs a wake-up per barrier: on an idle 2-core
