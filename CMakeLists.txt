@@ -17,7 +17,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 # Code generation, neither of which changes a result: sqrt() as one instruction without the errno
 # branch (nothing reads errno); no floating-point traps (nothing enables them), so compares and
 # selects become branch-free and the integration loops vectorise.
-set(CHUTEWAVE_CODEGEN_FLAGS -fno-math-errno -fno-trapping-math)
+set(CHUTEWAVE_CODEGEN_FLAGS -fno-math-errno -fno-trapping-math -ffp-contract=off)
 add_compile_options(${CHUTEWAVE_CODEGEN_FLAGS})
 string(JOIN " " CHUTEWAVE_CODEGEN_FLAGS_TEXT ${CHUTEWAVE_CODEGEN_FLAGS})
 

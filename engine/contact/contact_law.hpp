@@ -35,26 +35,30 @@ inline double normal_force(double delta, double vn, const ContactParams& p) {
 //     delta^{1/2}).
 inline Vec3 tangential_force(Vec3& xi, Vec3 vt, Vec3 n, double delta, double fn, double dt,
                              const ContactParams& p) {
+  // Written with selects, not branches: the pair loop runs this one contact per SIMD lane. Every
+  // lane computes both sides and keeps the one the branch would have taken (a discarded side may
+  // divide by zero; nothing traps), so the values are those of the branching form.
   const double len2 = dot(xi, xi);
-  if (len2 > 0.0) {
-    Vec3 proj = xi - dot(xi, n) * n;
-    const double plen2 = dot(proj, proj);
-    // A spring exactly along n (only possible after a 90-degree turn in one step) has no
-    // tangent direction left: it is dropped.
-    xi = plen2 > 0.0 ? std::sqrt(len2 / plen2) * proj : Vec3{};
-  }
+  const Vec3 proj = xi - dot(xi, n) * n;
+  const double plen2 = dot(proj, proj);
+  // A spring exactly along n (only possible after a 90-degree turn in one step) has no tangent
+  // direction left: it is dropped. A zero spring stays as it is.
+  const double scale = plen2 > 0.0 ? std::sqrt(len2 / plen2) : 0.0;
+  const bool rotate = len2 > 0.0;
+  xi = Vec3{rotate ? scale * proj.x : xi.x, rotate ? scale * proj.y : xi.y,
+            rotate ? scale * proj.z : xi.z};
   xi = xi + dt * vt;
   const double s = std::sqrt(delta);
   const double kt = p.kappa_t * s;
   const double gt = p.gamma_t * std::sqrt(s);
-  Vec3 ft = -(kt * xi) - gt * vt;
+  const Vec3 ft = -(kt * xi) - gt * vt;
   const double fmax = p.mu * fn;
   const double ft2 = dot(ft, ft);
-  if (ft2 > fmax * fmax) {
-    ft = (fmax / std::sqrt(ft2)) * ft;
-    xi = (-1.0 / kt) * (ft + gt * vt);
-  }
-  return ft;
+  const bool slip = ft2 > fmax * fmax;
+  const Vec3 fslip = (fmax / std::sqrt(ft2)) * ft;
+  const Vec3 xslip = (-1.0 / kt) * (fslip + gt * vt);
+  xi = Vec3{slip ? xslip.x : xi.x, slip ? xslip.y : xi.y, slip ? xslip.z : xi.z};
+  return Vec3{slip ? fslip.x : ft.x, slip ? fslip.y : ft.y, slip ? fslip.z : ft.z};
 }
 
 // Elastic energy stored in a contact, for energy balances in tests:

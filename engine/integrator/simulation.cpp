@@ -88,6 +88,65 @@ bool drift(Particles& p, NeighborList& nl, double dt, const Box& box, std::size_
   return bad == 0.0;
 }
 
+// The arrays the contact law reads and writes per pair (q: pair index, i = owner[q], j =
+// partner[q]).
+struct PairArrays {
+  const double *x, *y, *z, *r, *vx, *vy, *vz, *wx, *wy, *wz;
+  const std::int32_t *owner, *partner;
+  double *xi_x, *xi_y, *xi_z, *f_x, *f_y, *f_z, *c_x, *c_y, *c_z;
+  NeighborList::MinimumImage image;
+};
+
+// Contact law of the touching pairs hot[0..nh): the pair's force on its first member and n x F_t
+// into the pair's slots, its spring updated. Returns the largest overlap. Each lane computes
+// exactly what the scalar law computes (same operations in the same order, no contraction), so
+// the vector width does not change a bit; one clone per instruction set, chosen at load time.
+__attribute__((target_clones("avx512f", "avx2", "default"))) double touching_pair_forces(
+    const PairArrays& a, const std::int32_t* __restrict hot, std::size_t nh, double dt,
+    const ContactParams& law) {
+  // Locals: loads through `a` inside the loop could alias its stores and would not vectorise.
+  In x = a.x, y = a.y, z = a.z, r = a.r, vx = a.vx, vy = a.vy, vz = a.vz;
+  In wx = a.wx, wy = a.wy, wz = a.wz;
+  const std::int32_t* __restrict owner = a.owner;
+  const std::int32_t* __restrict partner = a.partner;
+  Out xi_x = a.xi_x, xi_y = a.xi_y, xi_z = a.xi_z;
+  Out f_x = a.f_x, f_y = a.f_y, f_z = a.f_z, c_x = a.c_x, c_y = a.c_y, c_z = a.c_z;
+  const NeighborList::MinimumImage image = a.image;
+  const ContactParams p = law;
+  // One pair, in a function of its own: OpenMP privatises the aggregates (Vec3) declared in a
+  // simd loop's body into per-lane arrays the vectoriser cannot handle; inlined later, the
+  // function's locals are plain registers.
+  const auto pair = [&](std::size_t k) __attribute__((always_inline)) {
+    const auto q = static_cast<std::size_t>(hot[k]);
+    const auto i = static_cast<std::size_t>(owner[q]);
+    const auto j = static_cast<std::size_t>(partner[q]);
+    const double dx = image.dx(x[j] - x[i]), dy = image.dy(y[j] - y[i]), dz = z[j] - z[i];
+    const double ri = r[i], rj = r[j];
+    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double delta = (ri + rj) - dist;
+    const double inv = 1.0 / dist;
+    const Vec3 nrm{dx * inv, dy * inv, dz * inv};
+    const Vec3 w{ri * wx[i] + rj * wx[j], ri * wy[i] + rj * wy[j], ri * wz[i] + rj * wz[j]};
+    const Vec3 v = Vec3{vx[i], vy[i], vz[i]} - Vec3{vx[j], vy[j], vz[j]} + cross(w, nrm);
+    Vec3 sp{xi_x[q], xi_y[q], xi_z[q]};
+    const ContactForce c = contact_force(delta, nrm, v, sp, dt, p, true);
+    xi_x[q] = sp.x;
+    xi_y[q] = sp.y;
+    xi_z[q] = sp.z;
+    f_x[q] = c.force.x;
+    f_y[q] = c.force.y;
+    f_z[q] = c.force.z;
+    c_x[q] = c.n_x_ft.x;
+    c_y[q] = c.n_x_ft.y;
+    c_z[q] = c.n_x_ft.z;
+    return delta;
+  };
+  double worst = 0.0;
+#pragma omp simd reduction(max : worst)
+  for (std::size_t k = 0; k < nh; ++k) worst = std::max(worst, pair(k));
+  return worst;
+}
+
 }  // namespace
 
 Simulation::Simulation(const Config& c, Particles particles, bool initial_forces)
@@ -270,78 +329,60 @@ void Simulation::compute_forces(bool kick) {
   const std::size_t* __restrict rev = nl.rev_start.data();
   const std::size_t* __restrict rev_pair = nl.rev_pair.data();
   std::uint8_t* __restrict touch = nl.touch.data();
-  std::uint8_t* __restrict touch_rev = nl.touch_rev.data();
-  const std::size_t* __restrict rev_pos = nl.rev_pos.data();
   std::int32_t* __restrict contacts_of = nl.contacts_of.data();
   Out xix = nl.xi_x.data(), xiy = nl.xi_y.data(), xiz = nl.xi_z.data();
   Out fx = nl.f_x.data(), fy = nl.f_y.data(), fz = nl.f_z.data();
   Out cx = nl.c_x.data(), cy = nl.c_y.data(), cz = nl.c_z.data();
   const NeighborList::MinimumImage image = nl.minimum_image();
+  const PairArrays pairs{px,  py,  pz,  pr,  pvx, pvy, pvz, pwx, pwy, pwz, nl.owner.data(),
+                         partner, xix, xiy, xiz, fx, fy, fz, cx, cy, cz, image};
+  hot_pairs.resize(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel reduction(+ : count) reduction(max : worst) if (n >= tuning::parallel_min_particles)
   {
-    // Pass 1: pair forces (geometry here, the law in contact_law.hpp).
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    const int th = omp_get_thread_num(), nth = omp_get_num_threads();
+    const std::size_t b = NeighborList::block_begin(n, th, nth),
+                      end = NeighborList::block_begin(n, th + 1, nth);
+    // Pass 1a: which listed pairs of this thread's rows touch. Branch-free apart from the rare
+    // start or end of a contact: at high solid fraction a touch test is a coin toss, and a
+    // mispredicted branch per pair cost more than the test.
+    std::vector<std::int32_t>& hot = hot_pairs[static_cast<std::size_t>(th)];
+    hot.resize(row[end] - row[b]);
+    std::int32_t* __restrict h_out = hot.data();
+    std::size_t nh = 0;
+    for (std::size_t i = b; i < end; ++i) {
       const double xi_ = px[i], yi = py[i], zi = pz[i], ri = pr[i];
       for (std::size_t q = row[i], qe = row[i + 1]; q < qe; ++q) {
         const auto j = static_cast<std::size_t>(partner[q]);
         const double dx = image.dx(px[j] - xi_), dy = image.dy(py[j] - yi), dz = pz[j] - zi;
         const double rs = ri + pr[j];
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 >= rs * rs) {
-          if (touch[q]) {  // contact lost: spring forgotten
-            touch[q] = touch_rev[rev_pos[q]] = 0;
-            xix[q] = xiy[q] = xiz[q] = 0.0;
+        const bool on = !(dx * dx + dy * dy + dz * dz >= rs * rs);
+        h_out[nh] = static_cast<std::int32_t>(q);
+        nh += on ? 1 : 0;
+        if (on == (touch[q] != 0)) continue;
+        // Contact made, or lost (its spring forgotten).
+        touch[q] = on ? 1 : 0;
+        const std::int32_t change = on ? 1 : -1;
+        if (!on) xix[q] = xiy[q] = xiz[q] = fx[q] = fy[q] = fz[q] = cx[q] = cy[q] = cz[q] = 0.0;
 #pragma omp atomic update
-            --contacts_of[i];
+        contacts_of[i] += change;
 #pragma omp atomic update
-            --contacts_of[j];
-          }
-          continue;
-        }
-        if (!touch[q]) {  // contact made
-          touch[q] = touch_rev[rev_pos[q]] = 1;
-#pragma omp atomic update
-          ++contacts_of[i];
-#pragma omp atomic update
-          ++contacts_of[j];
-        }
-        const double dist = std::sqrt(d2);
-        const double delta = rs - dist;
-        const double inv = 1.0 / dist;
-        const Vec3 nrm{dx * inv, dy * inv, dz * inv};
-        const double rj = pr[j];
-        const Vec3 w{ri * pwx[i] + rj * pwx[j], ri * pwy[i] + rj * pwy[j],
-                     ri * pwz[i] + rj * pwz[j]};
-        const Vec3 v = Vec3{pvx[i], pvy[i], pvz[i]} - Vec3{pvx[j], pvy[j], pvz[j]} + cross(w, nrm);
-        Vec3 sp{xix[q], xiy[q], xiz[q]};
-        const ContactForce c = contact_force(delta, nrm, v, sp, dt, law, true);
-        xix[q] = sp.x;
-        xiy[q] = sp.y;
-        xiz[q] = sp.z;
-        fx[q] = c.force.x;
-        fy[q] = c.force.y;
-        fz[q] = c.force.z;
-        cx[q] = c.n_x_ft.x;
-        cy[q] = c.n_x_ft.y;
-        cz[q] = c.n_x_ft.z;
-        ++count;
-        worst = std::max(worst, delta);
+        contacts_of[j] += change;
       }
     }
+    // Pass 1b: the contact law on the touching pairs, one per SIMD lane.
+    worst = std::max(worst, touching_pair_forces(pairs, h_out, nh, dt, law));
+    count += static_cast<std::int64_t>(nh);
+#pragma omp barrier
     // Pass 2: each particle gathers its pairs in the fixed order, then walls and gravity, then
     // (kick) its half kick; a contiguous block per thread and no barrier but the region's end.
-    const int th = omp_get_thread_num(), nth = omp_get_num_threads();
-    const std::size_t b = NeighborList::block_begin(n, th, nth),
-                      end = NeighborList::block_begin(n, th + 1, nth);
     for (std::size_t i = b; i < end; ++i) {
       double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
-      // Only touching pairs: the sum then runs over the contacts in index order, whatever the
-      // list holds besides them; a particle without contacts (after the atomic updates above,
-      // complete once pass 1's barrier is passed) has none to scan.
+      // A pair out of contact holds exact zeros (cleared when its contact ended), and x + 0 = x:
+      // summing every listed pair gives the sum over the contacts in index order, without a
+      // branch per pair that a dense packing would mispredict half the time. A particle without
+      // contacts (counted atomically in pass 1a, complete after its barrier) skips the scan.
       if (contacts_of[i] != 0) {
         for (std::size_t q = row[i], qe = row[i + 1]; q < qe; ++q) {
-          if (!touch[q]) continue;
           f[0] += fx[q];
           f[1] += fy[q];
           f[2] += fz[q];
@@ -350,7 +391,6 @@ void Simulation::compute_forces(bool kick) {
           c[2] += cz[q];
         }
         for (std::size_t k = rev[i], ke = rev[i + 1]; k < ke; ++k) {
-          if (!touch_rev[k]) continue;
           const std::size_t q = rev_pair[k];
           f[0] -= fx[q];
           f[1] -= fy[q];

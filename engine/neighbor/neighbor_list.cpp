@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -140,6 +141,12 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   std::vector<std::size_t> new_start(n + 1, 0);
   std::partial_sum(count.begin(), count.end(), new_start.begin());
   const std::size_t np = new_start[n];
+  // The force loop keeps pair indices in 32 bits (half the width of its gathers).
+  if (np > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+    std::ostringstream m;
+    m << "neighbour list of " << np << " pairs exceeds the supported " << std::numeric_limits<std::int32_t>::max();
+    throw InputError(m.str());
+  }
   std::vector<std::int32_t> new_partner(np), new_pid(np);
   std::vector<double> nxx(np, 0.0), nxy(np, 0.0), nxz(np, 0.0);
   std::vector<std::int32_t> new_slot_of(n);
@@ -154,6 +161,12 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
               new_partner.begin() + static_cast<std::ptrdiff_t>(new_start[b]));
   }
   for (std::size_t q = 0; q < np; ++q) new_pid[q] = id[static_cast<std::size_t>(new_partner[q])];
+  // The force loop walks touching pairs by their index, without their row: it needs the owner.
+  std::vector<std::int32_t> new_owner(np);
+  for (std::size_t i = 0; i < n; ++i)
+    std::fill(new_owner.begin() + static_cast<std::ptrdiff_t>(new_start[i]),
+              new_owner.begin() + static_cast<std::ptrdiff_t>(new_start[i + 1]),
+              static_cast<std::int32_t>(i));
   // Carry history: merge of the old and new rows of the same particle, both sorted by id.
   const bool have_old = row_start.size() == n + 1 && slot_of.size() == n;
 #pragma omp parallel for schedule(static) num_threads(nt) if (have_old)
@@ -173,6 +186,7 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   }
   row_start.swap(new_start);
   partner.swap(new_partner);
+  owner.swap(new_owner);
   pid.swap(new_pid);
   slot_of.swap(new_slot_of);
   xi_x.swap(nxx);
@@ -198,8 +212,6 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
         rev_pair[fill[static_cast<std::size_t>(partner[q])]++] = q;
     }
   }
-  rev_pos.resize(np);
-  for (std::size_t k = 0; k < np; ++k) rev_pos[rev_pair[k]] = k;
   touch_from_springs();
   disp_x.assign(n, 0.0);
   disp_y.assign(n, 0.0);
@@ -315,12 +327,11 @@ void NeighborList::import_history(const std::vector<ContactHistoryEntry>& in) {
 void NeighborList::touch_from_springs() {
   const std::size_t np = partner.size(), n = particles();
   touch.resize(np);
-  touch_rev.resize(np);
   contacts_of.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t q = row_start[i]; q < row_start[i + 1]; ++q) {
       const bool on = xi_x[q] != 0.0 || xi_y[q] != 0.0 || xi_z[q] != 0.0;
-      set_touch(q, on ? 1 : 0);
+      touch[q] = on ? 1 : 0;
       if (!on) continue;
       ++contacts_of[i];
       ++contacts_of[static_cast<std::size_t>(partner[q])];

@@ -88,31 +88,24 @@ class NeighborList {
   // CSR (public: the force loop streams over these).
   std::vector<std::size_t> row_start;    // N + 1
   std::vector<std::int32_t> partner;     // slot j, id[j] > id[i]
+  std::vector<std::int32_t> owner;       // slot i of the row holding each pair
   std::vector<std::int32_t> pid;         // id[j]
   std::vector<std::int32_t> slot_of;     // slot of each original index at the last build
   std::vector<double> xi_x, xi_y, xi_z;  // spring per pair
   // 1 while the pair overlaps (set by each force evaluation; after a build or an import: 1 where
-  // the spring is non-zero). Pairs at 0 have a zero spring and contribute no force, so the
-  // force loop skips their f/c/xi entries: most listed pairs are not touching.
+  // the spring is non-zero). A pair at 0 holds exact zeros in xi, f and c (cleared when its
+  // contact ends): the contact law runs only on touching pairs, and the gather sums every
+  // listed pair without a test.
   std::vector<std::uint8_t> touch;
   std::vector<double> f_x, f_y, f_z;  // force on i of the last evaluation
   std::vector<double> c_x, c_y, c_z;  // n x F_t of the last evaluation
   // Reverse index: pairs in which particle j is the second member, sorted by first member's id.
   std::vector<std::size_t> rev_start;  // N + 1
   std::vector<std::size_t> rev_pair;
-  // touch in reverse-index order (touch_rev[rev_pos[q]] == touch[q]): the gather pass scans a
-  // particle's second-member flags contiguously instead of through rev_pair. Keep both in step
-  // with set_touch().
-  std::vector<std::uint8_t> touch_rev;
-  std::vector<std::size_t> rev_pos;
   // Touching pairs of each particle (slot), as either member: the gather pass skips the pair
   // scans of a particle without contacts, most particles of a dilute flow. Changes only when a
   // pair starts or stops touching (atomically: the partner may be another thread's).
   std::vector<std::int32_t> contacts_of;
-  void set_touch(std::size_t q, std::uint8_t v) {
-    touch[q] = v;
-    touch_rev[rev_pos[q]] = v;
-  }
   // Displacement since the last build (unwrapped), advanced by the integrator's drift.
   std::vector<double> disp_x, disp_y, disp_z;
 
@@ -124,7 +117,7 @@ class NeighborList {
   int ncx = 1, ncy = 1, ncz = 1;
   int cell_index(const Particles& p, std::size_t i) const;
   std::uint64_t n_builds = 0;
-  void touch_from_springs();  // touch, touch_rev = 1 where a spring is stored; contacts_of
+  void touch_from_springs();  // touch = 1 where a spring is stored; contacts_of
   std::vector<std::size_t> cell_start;
   std::vector<std::int32_t> cell_items;
 };
