@@ -101,7 +101,7 @@ struct PairArrays {
 // into the pair's slots, its spring updated. Returns the largest overlap. Each lane computes
 // exactly what the scalar law computes (same operations in the same order, no contraction), so
 // the vector width does not change a bit; one clone per instruction set, chosen at load time.
-__attribute__((target_clones("avx512f", "avx2", "default"))) double touching_pair_forces(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) double touching_pair_forces(
     const PairArrays& a, const std::int32_t* __restrict hot, std::size_t nh, double dt,
     const ContactParams& law) {
   // Locals: loads through `a` inside the loop could alias its stores and would not vectorise.
@@ -145,6 +145,24 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) double touching_pai
 #pragma omp simd reduction(max : worst)
   for (std::size_t k = 0; k < nh; ++k) worst = std::max(worst, pair(k));
   return worst;
+}
+
+// Overlap test of the listed pairs [qb, qe), one pair per SIMD lane: on[q - qb] = 1 where the
+// pair touches. The same geometry as the contact law's, so the two agree on every pair.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void touch_test(
+    const PairArrays& a, std::size_t qb, std::size_t qe, std::uint8_t* __restrict on) {
+  In x = a.x, y = a.y, z = a.z, r = a.r;
+  const std::int32_t* __restrict owner = a.owner;
+  const std::int32_t* __restrict partner = a.partner;
+  const NeighborList::MinimumImage image = a.image;
+#pragma omp simd
+  for (std::size_t q = qb; q < qe; ++q) {
+    const auto i = static_cast<std::size_t>(owner[q]);
+    const auto j = static_cast<std::size_t>(partner[q]);
+    const double dx = image.dx(x[j] - x[i]), dy = image.dy(y[j] - y[i]), dz = z[j] - z[i];
+    const double rs = r[i] + r[j];
+    on[q - qb] = !(dx * dx + dy * dy + dz * dz >= rs * rs);
+  }
 }
 
 }  // namespace
@@ -326,6 +344,7 @@ void Simulation::compute_forces(bool kick) {
   In pwx = p.wx.data(), pwy = p.wy.data(), pwz = p.wz.data();
   const std::size_t* __restrict row = nl.row_start.data();
   const std::int32_t* __restrict partner = nl.partner.data();
+  const std::int32_t* __restrict owner = nl.owner.data();
   const std::size_t* __restrict rev = nl.rev_start.data();
   const std::size_t* __restrict rev_pair = nl.rev_pair.data();
   std::uint8_t* __restrict touch = nl.touch.data();
@@ -334,40 +353,40 @@ void Simulation::compute_forces(bool kick) {
   Out fx = nl.f_x.data(), fy = nl.f_y.data(), fz = nl.f_z.data();
   Out cx = nl.c_x.data(), cy = nl.c_y.data(), cz = nl.c_z.data();
   const NeighborList::MinimumImage image = nl.minimum_image();
-  const PairArrays pairs{px,  py,  pz,  pr,  pvx, pvy, pvz, pwx, pwy, pwz, nl.owner.data(),
-                         partner, xix, xiy, xiz, fx, fy, fz, cx, cy, cz, image};
-  hot_pairs.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  const PairArrays pairs{px,      py,  pz,  pr,  pvx, pvy, pvz, pwx, pwy, pwz, owner,
+                         partner, xix, xiy, xiz, fx,  fy,  fz,  cx,  cy,  cz,  image};
+  pair_scratch.resize(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel reduction(+ : count) reduction(max : worst) if (n >= tuning::parallel_min_particles)
   {
     const int th = omp_get_thread_num(), nth = omp_get_num_threads();
     const std::size_t b = NeighborList::block_begin(n, th, nth),
                       end = NeighborList::block_begin(n, th + 1, nth);
-    // Pass 1a: which listed pairs of this thread's rows touch. Branch-free apart from the rare
-    // start or end of a contact: at high solid fraction a touch test is a coin toss, and a
-    // mispredicted branch per pair cost more than the test.
-    std::vector<std::int32_t>& hot = hot_pairs[static_cast<std::size_t>(th)];
-    hot.resize(row[end] - row[b]);
-    std::int32_t* __restrict h_out = hot.data();
+    // Pass 1a: which listed pairs of this thread's rows touch (vectorised), then the list of
+    // those that do, built without a branch per pair (at high solid fraction a touch test is a
+    // coin toss: a mispredicted branch per pair cost more than the test), and the rare start or
+    // end of a contact.
+    const std::size_t q0 = row[b], q1 = row[end];
+    PairScratch& mine = pair_scratch[static_cast<std::size_t>(th)];
+    mine.hot.resize(q1 - q0);
+    mine.on.resize(q1 - q0);
+    std::int32_t* __restrict h_out = mine.hot.data();
+    const std::uint8_t* __restrict on_now = mine.on.data();
+    touch_test(pairs, q0, q1, mine.on.data());
     std::size_t nh = 0;
-    for (std::size_t i = b; i < end; ++i) {
-      const double xi_ = px[i], yi = py[i], zi = pz[i], ri = pr[i];
-      for (std::size_t q = row[i], qe = row[i + 1]; q < qe; ++q) {
-        const auto j = static_cast<std::size_t>(partner[q]);
-        const double dx = image.dx(px[j] - xi_), dy = image.dy(py[j] - yi), dz = pz[j] - zi;
-        const double rs = ri + pr[j];
-        const bool on = !(dx * dx + dy * dy + dz * dz >= rs * rs);
-        h_out[nh] = static_cast<std::int32_t>(q);
-        nh += on ? 1 : 0;
-        if (on == (touch[q] != 0)) continue;
-        // Contact made, or lost (its spring forgotten).
-        touch[q] = on ? 1 : 0;
-        const std::int32_t change = on ? 1 : -1;
-        if (!on) xix[q] = xiy[q] = xiz[q] = fx[q] = fy[q] = fz[q] = cx[q] = cy[q] = cz[q] = 0.0;
+    for (std::size_t q = q0; q < q1; ++q) {
+      const std::uint8_t on = on_now[q - q0];
+      h_out[nh] = static_cast<std::int32_t>(q);
+      nh += on;
+      if (on == touch[q]) continue;
+      // Contact made, or lost (its spring forgotten).
+      touch[q] = on;
+      const std::int32_t change = on ? 1 : -1;
+      if (!on) xix[q] = xiy[q] = xiz[q] = fx[q] = fy[q] = fz[q] = cx[q] = cy[q] = cz[q] = 0.0;
+      const auto i = static_cast<std::size_t>(owner[q]), j = static_cast<std::size_t>(partner[q]);
 #pragma omp atomic update
-        contacts_of[i] += change;
+      contacts_of[i] += change;
 #pragma omp atomic update
-        contacts_of[j] += change;
-      }
+      contacts_of[j] += change;
     }
     // Pass 1b: the contact law on the touching pairs, one per SIMD lane.
     worst = std::max(worst, touching_pair_forces(pairs, h_out, nh, dt, law));

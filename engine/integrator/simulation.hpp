@@ -111,10 +111,15 @@ class Simulation {
   std::vector<double> load_lo[3], load_hi[3];  // per original index, summed in order on demand
   std::vector<std::uint8_t> near_wall[2];      // per slot: within reach of side s last time
   std::vector<double> disp_sums;               // step(): per-thread displacement sums
-  std::vector<std::vector<std::int32_t>> hot_pairs;  // compute_forces(): per-thread touching pairs
-  std::vector<std::int32_t> id;                // original index of the particle at each slot
-  bool identity = true;                        // storage in the original order
-  mutable Particles view;                      // particles() when the storage is sorted
+  // compute_forces() scratch, per thread: its rows' touch flags and touching pairs.
+  struct PairScratch {
+    std::vector<std::uint8_t> on;
+    std::vector<std::int32_t> hot;
+  };
+  std::vector<PairScratch> pair_scratch;
+  std::vector<std::int32_t> id;  // original index of the particle at each slot
+  bool identity = true;          // storage in the original order
+  mutable Particles view;        // particles() when the storage is sorted
   mutable bool view_valid = false;
   mutable bool warned_overlap = false;
 };

@@ -74,11 +74,18 @@ class NeighborList {
   void import_history(const std::vector<ContactHistoryEntry>& in);  // throws InputError
 
   // Minimum-image separation in the periodic directions, for positions wrapped into [0, L)
-  // (so |dx| < L): two compares instead of a rounding call in the hot loop.
+  // (so |d| < L): two compares instead of a rounding call in the hot loop. Selects of constants
+  // and unconditional adds, no branch: after a shift by L the second test cannot fire, so this
+  // is d - L, d + L or d exactly.
   struct MinimumImage {
     double lx, ly, half_lx, half_ly;
-    double dx(double d) const { return d > half_lx ? d - lx : (d < -half_lx ? d + lx : d); }
-    double dy(double d) const { return d > half_ly ? d - ly : (d < -half_ly ? d + ly : d); }
+    static double wrap(double d, double l, double half) {
+      d -= d > half ? l : 0.0;
+      d += d < -half ? l : 0.0;
+      return d;
+    }
+    double dx(double d) const { return wrap(d, lx, half_lx); }
+    double dy(double d) const { return wrap(d, ly, half_ly); }
   };
   // By value, for loops that keep the box in registers.
   MinimumImage minimum_image() const { return {lx, ly, half_lx, half_ly}; }
