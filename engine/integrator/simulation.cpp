@@ -31,16 +31,19 @@ std::string where(std::uint64_t step, double t, std::size_t i) {
 using Out = double* __restrict;
 using In = const double* __restrict;
 
-// Half kick of the particles in [b, e): v += h F/m, w += h tau/I.
-void half_kick(Particles& p, double h, std::size_t b, std::size_t e) {
+// Half kick of the particles in [b, e): v += h F/m, w += h tau/I, with the inverses stored
+// (1/m is the same number however often it is recomputed; divisions are the loop's costliest
+// instructions).
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void half_kick(
+    Particles& p, const double* __restrict inv_m, const double* __restrict inv_i, double h,
+    std::size_t b, std::size_t e) {
   Out vx = p.vx.data(), vy = p.vy.data(), vz = p.vz.data();
   Out wx = p.wx.data(), wy = p.wy.data(), wz = p.wz.data();
   In fx = p.fx.data(), fy = p.fy.data(), fz = p.fz.data();
   In tx = p.tx.data(), ty = p.ty.data(), tz = p.tz.data();
-  In m = p.mass.data(), in = p.inertia.data();
 #pragma omp simd
   for (std::size_t i = b; i < e; ++i) {
-    const double im = 1.0 / m[i], ii = 1.0 / in[i];
+    const double im = inv_m[i], ii = inv_i[i];
     vx[i] += h * fx[i] * im;
     vy[i] += h * fy[i] * im;
     vz[i] += h * fz[i] * im;
@@ -58,8 +61,8 @@ inline bool sound(double x, double y, double z, double w, double lx, double ly, 
 
 // Drift of [b, e) by dt v, wrapped into [0, L) in x and y, the displacements since the last
 // neighbour build accumulated. False when a particle is not sound().
-bool drift(Particles& p, NeighborList& nl, double dt, const Box& box, std::size_t b,
-           std::size_t e) {
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) bool drift(
+    Particles& p, NeighborList& nl, double dt, const Box& box, std::size_t b, std::size_t e) {
   const double lx = box.lx, ly = box.ly, lz = box.lz;
   Out x = p.x.data(), y = p.y.data(), z = p.z.data();
   In vx = p.vx.data(), vy = p.vy.data(), vz = p.vz.data();
@@ -207,6 +210,7 @@ Simulation::Simulation(const Config& c, Particles particles, bool initial_forces
   }
   id.resize(n);
   for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::int32_t>(i);
+  refresh_inverses();
   rebuild();
   if (initial_forces) compute_forces(false);
 }
@@ -241,7 +245,19 @@ void Simulation::reorder_and_build(const std::vector<std::int32_t>& order) {
   }
   id.swap(nid);
   view_valid = false;
+  refresh_inverses();
   nl.build(p, id);
+}
+
+void Simulation::refresh_inverses() {
+  const std::size_t n = p.size();
+  inv_mass.resize(n);
+  inv_inertia.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    inv_mass[i] = 1.0 / p.mass[i];
+    inv_inertia[i] = 1.0 / p.inertia[i];
+  }
+  inverses_stale = false;
 }
 
 const Particles& Simulation::particles() const {
@@ -270,6 +286,7 @@ Particles& Simulation::edit_particles() {
       back[static_cast<std::size_t>(id[k])] = static_cast<std::int32_t>(k);
     reorder_and_build(back);
   }
+  inverses_stale = true;  // the caller may change masses
   return p;
 }
 
@@ -282,6 +299,7 @@ void Simulation::check_geometry(const Config& c, double dmax) {
 
 void Simulation::step() {
   const std::size_t n = p.size();
+  if (inverses_stale) refresh_inverses();
   const double dt = cfg.time.dt, h = 0.5 * dt;
   const double lx = cfg.box.lx, ly = cfg.box.ly, lz = cfg.box.lz;
   const int nt = n >= tuning::parallel_min_particles ? omp_get_max_threads() : 1;
@@ -297,7 +315,7 @@ void Simulation::step() {
     const int t = omp_get_thread_num();
     const std::size_t b = NeighborList::block_begin(n, t, nt),
                       e = NeighborList::block_begin(n, t + 1, nt);
-    half_kick(p, h, b, e);
+    half_kick(p, inv_mass.data(), inv_inertia.data(), h, b, e);
     if (!drift(p, nl, dt, cfg.box, b, e))  // rare: find the first bad particle
       for (std::size_t i = b; i < e; ++i)
         if (!sound(p.x[i], p.y[i], p.z[i], p.wx[i] + p.wy[i] + p.wz[i], lx, ly, lz))
@@ -457,7 +475,9 @@ void Simulation::compute_forces(bool kick) {
       p.ty[i] = t[1];
       p.tz[i] = t[2];
     }
-    if (kick) half_kick(p, h, b, end);  // the step's second half kick, on this thread's block
+    if (kick)
+      half_kick(p, inv_mass.data(), inv_inertia.data(), h, b,
+                end);  // the step's second half kick, on this thread's block
   }
   n_contacts = count;
   max_delta = worst;

@@ -100,6 +100,7 @@ class Simulation {
   void reorder_and_build(const std::vector<std::int32_t>& order);
   // Neighbour rebuild, sorting first when tuning::spatial_sort is on.
   void rebuild();
+  void refresh_inverses();  // inv_mass, inv_inertia from the stored particles
 
   Config cfg;
   Particles p;
@@ -117,9 +118,11 @@ class Simulation {
     std::vector<std::int32_t> hot;
   };
   std::vector<PairScratch> pair_scratch;
-  std::vector<std::int32_t> id;  // original index of the particle at each slot
-  bool identity = true;          // storage in the original order
-  mutable Particles view;        // particles() when the storage is sorted
+  std::vector<std::int32_t> id;               // original index of the particle at each slot
+  std::vector<double> inv_mass, inv_inertia;  // per slot: 1/m, 1/I
+  bool inverses_stale = false;                // edit_particles() was called
+  bool identity = true;                       // storage in the original order
+  mutable Particles view;                     // particles() when the storage is sorted
   mutable bool view_valid = false;
   mutable bool warned_overlap = false;
 };
