@@ -364,7 +364,7 @@ void Simulation::compute_forces(bool kick) {
   const std::int32_t* __restrict partner = nl.partner.data();
   const std::int32_t* __restrict owner = nl.owner.data();
   const std::size_t* __restrict rev = nl.rev_start.data();
-  const std::size_t* __restrict rev_pair = nl.rev_pair.data();
+  const std::int32_t* __restrict rev_pair = nl.rev_pair.data();
   std::uint8_t* __restrict touch = nl.touch.data();
   std::int32_t* __restrict contacts_of = nl.contacts_of.data();
   Out xix = nl.xi_x.data(), xiy = nl.xi_y.data(), xiz = nl.xi_z.data();
@@ -428,7 +428,7 @@ void Simulation::compute_forces(bool kick) {
           c[2] += cz[q];
         }
         for (std::size_t k = rev[i], ke = rev[i + 1]; k < ke; ++k) {
-          const std::size_t q = rev_pair[k];
+          const auto q = static_cast<std::size_t>(rev_pair[k]);
           f[0] -= fx[q];
           f[1] -= fy[q];
           f[2] -= fz[q];

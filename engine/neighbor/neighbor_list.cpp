@@ -144,7 +144,8 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   // The force loop keeps pair indices in 32 bits (half the width of its gathers).
   if (np > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
     std::ostringstream m;
-    m << "neighbour list of " << np << " pairs exceeds the supported " << std::numeric_limits<std::int32_t>::max();
+    m << "neighbour list of " << np << " pairs exceeds the supported "
+      << std::numeric_limits<std::int32_t>::max();
     throw InputError(m.str());
   }
   std::vector<std::int32_t> new_partner(np), new_pid(np);
@@ -209,7 +210,7 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
     for (std::size_t u = 0; u < n; ++u) {
       const auto i = static_cast<std::size_t>(slot_of[u]);
       for (std::size_t q = row_start[i]; q < row_start[i + 1]; ++q)
-        rev_pair[fill[static_cast<std::size_t>(partner[q])]++] = q;
+        rev_pair[fill[static_cast<std::size_t>(partner[q])]++] = static_cast<std::int32_t>(q);
     }
   }
   touch_from_springs();

@@ -108,7 +108,7 @@ class NeighborList {
   std::vector<double> c_x, c_y, c_z;  // n x F_t of the last evaluation
   // Reverse index: pairs in which particle j is the second member, sorted by first member's id.
   std::vector<std::size_t> rev_start;  // N + 1
-  std::vector<std::size_t> rev_pair;
+  std::vector<std::int32_t> rev_pair;
   // Touching pairs of each particle (slot), as either member: the gather pass skips the pair
   // scans of a particle without contacts, most particles of a dilute flow. Changes only when a
   // pair starts or stops touching (atomically: the partner may be another thread's).
