@@ -31,47 +31,40 @@ std::string where(std::uint64_t step, double t, std::size_t i) {
 using Out = double* __restrict;
 using In = const double* __restrict;
 
-// Half kick of the particles in [b, e): v += h F/m, w += h tau/I, with the inverses stored
-// (1/m is the same number however often it is recomputed; divisions are the loop's costliest
-// instructions).
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void half_kick(
-    Particles& p, const double* __restrict inv_m, const double* __restrict inv_i, double h,
-    std::size_t b, std::size_t e) {
-  Out vx = p.vx.data(), vy = p.vy.data(), vz = p.vz.data();
-  Out wx = p.wx.data(), wy = p.wy.data(), wz = p.wz.data();
-  In fx = p.fx.data(), fy = p.fy.data(), fz = p.fz.data();
-  In tx = p.tx.data(), ty = p.ty.data(), tz = p.tz.data();
-#pragma omp simd
-  for (std::size_t i = b; i < e; ++i) {
-    const double im = inv_m[i], ii = inv_i[i];
-    vx[i] += h * fx[i] * im;
-    vy[i] += h * fy[i] * im;
-    vz[i] += h * fz[i] * im;
-    wx[i] += h * tx[i] * ii;
-    wy[i] += h * ty[i] * ii;
-    wz[i] += h * tz[i] * ii;
-  }
-}
-
 // Between the walls, inside the periodic cell and finite (NaN fails every comparison, w - w is
 // NaN for an infinite w): a particle that fails moved through a wall or blew up.
 inline bool sound(double x, double y, double z, double w, double lx, double ly, double lz) {
   return (z >= 0.0) & (z <= lz) & (x >= 0.0) & (x < lx) & (y >= 0.0) & (y < ly) & (w - w == 0.0);
 }
 
-// Drift of [b, e) by dt v, wrapped into [0, L) in x and y, the displacements since the last
-// neighbour build accumulated. False when a particle is not sound().
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) bool drift(
-    Particles& p, NeighborList& nl, double dt, const Box& box, std::size_t b, std::size_t e) {
+// First half of a step for the particles in [b, e), in one pass over their arrays (the loop is
+// bound by memory traffic, not arithmetic): half kick v += h F/m, w += h tau/I with the stored
+// inverses (divisions were its costliest instructions; 1/m is the same number however often it
+// is computed), then the drift by dt v, wrapped into [0, L) in x and y, the displacements since
+// the last neighbour build accumulated and summed into sum[3]. False when a particle is not
+// sound().
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) bool kick_drift(
+    Particles& p, NeighborList& nl, const double* __restrict inv_m, const double* __restrict inv_i,
+    double h, double dt, const Box& box, std::size_t b, std::size_t e, double sum[3]) {
   const double lx = box.lx, ly = box.ly, lz = box.lz;
   Out x = p.x.data(), y = p.y.data(), z = p.z.data();
-  In vx = p.vx.data(), vy = p.vy.data(), vz = p.vz.data();
-  In wx = p.wx.data(), wy = p.wy.data(), wz = p.wz.data();
+  Out vx = p.vx.data(), vy = p.vy.data(), vz = p.vz.data();
+  Out wx = p.wx.data(), wy = p.wy.data(), wz = p.wz.data();
+  In fx = p.fx.data(), fy = p.fy.data(), fz = p.fz.data();
+  In tx = p.tx.data(), ty = p.ty.data(), tz = p.tz.data();
   Out sx = nl.disp_x.data(), sy = nl.disp_y.data(), sz = nl.disp_z.data();
   double bad = 0.0;  // a count in a double: mixed int/double lanes would not vectorise
-#pragma omp simd reduction(+ : bad)
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+#pragma omp simd reduction(+ : bad, s0, s1, s2)
   for (std::size_t i = b; i < e; ++i) {
-    const double ddx = dt * vx[i], ddy = dt * vy[i], ddz = dt * vz[i];
+    const double im = inv_m[i], ii = inv_i[i];
+    const double vxn = vx[i] + h * fx[i] * im, vyn = vy[i] + h * fy[i] * im,
+                 vzn = vz[i] + h * fz[i] * im;
+    const double wxn = wx[i] + h * tx[i] * ii, wyn = wy[i] + h * ty[i] * ii,
+                 wzn = wz[i] + h * tz[i] * ii;
+    vx[i] = vxn, vy[i] = vyn, vz[i] = vzn;
+    wx[i] = wxn, wy[i] = wyn, wz[i] = wzn;
+    const double ddx = dt * vxn, ddy = dt * vyn, ddz = dt * vzn;
     double xn = x[i] + ddx, yn = y[i] + ddy;
     // Selects of constants and unconditional adds (x + 0 = x): no branch, so the loop
     // vectorises.
@@ -83,11 +76,12 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) bool drift(
     x[i] = xn;
     y[i] = yn;
     z[i] = zn;
-    sx[i] += ddx;
-    sy[i] += ddy;
-    sz[i] += ddz;
-    bad += sound(xn, yn, zn, wx[i] + wy[i] + wz[i], lx, ly, lz) ? 0.0 : 1.0;
+    const double dsx = sx[i] + ddx, dsy = sy[i] + ddy, dsz = sz[i] + ddz;
+    sx[i] = dsx, sy[i] = dsy, sz[i] = dsz;
+    s0 += dsx, s1 += dsy, s2 += dsz;
+    bad += sound(xn, yn, zn, wxn + wyn + wzn, lx, ly, lz) ? 0.0 : 1.0;
   }
+  sum[0] = s0, sum[1] = s1, sum[2] = s2;
   return bad == 0.0;
 }
 
@@ -315,12 +309,11 @@ void Simulation::step() {
     const int t = omp_get_thread_num();
     const std::size_t b = NeighborList::block_begin(n, t, nt),
                       e = NeighborList::block_begin(n, t + 1, nt);
-    half_kick(p, inv_mass.data(), inv_inertia.data(), h, b, e);
-    if (!drift(p, nl, dt, cfg.box, b, e))  // rare: find the first bad particle
+    if (!kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, b, e,
+                    &disp_sums[3 * static_cast<std::size_t>(t)]))  // rare: find the first bad one
       for (std::size_t i = b; i < e; ++i)
         if (!sound(p.x[i], p.y[i], p.z[i], p.wx[i] + p.wy[i] + p.wz[i], lx, ly, lz))
           bad = std::min(bad, static_cast<std::size_t>(id[i]));
-    nl.displacement_sum(b, e, &disp_sums[3 * static_cast<std::size_t>(t)]);
 #pragma omp barrier
     double m[3];
     nl.mean_displacement(disp_sums.data(), nt, m);
@@ -468,16 +461,23 @@ void Simulation::compute_forces(bool kick) {
         worst = std::max(worst, e.max_delta);
       }
       const double m = p.mass[i];
-      p.fx[i] = f[0] + m * gx;
-      p.fy[i] = f[1] + m * gy;
-      p.fz[i] = f[2] + m * gz;
+      const double fxi = f[0] + m * gx, fyi = f[1] + m * gy, fzi = f[2] + m * gz;
+      p.fx[i] = fxi;
+      p.fy[i] = fyi;
+      p.fz[i] = fzi;
       p.tx[i] = t[0];
       p.ty[i] = t[1];
       p.tz[i] = t[2];
+      if (kick) {  // the step's second half kick, while the particle is in cache
+        const double im = inv_mass[i], ii = inv_inertia[i];
+        p.vx[i] += h * fxi * im;
+        p.vy[i] += h * fyi * im;
+        p.vz[i] += h * fzi * im;
+        p.wx[i] += h * t[0] * ii;
+        p.wy[i] += h * t[1] * ii;
+        p.wz[i] += h * t[2] * ii;
+      }
     }
-    if (kick)
-      half_kick(p, inv_mass.data(), inv_inertia.data(), h, b,
-                end);  // the step's second half kick, on this thread's block
   }
   n_contacts = count;
   max_delta = worst;
