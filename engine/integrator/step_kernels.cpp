@@ -1,0 +1,126 @@
+#include "integrator/step_kernels.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "contact/contact_law.hpp"
+
+namespace chutewave {
+
+namespace {
+// Restrict pointers into the particle arrays: they never alias, and once the compiler knows it
+// the loops vectorise.
+using Out = double* __restrict;
+using In = const double* __restrict;
+}  // namespace
+
+// Each: one clone per instruction set (header).
+#define CHUTEWAVE_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+
+CHUTEWAVE_CLONES bool kick_drift(Particles& p, NeighborList& nl, const double* __restrict inv_m,
+                                 const double* __restrict inv_i, double h, double dt,
+                                 const Box& box, std::size_t b, std::size_t e, double sum[3]) {
+  const double lx = box.lx, ly = box.ly, lz = box.lz;
+  Out x = p.x.data(), y = p.y.data(), z = p.z.data();
+  Out vx = p.vx.data(), vy = p.vy.data(), vz = p.vz.data();
+  Out wx = p.wx.data(), wy = p.wy.data(), wz = p.wz.data();
+  In fx = p.fx.data(), fy = p.fy.data(), fz = p.fz.data();
+  In tx = p.tx.data(), ty = p.ty.data(), tz = p.tz.data();
+  Out sx = nl.disp_x.data(), sy = nl.disp_y.data(), sz = nl.disp_z.data();
+  double bad = 0.0;  // a count in a double: mixed int/double lanes would not vectorise
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+#pragma omp simd reduction(+ : bad, s0, s1, s2)
+  for (std::size_t i = b; i < e; ++i) {
+    const double im = inv_m[i], ii = inv_i[i];
+    const double vxn = vx[i] + h * fx[i] * im, vyn = vy[i] + h * fy[i] * im,
+                 vzn = vz[i] + h * fz[i] * im;
+    const double wxn = wx[i] + h * tx[i] * ii, wyn = wy[i] + h * ty[i] * ii,
+                 wzn = wz[i] + h * tz[i] * ii;
+    vx[i] = vxn, vy[i] = vyn, vz[i] = vzn;
+    wx[i] = wxn, wy[i] = wyn, wz[i] = wzn;
+    const double ddx = dt * vxn, ddy = dt * vyn, ddz = dt * vzn;
+    double xn = x[i] + ddx, yn = y[i] + ddy;
+    // Selects of constants and unconditional adds (x + 0 = x): no branch, so the loop
+    // vectorises.
+    xn += xn < 0.0 ? lx : 0.0;
+    xn -= xn >= lx ? lx : 0.0;
+    yn += yn < 0.0 ? ly : 0.0;
+    yn -= yn >= ly ? ly : 0.0;
+    const double zn = z[i] + ddz;
+    x[i] = xn;
+    y[i] = yn;
+    z[i] = zn;
+    const double dsx = sx[i] + ddx, dsy = sy[i] + ddy, dsz = sz[i] + ddz;
+    sx[i] = dsx, sy[i] = dsy, sz[i] = dsz;
+    s0 += dsx, s1 += dsy, s2 += dsz;
+    bad += sound(xn, yn, zn, wxn + wyn + wzn, lx, ly, lz) ? 0.0 : 1.0;
+  }
+  sum[0] = s0, sum[1] = s1, sum[2] = s2;
+  return bad == 0.0;
+}
+
+CHUTEWAVE_CLONES double touching_pair_forces(const PairArrays& a,
+                                             const std::int32_t* __restrict hot, std::size_t nh,
+                                             double dt, const ContactParams& law) {
+  // Locals: loads through `a` inside the loop could alias its stores and would not vectorise.
+  In x = a.x, y = a.y, z = a.z, r = a.r, vx = a.vx, vy = a.vy, vz = a.vz;
+  In wx = a.wx, wy = a.wy, wz = a.wz;
+  const std::int32_t* __restrict owner = a.owner;
+  const std::int32_t* __restrict partner = a.partner;
+  Out xi_x = a.xi_x, xi_y = a.xi_y, xi_z = a.xi_z;
+  Out f_x = a.f_x, f_y = a.f_y, f_z = a.f_z, c_x = a.c_x, c_y = a.c_y, c_z = a.c_z;
+  const NeighborList::MinimumImage image = a.image;
+  const ContactParams p = law;
+  // One pair, in a function of its own: OpenMP privatises the aggregates (Vec3) declared in a
+  // simd loop's body into per-lane arrays the vectoriser cannot handle; inlined later, the
+  // function's locals are plain registers.
+  const auto pair = [&](std::size_t k) __attribute__((always_inline)) {
+    const auto q = static_cast<std::size_t>(hot[k]);
+    const auto i = static_cast<std::size_t>(owner[q]);
+    const auto j = static_cast<std::size_t>(partner[q]);
+    const double dx = image.dx(x[j] - x[i]), dy = image.dy(y[j] - y[i]), dz = z[j] - z[i];
+    const double ri = r[i], rj = r[j];
+    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double delta = (ri + rj) - dist;
+    const double inv = 1.0 / dist;
+    const Vec3 nrm{dx * inv, dy * inv, dz * inv};
+    const Vec3 w{ri * wx[i] + rj * wx[j], ri * wy[i] + rj * wy[j], ri * wz[i] + rj * wz[j]};
+    const Vec3 v = Vec3{vx[i], vy[i], vz[i]} - Vec3{vx[j], vy[j], vz[j]} + cross(w, nrm);
+    Vec3 sp{xi_x[q], xi_y[q], xi_z[q]};
+    const ContactForce c = contact_force(delta, nrm, v, sp, dt, p, true);
+    xi_x[q] = sp.x;
+    xi_y[q] = sp.y;
+    xi_z[q] = sp.z;
+    f_x[q] = c.force.x;
+    f_y[q] = c.force.y;
+    f_z[q] = c.force.z;
+    c_x[q] = c.n_x_ft.x;
+    c_y[q] = c.n_x_ft.y;
+    c_z[q] = c.n_x_ft.z;
+    return delta;
+  };
+  double worst = 0.0;
+#pragma omp simd reduction(max : worst)
+  for (std::size_t k = 0; k < nh; ++k) worst = std::max(worst, pair(k));
+  return worst;
+}
+
+CHUTEWAVE_CLONES void touch_test(const PairArrays& a, std::size_t qb, std::size_t qe,
+                                 std::uint8_t* __restrict on) {
+  In x = a.x, y = a.y, z = a.z, r = a.r;
+  const std::int32_t* __restrict owner = a.owner;
+  const std::int32_t* __restrict partner = a.partner;
+  const NeighborList::MinimumImage image = a.image;
+#pragma omp simd
+  for (std::size_t q = qb; q < qe; ++q) {
+    const auto i = static_cast<std::size_t>(owner[q]);
+    const auto j = static_cast<std::size_t>(partner[q]);
+    const double dx = image.dx(x[j] - x[i]), dy = image.dy(y[j] - y[i]), dz = z[j] - z[i];
+    const double rs = r[i] + r[j];
+    on[q - qb] = !(dx * dx + dy * dy + dz * dz >= rs * rs);
+  }
+}
+
+#undef CHUTEWAVE_CLONES
+
+}  // namespace chutewave
