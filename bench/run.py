@@ -1,6 +1,6 @@
 """Engine throughput benchmark (issue 7), side by side with LIGGGHTS.
 
-    /usr/bin/python3 bench/run.py [--steps 1000] [--repeats 5] [--threads 1,2] ...
+    /usr/bin/python3 bench/run.py [--steps 3000] [--repeats 5] [--threads 1,2] ...
 
 1. Builds `chute` (build-bench/, Release) unless --chute names a binary.
 2. Checks the physics: a short run's /series against bench/reference (check_series.py).
@@ -184,7 +184,9 @@ def series_end(h5: Path) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--steps", type=int, default=1000, help="time steps per timed run (default 1000)")
+    ap.add_argument("--steps", type=int, default=3000,
+                    help="time steps per timed run (default 3000: with 1000 the dilute states step for "
+                         "0.2 s, as long as start-up, whose noise then dominated their ratio)")
     ap.add_argument("--repeats", type=int, default=5, help="timed runs per state and engine (default 5)")
     ap.add_argument("--threads", default="1,2", help="chute thread counts (default 1,2)")
     ap.add_argument("--states", default=",".join(STATES), help=f"states to time (default {','.join(STATES)})")
