@@ -220,3 +220,23 @@ TEST(Guards, OverlapAboveTenPercentWarnsOnceAndRunContinues) {
   EXPECT_NE(s.warnings[0].find("largest overlap"), std::string::npos) << s.warnings[0];
   EXPECT_LT(s.particles().vx[0], 0.0) << "the spheres should have bounced";
 }
+
+// The integrator keeps 1/m and 1/I (issue 7); a mass changed through edit_particles() must take
+// effect at the next step. Two overlapping spheres push each other apart: doubling one's mass
+// and inertia halves its change of velocity over a step (the forces are those of nearly the same
+// positions); a stale inverse would leave it unchanged.
+TEST(Integrator, MassEditedBetweenStepsTakesEffect) {
+  cw::Config c = cw::testing::free_space();
+  c.box = {0.016, 0.016, 0.016};
+  const auto pair = cw::testing::make_particles({{0.007, 0.008, 0.008}, {0.00899, 0.008, 0.008}});
+  cw::Simulation plain(c, pair), heavy(c, pair);
+  heavy.edit_particles().mass[0] *= 2.0;
+  heavy.edit_particles().inertia[0] *= 2.0;
+  plain.step();
+  heavy.step();
+  const double dv_plain = plain.particles().vx[0], dv_heavy = heavy.particles().vx[0];
+  ASSERT_LT(dv_plain, 0.0) << "the overlap pushes particle 0 towards -x";
+  EXPECT_NEAR(dv_heavy / dv_plain, 0.5, 1e-3)  // the damping sees different speeds: 1.4e-4 off
+      << "velocity change " << dv_heavy << " m/s with twice the mass, " << dv_plain
+      << " m/s without: the integrator used a stale 1/m";
+}
