@@ -36,9 +36,9 @@ namespace chutewave {
 
 // Verlet skin as a fraction of the nominal diameter. The list is rebuilt when a particle has
 // moved skin/2 relative to the mean flow: at ~1 m/s of relative speed and dt = 1 us, 0.1 d =
-// 0.2 mm lasts ~100 steps. Measured (bench/, 2026-12-15): against 0.2 d it has a third fewer
-// listed pairs to test every step, which outweighs the twice as frequent rebuilds in every
-// benchmark state, on 1 and on 2 threads. Results do not depend on it (forces are bit-identical
+// 0.2 mm lasts ~100 steps. Measured (bench/, 2026-12-15): against 0.2 d it lists 14-43 % fewer
+// pairs to test every step, which outweighs the twice as frequent rebuilds in every benchmark
+// state, on 1 and on 2 threads. Results do not depend on it (forces are bit-identical
 // whatever the list's build history).
 inline constexpr double skin_fraction = 0.1;
 // Numerical guard (design §3): overlap beyond this fraction of d stops the run; above the
