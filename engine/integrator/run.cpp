@@ -109,9 +109,7 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
     RunInfo& info = cp.info;
     info.config_yaml = resolved;
     info.seed = cfg.seed;
-    // Through the const view: the mutable particles() would put the storage back into the
-    // original order, unsorted until the next rebuild (a jammed packing never rebuilds).
-    info.n_particles = static_cast<std::int64_t>(std::as_const(*sim).particles().size());
+    info.n_particles = static_cast<std::int64_t>(sim->particles().size());
     info.phi_actual = pk.phi_actual;
     info.dt = cfg.time.dt;
     info.wall_lo = to_string(cfg.walls.lo);
