@@ -14,9 +14,11 @@ option(CHUTEWAVE_BUILD_SIM "Build the simulation engine (chute)" ON)
 
 # Warnings on and clean for every target of ours.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
-# Code generation, neither of which changes a result: sqrt() as one instruction without the errno
+# Code generation, none of which changes a result: sqrt() as one instruction without the errno
 # branch (nothing reads errno); no floating-point traps (nothing enables them), so compares and
-# selects become branch-free and the integration loops vectorise.
+# selects become branch-free and the loops vectorise; no contraction of a * b + c into a fused
+# multiply-add, which the AVX-512 clones (engine/integrator/step_kernels.hpp) would otherwise use
+# and so round differently from the baseline build.
 set(CHUTEWAVE_CODEGEN_FLAGS -fno-math-errno -fno-trapping-math -ffp-contract=off)
 add_compile_options(${CHUTEWAVE_CODEGEN_FLAGS})
 string(JOIN " " CHUTEWAVE_CODEGEN_FLAGS_TEXT ${CHUTEWAVE_CODEGEN_FLAGS})

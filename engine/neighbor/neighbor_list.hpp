@@ -52,9 +52,10 @@ class NeighborList {
   // True when the skin no longer guarantees completeness (criterion above).
   bool needs_rebuild() const;
   // The same test in pieces, for an integrator that runs it inside its own parallel region:
-  // each thread sums the displacements of its block, the mean adds the blocks' sums in block
-  // order (the same on every thread), each thread takes max |d_i - m|^2 over its block, and
-  // skin_exceeded() judges the largest.
+  // each thread sums the displacements of its block (the integrator does so in its fused
+  // drift, integrator/step_kernels.hpp; needs_rebuild() here), the mean adds the blocks' sums in
+  // block order (the same on every thread), each thread takes max |d_i - m|^2 over its block,
+  // and skin_exceeded() judges the largest.
   void displacement_sum(std::size_t b, std::size_t e, double sum[3]) const;
   void mean_displacement(const double* block_sums, int blocks, double mean[3]) const;
   double max_deviation2(std::size_t b, std::size_t e, const double mean[3]) const;
