@@ -25,6 +25,11 @@ double max_diameter(const Particles& p) {
   return d;
 }
 
+// Threads of the parallel regions: one below tuning::parallel_min_particles.
+int threads_for(std::size_t n) {
+  return n >= tuning::parallel_min_particles ? omp_get_max_threads() : 1;
+}
+
 std::string where(std::uint64_t step, double t, std::size_t i) {
   std::ostringstream m;
   m.precision(9);
@@ -166,29 +171,31 @@ void Simulation::step() {
   if (inverses_stale) refresh_inverses();
   const double dt = cfg.time.dt, h = 0.5 * dt;
   const double lx = cfg.box.lx, ly = cfg.box.ly, lz = cfg.box.lz;
-  const int nt = n >= tuning::parallel_min_particles ? omp_get_max_threads() : 1;
+  const int nt = threads_for(n);
+  if (!blocks.fits(n, nt)) blocks.reset(n, nt);
   // First bad particle (smallest original index) so that the diagnostic is deterministic.
   std::size_t bad = n;
-  double worst = 0.0;  // largest squared displacement from the mean since the last build
+  double worst = 0.0;  // largest squared distance of a displacement from the predicted mean
   disp_sums.assign(3 * static_cast<std::size_t>(nt), 0.0);
   view_valid = false;
-  // Half kick, drift and the rebuild criterion in one parallel region with one barrier: each
-  // fork/join or barrier costs as much as thousands of particles' work, more when threads sleep.
+  double ref[3];
+  nl.predicted_mean(ref);
+  // Half kick, drift and the rebuild criterion in one pass, in a parallel region without a
+  // barrier: each fork/join or barrier costs as much as thousands of particles' work, and at
+  // each the threads wait for the slowest.
 #pragma omp parallel num_threads(nt) reduction(min : bad) reduction(max : worst)
   {
     const int t = omp_get_thread_num();
-    const std::size_t b = NeighborList::block_begin(n, t, nt),
-                      e = NeighborList::block_begin(n, t + 1, nt);
-    if (!kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, b, e,
-                    &disp_sums[3 * static_cast<std::size_t>(t)]))  // rare: find the first bad one
+    const double start = omp_get_wtime();
+    const std::size_t b = blocks.begin(t), e = blocks.end(t);
+    if (!kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, b, e, ref,
+                    &disp_sums[3 * static_cast<std::size_t>(t)], &worst))  // rare: find the first
       for (std::size_t i = b; i < e; ++i)
         if (!sound(p.x[i], p.y[i], p.z[i], p.wx[i] + p.wy[i] + p.wz[i], lx, ly, lz))
           bad = std::min(bad, static_cast<std::size_t>(id[i]));
-#pragma omp barrier
-    double m[3];
-    nl.mean_displacement(disp_sums.data(), nt, m);
-    worst = nl.max_deviation2(b, e, m);
+    blocks.add_busy(t, omp_get_wtime() - start);
   }
+  nl.advance_mean(disp_sums.data(), nt);
   ++steps;
   if (bad < n) {
     const std::size_t who = bad;
@@ -208,6 +215,7 @@ void Simulation::step() {
   if (nl.skin_exceeded(worst)) rebuild();
   compute_forces(true);  // and the second half kick
   check_overlap();
+  blocks.rebalance();
 }
 
 void Simulation::compute_forces(bool kick) {
@@ -236,12 +244,14 @@ void Simulation::compute_forces(bool kick) {
   const NeighborList::MinimumImage image = nl.minimum_image();
   const PairArrays pairs{px,      py,  pz,  pr,  pvx, pvy, pvz, pwx, pwy, pwz, owner,
                          partner, xix, xiy, xiz, fx,  fy,  fz,  cx,  cy,  cz,  image};
-  pair_scratch.resize(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel reduction(+ : count) reduction(max : worst) if (n >= tuning::parallel_min_particles)
+  const int nt = threads_for(n);
+  if (!blocks.fits(n, nt)) blocks.reset(n, nt);
+  pair_scratch.resize(static_cast<std::size_t>(nt));
+#pragma omp parallel num_threads(nt) reduction(+ : count) reduction(max : worst)
   {
-    const int th = omp_get_thread_num(), nth = omp_get_num_threads();
-    const std::size_t b = NeighborList::block_begin(n, th, nth),
-                      end = NeighborList::block_begin(n, th + 1, nth);
+    const int th = omp_get_thread_num();
+    const double start = omp_get_wtime();
+    const std::size_t b = blocks.begin(th), end = blocks.end(th);
     // Pass 1a: which listed pairs of this thread's rows touch (vectorised), then the list of
     // those that do, built without a branch per pair (at high solid fraction a touch test is a
     // coin toss: a mispredicted branch per pair cost more than the test), and the rare start or
@@ -272,7 +282,9 @@ void Simulation::compute_forces(bool kick) {
     // Pass 1b: the contact law on the touching pairs, one per SIMD lane.
     worst = std::max(worst, touching_pair_forces(pairs, h_out, nh, dt, law));
     count += static_cast<std::int64_t>(nh);
+    const double paired = omp_get_wtime();
 #pragma omp barrier
+    const double resumed = omp_get_wtime();
     // Pass 2: each particle gathers its pairs in the fixed order, then walls and gravity, then
     // (kick) its half kick; a contiguous block per thread and no barrier but the region's end.
     for (std::size_t i = b; i < end; ++i) {
@@ -348,6 +360,7 @@ void Simulation::compute_forces(bool kick) {
         p.wz[i] += h * t[2] * ii;
       }
     }
+    blocks.add_busy(th, (paired - start) + (omp_get_wtime() - resumed));
   }
   n_contacts = count;
   max_delta = worst;

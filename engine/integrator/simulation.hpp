@@ -6,11 +6,12 @@
 // forces at the new positions with the half-step velocities (as LIGGGHTS does) -> half kick.
 //
 // Determinism: force sums do not depend on the neighbour list's build history. Pair forces are
-// computed per pair (parallel over rows, static schedule), then each particle sums its pairs in
-// a fixed order: as first member by ascending partner, then as second member by ascending first
-// member; a pair out of contact contributes an exact zero. The sums are therefore also
-// independent of the thread count, and a run may be checkpointed at any step: on resume the list
-// is rebuilt from the stored positions and the stored springs are put back.
+// computed per pair (in parallel over contiguous blocks of rows, thread_blocks.hpp), then each
+// particle sums its pairs in a fixed order: as first member by ascending partner, then as second
+// member by ascending first member; a pair out of contact contributes an exact zero. The sums are
+// therefore also independent of the thread count and of how the blocks are split, and a run may
+// be checkpointed at any step: on resume the list is rebuilt from the stored positions and the
+// stored springs are put back.
 //
 // Spatial sorting: at every neighbour rebuild the particles are stored in cell order (memory
 // locality of the force loop). The list keys pairs and sum orders by the particles' original
@@ -27,6 +28,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "integrator/thread_blocks.hpp"
 #include "neighbor/neighbor_list.hpp"
 #include "observables/observables.hpp"
 #include "particles/particles.hpp"
@@ -83,6 +85,8 @@ class Simulation {
   void import_history(const std::vector<ContactHistoryEntry>& h);  // throws InputError
 
   const NeighborList& neighbors() const { return nl; }
+  // Each thread's particle slots in the parallel regions; tests set an uneven split.
+  ThreadBlocks& thread_blocks() { return blocks; }
   const WallSet& walls() const { return ws; }
   const Config& config() const { return cfg; }
   // False while the storage is sorted (spatial sorting, above); for tests.
@@ -116,6 +120,7 @@ class Simulation {
   std::vector<double> load_lo[3], load_hi[3];  // per original index, summed in order on demand
   std::vector<std::uint8_t> near_wall[2];      // per slot: within reach of side s last time
   std::vector<double> disp_sums;               // step(): per-thread displacement sums
+  ThreadBlocks blocks;                         // each thread's slots in the parallel regions
   // compute_forces() scratch, per thread: its rows' touch flags and touching pairs.
   struct PairScratch {
     std::vector<std::uint8_t> on;

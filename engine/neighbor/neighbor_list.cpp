@@ -217,6 +217,7 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   disp_x.assign(n, 0.0);
   disp_y.assign(n, 0.0);
   disp_z.assign(n, 0.0);
+  for (double& m : mean_disp) m = 0.0;  // mean_step, the flow's pace, carries on
   ++n_builds;
 }
 
@@ -254,6 +255,19 @@ void NeighborList::displacement_sum(std::size_t b, std::size_t e, double sum[3])
   sum[0] = s0;
   sum[1] = s1;
   sum[2] = s2;
+}
+
+void NeighborList::predicted_mean(double m[3]) const {
+  for (int k = 0; k < 3; ++k) m[k] = mean_disp[k] + mean_step[k];
+}
+
+void NeighborList::advance_mean(const double* block_sums, int blocks) {
+  double m[3];
+  mean_displacement(block_sums, blocks, m);
+  for (int k = 0; k < 3; ++k) {
+    mean_step[k] = m[k] - mean_disp[k];
+    mean_disp[k] = m[k];
+  }
 }
 
 void NeighborList::mean_displacement(const double* block_sums, int blocks, double mean[3]) const {

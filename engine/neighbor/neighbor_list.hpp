@@ -49,16 +49,18 @@ class NeighborList {
   // Slots in cell order (z, then y, then x; slot order within a cell): storing the particles in
   // this order keeps neighbours close in memory.
   std::vector<std::int32_t> spatial_order(const Particles& p) const;
-  // True when the skin no longer guarantees completeness (criterion above).
+  // True when the skin no longer guarantees completeness (criterion above, with the exact mean).
   bool needs_rebuild() const;
-  // The same test in pieces, for an integrator that runs it inside its own parallel region:
-  // each thread sums the displacements of its block (the integrator does so in its fused
-  // drift, integrator/step_kernels.hpp; needs_rebuild() here), the mean adds the blocks' sums in
-  // block order (the same on every thread), each thread takes max |d_i - m|^2 over its block,
-  // and skin_exceeded() judges the largest.
-  void displacement_sum(std::size_t b, std::size_t e, double sum[3]) const;
-  void mean_displacement(const double* block_sums, int blocks, double mean[3]) const;
-  double max_deviation2(std::size_t b, std::size_t e, const double mean[3]) const;
+  // The same test as the integrator runs it, inside its drift (integrator/step_kernels.hpp):
+  // against a reference vector predicted before the drift instead of the mean of the drifted
+  // displacements. The bound above holds for any common vector m, and a prediction needs no
+  // barrier between summing the displacements and testing them. The prediction is the last
+  // mean plus the last step's change of it; it misses the mean by the change of the mean flow's
+  // velocity times dt per step (about 10 nm at 10 m/s^2 and dt = 1 us, against a skin of
+  // 0.2 mm).
+  void predicted_mean(double m[3]) const;
+  // After a drift: the mean from the per-block displacement sums (added in block order).
+  void advance_mean(const double* block_sums, int blocks);
   bool skin_exceeded(double max_dev2) const { return 4.0 * max_dev2 >= skin * skin; }
   // Contiguous block of [0, n) for thread t of nt: rows stay in order when blocks are joined.
   static std::size_t block_begin(std::size_t n, int t, int nt) {
@@ -120,6 +122,11 @@ class NeighborList {
   double skin = 0.0;
 
  private:
+  double mean_disp[3] = {0.0, 0.0, 0.0};  // mean displacement since the build, last step
+  double mean_step[3] = {0.0, 0.0, 0.0};  // its change over the last step
+  void displacement_sum(std::size_t b, std::size_t e, double sum[3]) const;
+  void mean_displacement(const double* block_sums, int blocks, double mean[3]) const;
+  double max_deviation2(std::size_t b, std::size_t e, const double mean[3]) const;
   double lx = 0.0, ly = 0.0, lz = 0.0, half_lx = 0.0, half_ly = 0.0;
   double cell = 0.0;
   int ncx = 1, ncy = 1, ncz = 1;

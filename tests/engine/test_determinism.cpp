@@ -75,6 +75,24 @@ TEST(Determinism, OneAndTwoThreadsBitIdentical) {
   expect_identical(a.particles(), b.particles());
 }
 
+TEST(Determinism, UnequalThreadBlocksBitIdentical) {
+  // The blocks follow the threads' measured speed (integrator/thread_blocks.hpp): start from a
+  // split of 1 : 4, which the balancer then moves while the run goes on.
+  ThreadGuard g;
+  const cw::Config c = chute_cell();
+  const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 6, 0.02);
+  omp_set_num_threads(1);
+  cw::Simulation a(c, init);
+  a.advance(1000);
+  omp_set_num_threads(2);
+  cw::Simulation b(c, init);
+  const std::size_t n = init.size();
+  b.thread_blocks().set_bounds({0, n / 5, n});
+  b.advance(1000);
+  EXPECT_GT(a.contacts(), 10) << "test setup: the packing should be colliding";
+  expect_identical(a.particles(), b.particles());
+}
+
 TEST(Determinism, RestartFromStateAndHistoryContinuesBitForBit) {
   const cw::Config c = chute_cell();
   const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 8, 0.02);
