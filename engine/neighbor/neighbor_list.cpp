@@ -32,6 +32,14 @@ int stencil(int c, int nc, bool periodic, int out[3]) {
   return n;
 }
 
+// Pair arrays change length at every build: a few per cent of room above the length keeps the
+// next builds from reallocating (fresh pages fault in one by one, slowly in a virtual machine).
+template <class T>
+void resize_with_room(std::vector<T>& v, std::size_t size) {
+  if (v.capacity() < size) v.reserve(size + size / 16);
+  v.resize(size);
+}
+
 }  // namespace
 
 NeighborList::NeighborList(const Box& box, double max_diameter, double skin_)
@@ -86,7 +94,8 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   const std::size_t n = p.size();
   const int ncells = ncx * ncy * ncz;
   // Bin particles (counting sort; items of a cell in ascending slot).
-  std::vector<int> cell_of(n);
+  std::vector<int>& cell_of = scratch.cell_of;
+  cell_of.resize(n);
   for (std::size_t i = 0; i < n; ++i) cell_of[i] = cell_index(p, i);
   cell_start.assign(static_cast<std::size_t>(ncells) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start[static_cast<std::size_t>(cell_of[i]) + 1];
@@ -100,8 +109,10 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
 
   // Rows, each thread a contiguous block of particles, joined in thread order.
   const int nt = n >= tuning::parallel_min_particles ? omp_get_max_threads() : 1;
-  std::vector<std::vector<std::int32_t>> part(static_cast<std::size_t>(nt));
-  std::vector<std::size_t> count(n + 1, 0);
+  auto& part = scratch.rows;
+  part.resize(static_cast<std::size_t>(nt));
+  std::vector<std::size_t>& count = scratch.start;
+  count.assign(n + 1, 0);
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
@@ -138,7 +149,7 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
       count[i + 1] = mine.size() - row0;
     }
   }
-  std::vector<std::size_t> new_start(n + 1, 0);
+  std::vector<std::size_t>& new_start = scratch.start;  // the counts, summed in place
   std::partial_sum(count.begin(), count.end(), new_start.begin());
   const std::size_t np = new_start[n];
   // The force loop keeps pair indices in 32 bits (half the width of its gathers).
@@ -148,43 +159,50 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
       << std::numeric_limits<std::int32_t>::max();
     throw InputError(m.str());
   }
-  std::vector<std::int32_t> new_partner(np), new_pid(np);
-  std::vector<double> nxx(np, 0.0), nxy(np, 0.0), nxz(np, 0.0);
-  std::vector<std::int32_t> new_slot_of(n);
+  std::vector<std::int32_t>&new_partner = scratch.partner, &new_pid = scratch.pid,
+  &new_owner = scratch.owner;
+  std::vector<double>&nxx = scratch.xi_x, &nxy = scratch.xi_y, &nxz = scratch.xi_z;
+  for (auto* v : {&new_partner, &new_pid, &new_owner}) resize_with_room(*v, np);
+  for (auto* v : {&nxx, &nxy, &nxz, &f_x, &f_y, &f_z, &c_x, &c_y, &c_z}) resize_with_room(*v, np);
+  std::vector<std::int32_t>& new_slot_of = scratch.slot_of;
+  new_slot_of.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     new_slot_of[static_cast<std::size_t>(id[i])] = static_cast<std::int32_t>(i);
+  const bool have_old = row_start.size() == n + 1 && slot_of.size() == n;
+  // Per thread, over its own rows: the partners joined in, their ids and owner (the force loop
+  // walks touching pairs by index, without their row), the history carried over by merging the
+  // old and new rows of the same particle (both sorted by id), and the pair forces cleared.
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
-    const std::size_t b = block_begin(n, t, nt);
+    const std::size_t b = block_begin(n, t, nt), e = block_begin(n, t + 1, nt);
     const auto& mine = part[static_cast<std::size_t>(t)];
     std::copy(mine.begin(), mine.end(),
               new_partner.begin() + static_cast<std::ptrdiff_t>(new_start[b]));
-  }
-  for (std::size_t q = 0; q < np; ++q) new_pid[q] = id[static_cast<std::size_t>(new_partner[q])];
-  // The force loop walks touching pairs by their index, without their row: it needs the owner.
-  std::vector<std::int32_t> new_owner(np);
-  for (std::size_t i = 0; i < n; ++i)
-    std::fill(new_owner.begin() + static_cast<std::ptrdiff_t>(new_start[i]),
-              new_owner.begin() + static_cast<std::ptrdiff_t>(new_start[i + 1]),
-              static_cast<std::int32_t>(i));
-  // Carry history: merge of the old and new rows of the same particle, both sorted by id.
-  const bool have_old = row_start.size() == n + 1 && slot_of.size() == n;
-#pragma omp parallel for schedule(static) num_threads(nt) if (have_old)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!have_old) continue;
-    const auto old_i = static_cast<std::size_t>(slot_of[static_cast<std::size_t>(id[i])]);
-    std::size_t o = row_start[old_i];
-    const std::size_t oe = row_start[old_i + 1];
-    for (std::size_t q = new_start[i]; q < new_start[i + 1] && o < oe; ++q) {
-      while (o < oe && pid[o] < new_pid[q]) ++o;
-      if (o < oe && pid[o] == new_pid[q]) {
-        nxx[q] = xi_x[o];
-        nxy[q] = xi_y[o];
-        nxz[q] = xi_z[o];
+    for (std::size_t i = b; i < e; ++i) {
+      std::size_t o = 0, oe = 0;
+      if (have_old) {
+        const auto old_i = static_cast<std::size_t>(slot_of[static_cast<std::size_t>(id[i])]);
+        o = row_start[old_i];
+        oe = row_start[old_i + 1];
+      }
+      for (std::size_t q = new_start[i]; q < new_start[i + 1]; ++q) {
+        const std::int32_t u = id[static_cast<std::size_t>(new_partner[q])];
+        new_pid[q] = u;
+        new_owner[q] = static_cast<std::int32_t>(i);
+        nxx[q] = nxy[q] = nxz[q] = 0.0;
+        f_x[q] = f_y[q] = f_z[q] = c_x[q] = c_y[q] = c_z[q] = 0.0;
+        while (o < oe && pid[o] < u) ++o;
+        if (o < oe && pid[o] == u) {
+          nxx[q] = xi_x[o];
+          nxy[q] = xi_y[o];
+          nxz[q] = xi_z[o];
+        }
       }
     }
   }
+  // The old arrays become the next build's scratch (their memory is reused: no allocation, and
+  // no page faults, per build).
   row_start.swap(new_start);
   partner.swap(new_partner);
   owner.swap(new_owner);
@@ -193,18 +211,12 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   xi_x.swap(nxx);
   xi_y.swap(nxy);
   xi_z.swap(nxz);
-  f_x.assign(np, 0.0);
-  f_y.assign(np, 0.0);
-  f_z.assign(np, 0.0);
-  c_x.assign(np, 0.0);
-  c_y.assign(np, 0.0);
-  c_z.assign(np, 0.0);
 
   // Reverse index, first members visited in id order, hence sorted by first member's id.
   rev_start.assign(n + 1, 0);
   for (std::size_t q = 0; q < np; ++q) ++rev_start[static_cast<std::size_t>(partner[q]) + 1];
   std::partial_sum(rev_start.begin(), rev_start.end(), rev_start.begin());
-  rev_pair.resize(np);
+  resize_with_room(rev_pair, np);
   {
     std::vector<std::size_t> fill(rev_start.begin(), rev_start.end() - 1);
     for (std::size_t u = 0; u < n; ++u) {
@@ -341,7 +353,7 @@ void NeighborList::import_history(const std::vector<ContactHistoryEntry>& in) {
 
 void NeighborList::touch_from_springs() {
   const std::size_t np = partner.size(), n = particles();
-  touch.resize(np);
+  resize_with_room(touch, np);
   contacts_of.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t q = row_start[i]; q < row_start[i + 1]; ++q) {

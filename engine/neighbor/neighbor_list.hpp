@@ -135,6 +135,15 @@ class NeighborList {
   void touch_from_springs();  // touch = 1 where a spring is stored; contacts_of
   std::vector<std::size_t> cell_start;
   std::vector<std::int32_t> cell_items;
+  // build()'s working arrays, kept between builds (with the list's previous arrays, swapped in)
+  // so that a build allocates nothing once the sizes have settled.
+  struct BuildScratch {
+    std::vector<int> cell_of;
+    std::vector<std::vector<std::int32_t>> rows;  // per thread
+    std::vector<std::size_t> start;
+    std::vector<std::int32_t> partner, pid, owner, slot_of;
+    std::vector<double> xi_x, xi_y, xi_z;
+  } scratch;
 };
 
 }  // namespace chutewave
