@@ -58,6 +58,11 @@ STATES = {
     "fast": {"from": "phi0.35", "boost_vy": FAST_VY},
     "phi0.62": {"phi": 0.62, "release_speed": RELEASE_SPEED},
 }
+# Steps per timed run (--steps overrides): enough that every chute run steps for at least ~0.7 s
+# on 2 threads, several times its start-up (0.1 s, and its spread of +-0.02 s is what the start-up
+# subtraction cannot remove). At 3000 steps the dilute states stepped for 0.3 s on 2 threads and
+# their 2-thread figure wandered by 20 % between repeats.
+STEPS = {"phi0.35": 10000, "phi0.55": 5000, "fast": 10000, "phi0.62": 3000}
 
 
 def log(msg: str) -> None:
@@ -184,9 +189,9 @@ def series_end(h5: Path) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--steps", type=int, default=3000,
-                    help="time steps per timed run (default 3000: with 1000 the dilute states step for "
-                         "0.2 s, as long as start-up, whose noise then dominated their ratio)")
+    ap.add_argument("--steps", type=int, default=None,
+                    help="time steps per timed run, every state (default per state: "
+                         + ", ".join(f"{k} {v}" for k, v in STEPS.items()) + ")")
     ap.add_argument("--repeats", type=int, default=5, help="timed runs per state and engine (default 5)")
     ap.add_argument("--threads", default="1,2", help="chute thread counts (default 1,2)")
     ap.add_argument("--states", default=",".join(STATES), help=f"states to time (default {','.join(STATES)})")
@@ -220,8 +225,9 @@ def main(argv: list[str] | None = None) -> int:
     for n in names:
         if n not in STATES:
             ap.error(f"--states: unknown state '{n}'; valid: {', '.join(STATES)}")
-    if args.steps < 1 or args.repeats < 1:
+    if (args.steps is not None and args.steps < 1) or args.repeats < 1:
         ap.error("--steps and --repeats must be at least 1")
+    steps_of = {n: args.steps if args.steps is not None else STEPS[n] for n in names}
 
     stamp = dt_.datetime.now(dt_.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
     out = args.out / stamp
@@ -272,7 +278,7 @@ def main(argv: list[str] | None = None) -> int:
     # (reading the state, building lists, writing output; LIGGGHTS: MPI and input parsing).
     cfgs, datas = {}, {}
     for n in names:
-        for steps in (1, args.steps):
+        for steps in (1, steps_of[n]):
             cfgs[(n, steps)] = out / f"{n}-{steps}.yaml"
             cfgs[(n, steps)].write_text(benchlib.run_config(t_end=steps * DT,
                                                             initial=BENCH / "states" / f"{n}.csv"))
@@ -318,21 +324,21 @@ def main(argv: list[str] | None = None) -> int:
 
     runs: dict[tuple[str, str], list[dict]] = {(n, e): [] for n in names for e in engines}
     startups: dict[tuple[str, str], list[dict]] = {(n, e): [] for n in names for e in engines}
-    log(f"bench: timing {args.steps} steps (and 1 step for start-up) x {args.repeats} repeats, interleaved "
-        f"over {len(names)} states x {len(engines)} engines")
+    log("bench: timing " + ", ".join(f"{n} {steps_of[n]}" for n in names) + " steps (and 1 step for "
+        f"start-up) x {args.repeats} repeats, interleaved over {len(names)} states x {len(engines)} engines")
     for rep in range(args.repeats):
         for n in names:
             npart = metas[n]["summary"]["n"]
             for e in engines:
                 startups[(n, e)].append(run_engine(e, n, 1))
-                rec = run_engine(e, n, args.steps)
+                rec = run_engine(e, n, steps_of[n])
                 runs[(n, e)].append(rec)
                 log(f"  [{rep + 1}/{args.repeats}] {n:8s} {e:9s} process {rec['wall_s']:7.3f} s "
                     f"(1 step: {startups[(n, e)][-1]['wall_s']:.3f} s), CPU {rec['cpu_s']:7.3f} s, "
-                    f"RSS {rec['rss_mib']:.0f} MiB, {npart * args.steps / rec['wall_s']:.4g} particle-steps/s "
+                    f"RSS {rec['rss_mib']:.0f} MiB, {npart * steps_of[n] / rec['wall_s']:.4g} particle-steps/s "
                     "before start-up subtraction")
 
-    results = summarise(names, engines, runs, startups, metas, args)
+    results = summarise(names, engines, runs, startups, metas, steps_of)
     profiles = {}
     if args.profile and chute is not None:
         if shutil.which("perf") is None:
@@ -341,15 +347,15 @@ def main(argv: list[str] | None = None) -> int:
             for n in names:
                 h5 = out / f"{n}-profile.h5"
                 profiles[n] = benchlib.perf_profile(
-                    [str(chute), "run", str(cfgs[(n, args.steps)]), "--out", str(h5), "--threads", "1"],
+                    [str(chute), "run", str(cfgs[(n, steps_of[n])]), "--out", str(h5), "--threads", "1"],
                     out / f"{n}.perf.data", env=dict(os.environ, OMP_NUM_THREADS="1"))
                 h5.unlink(missing_ok=True)
                 h5.with_suffix(".xdmf").unlink(missing_ok=True)
-    report = format_report(results, hertz, collision, check, version, args, profiles)
+    report = format_report(results, hertz, collision, check, version, args, profiles, steps_of)
     (out / "report.md").write_text(report)
     (out / "results.json").write_text(json.dumps({
         "host": socket.gethostname(), "platform": platform.platform(), "cpu_count": os.cpu_count(),
-        "chute": version, "steps": args.steps, "repeats": args.repeats, "dt": DT,
+        "chute": version, "steps": steps_of, "repeats": args.repeats, "dt": DT,
         "liggghts_skin": args.liggghts_skin, "states": {n: metas[n] for n in names},
         "hertz": hertz, "collision": collision, "series_check": check and {k: v for k, v in check.items() if k != "lines"},
         "results": results, "profiles": profiles, "raw": {f"{n}/{e}": {"runs": r, "startup": startups[(n, e)]}
@@ -362,70 +368,87 @@ def main(argv: list[str] | None = None) -> int:
     return 0 if check is None or check["ok"] else 1
 
 
-def summarise(names, engines, runs, startups, metas, args) -> list[dict]:
+def summarise(names, engines, runs, startups, metas, steps_of) -> list[dict]:
     """Per state and engine: throughput = N x (steps - 1) / (wall(steps) - median wall(1 step)),
-    the same start-up subtraction for both engines; CPU time (user + sys) likewise."""
+    the same start-up subtraction for both engines; CPU time (user + sys) likewise.
+    Ratios between engines are paired: the two engines' runs of one repeat ran back to back, so
+    each repeat gives a ratio measured under the same machine load, and the report gives their
+    median (min, max); the slow spells of a shared machine last longer than a repeat and cancel."""
     rows = []
     for n in names:
         npart = metas[n]["summary"]["n"]
+        work = npart * (steps_of[n] - 1)
         per: dict[str, dict] = {}
+        per_rep: dict[str, list] = {}
         for e in engines:
             st_wall = benchlib.stats([r["wall_s"] for r in startups[(n, e)]])["median"]
             st_cpu = benchlib.stats([r["cpu_s"] for r in startups[(n, e)]])["median"]
-            work = npart * (args.steps - 1)
-            psps = [work / (r["wall_s"] - st_wall) for r in runs[(n, e)] if r["wall_s"] > st_wall]
+            per_rep[e] = [work / (r["wall_s"] - st_wall) if r["wall_s"] > st_wall else None
+                          for r in runs[(n, e)]]
+            psps = [v for v in per_rep[e] if v is not None]
             cpu = [work / (r["cpu_s"] - st_cpu) for r in runs[(n, e)] if r["cpu_s"] > st_cpu]
             if not psps:
                 raise benchlib.BenchError(f"{n}/{e}: no timed run took longer than its start-up; "
                                           "raise --steps")
-            row = {"state": n, "n": npart, "engine": e, "psps": benchlib.stats(psps),
+            row = {"state": n, "n": npart, "engine": e, "steps": steps_of[n], "psps": benchlib.stats(psps),
                    "cpu_psps": benchlib.stats(cpu)["median"] if cpu else float("nan"),
                    "startup_s": st_wall, "rss_mib_max": max(r["rss_mib"] for r in runs[(n, e)]),
                    "valid_runs": len(psps)}
             if e == "liggghts":
                 row["liggghts_loop_psps"] = benchlib.stats(
-                    [npart * args.steps / r["liggghts_loop_s"] for r in runs[(n, e)]])["median"]
+                    [npart * steps_of[n] / r["liggghts_loop_s"] for r in runs[(n, e)]])["median"]
                 row["neigh_builds"] = runs[(n, e)][0]["neigh_builds"]
                 row["breakdown_pct"] = runs[(n, e)][0]["breakdown_pct"]
             per[e] = row
             rows.append(row)
+
+        def paired(a: str, b: str) -> dict | None:
+            r = [x / y for x, y in zip(per_rep[a], per_rep[b]) if x is not None and y is not None]
+            return benchlib.stats(r) if r else None
+
         lig = per.get("liggghts")
         for e, row in per.items():
             if e == "liggghts":
                 continue
             if lig:
-                row["ratio_vs_liggghts"] = row["psps"]["median"] / lig["psps"]["median"]
+                row["ratio_vs_liggghts"] = paired(e, "liggghts")
                 row["cpu_ratio_vs_liggghts"] = row["cpu_psps"] / lig["cpu_psps"]
             if e.startswith("chute-t") and e != "chute-t1" and "chute-t1" in per:
-                row["speedup_vs_t1"] = row["psps"]["median"] / per["chute-t1"]["psps"]["median"]
+                row["speedup_vs_t1"] = paired(e, "chute-t1")
             if e == "chute-t1" and "base-t1" in per:
-                row["speedup_vs_baseline"] = row["psps"]["median"] / per["base-t1"]["psps"]["median"]
+                row["speedup_vs_baseline"] = paired(e, "base-t1")
     return rows
 
 
-def format_report(results, hertz, collision, check, version, args, profiles) -> str:
+def format_report(results, hertz, collision, check, version, args, profiles, steps_of) -> str:
+    def ratio_text(r: dict | None) -> str:
+        return f"{r['median']:.2f} ({r['min']:.2f}-{r['max']:.2f})" if r else ""
+
     out = [f"# chutewave benchmark ({dt_.datetime.now(dt_.timezone.utc):%Y-%m-%d %H:%M} UTC)", "",
            f"chute: {version}; host {socket.gethostname()} ({os.cpu_count()} CPUs; load average at the end "
-           f"{os.getloadavg()[0]:.2f}: a shared machine makes timings noisy); {args.steps} steps of {DT:g} s, "
+           f"{os.getloadavg()[0]:.2f}: a shared machine makes timings noisy); steps of {DT:g} s: "
+           + ", ".join(f"{n} {k}" for n, k in steps_of.items()) + "; "
            f"{args.repeats} interleaved repeats; LIGGGHTS: one process, skin {args.liggghts_skin:g} m.", "",
            "| state | N | engine | particle-steps/s median | min | max | ours / LIGGGHTS | 2 thr / 1 thr "
            "| CPU-time p-s/s | ours / LIGGGHTS (CPU) | start-up s | peak RSS MiB |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         p = r["psps"]
-        ratio = f"{r['ratio_vs_liggghts']:.2f}" if "ratio_vs_liggghts" in r else ""
+        ratio = ratio_text(r.get("ratio_vs_liggghts"))
         cratio = f"{r['cpu_ratio_vs_liggghts']:.2f}" if "cpu_ratio_vs_liggghts" in r else ""
-        sp = f"{r['speedup_vs_t1']:.2f}" if "speedup_vs_t1" in r else ""
+        sp = ratio_text(r.get("speedup_vs_t1"))
         out.append(f"| {r['state']} | {r['n']} | {r['engine']} | {p['median']:.4g} | {p['min']:.4g} | "
                    f"{p['max']:.4g} | {ratio} | {sp} | {r['cpu_psps']:.4g} | {cratio} | {r['startup_s']:.2f} | "
                    f"{r['rss_mib_max']:.0f} |")
     out += ["", "particle-steps/s = N x (steps - 1) / (process wall time - median wall time of a 1-step run), "
             "the same start-up subtraction for both engines; CPU-time column: the same with user + sys time "
-            "(less sensitive to other jobs on the machine). Peak RSS from /usr/bin/time -v."]
+            "(less sensitive to other jobs on the machine). Peak RSS from /usr/bin/time -v. Ratios (ours / "
+            "LIGGGHTS, 2 thr / 1 thr, against the baseline) are paired: one per repeat, from the two engines' runs "
+            "back to back; median (min-max) over the repeats."]
     base = [r for r in results if "speedup_vs_baseline" in r]
     if base:
         out.append("chute-t1 / base-t1 (this engine against the baseline binary): " + ", ".join(
-            f"{r['state']} {r['speedup_vs_baseline']:.2f}" for r in base) + ".")
+            f"{r['state']} {ratio_text(r['speedup_vs_baseline'])}" for r in base) + ".")
     lig = [r for r in results if r["engine"] == "liggghts"]
     if lig:
         out.append("LIGGGHTS's own 'Loop time' gives " + ", ".join(

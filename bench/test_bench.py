@@ -129,6 +129,28 @@ def test_stats_median_min_max():
     assert benchlib.stats([3.0, 1.0, 2.0, 5.0, 4.0]) == {"median": 3.0, "min": 1.0, "max": 5.0, "n": 5}
 
 
+def test_ratios_are_paired_per_repeat():
+    # Three repeats; the machine is twice as slow during repeat 2 for both engines. Throughputs
+    # (N = 1000, 101 steps: work 1e5 particle-steps, start-up 0.1 s): t1 1e6, 5e5, 1e6 and t2
+    # 2e6, 1e6, 1.6e6 -> paired 2 / 1 ratios 2.0, 2.0, 1.6 (median 2.0); the ratio of the
+    # medians would be 1.6e6 / 1e6 = 1.6.
+    import run
+
+    def recs(stepping):
+        return [{"wall_s": 0.1 + w, "cpu_s": 0.1 + w, "rss_mib": 10.0} for w in stepping]
+
+    startup = [{"wall_s": 0.1, "cpu_s": 0.1, "rss_mib": 10.0}] * 3
+    runs = {("s", "chute-t1"): recs([0.1, 0.2, 0.1]), ("s", "chute-t2"): recs([0.05, 0.1, 0.0625])}
+    startups = {k: startup for k in runs}
+    rows = run.summarise(["s"], ["chute-t1", "chute-t2"], runs, startups, {"s": {"summary": {"n": 1000}}},
+                         {"s": 101})
+    t2 = next(r for r in rows if r["engine"] == "chute-t2")
+    assert t2["psps"]["median"] == pytest.approx(1.6e6)
+    assert t2["speedup_vs_t1"]["median"] == pytest.approx(2.0)
+    assert t2["speedup_vs_t1"]["min"] == pytest.approx(1.6)
+    assert t2["speedup_vs_t1"]["n"] == 3
+
+
 def _chute() -> Path | None:
     import os
 
