@@ -258,3 +258,33 @@ TEST(Integrator, MassEditedBetweenStepsTakesEffect) {
       << "velocity change " << dv_heavy << " m/s with twice the mass, " << dv_plain
       << " m/s without: the integrator used a stale 1/m";
 }
+
+// The rebuild test compares displacements with a mean predicted before each drift
+// (NeighborList::predicted_mean). A packing falling as a whole, even accelerating, must not
+// rebuild however far it falls; one particle moving against the others must, once it has moved
+// half the skin relative to them (0.1 mm at the skin of 0.1 d). At 120 m/s the packing moves
+// 0.12 mm a step: a prediction that lagged by a step would rebuild every step.
+TEST(Integrator, RebuildsOnMotionRelativeToTheMeanFlowOnly) {
+  cw::Config c = cw::testing::free_space();
+  c.box = {0.016, 0.016, 0.016};
+  c.gravity = {0.0, -9.81, 0.0};
+  cw::Particles init = cw::testing::lattice(c.box, 0.004, 0.0, 1, 0.0);  // apart, at rest
+  for (double& v : init.vy) v = -120.0;
+  cw::Simulation falling(c, init);
+  // The first step has no last step to extrapolate from (the reference stays at 0, 0.12 mm
+  // off): one rebuild there at most.
+  falling.step();
+  const std::uint64_t after_first = falling.neighbors().builds();
+  ASSERT_LE(after_first, 2u);
+  falling.advance(2000);  // 240 mm down (15 periods), 1200 times the skin
+  EXPECT_EQ(falling.neighbors().builds(), after_first)
+      << "a uniformly falling packing rebuilt its list";
+  EXPECT_NEAR(falling.particles().vy[0], -120.0 - 9.81 * 2001e-6, 1e-9);
+  init.vx[0] = 0.5;  // 0.5 mm/ms across the others: half the skin after about 200 steps
+  cw::Simulation drifting(c, init);
+  drifting.advance(150);
+  EXPECT_EQ(drifting.neighbors().builds(), after_first) << "rebuilt before the skin was used up";
+  drifting.advance(100);
+  EXPECT_EQ(drifting.neighbors().builds(), after_first + 1)
+      << "no rebuild after half the skin of relative motion";
+}
