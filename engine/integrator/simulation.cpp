@@ -173,30 +173,41 @@ void Simulation::step() {
   const double lx = cfg.box.lx, ly = cfg.box.ly, lz = cfg.box.lz;
   const int nt = threads_for(n);
   if (!blocks.fits(n, nt)) blocks.reset(n, nt);
-  // First bad particle (smallest original index) so that the diagnostic is deterministic.
-  std::size_t bad = n;
-  double worst = 0.0;  // largest squared distance of a displacement from the predicted mean
   disp_sums.assign(3 * static_cast<std::size_t>(nt), 0.0);
+  drift_results.assign(static_cast<std::size_t>(nt), DriftResult{});
+  pair_scratch.resize(static_cast<std::size_t>(nt));
   view_valid = false;
   double ref[3];
   nl.predicted_mean(ref);
-  // Half kick, drift and the rebuild criterion in one pass, in a parallel region without a
-  // barrier: each fork/join or barrier costs as much as thousands of particles' work, and at
-  // each the threads wait for the slowest.
-#pragma omp parallel num_threads(nt) reduction(min : bad) reduction(max : worst)
+  std::int64_t count = 0;
+  double worst = 0.0;
+  // One parallel region for the whole step when the list still holds: half kick, drift and the
+  // rebuild test, one barrier, then the forces (compute_forces_in_team). Each fork/join or
+  // barrier costs as much as thousands of particles' work, and at each the threads wait for the
+  // slowest. A step that needs a rebuild (or has a bad particle) leaves the forces to a region
+  // after the rebuild.
+#pragma omp parallel num_threads(nt) reduction(+ : count) reduction(max : worst)
   {
     const int t = omp_get_thread_num();
     const double start = omp_get_wtime();
     const std::size_t b = blocks.begin(t), e = blocks.end(t);
+    DriftResult& mine = drift_results[static_cast<std::size_t>(t)];
+    mine.bad = n;
     if (!kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, b, e, ref,
-                    &disp_sums[3 * static_cast<std::size_t>(t)], &worst))  // rare: find the first
-      for (std::size_t i = b; i < e; ++i)
+                    &disp_sums[3 * static_cast<std::size_t>(t)], &mine.max_dev2))
+      for (std::size_t i = b; i < e; ++i)  // rare: find the first bad one
         if (!sound(p.x[i], p.y[i], p.z[i], p.wx[i] + p.wy[i] + p.wz[i], lx, ly, lz))
-          bad = std::min(bad, static_cast<std::size_t>(id[i]));
-    blocks.add_busy(t, omp_get_wtime() - start);
+          mine.bad = std::min(mine.bad, static_cast<std::size_t>(id[i]));
+    double busy = omp_get_wtime() - start;
+#pragma omp barrier
+    // Every thread reads the same results and takes the same decision.
+    if (list_holds(n)) compute_forces_in_team(true, t, count, worst, busy);
+    blocks.add_busy(t, busy);
   }
   nl.advance_mean(disp_sums.data(), nt);
   ++steps;
+  std::size_t bad = n;
+  for (const DriftResult& r : drift_results) bad = std::min(bad, r.bad);
   if (bad < n) {
     const std::size_t who = bad;
     bad = static_cast<std::size_t>(nl.slot_of[who]);
@@ -212,19 +223,47 @@ void Simulation::step() {
       << " m";
     throw NumericalError(m.str());
   }
-  if (nl.skin_exceeded(worst)) rebuild();
-  compute_forces(true);  // and the second half kick
+  if (list_holds(n)) {
+    n_contacts = count;
+    max_delta = worst;
+  } else {
+    rebuild();
+    compute_forces(true);  // and the second half kick
+  }
   check_overlap();
   blocks.rebalance();
 }
 
+bool Simulation::list_holds(std::size_t n) const {
+  double dev = 0.0;
+  for (const DriftResult& r : drift_results) {
+    if (r.bad < n) return false;
+    dev = std::max(dev, r.max_dev2);
+  }
+  return !nl.skin_exceeded(dev);
+}
+
 void Simulation::compute_forces(bool kick) {
-  const std::size_t n = p.size();
+  const int nt = threads_for(p.size());
+  if (!blocks.fits(p.size(), nt)) blocks.reset(p.size(), nt);
+  pair_scratch.resize(static_cast<std::size_t>(nt));
+  std::int64_t count = 0;
+  double worst = 0.0;
+#pragma omp parallel num_threads(nt) reduction(+ : count) reduction(max : worst)
+  {
+    double busy = 0.0;
+    compute_forces_in_team(kick, omp_get_thread_num(), count, worst, busy);
+    blocks.add_busy(omp_get_thread_num(), busy);
+  }
+  n_contacts = count;
+  max_delta = worst;
+}
+
+void Simulation::compute_forces_in_team(bool kick, int th, std::int64_t& count, double& worst,
+                                        double& busy) {
   const double dt = cfg.time.dt, h = 0.5 * dt;
   const ContactParams& law = cfg.contact;
   const double gx = cfg.gravity[0], gy = cfg.gravity[1], gz = cfg.gravity[2];
-  std::int64_t count = 0;
-  double worst = 0.0;
   // Restrict pointers and local copies of the bounds and the box: a store through a byte pointer
   // (touch) may alias anything, and without them the compiler reloads every vector's data, each
   // row's end and the box after each one.
@@ -244,126 +283,117 @@ void Simulation::compute_forces(bool kick) {
   const NeighborList::MinimumImage image = nl.minimum_image();
   const PairArrays pairs{px,      py,  pz,  pr,  pvx, pvy, pvz, pwx, pwy, pwz, owner,
                          partner, xix, xiy, xiz, fx,  fy,  fz,  cx,  cy,  cz,  image};
-  const int nt = threads_for(n);
-  if (!blocks.fits(n, nt)) blocks.reset(n, nt);
-  pair_scratch.resize(static_cast<std::size_t>(nt));
-#pragma omp parallel num_threads(nt) reduction(+ : count) reduction(max : worst)
-  {
-    const int th = omp_get_thread_num();
-    const double start = omp_get_wtime();
-    const std::size_t b = blocks.begin(th), end = blocks.end(th);
-    // Pass 1a: which listed pairs of this thread's rows touch (vectorised), then the list of
-    // those that do, built without a branch per pair (at high solid fraction a touch test is a
-    // coin toss: a mispredicted branch per pair cost more than the test), and the rare start or
-    // end of a contact.
-    const std::size_t q0 = row[b], q1 = row[end];
-    PairScratch& mine = pair_scratch[static_cast<std::size_t>(th)];
-    mine.hot.resize(q1 - q0);
-    mine.on.resize(q1 - q0);
-    std::int32_t* __restrict h_out = mine.hot.data();
-    const std::uint8_t* __restrict on_now = mine.on.data();
-    touch_test(pairs, q0, q1, mine.on.data());
-    std::size_t nh = 0;
-    for (std::size_t q = q0; q < q1; ++q) {
-      const std::uint8_t on = on_now[q - q0];
-      h_out[nh] = static_cast<std::int32_t>(q);
-      nh += on;
-      if (on == touch[q]) continue;
-      // Contact made, or lost (its spring forgotten).
-      touch[q] = on;
-      const std::int32_t change = on ? 1 : -1;
-      if (!on) xix[q] = xiy[q] = xiz[q] = fx[q] = fy[q] = fz[q] = cx[q] = cy[q] = cz[q] = 0.0;
-      const auto i = static_cast<std::size_t>(owner[q]), j = static_cast<std::size_t>(partner[q]);
+  const double start = omp_get_wtime();
+  const std::size_t b = blocks.begin(th), end = blocks.end(th);
+  // Pass 1a: which listed pairs of this thread's rows touch (vectorised), then the list of
+  // those that do, built without a branch per pair (at high solid fraction a touch test is a
+  // coin toss: a mispredicted branch per pair cost more than the test), and the rare start or
+  // end of a contact.
+  const std::size_t q0 = row[b], q1 = row[end];
+  PairScratch& mine = pair_scratch[static_cast<std::size_t>(th)];
+  mine.hot.resize(q1 - q0);
+  mine.on.resize(q1 - q0);
+  std::int32_t* __restrict h_out = mine.hot.data();
+  const std::uint8_t* __restrict on_now = mine.on.data();
+  touch_test(pairs, q0, q1, mine.on.data());
+  std::size_t nh = 0;
+  for (std::size_t q = q0; q < q1; ++q) {
+    const std::uint8_t on = on_now[q - q0];
+    h_out[nh] = static_cast<std::int32_t>(q);
+    nh += on;
+    if (on == touch[q]) continue;
+    // Contact made, or lost (its spring forgotten).
+    touch[q] = on;
+    const std::int32_t change = on ? 1 : -1;
+    if (!on) xix[q] = xiy[q] = xiz[q] = fx[q] = fy[q] = fz[q] = cx[q] = cy[q] = cz[q] = 0.0;
+    const auto i = static_cast<std::size_t>(owner[q]), j = static_cast<std::size_t>(partner[q]);
 #pragma omp atomic update
-      contacts_of[i] += change;
+    contacts_of[i] += change;
 #pragma omp atomic update
-      contacts_of[j] += change;
-    }
-    // Pass 1b: the contact law on the touching pairs, one per SIMD lane.
-    worst = std::max(worst, touching_pair_forces(pairs, h_out, nh, dt, law));
-    count += static_cast<std::int64_t>(nh);
-    const double paired = omp_get_wtime();
-#pragma omp barrier
-    const double resumed = omp_get_wtime();
-    // Pass 2: each particle gathers its pairs in the fixed order, then walls and gravity, then
-    // (kick) its half kick; a contiguous block per thread and no barrier but the region's end.
-    for (std::size_t i = b; i < end; ++i) {
-      double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
-      // A pair out of contact holds exact zeros (cleared when its contact ended), and x + 0 = x:
-      // summing every listed pair gives the sum over the contacts in index order, without a
-      // branch per pair that a dense packing would mispredict half the time. A particle without
-      // contacts (counted atomically in pass 1a, complete after its barrier) skips the scan.
-      if (contacts_of[i] != 0) {
-        for (std::size_t q = row[i], qe = row[i + 1]; q < qe; ++q) {
-          f[0] += fx[q];
-          f[1] += fy[q];
-          f[2] += fz[q];
-          c[0] += cx[q];
-          c[1] += cy[q];
-          c[2] += cz[q];
-        }
-        for (std::size_t k = rev[i], ke = rev[i + 1]; k < ke; ++k) {
-          const auto q = static_cast<std::size_t>(rev_pair[k]);
-          f[0] -= fx[q];
-          f[1] -= fy[q];
-          f[2] -= fz[q];
-          c[0] += cx[q];
-          c[1] += cy[q];
-          c[2] += cz[q];
-        }
-      }
-      const double ri = p.radius[i];
-      const auto u = static_cast<std::size_t>(id[i]);
-      double t[3] = {ri * c[0], ri * c[1], ri * c[2]};
-      for (int s = 0; s < 2; ++s) {
-        auto* load = s == 0 ? load_lo : load_hi;
-        if (!ws.may_touch(s, p.z[i], ri)) {
-          // Out of reach: the load and spring are zero, and stay so once cleared (most
-          // particles: no scattered stores for them).
-          if (near_wall[s][i]) {
-            near_wall[s][i] = 0;
-            load[0][u] = load[1][u] = load[2][u] = 0.0;
-            if (ws.side[s].kind == WallKind::flat_rough)
-              ws.xi[s][0][u] = ws.xi[s][1][u] = ws.xi[s][2][u] = 0.0;
-          }
-          continue;
-        }
-        near_wall[s][i] = 1;
-        const WallEffect e = ws.apply(s, i, u, p, dt);
-        f[0] += e.force.x;
-        f[1] += e.force.y;
-        f[2] += e.force.z;
-        t[0] += e.torque.x;
-        t[1] += e.torque.y;
-        t[2] += e.torque.z;
-        load[0][u] = e.load.x;
-        load[1][u] = e.load.y;
-        load[2][u] = e.load.z;
-        count += e.contacts;
-        worst = std::max(worst, e.max_delta);
-      }
-      const double m = p.mass[i];
-      const double fxi = f[0] + m * gx, fyi = f[1] + m * gy, fzi = f[2] + m * gz;
-      p.fx[i] = fxi;
-      p.fy[i] = fyi;
-      p.fz[i] = fzi;
-      p.tx[i] = t[0];
-      p.ty[i] = t[1];
-      p.tz[i] = t[2];
-      if (kick) {  // the step's second half kick, while the particle is in cache
-        const double im = inv_mass[i], ii = inv_inertia[i];
-        p.vx[i] += h * fxi * im;
-        p.vy[i] += h * fyi * im;
-        p.vz[i] += h * fzi * im;
-        p.wx[i] += h * t[0] * ii;
-        p.wy[i] += h * t[1] * ii;
-        p.wz[i] += h * t[2] * ii;
-      }
-    }
-    blocks.add_busy(th, (paired - start) + (omp_get_wtime() - resumed));
+    contacts_of[j] += change;
   }
-  n_contacts = count;
-  max_delta = worst;
+  // Pass 1b: the contact law on the touching pairs, one per SIMD lane.
+  worst = std::max(worst, touching_pair_forces(pairs, h_out, nh, dt, law));
+  count += static_cast<std::int64_t>(nh);
+  const double paired = omp_get_wtime();
+#pragma omp barrier
+  const double resumed = omp_get_wtime();
+  // Pass 2: each particle gathers its pairs in the fixed order, then walls and gravity, then
+  // (kick) its half kick; a contiguous block per thread and no barrier but the region's end.
+  for (std::size_t i = b; i < end; ++i) {
+    double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
+    // A pair out of contact holds exact zeros (cleared when its contact ended), and x + 0 = x:
+    // summing every listed pair gives the sum over the contacts in index order, without a
+    // branch per pair that a dense packing would mispredict half the time. A particle without
+    // contacts (counted atomically in pass 1a, complete after its barrier) skips the scan.
+    if (contacts_of[i] != 0) {
+      for (std::size_t q = row[i], qe = row[i + 1]; q < qe; ++q) {
+        f[0] += fx[q];
+        f[1] += fy[q];
+        f[2] += fz[q];
+        c[0] += cx[q];
+        c[1] += cy[q];
+        c[2] += cz[q];
+      }
+      for (std::size_t k = rev[i], ke = rev[i + 1]; k < ke; ++k) {
+        const auto q = static_cast<std::size_t>(rev_pair[k]);
+        f[0] -= fx[q];
+        f[1] -= fy[q];
+        f[2] -= fz[q];
+        c[0] += cx[q];
+        c[1] += cy[q];
+        c[2] += cz[q];
+      }
+    }
+    const double ri = p.radius[i];
+    const auto u = static_cast<std::size_t>(id[i]);
+    double t[3] = {ri * c[0], ri * c[1], ri * c[2]};
+    for (int s = 0; s < 2; ++s) {
+      auto* load = s == 0 ? load_lo : load_hi;
+      if (!ws.may_touch(s, p.z[i], ri)) {
+        // Out of reach: the load and spring are zero, and stay so once cleared (most
+        // particles: no scattered stores for them).
+        if (near_wall[s][i]) {
+          near_wall[s][i] = 0;
+          load[0][u] = load[1][u] = load[2][u] = 0.0;
+          if (ws.side[s].kind == WallKind::flat_rough)
+            ws.xi[s][0][u] = ws.xi[s][1][u] = ws.xi[s][2][u] = 0.0;
+        }
+        continue;
+      }
+      near_wall[s][i] = 1;
+      const WallEffect e = ws.apply(s, i, u, p, dt);
+      f[0] += e.force.x;
+      f[1] += e.force.y;
+      f[2] += e.force.z;
+      t[0] += e.torque.x;
+      t[1] += e.torque.y;
+      t[2] += e.torque.z;
+      load[0][u] = e.load.x;
+      load[1][u] = e.load.y;
+      load[2][u] = e.load.z;
+      count += e.contacts;
+      worst = std::max(worst, e.max_delta);
+    }
+    const double m = p.mass[i];
+    const double fxi = f[0] + m * gx, fyi = f[1] + m * gy, fzi = f[2] + m * gz;
+    p.fx[i] = fxi;
+    p.fy[i] = fyi;
+    p.fz[i] = fzi;
+    p.tx[i] = t[0];
+    p.ty[i] = t[1];
+    p.tz[i] = t[2];
+    if (kick) {  // the step's second half kick, while the particle is in cache
+      const double im = inv_mass[i], ii = inv_inertia[i];
+      p.vx[i] += h * fxi * im;
+      p.vy[i] += h * fyi * im;
+      p.vz[i] += h * fzi * im;
+      p.wx[i] += h * t[0] * ii;
+      p.wy[i] += h * t[1] * ii;
+      p.wz[i] += h * t[2] * ii;
+    }
+  }
+  busy += (paired - start) + (omp_get_wtime() - resumed);
 }
 
 void Simulation::check_overlap() const {

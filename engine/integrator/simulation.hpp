@@ -102,6 +102,11 @@ class Simulation {
  private:
   // Forces and torques at the current positions; kick: then the second half kick of a step.
   void compute_forces(bool kick);
+  // The same, called by every thread of a parallel region (it holds a barrier): thread th's
+  // share; adds its contacts, largest overlap and busy seconds to the arguments.
+  void compute_forces_in_team(bool kick, int th, std::int64_t& count, double& worst, double& busy);
+  // After the drift: no particle is bad and the skin still guarantees the list.
+  bool list_holds(std::size_t n) const;
   void check_overlap() const;
   // Stores the particles in the order of slots `order` (new slot k = old slot order[k]) and
   // rebuilds the neighbour list.
@@ -120,7 +125,12 @@ class Simulation {
   std::vector<double> load_lo[3], load_hi[3];  // per original index, summed in order on demand
   std::vector<std::uint8_t> near_wall[2];      // per slot: within reach of side s last time
   std::vector<double> disp_sums;               // step(): per-thread displacement sums
-  ThreadBlocks blocks;                         // each thread's slots in the parallel regions
+  struct alignas(64) DriftResult {             // step(): per thread, one cache line each
+    double max_dev2 = 0.0;                     // rebuild test of its block
+    std::size_t bad = 0;                       // smallest original index of a bad particle, or N
+  };
+  std::vector<DriftResult> drift_results;
+  ThreadBlocks blocks;  // each thread's slots in the parallel regions
   // compute_forces() scratch, per thread: its rows' touch flags and touching pairs.
   struct PairScratch {
     std::vector<std::uint8_t> on;
