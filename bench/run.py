@@ -23,6 +23,7 @@ import argparse
 import datetime as dt_
 import hashlib
 import json
+import math
 import os
 import platform
 import shutil
@@ -89,10 +90,11 @@ def chute_version(chute: Path) -> str:
     return (proc.stdout + proc.stderr).strip()
 
 
-def run_chute(chute: Path, config: Path, out: Path, threads: int, timeout: float | None = None) -> dict:
+def run_chute(chute: Path, config: Path, out: Path, threads: int, timeout: float | None = None,
+              prefix: list[str] | None = None) -> dict:
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-    res = benchlib.run_timed([str(chute), "run", str(config), "--out", str(out), "--threads", str(threads)],
-                             env=env, timeout=timeout)
+    res = benchlib.run_timed((prefix or []) + [str(chute), "run", str(config), "--out", str(out), "--threads",
+                                               str(threads)], env=env, timeout=timeout)
     if res["rc"] != 0:
         raise benchlib.BenchError(f"chute run {config} --threads {threads} failed (exit {res['rc']}):\n"
                                   + (res["stdout"] + res["stderr"])[-3000:])
@@ -217,6 +219,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--prepare-only", action="store_true", help="make the states, time nothing")
     ap.add_argument("--profile", action="store_true",
                     help="after timing, a perf profile of one 1-thread chute run per state")
+    ap.add_argument("--side-by-side", type=int, default=0, metavar="R",
+                    help="after timing, R more repeats of chute on 1 thread and LIGGGHTS run at the same time, "
+                         "one per core (taskset), then with the cores swapped: a ratio measured under the same "
+                         "machine load, the two cores' speeds cancelling (default 0: skip)")
     ap.add_argument("--out", type=Path, default=BENCH / "out")
     args = ap.parse_args(argv)
 
@@ -297,10 +303,11 @@ def main(argv: list[str] | None = None) -> int:
     if not engines:
         raise benchlib.BenchError("nothing to time: no chute (--no-chute) and no LIGGGHTS")
 
-    def run_engine(e: str, n: str, steps: int) -> dict:
+    def run_engine(e: str, n: str, steps: int, cpu: int | None = None) -> dict:
         npart = metas[n]["summary"]["n"]
+        prefix = ["taskset", "-c", str(cpu)] if cpu is not None else []
         if e == "liggghts":
-            res = benchlib.run_timed([liggghts, "-in", str(BENCH / "liggghts" / "in.bench"),
+            res = benchlib.run_timed(prefix + [liggghts, "-in", str(BENCH / "liggghts" / "in.bench"),
                                       "-var", "data", str(datas[n]), "-var", "steps", str(steps),
                                       "-var", "skin", repr(args.liggghts_skin), "-var", "dt", repr(DT),
                                       "-var", "lz", repr(BOX[2]), "-log", "none"],
@@ -314,9 +321,9 @@ def main(argv: list[str] | None = None) -> int:
             res.update(liggghts_loop_s=lg["loop_s"], neigh_builds=lg["neigh_builds"],
                        breakdown_pct=lg["breakdown_pct"])
         else:
-            h5 = out / f"{n}-{e}-{steps}.h5"
+            h5 = out / f"{n}-{e}-{steps}{'' if cpu is None else f'-cpu{cpu}'}.h5"
             res = run_chute(baseline if e.startswith("base-") else chute, cfgs[(n, steps)], h5,
-                            int(e.split("-t")[1]))
+                            int(e.split("-t")[1]), prefix=prefix)
             h5.unlink()
             h5.with_suffix(".xdmf").unlink(missing_ok=True)
         del res["stdout"], res["stderr"]
@@ -339,6 +346,9 @@ def main(argv: list[str] | None = None) -> int:
                     "before start-up subtraction")
 
     results = summarise(names, engines, runs, startups, metas, steps_of)
+    side = {}
+    if args.side_by_side and liggghts and "chute-t1" in engines:
+        side = side_by_side(names, run_engine, startups, metas, steps_of, args.side_by_side)
     profiles = {}
     if args.profile and chute is not None:
         if shutil.which("perf") is None:
@@ -351,14 +361,14 @@ def main(argv: list[str] | None = None) -> int:
                     out / f"{n}.perf.data", env=dict(os.environ, OMP_NUM_THREADS="1"))
                 h5.unlink(missing_ok=True)
                 h5.with_suffix(".xdmf").unlink(missing_ok=True)
-    report = format_report(results, hertz, collision, check, version, args, profiles, steps_of)
+    report = format_report(results, hertz, collision, check, version, args, profiles, steps_of, side)
     (out / "report.md").write_text(report)
     (out / "results.json").write_text(json.dumps({
         "host": socket.gethostname(), "platform": platform.platform(), "cpu_count": os.cpu_count(),
         "chute": version, "steps": steps_of, "repeats": args.repeats, "dt": DT,
         "liggghts_skin": args.liggghts_skin, "states": {n: metas[n] for n in names},
         "hertz": hertz, "collision": collision, "series_check": check and {k: v for k, v in check.items() if k != "lines"},
-        "results": results, "profiles": profiles, "raw": {f"{n}/{e}": {"runs": r, "startup": startups[(n, e)]}
+        "results": results, "side_by_side": side, "profiles": profiles, "raw": {f"{n}/{e}": {"runs": r, "startup": startups[(n, e)]}
                                     for (n, e), r in runs.items()},
         "load_end": os.getloadavg(),
     }, indent=1) + "\n")
@@ -420,7 +430,35 @@ def summarise(names, engines, runs, startups, metas, steps_of) -> list[dict]:
     return rows
 
 
-def format_report(results, hertz, collision, check, version, args, profiles, steps_of) -> str:
+def side_by_side(names, run_engine, startups, metas, steps_of, repeats: int) -> dict:
+    """chute (1 thread) and LIGGGHTS at the same time, one per core, then swapped. Each repeat
+    gives sqrt(r_a r_b) of the two ours / LIGGGHTS ratios: a core that runs slower for a while
+    slows each engine once. When chute finishes first, LIGGGHTS runs on alone for the rest,
+    which favours it."""
+    import concurrent.futures as cf
+
+    out = {}
+    for n in names:
+        npart = metas[n]["summary"]["n"]
+        work = npart * (steps_of[n] - 1)
+        st = {e: benchlib.stats([r["wall_s"] for r in startups[(n, e)]])["median"] for e in ("chute-t1", "liggghts")}
+        ratios = []
+        for rep in range(repeats):
+            r = []
+            for ours_cpu, lig_cpu in ((0, 1), (1, 0)):
+                with cf.ThreadPoolExecutor(2) as pool:
+                    fo = pool.submit(run_engine, "chute-t1", n, steps_of[n], ours_cpu)
+                    fl = pool.submit(run_engine, "liggghts", n, steps_of[n], lig_cpu)
+                    ro, rl = fo.result(), fl.result()
+                r.append((work / (ro["wall_s"] - st["chute-t1"])) / (work / (rl["wall_s"] - st["liggghts"])))
+            ratios.append(math.sqrt(r[0] * r[1]))
+            log(f"  side by side [{rep + 1}/{repeats}] {n:8s} ours / LIGGGHTS {r[0]:.2f} (chute on cpu 0), "
+                f"{r[1]:.2f} (on cpu 1): {ratios[-1]:.2f}")
+        out[n] = benchlib.stats(ratios)
+    return out
+
+
+def format_report(results, hertz, collision, check, version, args, profiles, steps_of, side=None) -> str:
     def ratio_text(r: dict | None) -> str:
         return f"{r['median']:.2f} ({r['min']:.2f}-{r['max']:.2f})" if r else ""
 
@@ -460,6 +498,10 @@ def format_report(results, hertz, collision, check, version, args, profiles, ste
     for n, rows in profiles.items():
         out.append(f"Where chute's time goes, {n}, 1 thread (perf, % of samples): "
                    + ", ".join(f"{sym} {p:.1f}" for p, sym in rows[:8]))
+    if side:
+        out.append("Side by side (chute on 1 thread and LIGGGHTS at the same time, one per core, then swapped; "
+                   f"{args.side_by_side} repeats), ours / LIGGGHTS: " + ", ".join(
+                       f"{n} {r['median']:.2f} ({r['min']:.2f}-{r['max']:.2f})" for n, r in side.items()) + ".")
     out.append("")
     if check is not None:
         out.append(f"/series reference check: {'PASS' if check['ok'] else 'FAIL'} "
