@@ -1,25 +1,24 @@
 # The engine's throughput, for estimate.py (wall time and memory of a simulate job).
 # Measured with `estimate.py measure --chute build-bench/bin/chute --box 0.05 --phi 0.20 0.35
-# 0.50 0.58 --threads 1 2`, then `--phi 0.62` alone (the paper's 50 mm box, packings released at
-# rest, 1000 vs 5000 steps
-# of 1 us, CPU time) on the 2-core development VM with nothing else running (GNU 12.2, -O3),
-# chute 0.1.0 of git bd22522. Re-measure on your own nodes.
-measured_on: "2-core Debian 12 VM, idle, chute 0.1.0 (bd22522), 2026-12-15"
+# 0.50 0.58 0.62` (the paper's 50 mm box, packings released at rest, 1000 vs 5000 steps of
+# 1 us, CPU time) on the shared 2-core development VM, nothing else of ours running (GNU 12.2,
+# -O3), chute 0.1.0 of git 3780b6c. Re-measure on your own nodes.
+measured_on: "2-core Debian 12 VM, shared, chute 0.1.0 (3780b6c), 2026-12-15"
 # particle-steps per second on one core, by solid fraction (denser: more contacts a step).
 # Above the last point estimate.py extrapolates.
 particle_steps_per_core_second:
-  0.20: 5.24e7
-  0.35: 3.06e7
-  0.50: 1.67e7
-  0.58: 5.93e6
-  0.62: 3.72e6
-# OpenMP parallel efficiency by thread count. 2 threads measured 1.12 (mean over the four phi
-# above, wall time, idle machine: superlinear from the halved working set), taken as 1.0. 8 and
-# 16 are NOT measured (the development machine has 2 cores): assumptions to replace with
+  0.20: 8.92e7
+  0.35: 6.01e7
+  0.50: 3.50e7
+  0.58: 1.53e7
+  0.62: 4.53e6
+# OpenMP parallel efficiency by thread count. 2 threads: 1.72-1.87x one thread in bench/
+# (README "Benchmarks", 3780b6c, the shared VM), i.e. 0.86-0.94; 0.9 here. 8 and 16 are NOT
+# measured (the development machine has 2 cores): assumptions to replace with
 # `estimate.py measure --threads 1 8 16` run alone on a compute node.
 parallel_efficiency:
   1: 1.0
-  2: 1.0
+  2: 0.9
   8: 0.75
   16: 0.65
 # Start-up: a fixed part, and packing, which grows with N: the densest are slowest (a 50 mm
