@@ -1,6 +1,6 @@
 """Engine throughput benchmark (issue 7), side by side with LIGGGHTS.
 
-    /usr/bin/python3 bench/run.py [--steps 3000] [--repeats 5] [--threads 1,2] ...
+    /usr/bin/python3 bench/run.py [--steps N] [--repeats 5] [--threads 1,2] [--side-by-side R] ...
 
 1. Builds `chute` (build-bench/, Release) unless --chute names a binary.
 2. Checks the physics: a short run's /series against bench/reference (check_series.py).
@@ -10,12 +10,14 @@
    18541 within 1.3 %: the state for peak memory), and a fast flow: the phi = 0.35 state with
    v_y shifted by -20 m/s, the speed the developed flow reaches (design §2: what a rebuild
    criterion on absolute displacement suffers from).
-4. Times a fixed number of steps of `chute` on 1 and 2 threads and of LIGGGHTS (one core,
-   same particles, same dt, through a data file written from the state), interleaved:
-   every repeat runs every engine once on every state.
-5. Prints and writes bench/out/<stamp>/report.md and results.json: particle-steps/s (median,
-   min, max; wall and CPU time, start-up subtracted), peak RSS, ours / LIGGGHTS, 2 / 1 threads,
-   and with --profile where the time goes.
+4. Times a fixed number of steps (per state, STEPS; --steps for all) of `chute` on 1 and 2
+   threads and of LIGGGHTS (one core, same particles, same dt, through a data file written
+   from the state), interleaved: every repeat runs every engine once on every state.
+5. With --side-by-side R: chute on 1 thread and LIGGGHTS at the same time, one per core, then
+   swapped, R times (side_by_side()).
+6. Prints and writes bench/out/<stamp>/report.md and results.json: particle-steps/s (median,
+   min, max; wall and CPU time, start-up subtracted), peak RSS, ours / LIGGGHTS and 2 / 1
+   threads paired per repeat, and with --profile where the time goes.
 """
 from __future__ import annotations
 
