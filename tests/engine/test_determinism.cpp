@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cstdint>
 #include <limits>
 
 #include "common/errors.hpp"
@@ -47,6 +48,17 @@ struct ThreadGuard {
   }
 };
 
+// The reference of the thread tests: the same start, run on one thread.
+cw::Particles run_on_one_thread(const cw::Config& c, const cw::Particles& init, int steps,
+                                std::uint64_t* builds = nullptr) {
+  omp_set_num_threads(1);
+  cw::Simulation a(c, init);
+  a.advance(static_cast<std::uint64_t>(steps));
+  if (builds) *builds = a.neighbors().builds();
+  EXPECT_GT(a.contacts(), 10) << "test setup: the packing should be colliding";
+  return a.particles();
+}
+
 }  // namespace
 
 TEST(Determinism, SameInputSameThreadsBitIdentical) {
@@ -65,14 +77,13 @@ TEST(Determinism, OneAndTwoThreadsBitIdentical) {
   ThreadGuard g;
   const cw::Config c = chute_cell();
   const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 6, 0.02);
-  omp_set_num_threads(1);
-  cw::Simulation a(c, init);
-  a.advance(1000);
+  std::uint64_t builds = 0;
+  const cw::Particles one = run_on_one_thread(c, init, 1000, &builds);
   omp_set_num_threads(2);
   cw::Simulation b(c, init);
   b.advance(1000);
-  EXPECT_GT(a.neighbors().builds(), 2u) << "test setup: the list should have been rebuilt";
-  expect_identical(a.particles(), b.particles());
+  EXPECT_GT(builds, 2u) << "test setup: the list should have been rebuilt";
+  expect_identical(one, b.particles());
 }
 
 TEST(Determinism, UnequalThreadBlocksBitIdentical) {
@@ -81,16 +92,13 @@ TEST(Determinism, UnequalThreadBlocksBitIdentical) {
   ThreadGuard g;
   const cw::Config c = chute_cell();
   const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 6, 0.02);
-  omp_set_num_threads(1);
-  cw::Simulation a(c, init);
-  a.advance(1000);
+  const cw::Particles one = run_on_one_thread(c, init, 1000);
   omp_set_num_threads(2);
   cw::Simulation b(c, init);
   const std::size_t n = init.size();
   b.thread_blocks().set_bounds({0, n / 5, n});
   b.advance(1000);
-  EXPECT_GT(a.contacts(), 10) << "test setup: the packing should be colliding";
-  expect_identical(a.particles(), b.particles());
+  expect_identical(one, b.particles());
 }
 
 TEST(Determinism, RestartFromStateAndHistoryContinuesBitForBit) {
