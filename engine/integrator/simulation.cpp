@@ -171,11 +171,9 @@ void Simulation::step() {
   if (inverses_stale) refresh_inverses();
   const double dt = cfg.time.dt, h = 0.5 * dt;
   const double lx = cfg.box.lx, ly = cfg.box.ly, lz = cfg.box.lz;
-  const int nt = threads_for(n);
-  if (!blocks.fits(n, nt)) blocks.reset(n, nt);
+  const int nt = prepare_team();
   disp_sums.assign(3 * static_cast<std::size_t>(nt), 0.0);
   drift_results.assign(static_cast<std::size_t>(nt), DriftResult{});
-  pair_scratch.resize(static_cast<std::size_t>(nt));
   view_valid = false;
   double ref[3];
   nl.predicted_mean(ref);
@@ -234,6 +232,14 @@ void Simulation::step() {
   blocks.rebalance();
 }
 
+int Simulation::prepare_team() {
+  const std::size_t n = p.size();
+  const int nt = threads_for(n);
+  if (!blocks.fits(n, nt)) blocks.reset(n, nt);
+  pair_scratch.resize(static_cast<std::size_t>(nt));
+  return nt;
+}
+
 bool Simulation::list_holds(std::size_t n) const {
   double dev = 0.0;
   for (const DriftResult& r : drift_results) {
@@ -244,9 +250,7 @@ bool Simulation::list_holds(std::size_t n) const {
 }
 
 void Simulation::compute_forces(bool kick) {
-  const int nt = threads_for(p.size());
-  if (!blocks.fits(p.size(), nt)) blocks.reset(p.size(), nt);
-  pair_scratch.resize(static_cast<std::size_t>(nt));
+  const int nt = prepare_team();
   std::int64_t count = 0;
   double worst = 0.0;
 #pragma omp parallel num_threads(nt) reduction(+ : count) reduction(max : worst)

@@ -105,6 +105,8 @@ class Simulation {
   // The same, called by every thread of a parallel region (it holds a barrier): thread th's
   // share; adds its contacts, largest overlap and busy seconds to the arguments.
   void compute_forces_in_team(bool kick, int th, std::int64_t& count, double& worst, double& busy);
+  // Threads for the step's regions; their blocks and force scratch sized for them.
+  int prepare_team();
   // After the drift: no particle is bad and the skin still guarantees the list.
   bool list_holds(std::size_t n) const;
   void check_overlap() const;
