@@ -18,8 +18,9 @@ class ThreadBlocks {
   // window's noise (a core descheduled for a millisecond) moves it only part of the way.
   static constexpr int period = 32;
   static constexpr double gain = 0.5;
-  // Boundaries fall on multiples of 8 slots (64 bytes of a double array): no two threads write
-  // to one cache line of a particle array. Systems too small for that keep equal blocks.
+  // Moved boundaries fall on multiples of 8 slots (64 bytes of a double array), so that no two
+  // threads write to one cache line of a particle array, except where the quarter floor of
+  // rebalance() holds a boundary. Systems too small for that keep equal blocks.
   static constexpr std::size_t align = 8;
 
   // Equal blocks of [0, n) for nt threads; resets the measurements.

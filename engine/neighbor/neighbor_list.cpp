@@ -159,9 +159,12 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
       << std::numeric_limits<std::int32_t>::max();
     throw InputError(m.str());
   }
-  std::vector<std::int32_t>&new_partner = scratch.partner, &new_pid = scratch.pid,
-  &new_owner = scratch.owner;
-  std::vector<double>&nxx = scratch.xi_x, &nxy = scratch.xi_y, &nxz = scratch.xi_z;
+  std::vector<std::int32_t>& new_partner = scratch.partner;
+  std::vector<std::int32_t>& new_pid = scratch.pid;
+  std::vector<std::int32_t>& new_owner = scratch.owner;
+  std::vector<double>& nxx = scratch.xi_x;
+  std::vector<double>& nxy = scratch.xi_y;
+  std::vector<double>& nxz = scratch.xi_z;
   for (auto* v : {&new_partner, &new_pid, &new_owner}) resize_with_room(*v, np);
   for (auto* v : {&nxx, &nxy, &nxz, &f_x, &f_y, &f_z, &c_x, &c_y, &c_z}) resize_with_room(*v, np);
   std::vector<std::int32_t>& new_slot_of = scratch.slot_of;
