@@ -278,15 +278,21 @@ StorageLoc=slurm_acct_db
             raise ClusterError(f"sacct {' '.join(args)} failed: {r.stderr}")
         return r.stdout
 
-    def wait_accounted(self, timeout: float = 60) -> None:
+    def wait_accounted(self, timeout: float = 60, job_ids: set[int] | None = None) -> None:
         """Wait until the queue is empty and slurmdbd has every job's final state (it is
-        written asynchronously, a moment after the controller knows)."""
+        written asynchronously, a moment after the controller knows). job_ids: jobs that must
+        be in the accounting too; slurmdbd may not have recorded the last one at all yet when
+        the queue is already empty."""
         busy = {"PENDING", "RUNNING", "COMPLETING", "CONFIGURING", "SUSPENDED", "RESIZING"}
 
         def settled() -> bool:
             q = subprocess.run(["squeue", "-h", "-o", "%i"], capture_output=True, text=True, env=self.env)
-            states = {line.split()[0] for line in self.sacct("-X", "-n", "-P", "-o", "State").splitlines() if line}
-            return q.returncode == 0 and not q.stdout.strip() and not (states & busy)
+            rows = [line.split("|") for line in self.sacct("-X", "-n", "-P", "-o", "JobIDRaw,State").splitlines()
+                    if line]
+            states = {r[1].split()[0] for r in rows if len(r) == 2 and r[1]}
+            known = {int(r[0]) for r in rows if r[0].isdigit()}
+            return (q.returncode == 0 and not q.stdout.strip() and not (states & busy)
+                    and (job_ids is None or job_ids <= known))
 
         _wait_for("final job states in slurmdbd", settled, timeout, self.root / "log" / "slurmdbd.log")
 

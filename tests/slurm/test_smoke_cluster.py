@@ -9,6 +9,7 @@ $CHUTEWAVE_BUILD_DIR); both runs use copies of the same two binaries in copies o
 import csv
 import io
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -86,7 +87,10 @@ def test_smoke_study_on_slurm_matches_local_run(slurm, tmp_path):
     runs = [(row["walls"], row["phi"], row["seed"]) for row in
             csv.DictReader(io.StringIO((local / TABLES[0]).read_text()))]
     assert len(runs) == 18, f"smoke grid is 3 walls x 3 phi x 2 seeds, table has {len(runs)} rows"
-    slurm.wait_accounted()
+    # every job Snakemake submitted must be in the accounting before it is read
+    submitted = {int(j) for j in re.findall(r"with external jobid '(\d+)", r.stdout + r.stderr)}
+    assert submitted, "no external job ids in Snakemake's output:\n" + tail(r.stdout + r.stderr)
+    slurm.wait_accounted(job_ids=submitted)
     out = slurm.sacct("-X", "-n", "-P", "-o", "JobIDRaw,JobName%80,State,ReqCPUS,TimelimitRaw,ElapsedRaw")
     jobs = {}
     for line in out.splitlines():
