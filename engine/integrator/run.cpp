@@ -1,6 +1,7 @@
 // The run loop of `chute run` (declared in simulation.hpp).
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -194,8 +195,22 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
       *opt.progress << o.str() << '\n' << std::flush;
   };
 
+  // Steps until the next one at which this loop has something to do: a record, the checkpoint
+  // and progress check (every 64 steps), the test hook's stop, the end. The engine takes them in
+  // one call, which keeps its threads in one parallel region.
+  auto steps_to_next_event = [&]() {
+    const std::uint64_t k = s.step_count();
+    auto after_k = [k](std::uint64_t every) { return (k / every + 1) * every; };
+    std::uint64_t next = std::min({sch.n_steps, after_k(64), after_k(sch.sample_every_steps),
+                                   after_k(sch.profile_every_steps)});
+    if (next_snap < sch.snapshot_steps.size()) next = std::min(next, sch.snapshot_steps[next_snap]);
+    const std::uint64_t stop_at = g_stop_after.load();
+    if (stop_at > k) next = std::min(next, stop_at);
+    return next > k ? next - k : std::uint64_t{1};
+  };
+
   while (s.step_count() < sch.n_steps) {
-    sim_ref.step();
+    sim_ref.advance(steps_to_next_event());
     record_step();
     if (!s.warnings.empty() && opt.progress) {
       if (opt.progress_tty) *opt.progress << '\n';

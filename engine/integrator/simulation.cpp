@@ -53,6 +53,8 @@ Simulation::Simulation(const Config& c, Particles particles, bool initial_forces
   }
   // 1: the first force evaluation clears whatever an imported history holds out of reach.
   for (auto& f : near_wall) f.assign(n, 1);
+  for (auto& side : wall_push)
+    for (auto& a : side) a.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0) || !(p.inertia[i] > 0.0)) {
       std::ostringstream m;
@@ -166,70 +168,115 @@ void Simulation::check_geometry(const Config& c, double dmax) {
   const WallSet walls(c, 0);
 }
 
-void Simulation::step() {
+void Simulation::advance(std::uint64_t n) {
+  while (n > 0) n -= run_steps(n);
+}
+
+std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
   const std::size_t n = p.size();
   if (inverses_stale) refresh_inverses();
-  const double dt = cfg.time.dt, h = 0.5 * dt;
-  const double lx = cfg.box.lx, ly = cfg.box.ly, lz = cfg.box.lz;
   const int nt = prepare_team();
   disp_sums.assign(3 * static_cast<std::size_t>(nt), 0.0);
   drift_results.assign(static_cast<std::size_t>(nt), DriftResult{});
+  force_results.assign(static_cast<std::size_t>(nt), ForceResult{});
   view_valid = false;
-  double ref[3];
-  nl.predicted_mean(ref);
-  std::int64_t count = 0;
-  double worst = 0.0;
-  // One parallel region for the whole step when the list still holds: half kick, drift and the
-  // rebuild test, one barrier, then the forces (compute_forces_in_team). Each fork/join or
-  // barrier costs as much as thousands of particles' work, and at each the threads wait for the
-  // slowest. A step that needs a rebuild (or has a bad particle) leaves the forces to a region
-  // after the rebuild.
-#pragma omp parallel num_threads(nt) reduction(+ : count) reduction(max : worst)
+  nl.predicted_mean(drift_ref);
+  std::uint64_t done = 0;
+  bool holds = true;
+  // One parallel region for up to max_steps steps while the list holds: a fork/join costs as
+  // much as thousands of particles' work, and at each the threads wait for the slowest. A step:
+  // half kick and drift, barrier; every thread reads the same drift results and takes the same
+  // decision (a rebuild, or a bad particle: leave the region); pair and wall forces, barrier;
+  // every thread reads the same overlaps (one to report ends the run of steps); gather and
+  // second half kick, then straight on to the next step's drift of the same particles.
+#pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
-    const double start = omp_get_wtime();
     const std::size_t b = blocks.begin(t), e = blocks.end(t);
-    DriftResult& mine = drift_results[static_cast<std::size_t>(t)];
-    mine.bad = n;
-    if (!kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, b, e, ref,
-                    &disp_sums[3 * static_cast<std::size_t>(t)], &mine.max_dev2))
-      for (std::size_t i = b; i < e; ++i)  // rare: find the first bad one
-        if (!sound(p.x[i], p.y[i], p.z[i], p.wx[i] + p.wy[i] + p.wz[i], lx, ly, lz))
-          mine.bad = std::min(mine.bad, static_cast<std::size_t>(id[i]));
+    double start = omp_get_wtime();
+    drift_block(t, b, e);
     double busy = omp_get_wtime() - start;
+    for (std::uint64_t k = 0;; ++k) {
 #pragma omp barrier
-    // Every thread reads the same results and takes the same decision.
-    if (list_holds(n)) compute_forces_in_team(true, t, count, worst, busy);
+      const bool ok = list_holds(n);
+      if (t == 0) {  // read by the others only after the next barrier
+        nl.advance_mean(disp_sums.data(), nt);
+        nl.predicted_mean(drift_ref);
+        done = k + 1;
+        holds = ok;
+      }
+      if (!ok) break;
+      start = omp_get_wtime();
+      ForceResult& mine = force_results[static_cast<std::size_t>(t)];
+      mine = ForceResult{};
+      pair_forces(t, b, e, mine.count, mine.worst);
+      wall_forces(b, e, mine.count, mine.worst);
+      busy += omp_get_wtime() - start;
+#pragma omp barrier
+      double worst = 0.0;
+      for (const ForceResult& r : force_results) worst = std::max(worst, r.worst);
+      start = omp_get_wtime();
+      const bool last = k + 1 == max_steps || overlap_stops(worst);
+      gather_forces(b, e, true);
+      // No barrier: each thread drifts the particles whose forces it has just gathered.
+      if (!last) drift_block(t, b, e);
+      busy += omp_get_wtime() - start;
+      if (last) break;
+    }
     blocks.add_busy(t, busy);
   }
-  nl.advance_mean(disp_sums.data(), nt);
-  ++steps;
-  std::size_t bad = n;
-  for (const DriftResult& r : drift_results) bad = std::min(bad, r.bad);
-  if (bad < n) {
-    const std::size_t who = bad;
-    bad = static_cast<std::size_t>(nl.slot_of[who]);
-    std::ostringstream m;
-    m.precision(9);
-    const bool finite = std::isfinite(p.x[bad] + p.y[bad] + p.z[bad] + p.vx[bad] + p.vy[bad] +
-                                      p.vz[bad] + p.wx[bad] + p.wy[bad] + p.wz[bad]);
-    m << where(steps, time(), who) << ": "
-      << (!finite ? "position, velocity or spin is not finite (NaN/Inf)"
-                  : "left the box between the walls")
-      << "; position (" << p.x[bad] << ", " << p.y[bad] << ", " << p.z[bad] << ") m, velocity ("
-      << p.vx[bad] << ", " << p.vy[bad] << ", " << p.vz[bad] << ") m/s, walls at z = 0 and " << lz
-      << " m";
-    throw NumericalError(m.str());
-  }
-  if (list_holds(n)) {
-    n_contacts = count;
-    max_delta = worst;
+  steps += done;
+  throw_if_bad();
+  if (holds) {
+    n_contacts = 0;
+    max_delta = 0.0;
+    for (const ForceResult& r : force_results) {
+      n_contacts += r.count;
+      max_delta = std::max(max_delta, r.worst);
+    }
   } else {
     rebuild();
     compute_forces(true);  // and the second half kick
   }
   check_overlap();
-  blocks.rebalance();
+  blocks.rebalance(static_cast<int>(std::min<std::uint64_t>(done, ThreadBlocks::period)));
+  return done;
+}
+
+void Simulation::drift_block(int t, std::size_t b, std::size_t e) {
+  const double dt = cfg.time.dt, h = 0.5 * dt;
+  DriftResult& mine = drift_results[static_cast<std::size_t>(t)];
+  mine.bad = p.size();
+  if (!kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, b, e, drift_ref,
+                  &disp_sums[3 * static_cast<std::size_t>(t)], &mine.max_dev2))
+    for (std::size_t i = b; i < e; ++i)  // rare: find the first bad one
+      if (!sound(p.x[i], p.y[i], p.z[i], p.wx[i] + p.wy[i] + p.wz[i], cfg.box.lx, cfg.box.ly,
+                 cfg.box.lz))
+        mine.bad = std::min(mine.bad, static_cast<std::size_t>(id[i]));
+}
+
+void Simulation::throw_if_bad() const {
+  const std::size_t n = p.size();
+  std::size_t who = n;
+  for (const DriftResult& r : drift_results) who = std::min(who, r.bad);
+  if (who == n) return;
+  const auto i = static_cast<std::size_t>(nl.slot_of[who]);
+  std::ostringstream m;
+  m.precision(9);
+  const bool finite = std::isfinite(p.x[i] + p.y[i] + p.z[i] + p.vx[i] + p.vy[i] + p.vz[i] +
+                                    p.wx[i] + p.wy[i] + p.wz[i]);
+  m << where(steps, time(), who) << ": "
+    << (!finite ? "position, velocity or spin is not finite (NaN/Inf)"
+                : "left the box between the walls")
+    << "; position (" << p.x[i] << ", " << p.y[i] << ", " << p.z[i] << ") m, velocity (" << p.vx[i]
+    << ", " << p.vy[i] << ", " << p.vz[i] << ") m/s, walls at z = 0 and " << cfg.box.lz << " m";
+  throw NumericalError(m.str());
+}
+
+bool Simulation::overlap_stops(double worst) const {
+  const double d = cfg.particles.diameter;
+  return worst > overlap_fail_fraction * d ||
+         (!warned_overlap && worst > overlap_warn_fraction * d);
 }
 
 int Simulation::prepare_team() {
@@ -255,19 +302,25 @@ void Simulation::compute_forces(bool kick) {
   double worst = 0.0;
 #pragma omp parallel num_threads(nt) reduction(+ : count) reduction(max : worst)
   {
-    double busy = 0.0;
-    compute_forces_in_team(kick, omp_get_thread_num(), count, worst, busy);
-    blocks.add_busy(omp_get_thread_num(), busy);
+    const int t = omp_get_thread_num();
+    const std::size_t b = blocks.begin(t), e = blocks.end(t);
+    const double start = omp_get_wtime();
+    pair_forces(t, b, e, count, worst);
+    wall_forces(b, e, count, worst);
+    const double paired = omp_get_wtime();
+#pragma omp barrier
+    const double resumed = omp_get_wtime();
+    gather_forces(b, e, kick);
+    blocks.add_busy(t, (paired - start) + (omp_get_wtime() - resumed));
   }
   n_contacts = count;
   max_delta = worst;
 }
 
-void Simulation::compute_forces_in_team(bool kick, int th, std::int64_t& count, double& worst,
-                                        double& busy) {
-  const double dt = cfg.time.dt, h = 0.5 * dt;
+void Simulation::pair_forces(int th, std::size_t b, std::size_t end, std::int64_t& count,
+                             double& worst) {
+  const double dt = cfg.time.dt;
   const ContactParams& law = cfg.contact;
-  const double gx = cfg.gravity[0], gy = cfg.gravity[1], gz = cfg.gravity[2];
   // Restrict pointers and local copies of the bounds and the box: a store through a byte pointer
   // (touch) may alias anything, and without them the compiler reloads every vector's data, each
   // row's end and the box after each one.
@@ -277,8 +330,6 @@ void Simulation::compute_forces_in_team(bool kick, int th, std::int64_t& count, 
   const std::size_t* __restrict row = nl.row_start.data();
   const std::int32_t* __restrict partner = nl.partner.data();
   const std::int32_t* __restrict owner = nl.owner.data();
-  const std::size_t* __restrict rev = nl.rev_start.data();
-  const std::int32_t* __restrict rev_pair = nl.rev_pair.data();
   std::uint8_t* __restrict touch = nl.touch.data();
   std::int32_t* __restrict contacts_of = nl.contacts_of.data();
   Out xix = nl.xi_x.data(), xiy = nl.xi_y.data(), xiz = nl.xi_z.data();
@@ -287,12 +338,10 @@ void Simulation::compute_forces_in_team(bool kick, int th, std::int64_t& count, 
   const NeighborList::MinimumImage image = nl.minimum_image();
   const PairArrays pairs{px,      py,  pz,  pr,  pvx, pvy, pvz, pwx, pwy, pwz, owner,
                          partner, xix, xiy, xiz, fx,  fy,  fz,  cx,  cy,  cz,  image};
-  const double start = omp_get_wtime();
-  const std::size_t b = blocks.begin(th), end = blocks.end(th);
-  // Pass 1a: which listed pairs of this thread's rows touch (vectorised), then the list of
-  // those that do, built without a branch per pair (at high solid fraction a touch test is a
-  // coin toss: a mispredicted branch per pair cost more than the test), and the rare start or
-  // end of a contact.
+  // Pass 1a: which listed pairs of these rows touch (vectorised), then the list of those that
+  // do, built without a branch per pair (at high solid fraction a touch test is a coin toss: a
+  // mispredicted branch per pair cost more than the test), and the rare start or end of a
+  // contact.
   const std::size_t q0 = row[b], q1 = row[end];
   PairScratch& mine = pair_scratch[static_cast<std::size_t>(th)];
   mine.hot.resize(q1 - q0);
@@ -319,12 +368,72 @@ void Simulation::compute_forces_in_team(bool kick, int th, std::int64_t& count, 
   // Pass 1b: the contact law on the touching pairs, one per SIMD lane.
   worst = std::max(worst, touching_pair_forces(pairs, h_out, nh, dt, law));
   count += static_cast<std::int64_t>(nh);
-  const double paired = omp_get_wtime();
-#pragma omp barrier
-  const double resumed = omp_get_wtime();
-  // Pass 2: each particle gathers its pairs in the fixed order, then walls and gravity, then
-  // (kick) its half kick; a contiguous block per thread and no barrier but the region's end.
-  for (std::size_t i = b; i < end; ++i) {
+}
+
+void Simulation::wall_forces(std::size_t b, std::size_t e, std::int64_t& count, double& worst) {
+  const double *pr = p.radius.data(), *pz = p.z.data();
+  const std::uint8_t *near_lo = near_wall[0].data(), *near_hi = near_wall[1].data();
+  // Most particles are out of both walls' reach, and were last step: nothing to do for them.
+  for (std::size_t i = b; i < e; ++i)
+    if (ws.may_touch(0, pz[i], pr[i]) || ws.may_touch(1, pz[i], pr[i]) || near_lo[i] || near_hi[i])
+      wall_terms(i, count, worst);
+}
+
+// Out of line: inlined, its call and scattered stores crowded the loop's registers.
+__attribute__((noinline)) void Simulation::wall_terms(std::size_t i, std::int64_t& count,
+                                                      double& worst) {
+  const double dt = cfg.time.dt;
+  const double ri = p.radius[i];
+  const auto u = static_cast<std::size_t>(id[i]);
+  for (int s = 0; s < 2; ++s) {
+    auto* load = s == 0 ? load_lo : load_hi;
+    if (!ws.may_touch(s, p.z[i], ri)) {
+      // Out of reach: the load and spring are zero, and stay so once cleared (most
+      // particles: no scattered stores for them).
+      if (near_wall[s][i]) {
+        near_wall[s][i] = 0;
+        load[0][u] = load[1][u] = load[2][u] = 0.0;
+        if (ws.side[s].kind == WallKind::flat_rough)
+          ws.xi[s][0][u] = ws.xi[s][1][u] = ws.xi[s][2][u] = 0.0;
+      }
+      continue;
+    }
+    near_wall[s][i] = 1;
+    const WallEffect w = ws.apply(s, i, u, p, dt);
+    auto& push = wall_push[s];
+    push[0][i] = w.force.x;
+    push[1][i] = w.force.y;
+    push[2][i] = w.force.z;
+    push[3][i] = w.torque.x;
+    push[4][i] = w.torque.y;
+    push[5][i] = w.torque.z;
+    load[0][u] = w.load.x;
+    load[1][u] = w.load.y;
+    load[2][u] = w.load.z;
+    count += w.contacts;
+    worst = std::max(worst, w.max_delta);
+  }
+}
+
+void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick) {
+  const double h = 0.5 * cfg.time.dt;
+  const double gx = cfg.gravity[0], gy = cfg.gravity[1], gz = cfg.gravity[2];
+  // Local copies of the pointers: through the members the compiler reloaded each array's
+  // address for every particle.
+  const std::size_t* row = nl.row_start.data();
+  const std::size_t* rev = nl.rev_start.data();
+  const std::int32_t* rev_pair = nl.rev_pair.data();
+  const std::int32_t* contacts_of = nl.contacts_of.data();
+  const double *fx = nl.f_x.data(), *fy = nl.f_y.data(), *fz = nl.f_z.data();
+  const double *cx = nl.c_x.data(), *cy = nl.c_y.data(), *cz = nl.c_z.data();
+  const double *pr = p.radius.data(), *pm = p.mass.data();
+  const double *im = inv_mass.data(), *ii = inv_inertia.data();
+  double *ofx = p.fx.data(), *ofy = p.fy.data(), *ofz = p.fz.data();
+  double *otx = p.tx.data(), *oty = p.ty.data(), *otz = p.tz.data();
+  double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
+  double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
+  const std::uint8_t* near[2] = {near_wall[0].data(), near_wall[1].data()};
+  for (std::size_t i = b; i < e; ++i) {
     double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
     // A pair out of contact holds exact zeros (cleared when its contact ended), and x + 0 = x:
     // summing every listed pair gives the sum over the contacts in index order, without a
@@ -349,55 +458,33 @@ void Simulation::compute_forces_in_team(bool kick, int th, std::int64_t& count, 
         c[2] += cz[q];
       }
     }
-    const double ri = p.radius[i];
-    const auto u = static_cast<std::size_t>(id[i]);
+    const double ri = pr[i];
     double t[3] = {ri * c[0], ri * c[1], ri * c[2]};
-    for (int s = 0; s < 2; ++s) {
-      auto* load = s == 0 ? load_lo : load_hi;
-      if (!ws.may_touch(s, p.z[i], ri)) {
-        // Out of reach: the load and spring are zero, and stay so once cleared (most
-        // particles: no scattered stores for them).
-        if (near_wall[s][i]) {
-          near_wall[s][i] = 0;
-          load[0][u] = load[1][u] = load[2][u] = 0.0;
-          if (ws.side[s].kind == WallKind::flat_rough)
-            ws.xi[s][0][u] = ws.xi[s][1][u] = ws.xi[s][2][u] = 0.0;
-        }
-        continue;
+    for (int s = 0; s < 2; ++s) {  // then the walls' pushes (wall_forces)
+      if (!near[s][i]) continue;
+      for (int k = 0; k < 3; ++k) {
+        f[k] += wall_push[s][k][i];
+        t[k] += wall_push[s][3 + k][i];
       }
-      near_wall[s][i] = 1;
-      const WallEffect e = ws.apply(s, i, u, p, dt);
-      f[0] += e.force.x;
-      f[1] += e.force.y;
-      f[2] += e.force.z;
-      t[0] += e.torque.x;
-      t[1] += e.torque.y;
-      t[2] += e.torque.z;
-      load[0][u] = e.load.x;
-      load[1][u] = e.load.y;
-      load[2][u] = e.load.z;
-      count += e.contacts;
-      worst = std::max(worst, e.max_delta);
     }
-    const double m = p.mass[i];
+    const double m = pm[i];
     const double fxi = f[0] + m * gx, fyi = f[1] + m * gy, fzi = f[2] + m * gz;
-    p.fx[i] = fxi;
-    p.fy[i] = fyi;
-    p.fz[i] = fzi;
-    p.tx[i] = t[0];
-    p.ty[i] = t[1];
-    p.tz[i] = t[2];
+    ofx[i] = fxi;
+    ofy[i] = fyi;
+    ofz[i] = fzi;
+    otx[i] = t[0];
+    oty[i] = t[1];
+    otz[i] = t[2];
     if (kick) {  // the step's second half kick, while the particle is in cache
-      const double im = inv_mass[i], ii = inv_inertia[i];
-      p.vx[i] += h * fxi * im;
-      p.vy[i] += h * fyi * im;
-      p.vz[i] += h * fzi * im;
-      p.wx[i] += h * t[0] * ii;
-      p.wy[i] += h * t[1] * ii;
-      p.wz[i] += h * t[2] * ii;
+      const double imi = im[i], iii = ii[i];
+      vx[i] += h * fxi * imi;
+      vy[i] += h * fyi * imi;
+      vz[i] += h * fzi * imi;
+      wx[i] += h * t[0] * iii;
+      wy[i] += h * t[1] * iii;
+      wz[i] += h * t[2] * iii;
     }
   }
-  busy += (paired - start) + (omp_get_wtime() - resumed);
 }
 
 void Simulation::check_overlap() const {

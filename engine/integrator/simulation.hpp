@@ -58,10 +58,11 @@ class Simulation {
   // periodic box must hold the neighbour cutoff twice, a bumpy wall its lattice. InputError.
   static void check_geometry(const Config& cfg, double max_diameter);
 
-  void step();  // one velocity Verlet step; throws NumericalError with a diagnostic
-  void advance(std::uint64_t n) {
-    for (std::uint64_t k = 0; k < n; ++k) step();
-  }
+  // n velocity Verlet steps; throws NumericalError with a diagnostic at the step that failed.
+  // The same bits as n calls of step(), faster: the threads stay in one parallel region
+  // between neighbour rebuilds.
+  void advance(std::uint64_t n);
+  void step() { advance(1); }
 
   // The particles in their original order: while the storage is sorted, a copy refreshed by
   // each call, so fetch it again after stepping rather than keeping the reference.
@@ -100,11 +101,26 @@ class Simulation {
   mutable std::vector<std::string> warnings;
 
  private:
+  // Up to max_steps steps (at least one) in one parallel region, ending early after a step
+  // that needs a neighbour rebuild or whose overlap the run must report; returns the steps done.
+  std::uint64_t run_steps(std::uint64_t max_steps);
   // Forces and torques at the current positions; kick: then the second half kick of a step.
   void compute_forces(bool kick);
-  // The same, called by every thread of a parallel region (it holds a barrier): thread th's
-  // share; adds its contacts, largest overlap and busy seconds to the arguments.
-  void compute_forces_in_team(bool kick, int th, std::int64_t& count, double& worst, double& busy);
+  // The parts of a step for thread t's slots [b, e), called by every thread of a region:
+  // first half kick and drift with the stored forces (drift_results, disp_sums);
+  void drift_block(int t, std::size_t b, std::size_t e);
+  // pass 1: forces of the pairs of rows [b, e), and of the walls on particles [b, e) (stored in
+  // wall_push); each adds its contacts and largest overlap to the arguments;
+  void pair_forces(int t, std::size_t b, std::size_t e, std::int64_t& count, double& worst);
+  void wall_forces(std::size_t b, std::size_t e, std::int64_t& count, double& worst);
+  void wall_terms(std::size_t i, std::int64_t& count, double& worst);  // one particle's walls
+  // pass 2, after a barrier: each particle's forces summed and stored, then (kick) its second
+  // half kick.
+  void gather_forces(std::size_t b, std::size_t e, bool kick);
+  // NumericalError naming the first particle that a drift found bad, if any.
+  void throw_if_bad() const;
+  // A step with this largest overlap ends a run of steps: check_overlap() fails or warns.
+  bool overlap_stops(double worst) const;
   // Threads for the step's regions; their blocks and force scratch sized for them.
   int prepare_team();
   // After the drift: no particle is bad and the skin still guarantees the list.
@@ -132,6 +148,15 @@ class Simulation {
     std::size_t bad = 0;                       // smallest original index of a bad particle, or N
   };
   std::vector<DriftResult> drift_results;
+  struct alignas(64) ForceResult {  // run_steps(): per thread, this step's pass 1
+    std::int64_t count = 0;         // contacts
+    double worst = 0.0;             // largest overlap
+  };
+  std::vector<ForceResult> force_results;
+  double drift_ref[3] = {0.0, 0.0, 0.0};  // the next drift's NeighborList::predicted_mean
+  // Per slot, per side: the wall's force and torque on the particle in this step (wall_forces),
+  // read by the gather where near_wall is set.
+  std::vector<double> wall_push[2][6];
   ThreadBlocks blocks;  // each thread's slots in the parallel regions
   // compute_forces() scratch, per thread: its rows' touch flags and touching pairs.
   struct PairScratch {

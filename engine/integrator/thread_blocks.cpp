@@ -11,7 +11,7 @@ void ThreadBlocks::reset(std::size_t n, int nt) {
   bound.resize(m + 1);
   for (std::size_t t = 0; t <= m; ++t) bound[t] = n * t / m;
   busy.assign(m, Busy{});
-  calls = 0;
+  window_steps = 0;
 }
 
 void ThreadBlocks::set_bounds(std::vector<std::size_t> bounds) {
@@ -19,13 +19,15 @@ void ThreadBlocks::set_bounds(std::vector<std::size_t> bounds) {
     throw std::invalid_argument("ThreadBlocks::set_bounds: need 0 = b[0] <= b[1] <= ... <= n");
   busy.assign(bounds.size() - 1, Busy{});
   bound = std::move(bounds);
-  calls = 0;
+  window_steps = 0;
 }
 
-void ThreadBlocks::rebalance() {
+void ThreadBlocks::rebalance(int steps) {
   const std::size_t m = busy.size();
-  if (m < 2 || ++calls < period) return;
-  calls = 0;
+  if (m < 2) return;
+  window_steps += steps;
+  if (window_steps < period) return;
+  window_steps = 0;
   const std::size_t n = bound.back();
   // Each block keeps at least a quarter of its equal share, so that a window spoilt by noise
   // cannot starve a thread.

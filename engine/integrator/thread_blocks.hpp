@@ -35,10 +35,10 @@ class ThreadBlocks {
   // Thread t spent `seconds` working on its block (barrier waits excluded). Called by thread t
   // only: one cache line per thread, so the threads do not contend for it.
   void add_busy(int t, double seconds) { busy[static_cast<std::size_t>(t)].seconds += seconds; }
-  // Between steps, on one thread: every `period` calls, moves each boundary toward the split at
-  // which every thread, at the rate measured over the window (slots per busy second), would
-  // take the same time.
-  void rebalance();
+  // Between steps, on one thread, after `steps` steps: every `period` steps, moves each boundary
+  // toward the split at which every thread, at the rate measured over the window (slots per
+  // busy second), would take the same time.
+  void rebalance(int steps = 1);
 
  private:
   struct alignas(64) Busy {
@@ -46,7 +46,7 @@ class ThreadBlocks {
   };
   std::vector<std::size_t> bound;  // nt + 1 boundaries, bound[0] = 0, bound[nt] = n
   std::vector<Busy> busy;
-  int calls = 0;
+  int window_steps = 0;
 };
 
 }  // namespace chutewave

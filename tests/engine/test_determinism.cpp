@@ -101,6 +101,23 @@ TEST(Determinism, UnequalThreadBlocksBitIdentical) {
   expect_identical(one, b.particles());
 }
 
+// advance(n) keeps the threads in one parallel region from rebuild to rebuild
+// (Simulation::run_steps); it must give the bits of n single steps, rebuilds included.
+TEST(Determinism, AdvanceEqualsSingleStepsBitForBit) {
+  ThreadGuard g;
+  const cw::Config c = chute_cell();
+  const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 6, 0.02);
+  omp_set_num_threads(2);
+  cw::Simulation runs(c, init), singles(c, init);
+  runs.advance(1000);
+  for (int k = 0; k < 1000; ++k) singles.step();
+  EXPECT_GT(singles.neighbors().builds(), 2u) << "test setup: the list should have been rebuilt";
+  EXPECT_GT(singles.contacts(), 10) << "test setup: the packing should be colliding";
+  EXPECT_EQ(runs.step_count(), 1000u);
+  EXPECT_EQ(runs.contacts(), singles.contacts());
+  expect_identical(singles.particles(), runs.particles());
+}
+
 TEST(Determinism, RestartFromStateAndHistoryContinuesBitForBit) {
   const cw::Config c = chute_cell();
   const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 8, 0.02);
@@ -245,6 +262,13 @@ TEST(Guards, OverlapAboveTenPercentWarnsOnceAndRunContinues) {
   ASSERT_EQ(s.warnings.size(), 1u) << "exactly one warning expected";
   EXPECT_NE(s.warnings[0].find("largest overlap"), std::string::npos) << s.warnings[0];
   EXPECT_LT(s.particles().vx[0], 0.0) << "the spheres should have bounced";
+  // Within one advance() the run of steps ends at the step that crosses the bound, so the
+  // warning names the same step.
+  cw::Simulation at_once(c, cw::testing::make_particles({{0.02 - 0.00101, 0.025, 0.025, 15.0},
+                                                         {0.02 + 0.00101, 0.025, 0.025, -15.0}}));
+  at_once.advance(200);
+  ASSERT_EQ(at_once.warnings.size(), 1u) << "exactly one warning expected";
+  EXPECT_EQ(at_once.warnings[0], s.warnings[0]);
 }
 
 // The integrator keeps 1/m and 1/I (issue 7); a mass changed through edit_particles() must take
