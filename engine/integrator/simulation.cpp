@@ -217,7 +217,7 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
       for (const ForceResult& r : force_results) worst = std::max(worst, r.worst);
       start = omp_get_wtime();
       const bool last = k + 1 == max_steps || overlap_stops(worst);
-      gather_forces(b, e, true);
+      gather_forces(b, e, true, mine.count);
       // No barrier: each thread drifts the particles whose forces it has just gathered.
       if (!last) drift_block(t, b, e);
       busy += omp_get_wtime() - start;
@@ -310,7 +310,7 @@ void Simulation::compute_forces(bool kick) {
     const double paired = omp_get_wtime();
 #pragma omp barrier
     const double resumed = omp_get_wtime();
-    gather_forces(b, e, kick);
+    gather_forces(b, e, kick, count);
     blocks.add_busy(t, (paired - start) + (omp_get_wtime() - resumed));
   }
   n_contacts = count;
@@ -415,8 +415,15 @@ __attribute__((noinline)) void Simulation::wall_terms(std::size_t i, std::int64_
   }
 }
 
-void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick) {
+void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int64_t contacts) {
   const double h = 0.5 * cfg.time.dt;
+  // With fewer contacts than a quarter of the particles (each involves two), most of them touch
+  // nothing: those first, vectorised, then the scalar loop over the others only.
+  const bool sparse = tuning::free_particle_pass && 4 * contacts < static_cast<std::int64_t>(e - b);
+  const std::uint8_t* near[2] = {near_wall[0].data(), near_wall[1].data()};
+  if (sparse)
+    free_particle_forces(p, nl.contacts_of.data(), near[0], near[1], inv_mass.data(),
+                         inv_inertia.data(), cfg.gravity.data(), h, kick, b, e);
   const double gx = cfg.gravity[0], gy = cfg.gravity[1], gz = cfg.gravity[2];
   // Local copies of the pointers: through the members the compiler reloaded each array's
   // address for every particle.
@@ -432,8 +439,8 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick) {
   double *otx = p.tx.data(), *oty = p.ty.data(), *otz = p.tz.data();
   double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
   double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
-  const std::uint8_t* near[2] = {near_wall[0].data(), near_wall[1].data()};
   for (std::size_t i = b; i < e; ++i) {
+    if (sparse && contacts_of[i] == 0 && !near[0][i] && !near[1][i]) continue;  // done above
     double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
     // A pair out of contact holds exact zeros (cleared when its contact ended), and x + 0 = x:
     // summing every listed pair gives the sum over the contacts in index order, without a

@@ -115,8 +115,8 @@ class Simulation {
   void wall_forces(std::size_t b, std::size_t e, std::int64_t& count, double& worst);
   void wall_terms(std::size_t i, std::int64_t& count, double& worst);  // one particle's walls
   // pass 2, after a barrier: each particle's forces summed and stored, then (kick) its second
-  // half kick.
-  void gather_forces(std::size_t b, std::size_t e, bool kick);
+  // half kick; contacts: those pass 1 found in these rows.
+  void gather_forces(std::size_t b, std::size_t e, bool kick, std::int64_t contacts);
   // NumericalError naming the first particle that a drift found bad, if any.
   void throw_if_bad() const;
   // A step with this largest overlap ends a run of steps: check_overlap() fails or warns.

@@ -126,6 +126,41 @@ CHUTEWAVE_CLONES void touch_test(const PairArrays& a, std::size_t qb, std::size_
   }
 }
 
+CHUTEWAVE_CLONES void free_particle_forces(Particles& p, const std::int32_t* __restrict contacts_of,
+                                           const std::uint8_t* __restrict near_lo,
+                                           const std::uint8_t* __restrict near_hi,
+                                           const double* __restrict inv_m,
+                                           const double* __restrict inv_i, const double g[3],
+                                           double h, bool kick, std::size_t b, std::size_t e) {
+  In m = p.mass.data(), r = p.radius.data();
+  Out fx = p.fx.data(), fy = p.fy.data(), fz = p.fz.data();
+  Out tx = p.tx.data(), ty = p.ty.data(), tz = p.tz.data();
+  Out vx = p.vx.data(), vy = p.vy.data(), vz = p.vz.data();
+  Out wx = p.wx.data(), wy = p.wy.data(), wz = p.wz.data();
+  const double gx = g[0], gy = g[1], gz = g[2];
+  // What the gather computes for a particle whose sums are all zero: 0 + m g, and r * 0 for
+  // the torque, so that the bits are the same (a spin of -0 stays -0 + 0 = +0 there too).
+#pragma omp simd
+  for (std::size_t i = b; i < e; ++i) {
+    const bool free = (contacts_of[i] == 0) & (near_lo[i] == 0) & (near_hi[i] == 0);
+    const double mi = m[i], ri = r[i];
+    const double fxi = 0.0 + mi * gx, fyi = 0.0 + mi * gy, fzi = 0.0 + mi * gz;
+    const double t0 = ri * 0.0;
+    // Stored for every particle (the gather overwrites the others'); the velocities only of
+    // the free ones.
+    fx[i] = fxi, fy[i] = fyi, fz[i] = fzi;
+    tx[i] = t0, ty[i] = t0, tz[i] = t0;
+    if (kick) {
+      const double im = inv_m[i], ii = inv_i[i];
+      const double vxn = vx[i] + h * fxi * im, vyn = vy[i] + h * fyi * im,
+                   vzn = vz[i] + h * fzi * im;
+      const double wxn = wx[i] + h * t0 * ii, wyn = wy[i] + h * t0 * ii, wzn = wz[i] + h * t0 * ii;
+      vx[i] = free ? vxn : vx[i], vy[i] = free ? vyn : vy[i], vz[i] = free ? vzn : vz[i];
+      wx[i] = free ? wxn : wx[i], wy[i] = free ? wyn : wy[i], wz[i] = free ? wzn : wz[i];
+    }
+  }
+}
+
 #undef CHUTEWAVE_CLONES
 
 }  // namespace chutewave

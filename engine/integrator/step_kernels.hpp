@@ -50,4 +50,15 @@ double touching_pair_forces(const PairArrays& a, const std::int32_t* __restrict 
 // pair touches. The same geometry as the contact law's, so the two agree on every pair.
 void touch_test(const PairArrays& a, std::size_t qb, std::size_t qe, std::uint8_t* __restrict on);
 
+// Pass 2 of the force evaluation for the particles in [b, e) that touch nothing (no contact
+// counted, no wall within reach): F = m g, tau = 0 and (kick) the second half kick, one
+// particle per SIMD lane, in the bits of the scalar gather. The other particles' F and tau are
+// overwritten and their velocities left alone: the scalar gather does them afterwards. Most
+// particles of a dilute flow touch nothing at a given step.
+void free_particle_forces(Particles& p, const std::int32_t* __restrict contacts_of,
+                          const std::uint8_t* __restrict near_lo,
+                          const std::uint8_t* __restrict near_hi, const double* __restrict inv_m,
+                          const double* __restrict inv_i, const double g[3], double h, bool kick,
+                          std::size_t b, std::size_t e);
+
 }  // namespace chutewave

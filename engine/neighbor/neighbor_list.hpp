@@ -32,6 +32,10 @@ inline std::size_t parallel_min_particles = 2000;
 // Store the particles in cell order at every rebuild (integrator/simulation.hpp). Results do not
 // depend on it either; tests switch it off to compare.
 inline bool spatial_sort = true;
+// In a force evaluation with few contacts, give the particles that touch nothing their gravity
+// and half kick in a vectorised pass first (integrator/step_kernels.hpp). Results do not depend
+// on it; tests and benchmarks compare the two.
+inline bool free_particle_pass = true;
 }  // namespace tuning
 
 class NeighborList {

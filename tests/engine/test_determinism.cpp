@@ -118,6 +118,34 @@ TEST(Determinism, AdvanceEqualsSingleStepsBitForBit) {
   expect_identical(singles.particles(), runs.particles());
 }
 
+// A dilute packing: most particles touch nothing at a given step, and the force evaluation gives
+// those their gravity and half kick in a vectorised pass first (tuning::free_particle_pass). It
+// must not change a bit, for particles in flight, in collision or at a wall.
+TEST(Determinism, FreeParticlePassLeavesResultsBitIdentical) {
+  ThreadGuard g;
+  const cw::Config c = chute_cell();
+  const cw::Particles init = cw::testing::lattice(c.box, 0.0026, 1.5, 12, 0.05);
+  omp_set_num_threads(2);
+  const bool saved = cw::tuning::free_particle_pass;
+  cw::tuning::free_particle_pass = false;
+  cw::Simulation plain(c, init);
+  plain.advance(1500);
+  cw::tuning::free_particle_pass = true;
+  cw::Simulation split(c, init);
+  split.advance(1500);
+  cw::tuning::free_particle_pass = saved;
+  ASSERT_GT(split.contacts(), 0) << "test setup: particles should be colliding";
+  ASSERT_LT(4 * split.contacts(), static_cast<std::int64_t>(init.size()) / 2)
+      << "test setup: most particles should touch nothing";
+  EXPECT_NE(split.wall_loads().lo[2], 0.0) << "test setup: particles should touch a wall";
+  expect_identical(plain.particles(), split.particles());
+  const cw::Particles &a = plain.particles(), &b = split.particles();
+  EXPECT_EQ(a.fx, b.fx);
+  EXPECT_EQ(a.fy, b.fy);
+  EXPECT_EQ(a.tz, b.tz);
+  EXPECT_EQ(plain.contacts(), split.contacts());
+}
+
 TEST(Determinism, RestartFromStateAndHistoryContinuesBitForBit) {
   const cw::Config c = chute_cell();
   const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 8, 0.02);
