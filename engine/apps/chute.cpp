@@ -99,29 +99,9 @@ int cmd_validate(const std::vector<std::string>& args) {
   return cw::exit_code::ok;
 }
 
-// How OpenMP threads wait at barriers (a step has a fork/join and two). Spinning without end
-// starves the working threads whenever the machine has fewer free cores than threads (a shared
-// login node, CI, several runs per node): libgomp's default spin measured 27 against 387 steps/s on
-// a loaded 2-core machine (10k particles). Sleeping at once costs a wake-up per barrier: on an idle
-// 2-core machine 0.29 s against 0.22 s for 1000 steps of 10k particles. A short spin (3000 polls, a
-// few microseconds) was as fast as spinning when idle and as sleeping under load (bench/, README
-// "Benchmarks"), so chute sets it unless the user chose a policy. libgomp reads the variables when
-// it is loaded, before main(), so chute re-executes itself once with it set (same pid: signals
-// still reach the run).
-void default_short_openmp_spin(int argc, char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
-  bool threaded = false;
-  for (int k = 1; k + 1 < argc; ++k)
-    threaded = threaded || (std::string(argv[k]) == "--threads" && std::string(argv[k + 1]) != "1");
-  if (!threaded) return;
-  setenv("GOMP_SPINCOUNT", "3000", 1);
-  execv("/proc/self/exe", argv);  // returns only on failure: then run with the default policy
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  default_short_openmp_spin(argc, argv);
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (args.empty()) throw cw::InputError(std::string("no command\n") + usage);

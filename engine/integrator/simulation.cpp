@@ -181,6 +181,7 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
   force_results.assign(static_cast<std::size_t>(nt), ForceResult{});
   view_valid = false;
   nl.predicted_mean(drift_ref);
+  barrier.reset(nt);
   std::uint64_t done = 0;
   bool holds = true;
   // One parallel region for up to max_steps steps while the list holds: a fork/join costs as
@@ -197,7 +198,7 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
     drift_block(t, b, e);
     double busy = omp_get_wtime() - start;
     for (std::uint64_t k = 0;; ++k) {
-#pragma omp barrier
+      barrier.wait();
       const bool ok = list_holds(n);
       if (t == 0) {  // read by the others only after the next barrier
         nl.advance_mean(disp_sums.data(), nt);
@@ -212,7 +213,7 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
       pair_forces(t, b, e, mine.count, mine.worst);
       wall_forces(b, e, mine.count, mine.worst);
       busy += omp_get_wtime() - start;
-#pragma omp barrier
+      barrier.wait();
       double worst = 0.0;
       for (const ForceResult& r : force_results) worst = std::max(worst, r.worst);
       start = omp_get_wtime();
@@ -300,6 +301,7 @@ void Simulation::compute_forces(bool kick) {
   const int nt = prepare_team();
   std::int64_t count = 0;
   double worst = 0.0;
+  barrier.reset(nt);
 #pragma omp parallel num_threads(nt) reduction(+ : count) reduction(max : worst)
   {
     const int t = omp_get_thread_num();
@@ -308,7 +310,7 @@ void Simulation::compute_forces(bool kick) {
     pair_forces(t, b, e, count, worst);
     wall_forces(b, e, count, worst);
     const double paired = omp_get_wtime();
-#pragma omp barrier
+    barrier.wait();
     const double resumed = omp_get_wtime();
     gather_forces(b, e, kick, count);
     blocks.add_busy(t, (paired - start) + (omp_get_wtime() - resumed));

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "integrator/team_barrier.hpp"
 #include "integrator/thread_blocks.hpp"
 #include "neighbor/neighbor_list.hpp"
 #include "observables/observables.hpp"
@@ -158,6 +159,7 @@ class Simulation {
   // read by the gather where near_wall is set.
   std::vector<double> wall_push[2][6];
   ThreadBlocks blocks;  // each thread's slots in the parallel regions
+  TeamBarrier barrier;  // between the phases of run_steps()
   // compute_forces() scratch, per thread: its rows' touch flags and touching pairs.
   struct PairScratch {
     std::vector<std::uint8_t> on;

@@ -2,7 +2,8 @@
 # search, determinism, guards). Each runs in seconds.
 add_executable(test_engine
   test_contact_law.cpp test_collision.cpp test_walls.cpp test_periodic.cpp test_neighbor.cpp
-  test_determinism.cpp test_thread_blocks.cpp test_run.cpp)
+  test_determinism.cpp test_thread_blocks.cpp test_team_barrier.cpp test_run.cpp)
 target_link_libraries(test_engine PRIVATE chutewave_integrator GTest::gtest_main)
-# Passive OpenMP waiting: spinning threads starve on a shared machine (see engine/apps/chute.cpp).
+# Passive OpenMP waiting: spinning threads starve on a shared machine (ctest runs tests in
+# parallel).
 gtest_discover_tests(test_engine DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
