@@ -1,9 +1,10 @@
 #pragma once
 // The vectorised loops of a step (integrator/simulation.cpp drives them): the first half kick
-// with the drift, the overlap test of the listed pairs, and the contact law on the touching
-// ones. Each is compiled for x86-64-v4 (AVX-512), AVX2 and the baseline, one clone chosen when
-// the program loads (target_clones): the build needs no -march, and the binary runs anywhere.
-// Every lane computes what the scalar code computes, in the same order and without contraction
+// with the drift, the overlap test of the listed pairs, the contact law on the touching ones,
+// and gravity with the second half kick for the particles that touch nothing. Each is compiled for
+// x86-64-v4 (AVX-512), AVX2 and the baseline, one clone chosen when the program loads
+// (target_clones): the build needs no -march, and the binary runs anywhere. Every lane computes
+// what the scalar code computes, in the same order and without contraction
 // (-ffp-contract=off), so the clone taken changes no bit of a result.
 #include <cstddef>
 #include <cstdint>

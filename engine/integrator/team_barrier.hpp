@@ -2,11 +2,11 @@
 // The barrier between the phases of a step (Simulation::run_steps), in place of OpenMP's. How a
 // thread waits decides the speed of a 2-thread run more than anything it computes: libgomp's
 // waiter spins GOMP_SPINCOUNT polls and then sleeps in the kernel, and on a shared VM the
-// wake-up took so long that with chute's short spin (apps/chute.cpp) 3000 steps at phi 0.35
-// took 3.2 s on 2 threads against 2.3 s on 1. Spinning without end instead starves the thread
-// being waited for when the machine has fewer free cores than threads. This barrier spins a
-// little, then yields the core at every poll: when nothing else wants the core, a yield returns
-// at once and the wait stays a spin; when something does, it runs.
+// wake-up took so long that with the short spin chute used to set (GOMP_SPINCOUNT=3000) 3000
+// steps at phi 0.35 took 3.2 s on 2 threads against 2.3 s on 1. Spinning without end instead
+// starves the thread being waited for when the machine has fewer free cores than threads. This
+// barrier spins a little, then yields the core at every poll: when nothing else wants the core, a
+// yield returns at once and the wait stays a spin; when something does, it runs.
 #include <atomic>
 
 namespace chutewave {
