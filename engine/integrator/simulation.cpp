@@ -87,6 +87,7 @@ Simulation::Simulation(const Config& c, Particles particles, bool initial_forces
 }
 
 void Simulation::rebuild() {
+  list_age = 0;
   if (tuning::spatial_sort)
     reorder_and_build(nl.spatial_order(p));
   else
@@ -116,6 +117,7 @@ void Simulation::reorder_and_build(const std::vector<std::int32_t>& order) {
   }
   id.swap(nid);
   view_valid = false;
+  list_age = 0;
   refresh_inverses();
   nl.build(p, id);
 }
@@ -199,10 +201,12 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
     double busy = omp_get_wtime() - start;
     for (std::uint64_t k = 0;; ++k) {
       barrier.wait();
-      const bool ok = list_holds(n);
+      const bool ok = list_holds(n, list_age + k + 1);
       if (t == 0) {  // read by the others only after the next barrier
         nl.advance_mean(disp_sums.data(), nt);
         nl.predicted_mean(drift_ref);
+        list_dev2 = 0.0;
+        for (const DriftResult& r : drift_results) list_dev2 = std::max(list_dev2, r.max_dev2);
         done = k + 1;
         holds = ok;
       }
@@ -227,6 +231,7 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
     blocks.add_busy(t, busy);
   }
   steps += done;
+  list_age += done;
   throw_if_bad();
   if (holds) {
     n_contacts = 0;
@@ -236,6 +241,7 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
       max_delta = std::max(max_delta, r.worst);
     }
   } else {
+    if (tuning::adaptive_skin) nl.set_skin(next_skin(list_age, list_dev2));
     rebuild();
     compute_forces(true);  // and the second half kick
   }
@@ -288,13 +294,32 @@ int Simulation::prepare_team() {
   return nt;
 }
 
-bool Simulation::list_holds(std::size_t n) const {
+bool Simulation::list_holds(std::size_t n, std::uint64_t age) const {
   double dev = 0.0;
   for (const DriftResult& r : drift_results) {
     if (r.bad < n) return false;
     dev = std::max(dev, r.max_dev2);
   }
-  return !nl.skin_exceeded(dev);
+  if (nl.skin_exceeded(dev)) return false;
+  // A list that has outlived twice its target with many pairs apart (a jammed packing barely
+  // moves): rebuild with a smaller skin when the next would be markedly smaller.
+  if (!tuning::adaptive_skin || age < 2 * target_list_steps) return true;
+  const auto apart = static_cast<std::int64_t>(nl.size()) - n_contacts;
+  return 4 * apart < static_cast<std::int64_t>(n) || next_skin(age, dev) > 0.7 * nl.skin;
+}
+
+double Simulation::next_skin(std::uint64_t age, double max_dev2) const {
+  const double s = nl.skin;
+  if (age == 0) return s;
+  // The list would have lasted age / used steps had its displacements kept growing linearly;
+  // the square root of the ratio to the target converges whether they grow linearly or
+  // diffusively (skin ~ sqrt(steps)). At most a factor 2 a build.
+  const double used = std::max(2.0 * std::sqrt(max_dev2) / s, 1.0e-3);
+  const double lasted = static_cast<double>(age) / used;
+  const double f = std::clamp(std::sqrt(static_cast<double>(target_list_steps) / lasted), 0.5, 2.0);
+  const double d = cfg.particles.diameter;
+  return std::clamp(s * f, std::min(smallest_skin_fraction * d, nl.largest_skin()),
+                    nl.largest_skin());
 }
 
 void Simulation::compute_forces(bool kick) {

@@ -37,13 +37,19 @@
 
 namespace chutewave {
 
-// Verlet skin as a fraction of the nominal diameter. The list is rebuilt when a particle has
-// moved skin/2 relative to the mean flow: at ~1 m/s of relative speed and dt = 1 us, 0.1 d =
-// 0.2 mm lasts ~100 steps. Measured (bench/, 2026-12-15): against 0.2 d it lists 14-43 % fewer
-// pairs to test every step, which outweighs the twice as frequent rebuilds in every benchmark
-// state, on 1 and on 2 threads. Results do not depend on it (forces are bit-identical
-// whatever the list's build history).
+// Verlet skin as a fraction of the nominal diameter: the first list's, and the largest (the box
+// check is made for it). The list is rebuilt when a particle has moved skin/2 relative to the
+// mean flow. Every pair within the skin is tested at every step, and a build costs 10-25 steps
+// of work: with tuning::adaptive_skin each rebuild sets the skin that would have made the last
+// list last target_list_steps, within [smallest_skin_fraction, skin_fraction] d, and a list
+// that outlives twice that while holding many pairs that do not touch (a jammed packing) is
+// rebuilt with a smaller skin. Measured (bench/ states, 2026-12-17, in-process A/B): 1.11-1.16x
+// faster than a fixed 0.1 d on 1 thread, 1.09-1.14x on 2, builds included; a target of 100
+// steps beat 200 by 3-8 % and 400 by 17 %; a smallest skin of 0.01 d gained nothing. Results do
+// not depend on the skin (forces are bit-identical whatever the list's build history).
 inline constexpr double skin_fraction = 0.1;
+inline constexpr double smallest_skin_fraction = 0.02;
+inline constexpr std::uint64_t target_list_steps = 100;
 // Numerical guard (design §3): overlap beyond this fraction of d stops the run; above the
 // warning fraction the run warns once.
 inline constexpr double overlap_fail_fraction = 0.30;
@@ -124,8 +130,12 @@ class Simulation {
   bool overlap_stops(double worst) const;
   // Threads for the step's regions; their blocks and force scratch sized for them.
   int prepare_team();
-  // After the drift: no particle is bad and the skin still guarantees the list.
-  bool list_holds(std::size_t n) const;
+  // After the drift of the list's age-th step: no particle is bad, the skin still guarantees
+  // the list, and no smaller skin is due (next_skin).
+  bool list_holds(std::size_t n, std::uint64_t age) const;
+  // tuning::adaptive_skin: the skin for the next build, from the age of the list and the
+  // largest squared deviation from the mean displacement reached (target_list_steps).
+  double next_skin(std::uint64_t age, double max_dev2) const;
   void check_overlap() const;
   // Stores the particles in the order of slots `order` (new slot k = old slot order[k]) and
   // rebuilds the neighbour list.
@@ -139,6 +149,8 @@ class Simulation {
   NeighborList nl;
   WallSet ws;
   std::uint64_t steps = 0;
+  std::uint64_t list_age = 0;  // steps since the last neighbour build
+  double list_dev2 = 0.0;      // largest squared deviation at the last rebuild test
   std::int64_t n_contacts = 0;
   double max_delta = 0.0;
   std::vector<double> load_lo[3], load_hi[3];  // per original index, summed in order on demand

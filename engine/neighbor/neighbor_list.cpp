@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/errors.hpp"
 
@@ -43,18 +44,28 @@ void resize_with_room(std::vector<T>& v, std::size_t size) {
 }  // namespace
 
 NeighborList::NeighborList(const Box& box, double max_diameter, double skin_)
-    : skin(skin_), lx(box.lx), ly(box.ly), lz(box.lz) {
-  cell = max_diameter + skin;
+    : lx(box.lx), ly(box.ly), lz(box.lz), d_max(max_diameter), skin_limit(skin_) {
   // Minimum image is exact only while every listed pair is closer than half a period.
-  if (box.lx < 2.0 * cell || box.ly < 2.0 * cell) {
+  if (box.lx < 2.0 * (d_max + skin_) || box.ly < 2.0 * (d_max + skin_)) {
     std::ostringstream m;
     m << "box.lx = " << box.lx << ", box.ly = " << box.ly
-      << ": the periodic box must be at least 2 (d_max + skin) = " << 2.0 * cell
+      << ": the periodic box must be at least 2 (d_max + skin) = " << 2.0 * (d_max + skin_)
       << " m wide in x and y";
     throw InputError(m.str());
   }
   half_lx = 0.5 * lx;
   half_ly = 0.5 * ly;
+  set_skin(skin_);
+}
+
+void NeighborList::set_skin(double s) {
+  if (!(s > 0.0 && s <= skin_limit)) {
+    std::ostringstream m;
+    m << "neighbour skin " << s << " m: valid 0 < skin <= " << skin_limit << " m";
+    throw std::invalid_argument(m.str());
+  }
+  skin = s;
+  cell = d_max + skin;
   ncx = std::max(1, static_cast<int>(std::floor(lx / cell)));
   ncy = std::max(1, static_cast<int>(std::floor(ly / cell)));
   ncz = std::max(1, static_cast<int>(std::floor(lz / cell)));

@@ -36,6 +36,9 @@ inline bool spatial_sort = true;
 // and half kick in a vectorised pass first (integrator/step_kernels.hpp). Results do not depend
 // on it; tests and benchmarks compare the two.
 inline bool free_particle_pass = true;
+// Adapt the Verlet skin at each rebuild so that a list lasts about target_list_steps (integrator/
+// simulation.hpp). Results do not depend on it; tests compare the two.
+inline bool adaptive_skin = true;
 }  // namespace tuning
 
 class NeighborList {
@@ -66,6 +69,10 @@ class NeighborList {
   // After a drift: the mean from the per-block displacement sums (added in block order).
   void advance_mean(const double* block_sums, int blocks);
   bool skin_exceeded(double max_dev2) const { return 4.0 * max_dev2 >= skin * skin; }
+  // The skin of the next build (m), between 0 and the constructor's: the cells shrink with it
+  // (d_max + skin wide), and the box check made for the larger skin still holds.
+  void set_skin(double s);
+  double largest_skin() const { return skin_limit; }
   // Contiguous block of [0, n) for thread t of nt: rows stay in order when blocks are joined.
   static std::size_t block_begin(std::size_t n, int t, int nt) {
     return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
@@ -132,6 +139,7 @@ class NeighborList {
   void mean_displacement(const double* block_sums, int blocks, double mean[3]) const;
   double max_deviation2(std::size_t b, std::size_t e, const double mean[3]) const;
   double lx = 0.0, ly = 0.0, lz = 0.0, half_lx = 0.0, half_ly = 0.0;
+  double d_max = 0.0, skin_limit = 0.0;
   double cell = 0.0;
   int ncx = 1, ncy = 1, ncz = 1;
   int cell_index(const Particles& p, std::size_t i) const;

@@ -146,6 +146,35 @@ TEST(Determinism, FreeParticlePassLeavesResultsBitIdentical) {
   EXPECT_EQ(plain.contacts(), split.contacts());
 }
 
+// The skin adapts at every rebuild (tuning::adaptive_skin), so each list holds different pairs
+// from those of a fixed skin and is rebuilt at other steps. Not a bit may change.
+TEST(Determinism, AdaptiveSkinLeavesResultsBitIdentical) {
+  ThreadGuard g;
+  const cw::Config c = chute_cell();
+  // Slow enough (0.3 m/s) that a list of the first skin outlasts the target.
+  const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 0.3, 8, 0.02);
+  omp_set_num_threads(2);
+  const bool saved = cw::tuning::adaptive_skin;
+  cw::tuning::adaptive_skin = false;
+  cw::Simulation fixed(c, init);
+  fixed.advance(1500);
+  cw::tuning::adaptive_skin = true;
+  cw::Simulation adaptive(c, init);
+  adaptive.advance(1500);
+  cw::tuning::adaptive_skin = saved;
+  const double d = c.particles.diameter;
+  ASSERT_EQ(fixed.neighbors().skin, cw::skin_fraction * d);
+  ASSERT_LT(adaptive.neighbors().skin, 0.9 * cw::skin_fraction * d)
+      << "test setup: the skin should have adapted";
+  ASSERT_NE(adaptive.neighbors().builds(), fixed.neighbors().builds())
+      << "test setup: the lists should have been rebuilt at other steps";
+  ASSERT_GT(adaptive.contacts(), 10) << "test setup: the packing should be colliding";
+  expect_identical(fixed.particles(), adaptive.particles());
+  EXPECT_EQ(fixed.particles().fx, adaptive.particles().fx);
+  EXPECT_EQ(fixed.particles().tz, adaptive.particles().tz);
+  EXPECT_EQ(fixed.contacts(), adaptive.contacts());
+}
+
 TEST(Determinism, RestartFromStateAndHistoryContinuesBitForBit) {
   const cw::Config c = chute_cell();
   const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 8, 0.02);
@@ -347,4 +376,54 @@ TEST(Integrator, RebuildsOnMotionRelativeToTheMeanFlowOnly) {
   drifting.advance(100);
   EXPECT_EQ(drifting.neighbors().builds(), after_first + 1)
       << "no rebuild after half the skin of relative motion";
+}
+
+// One particle drifts across resting ones at 0.5 m/s, so that a list lasts skin / (2 * 0.5 m/s)
+// = 200 steps at the first skin of 0.1 d = 0.2 mm. Each rebuild moves the skin by the square root
+// of (target_list_steps / steps lasted): 0.141 mm, 0.119 mm, ... converging on the 0.1 mm that
+// lasts 100 steps.
+TEST(Integrator, AdaptiveSkinSettlesWhereAListLastsTheTargetSteps) {
+  cw::Config c = cw::testing::free_space();
+  c.box = {0.016, 0.016, 0.016};
+  cw::Particles init = cw::testing::lattice(c.box, 0.004, 0.0, 1, 0.0);  // apart, at rest
+  init.vx[0] = 0.5;
+  const double d = c.particles.diameter;
+  ASSERT_EQ(cw::target_list_steps, 100u) << "test written for a target of 100 steps";
+  cw::Simulation drifting(c, init);
+  drifting.advance(1200);
+  const double settled = 0.5 * 2.0 * static_cast<double>(cw::target_list_steps) * c.time.dt;
+  EXPECT_NEAR(drifting.neighbors().skin, settled, 0.03 * settled)
+      << "skin " << drifting.neighbors().skin / d << " d after " << drifting.neighbors().builds()
+      << " builds";
+  const std::uint64_t builds = drifting.neighbors().builds();
+  drifting.advance(1000);  // about ten lists of 100 steps each
+  EXPECT_GE(drifting.neighbors().builds() - builds, 9u);
+  EXPECT_LE(drifting.neighbors().builds() - builds, 11u);
+}
+
+// A packing at rest with gaps of 0.01 d: every neighbour pair is listed and none touches, and
+// no displacement ever uses up the skin. After twice target_list_steps the list is rebuilt with
+// half the skin, and again: 0.05 d, 0.025 d. The smallest, 0.02 d, is not worth a build (less
+// than 30 % smaller). A packing whose pairs are few (the lattice 2 d apart) keeps its list and
+// skin.
+TEST(Integrator, AdaptiveSkinShrinksForAPackingAtRest) {
+  cw::Config c = cw::testing::free_space();
+  c.box = {0.016, 0.016, 0.016};
+  const double d = c.particles.diameter;
+  cw::Simulation still(c, cw::testing::lattice(c.box, 1.01 * d, 0.0, 1, 0.0));
+  const std::uint64_t first = still.neighbors().builds();
+  ASSERT_GT(still.neighbors().size(), 2 * still.particles().size()) << "test setup: pairs listed";
+  still.advance(2 * cw::target_list_steps - 1);
+  EXPECT_EQ(still.neighbors().builds(), first) << "rebuilt before twice the target";
+  still.advance(1);
+  EXPECT_EQ(still.neighbors().builds(), first + 1);
+  EXPECT_DOUBLE_EQ(still.neighbors().skin, 0.5 * cw::skin_fraction * d);
+  still.advance(8 * cw::target_list_steps);
+  EXPECT_EQ(still.neighbors().builds(), first + 2);
+  EXPECT_DOUBLE_EQ(still.neighbors().skin, 0.25 * cw::skin_fraction * d);
+  EXPECT_EQ(still.contacts(), 0);
+  cw::Simulation sparse(c, cw::testing::lattice(c.box, 2.0 * d, 0.0, 1, 0.0));
+  sparse.advance(4 * cw::target_list_steps);
+  EXPECT_EQ(sparse.neighbors().builds(), 1u);
+  EXPECT_EQ(sparse.neighbors().skin, cw::skin_fraction * d);
 }
