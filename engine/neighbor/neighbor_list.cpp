@@ -130,27 +130,58 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
     auto& mine = part[static_cast<std::size_t>(t)];
     mine.clear();
     const std::size_t b = block_begin(n, t, nt), e = block_begin(n, t + 1, nt);
+    const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *pr = p.radius.data();
+    const std::int32_t* pid_of = id.data();
+    const std::int32_t* items = cell_items.data();
+    const std::size_t* cstart = cell_start.data();
+    const MinimumImage image = minimum_image();
+    const double sk = skin;
     for (std::size_t i = b; i < e; ++i) {
       const int c = cell_of[i];
       const int cx = c % ncx, cy = (c / ncx) % ncy, cz = c / (ncx * ncy);
       int sxs[3], sys[3], szs[3];
       const int nx = stencil(cx, ncx, true, sxs), ny = stencil(cy, ncy, true, sys),
                 nz = stencil(cz, ncz, false, szs);
-      const std::size_t row0 = mine.size();
+      // The stencil's items as runs of cell_items: cells adjacent in x are adjacent there.
+      std::size_t run_b[27], run_e[27];
+      int runs = 0;
+      std::size_t total = 0;
       for (int a = 0; a < nz; ++a)
-        for (int bb = 0; bb < ny; ++bb)
+        for (int bb = 0; bb < ny; ++bb) {
+          const int base = (szs[a] * ncy + sys[bb]) * ncx;
           for (int k = 0; k < nx; ++k) {
-            const auto cc = static_cast<std::size_t>((szs[a] * ncy + sys[bb]) * ncx + sxs[k]);
-            for (std::size_t q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
-              const std::int32_t j = cell_items[q];
-              if (id[static_cast<std::size_t>(j)] <= id[i]) continue;
-              const double dx = wrap_dx(p.x[j] - p.x[i]);
-              const double dy = wrap_dy(p.y[j] - p.y[i]);
-              const double dz = p.z[j] - p.z[i];
-              const double cut = p.radius[i] + p.radius[j] + skin;
-              if (dx * dx + dy * dy + dz * dz < cut * cut) mine.push_back(j);
+            const auto cc = static_cast<std::size_t>(base + sxs[k]);
+            if (runs > 0 && k > 0 && sxs[k] == sxs[k - 1] + 1) {
+              run_e[runs - 1] = cstart[cc + 1];
+            } else {
+              run_b[runs] = cstart[cc];
+              run_e[runs] = cstart[cc + 1];
+              ++runs;
             }
           }
+        }
+      for (int r = 0; r < runs; ++r) total += run_e[r] - run_b[r];
+      const std::size_t row0 = mine.size();
+      mine.resize(row0 + total);
+      std::int32_t* out = mine.data() + row0;
+      std::size_t m = 0;
+      const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
+      const std::int32_t idi = pid_of[i];
+      // Every candidate written and kept by its test, without a branch: a coin toss at every
+      // candidate mispredicted.
+      for (int r = 0; r < runs; ++r)
+        for (std::size_t q = run_b[r]; q < run_e[r]; ++q) {
+          const std::int32_t j = items[q];
+          const auto uj = static_cast<std::size_t>(j);
+          const double dx = image.dx(px[uj] - xi);
+          const double dy = image.dy(py[uj] - yi);
+          const double dz = pz[uj] - zi;
+          const double cut = ri + pr[uj] + sk;
+          const bool keep = (pid_of[uj] > idi) & (dx * dx + dy * dy + dz * dz < cut * cut);
+          out[m] = j;
+          m += keep;
+        }
+      mine.resize(row0 + m);
       // Sorted rows: history merges linearly and the force sums run in an order that does not
       // depend on when the list was built.
       std::sort(mine.begin() + static_cast<std::ptrdiff_t>(row0), mine.end(),
