@@ -96,14 +96,26 @@ void Simulation::rebuild() {
 
 void Simulation::reorder_and_build(const std::vector<std::int32_t>& order) {
   const std::size_t n = p.size();
-  std::vector<double> tmp(n);
-  auto permute = [&](std::vector<double>& a) {
-    for (std::size_t k = 0; k < n; ++k) tmp[k] = a[static_cast<std::size_t>(order[k])];
-    a.swap(tmp);
-  };
-  for (auto* a : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
-                  &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.inertia})
-    permute(*a);
+  // 1/m and 1/I move with their particles (the same bits as recomputed) unless stale.
+  const bool move_inverses = !inverses_stale && inv_mass.size() == n && inv_inertia.size() == n;
+  std::vector<std::vector<double>*> arrays = {&p.x,  &p.y,  &p.z,  &p.vx,     &p.vy,   &p.vz,
+                                              &p.wx, &p.wy, &p.wz, &p.fx,     &p.fy,   &p.fz,
+                                              &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.inertia};
+  if (move_inverses) {
+    arrays.push_back(&inv_mass);
+    arrays.push_back(&inv_inertia);
+  }
+  // The arrays shared out among the threads, each permuted whole.
+#pragma omp parallel num_threads(threads_for(n))
+  {
+    std::vector<double> tmp(n);
+#pragma omp for schedule(dynamic)
+    for (std::size_t k = 0; k < arrays.size(); ++k) {
+      std::vector<double>& a = *arrays[k];
+      for (std::size_t s = 0; s < n; ++s) tmp[s] = a[static_cast<std::size_t>(order[s])];
+      a.swap(tmp);
+    }
+  }
   std::vector<std::uint8_t> flags(n);
   for (auto& f : near_wall) {
     for (std::size_t k = 0; k < n; ++k) flags[k] = f[static_cast<std::size_t>(order[k])];
@@ -118,7 +130,7 @@ void Simulation::reorder_and_build(const std::vector<std::int32_t>& order) {
   id.swap(nid);
   view_valid = false;
   list_age = 0;
-  refresh_inverses();
+  if (!move_inverses) refresh_inverses();
   nl.build(p, id);
 }
 

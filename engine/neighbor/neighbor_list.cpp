@@ -118,18 +118,20 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
       cell_items[fill[static_cast<std::size_t>(cell_of[i])]++] = static_cast<std::int32_t>(i);
   }
 
-  // Rows, each thread a contiguous block of particles, joined in thread order.
+  // Rows, in contiguous chunks of particles joined in chunk order. Chunks handed out as threads
+  // come free: the cost of a row follows the local density, and equal halves of the particles
+  // took unequal times.
   const int nt = n >= tuning::parallel_min_particles ? omp_get_max_threads() : 1;
+  const int chunks = nt == 1 ? 1 : 16 * nt;
   auto& part = scratch.rows;
-  part.resize(static_cast<std::size_t>(nt));
+  part.resize(static_cast<std::size_t>(chunks));
   std::vector<std::size_t>& count = scratch.start;
   count.assign(n + 1, 0);
-#pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num();
-    auto& mine = part[static_cast<std::size_t>(t)];
+#pragma omp parallel for num_threads(nt) schedule(dynamic)
+  for (int ch = 0; ch < chunks; ++ch) {
+    auto& mine = part[static_cast<std::size_t>(ch)];
     mine.clear();
-    const std::size_t b = block_begin(n, t, nt), e = block_begin(n, t + 1, nt);
+    const std::size_t b = block_begin(n, ch, chunks), e = block_begin(n, ch + 1, chunks);
     const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *pr = p.radius.data();
     const std::int32_t* pid_of = id.data();
     const std::int32_t* items = cell_items.data();
@@ -214,14 +216,13 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   for (std::size_t i = 0; i < n; ++i)
     new_slot_of[static_cast<std::size_t>(id[i])] = static_cast<std::int32_t>(i);
   const bool have_old = row_start.size() == n + 1 && slot_of.size() == n;
-  // Per thread, over its own rows: the partners joined in, their ids and owner (the force loop
+  // Per chunk, over its own rows: the partners joined in, their ids and owner (the force loop
   // walks touching pairs by index, without their row), the history carried over by merging the
   // old and new rows of the same particle (both sorted by id), and the pair forces cleared.
-#pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num();
-    const std::size_t b = block_begin(n, t, nt), e = block_begin(n, t + 1, nt);
-    const auto& mine = part[static_cast<std::size_t>(t)];
+#pragma omp parallel for num_threads(nt) schedule(dynamic)
+  for (int ch = 0; ch < chunks; ++ch) {
+    const std::size_t b = block_begin(n, ch, chunks), e = block_begin(n, ch + 1, chunks);
+    const auto& mine = part[static_cast<std::size_t>(ch)];
     std::copy(mine.begin(), mine.end(),
               new_partner.begin() + static_cast<std::ptrdiff_t>(new_start[b]));
     for (std::size_t i = b; i < e; ++i) {
