@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 
 #include "common/errors.hpp"
 #include "helpers.hpp"
@@ -47,6 +48,26 @@ struct ThreadGuard {
     cw::tuning::parallel_min_particles = min;
   }
 };
+
+// Two runs of the same start on 2 threads, the first with a tuning switch off, the second with
+// it on; the switch is restored before the caller's assertions.
+struct SwitchedRuns {
+  std::unique_ptr<cw::Simulation> off, on;
+};
+SwitchedRuns run_off_and_on(bool& tuning_switch, const cw::Config& c, const cw::Particles& init,
+                            std::uint64_t steps) {
+  omp_set_num_threads(2);
+  const bool saved = tuning_switch;
+  SwitchedRuns r;
+  tuning_switch = false;
+  r.off = std::make_unique<cw::Simulation>(c, init);
+  r.off->advance(steps);
+  tuning_switch = true;
+  r.on = std::make_unique<cw::Simulation>(c, init);
+  r.on->advance(steps);
+  tuning_switch = saved;
+  return r;
+}
 
 // The reference of the thread tests: the same start, run on one thread.
 cw::Particles run_on_one_thread(const cw::Config& c, const cw::Particles& init, int steps,
@@ -125,15 +146,8 @@ TEST(Determinism, FreeParticlePassLeavesResultsBitIdentical) {
   ThreadGuard g;
   const cw::Config c = chute_cell();
   const cw::Particles init = cw::testing::lattice(c.box, 0.0026, 1.5, 12, 0.05);
-  omp_set_num_threads(2);
-  const bool saved = cw::tuning::free_particle_pass;
-  cw::tuning::free_particle_pass = false;
-  cw::Simulation plain(c, init);
-  plain.advance(1500);
-  cw::tuning::free_particle_pass = true;
-  cw::Simulation split(c, init);
-  split.advance(1500);
-  cw::tuning::free_particle_pass = saved;
+  const SwitchedRuns runs = run_off_and_on(cw::tuning::free_particle_pass, c, init, 1500);
+  const cw::Simulation &plain = *runs.off, &split = *runs.on;
   ASSERT_GT(split.contacts(), 0) << "test setup: particles should be colliding";
   ASSERT_LT(4 * split.contacts(), static_cast<std::int64_t>(init.size()) / 2)
       << "test setup: most particles should touch nothing";
@@ -153,15 +167,8 @@ TEST(Determinism, AdaptiveSkinLeavesResultsBitIdentical) {
   const cw::Config c = chute_cell();
   // Slow enough (0.3 m/s) that a list of the first skin outlasts the target.
   const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 0.3, 8, 0.02);
-  omp_set_num_threads(2);
-  const bool saved = cw::tuning::adaptive_skin;
-  cw::tuning::adaptive_skin = false;
-  cw::Simulation fixed(c, init);
-  fixed.advance(1500);
-  cw::tuning::adaptive_skin = true;
-  cw::Simulation adaptive(c, init);
-  adaptive.advance(1500);
-  cw::tuning::adaptive_skin = saved;
+  const SwitchedRuns runs = run_off_and_on(cw::tuning::adaptive_skin, c, init, 1500);
+  const cw::Simulation &fixed = *runs.off, &adaptive = *runs.on;
   const double d = c.particles.diameter;
   ASSERT_EQ(fixed.neighbors().skin, cw::skin_fraction * d);
   ASSERT_LT(adaptive.neighbors().skin, 0.9 * cw::skin_fraction * d)
@@ -217,15 +224,9 @@ TEST(Determinism, SpatialSortingLeavesResultsBitIdentical) {
   ThreadGuard g;
   const cw::Config c = chute_cell();
   const cw::Particles init = cw::testing::lattice(c.box, 0.00205, 1.5, 11, 0.05);
-  omp_set_num_threads(2);
-  const bool saved = cw::tuning::spatial_sort;
-  cw::tuning::spatial_sort = false;
-  cw::Simulation plain(c, init);
-  plain.advance(1200);
-  cw::tuning::spatial_sort = true;
-  cw::Simulation sorted(c, init);
-  sorted.advance(1200);
-  cw::tuning::spatial_sort = saved;
+  const SwitchedRuns runs = run_off_and_on(cw::tuning::spatial_sort, c, init, 1200);
+  const cw::Simulation& plain = *runs.off;
+  cw::Simulation& sorted = *runs.on;
   EXPECT_TRUE(plain.stored_in_original_order());
   EXPECT_FALSE(sorted.stored_in_original_order()) << "test setup: the packing should be sorted";
   EXPECT_GT(sorted.neighbors().builds(), 2u) << "test setup: the list should have been rebuilt";
@@ -248,6 +249,7 @@ TEST(Determinism, SpatialSortingLeavesResultsBitIdentical) {
     for (int m = 0; m < 3; ++m) EXPECT_EQ(ha[k].xi[m], hb[k].xi[m]) << "history entry " << k;
   }
   // Resume of a sorted run from what a checkpoint holds (original order) continues bit-for-bit.
+  const bool saved = cw::tuning::spatial_sort;
   cw::tuning::spatial_sort = true;
   cw::Simulation resumed(c, ss.particles(), /*initial_forces=*/false);
   resumed.set_step(sorted.step_count());
@@ -386,12 +388,14 @@ TEST(Integrator, AdaptiveSkinSettlesWhereAListLastsTheTargetSteps) {
   cw::Config c = cw::testing::free_space();
   c.box = {0.016, 0.016, 0.016};
   cw::Particles init = cw::testing::lattice(c.box, 0.004, 0.0, 1, 0.0);  // apart, at rest
-  init.vx[0] = 0.5;
+  const double v = 0.5;                                                  // m/s
+  init.vx[0] = v;
   const double d = c.particles.diameter;
   ASSERT_EQ(cw::target_list_steps, 100u) << "test written for a target of 100 steps";
   cw::Simulation drifting(c, init);
   drifting.advance(1200);
-  const double settled = 0.5 * 2.0 * static_cast<double>(cw::target_list_steps) * c.time.dt;
+  // Half the skin used up after target_list_steps: skin = 2 v dt target_list_steps.
+  const double settled = 2.0 * v * static_cast<double>(cw::target_list_steps) * c.time.dt;
   EXPECT_NEAR(drifting.neighbors().skin, settled, 0.03 * settled)
       << "skin " << drifting.neighbors().skin / d << " d after " << drifting.neighbors().builds()
       << " builds";
