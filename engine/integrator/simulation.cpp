@@ -412,10 +412,15 @@ void Simulation::pair_forces(int th, std::size_t b, std::size_t end, std::int64_
 void Simulation::wall_forces(std::size_t b, std::size_t e, std::int64_t& count, double& worst) {
   const double *pr = p.radius.data(), *pz = p.z.data();
   const std::uint8_t *near_lo = near_wall[0].data(), *near_hi = near_wall[1].data();
+  const double reach_lo = ws.reach[0], reach_hi = ws.reach[1], z_hi = ws.side[1].z;
   // Most particles are out of both walls' reach, and were last step: nothing to do for them.
-  for (std::size_t i = b; i < e; ++i)
-    if (ws.may_touch(0, pz[i], pr[i]) || ws.may_touch(1, pz[i], pr[i]) || near_lo[i] || near_hi[i])
-      wall_terms(i, count, worst);
+  // One test without short cuts (ws.may_touch's, both sides): one branch a particle, taken
+  // rarely, where four were.
+  for (std::size_t i = b; i < e; ++i) {
+    const bool reach = (pz[i] - pr[i] < reach_lo) | ((z_hi - pz[i]) - pr[i] < reach_hi) |
+                       (near_lo[i] != 0) | (near_hi[i] != 0);
+    if (reach) wall_terms(i, count, worst);
+  }
 }
 
 // Out of line: inlined, its call and scattered stores crowded the loop's registers.
@@ -478,8 +483,10 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
   double *otx = p.tx.data(), *oty = p.ty.data(), *otz = p.tz.data();
   double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
   double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
+  const std::uint8_t *near_lo = near[0], *near_hi = near[1];
   for (std::size_t i = b; i < e; ++i) {
-    if (sparse && contacts_of[i] == 0 && !near[0][i] && !near[1][i]) continue;  // done above
+    // Done above: one branch a particle, without short cuts.
+    if (sparse && ((contacts_of[i] == 0) & (near_lo[i] == 0) & (near_hi[i] == 0))) continue;
     double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
     // A pair out of contact holds exact zeros (cleared when its contact ended), and x + 0 = x:
     // summing every listed pair gives the sum over the contacts in index order, without a
