@@ -234,9 +234,8 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
       for (const ForceResult& r : force_results) worst = std::max(worst, r.worst);
       start = omp_get_wtime();
       const bool last = k + 1 == max_steps || overlap_stops(worst);
-      gather_forces(b, e, true, mine.count);
       // No barrier: each thread drifts the particles whose forces it has just gathered.
-      if (!last) drift_block(t, b, e);
+      gather_forces(b, e, true, mine.count, last ? -1 : t);
       busy += omp_get_wtime() - start;
       if (last) break;
     }
@@ -262,12 +261,35 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
   return done;
 }
 
-void Simulation::drift_block(int t, std::size_t b, std::size_t e) {
+void Simulation::drift_block(int t, std::size_t b, std::size_t e, bool free_first) {
   const double dt = cfg.time.dt, h = 0.5 * dt;
   DriftResult& mine = drift_results[static_cast<std::size_t>(t)];
   mine.bad = p.size();
-  if (!kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, b, e, drift_ref,
-                  &disp_sums[3 * static_cast<std::size_t>(t)], &mine.max_dev2))
+  double* sum = &disp_sums[3 * static_cast<std::size_t>(t)];
+  bool ok = true;
+  if (!free_first) {
+    ok = kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, b, e, drift_ref,
+                    sum, &mine.max_dev2);
+  } else {
+    // The free particles' forces and kick, then the drift, a cache-sized chunk at a time: the
+    // drift finds the arrays the first pass has just read and written in L1 (two whole passes
+    // streamed them from memory twice).
+    constexpr std::size_t chunk = 128;
+    sum[0] = sum[1] = sum[2] = 0.0;
+    mine.max_dev2 = 0.0;
+    for (std::size_t c = b; c < e; c += chunk) {
+      const std::size_t ce = std::min(e, c + chunk);
+      free_particle_forces(p, nl.contacts_of.data(), near_wall[0].data(), near_wall[1].data(),
+                           inv_mass.data(), inv_inertia.data(), cfg.gravity.data(), h, true, c, ce);
+      double part[3], dev2 = 0.0;
+      ok = kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, c, ce, drift_ref,
+                      part, &dev2) &&
+           ok;
+      for (int k = 0; k < 3; ++k) sum[k] += part[k];
+      mine.max_dev2 = std::max(mine.max_dev2, dev2);
+    }
+  }
+  if (!ok)
     for (std::size_t i = b; i < e; ++i)  // rare: find the first bad one
       if (!sound(p.x[i], p.y[i], p.z[i], p.wx[i] + p.wy[i] + p.wz[i], cfg.box.lx, cfg.box.ly,
                  cfg.box.lz))
@@ -349,7 +371,7 @@ void Simulation::compute_forces(bool kick) {
     const double paired = omp_get_wtime();
     barrier.wait();
     const double resumed = omp_get_wtime();
-    gather_forces(b, e, kick, count);
+    gather_forces(b, e, kick, count, -1);
     blocks.add_busy(t, (paired - start) + (omp_get_wtime() - resumed));
   }
   n_contacts = count;
@@ -459,13 +481,15 @@ __attribute__((noinline)) void Simulation::wall_terms(std::size_t i, std::int64_
   }
 }
 
-void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int64_t contacts) {
+void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int64_t contacts,
+                               int drift_thread) {
   const double h = 0.5 * cfg.time.dt;
   // With fewer contacts than a quarter of the particles (each involves two), most of them touch
-  // nothing: those first, vectorised, then the scalar loop over the others only.
+  // nothing: those in a vectorised pass, the scalar loop over the others only. The pass comes
+  // first, or with a drift to follow, last, in one with the drift.
   const bool sparse = tuning::free_particle_pass && 4 * contacts < static_cast<std::int64_t>(e - b);
   const std::uint8_t* near[2] = {near_wall[0].data(), near_wall[1].data()};
-  if (sparse)
+  if (sparse && drift_thread < 0)
     free_particle_forces(p, nl.contacts_of.data(), near[0], near[1], inv_mass.data(),
                          inv_inertia.data(), cfg.gravity.data(), h, kick, b, e);
   const double gx = cfg.gravity[0], gy = cfg.gravity[1], gz = cfg.gravity[2];
@@ -538,6 +562,7 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
       wz[i] += h * t[2] * iii;
     }
   }
+  if (drift_thread >= 0) drift_block(drift_thread, b, e, sparse);
 }
 
 void Simulation::check_overlap() const {

@@ -114,16 +114,19 @@ class Simulation {
   // Forces and torques at the current positions; kick: then the second half kick of a step.
   void compute_forces(bool kick);
   // The parts of a step for thread t's slots [b, e), called by every thread of a region:
-  // first half kick and drift with the stored forces (drift_results, disp_sums);
-  void drift_block(int t, std::size_t b, std::size_t e);
+  // first half kick and drift with the stored forces (drift_results, disp_sums); free_first:
+  // the free particles' forces and second half kick of the last step first (free_kick_drift);
+  void drift_block(int t, std::size_t b, std::size_t e, bool free_first = false);
   // pass 1: forces of the pairs of rows [b, e), and of the walls on particles [b, e) (stored in
   // wall_push); each adds its contacts and largest overlap to the arguments;
   void pair_forces(int t, std::size_t b, std::size_t e, std::int64_t& count, double& worst);
   void wall_forces(std::size_t b, std::size_t e, std::int64_t& count, double& worst);
   void wall_terms(std::size_t i, std::int64_t& count, double& worst);  // one particle's walls
   // pass 2, after a barrier: each particle's forces summed and stored, then (kick) its second
-  // half kick; contacts: those pass 1 found in these rows.
-  void gather_forces(std::size_t b, std::size_t e, bool kick, std::int64_t contacts);
+  // half kick; contacts: those pass 1 found in these rows. drift_thread >= 0: then the next
+  // step's drift_block of [b, e) as that thread.
+  void gather_forces(std::size_t b, std::size_t e, bool kick, std::int64_t contacts,
+                     int drift_thread);
   // NumericalError naming the first particle that a drift found bad, if any.
   void throw_if_bad() const;
   // A step with this largest overlap ends a run of steps: check_overlap() fails or warns.

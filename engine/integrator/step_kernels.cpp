@@ -146,10 +146,9 @@ CHUTEWAVE_CLONES void free_particle_forces(Particles& p, const std::int32_t* __r
     const double mi = m[i], ri = r[i];
     const double fxi = 0.0 + mi * gx, fyi = 0.0 + mi * gy, fzi = 0.0 + mi * gz;
     const double t0 = ri * 0.0;
-    // Stored for every particle (the gather overwrites the others'); the velocities only of
-    // the free ones.
-    fx[i] = fxi, fy[i] = fyi, fz[i] = fzi;
-    tx[i] = t0, ty[i] = t0, tz[i] = t0;
+    // Stored for the free particles only: the others' may have been gathered already.
+    fx[i] = free ? fxi : fx[i], fy[i] = free ? fyi : fy[i], fz[i] = free ? fzi : fz[i];
+    tx[i] = free ? t0 : tx[i], ty[i] = free ? t0 : ty[i], tz[i] = free ? t0 : tz[i];
     if (kick) {
       const double im = inv_m[i], ii = inv_i[i];
       const double vxn = vx[i] + h * fxi * im, vyn = vy[i] + h * fyi * im,

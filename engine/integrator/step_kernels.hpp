@@ -53,9 +53,9 @@ void touch_test(const PairArrays& a, std::size_t qb, std::size_t qe, std::uint8_
 
 // Pass 2 of the force evaluation for the particles in [b, e) that touch nothing (no contact
 // counted, no wall within reach): F = m g, tau = 0 and (kick) the second half kick, one
-// particle per SIMD lane, in the bits of the scalar gather. The other particles' F and tau are
-// overwritten and their velocities left alone: the scalar gather does them afterwards. Most
-// particles of a dilute flow touch nothing at a given step.
+// particle per SIMD lane, in the bits of the scalar gather. The other particles are left alone
+// (the scalar gather does them, before or after). Most particles of a dilute flow touch nothing
+// at a given step.
 void free_particle_forces(Particles& p, const std::int32_t* __restrict contacts_of,
                           const std::uint8_t* __restrict near_lo,
                           const std::uint8_t* __restrict near_hi, const double* __restrict inv_m,
