@@ -508,9 +508,18 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
   double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
   double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
   const std::uint8_t *near_lo = near[0], *near_hi = near[1];
+  // Dense packings: the pairs in which a particle is second member lie in other rows, and their
+  // loads missed the cache. They are requested this many particles ahead.
+  constexpr std::size_t ahead = 4;
   for (std::size_t i = b; i < e; ++i) {
-    // Done above: one branch a particle, without short cuts.
+    // The free particles are the vectorised pass's (before or after): one branch a particle,
+    // without short cuts.
     if (sparse && ((contacts_of[i] == 0) & (near_lo[i] == 0) & (near_hi[i] == 0))) continue;
+    if (!sparse && i + ahead < e)
+      for (std::size_t k = rev[i + ahead], ke = rev[i + ahead + 1]; k < ke; ++k) {
+        const auto q = static_cast<std::size_t>(rev_pair[k]);
+        for (const double* a : {fx, fy, fz, cx, cy, cz}) __builtin_prefetch(a + q);
+      }
     double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
     // A pair out of contact holds exact zeros (cleared when its contact ended), and x + 0 = x:
     // summing every listed pair gives the sum over the contacts in index order, without a
