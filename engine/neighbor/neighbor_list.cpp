@@ -22,7 +22,8 @@ int stencil(int c, int nc, bool periodic, int out[3]) {
   for (int o = -1; o <= 1; ++o) {
     int k = c + o;
     if (periodic) {
-      k = (k + nc) % nc;
+      k += k < 0 ? nc : 0;  // no division: this runs for every particle of every build
+      k -= k >= nc ? nc : 0;
     } else if (k < 0 || k >= nc) {
       continue;
     }
@@ -71,12 +72,17 @@ void NeighborList::set_skin(double s) {
   ncz = std::max(1, static_cast<int>(std::floor(lz / cell)));
 }
 
-int NeighborList::cell_index(const Particles& p, std::size_t i) const {
+void NeighborList::cell_coords(const Particles& p, std::size_t i, int c[3]) const {
   const double sx = ncx / lx, sy = ncy / ly, sz = ncz / lz;
-  const int cx = std::clamp(static_cast<int>(p.x[i] * sx), 0, ncx - 1);
-  const int cy = std::clamp(static_cast<int>(p.y[i] * sy), 0, ncy - 1);
-  const int cz = std::clamp(static_cast<int>(p.z[i] * sz), 0, ncz - 1);
-  return (cz * ncy + cy) * ncx + cx;
+  c[0] = std::clamp(static_cast<int>(p.x[i] * sx), 0, ncx - 1);
+  c[1] = std::clamp(static_cast<int>(p.y[i] * sy), 0, ncy - 1);
+  c[2] = std::clamp(static_cast<int>(p.z[i] * sz), 0, ncz - 1);
+}
+
+int NeighborList::cell_index(const Particles& p, std::size_t i) const {
+  int c[3];
+  cell_coords(p, i, c);
+  return (c[2] * ncy + c[1]) * ncx + c[0];
 }
 
 std::vector<std::int32_t> NeighborList::spatial_order(const Particles& p) const {
@@ -139,11 +145,12 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
     const MinimumImage image = minimum_image();
     const double sk = skin;
     for (std::size_t i = b; i < e; ++i) {
-      const int c = cell_of[i];
-      const int cx = c % ncx, cy = (c / ncx) % ncy, cz = c / (ncx * ncy);
+      // The cell's coordinates recomputed (the same as cell_of[i]): cheaper than dividing.
+      int ci[3];
+      cell_coords(p, i, ci);
       int sxs[3], sys[3], szs[3];
-      const int nx = stencil(cx, ncx, true, sxs), ny = stencil(cy, ncy, true, sys),
-                nz = stencil(cz, ncz, false, szs);
+      const int nx = stencil(ci[0], ncx, true, sxs), ny = stencil(ci[1], ncy, true, sys),
+                nz = stencil(ci[2], ncz, false, szs);
       // The stencil's items as runs of cell_items: cells adjacent in x are adjacent there.
       std::size_t run_b[27], run_e[27];
       int runs = 0;

@@ -143,6 +143,7 @@ class NeighborList {
   double cell = 0.0;
   int ncx = 1, ncy = 1, ncz = 1;
   int cell_index(const Particles& p, std::size_t i) const;
+  void cell_coords(const Particles& p, std::size_t i, int c[3]) const;  // x, y, z
   std::uint64_t n_builds = 0;
   void touch_from_springs();  // touch = 1 where a spring is stored; contacts_of
   std::vector<std::size_t> cell_start;
