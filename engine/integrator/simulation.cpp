@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "common/errors.hpp"
@@ -434,14 +435,23 @@ void Simulation::pair_forces(int th, std::size_t b, std::size_t end, std::int64_
 void Simulation::wall_forces(std::size_t b, std::size_t e, std::int64_t& count, double& worst) {
   const double *pr = p.radius.data(), *pz = p.z.data();
   const std::uint8_t *near_lo = near_wall[0].data(), *near_hi = near_wall[1].data();
-  const double reach_lo = ws.reach[0], reach_hi = ws.reach[1], z_hi = ws.side[1].z;
+  const WallReach reach{ws.reach[0], ws.reach[1], ws.side[1].z};
   // Most particles are out of both walls' reach, and were last step: nothing to do for them.
-  // One test without short cuts (ws.may_touch's, both sides): one branch a particle, taken
-  // rarely, where four were.
-  for (std::size_t i = b; i < e; ++i) {
-    const bool reach = (pz[i] - pr[i] < reach_lo) | ((z_hi - pz[i]) - pr[i] < reach_hi) |
-                       (near_lo[i] != 0) | (near_hi[i] != 0);
-    if (reach) wall_terms(i, count, worst);
+  // The test (ws.may_touch's, both sides) vectorised a chunk at a time, and the flags scanned
+  // eight at a time: one branch per eight particles, where a scalar test took four per particle.
+  constexpr std::size_t chunk = 256;
+  alignas(8) std::uint8_t flag[chunk];
+  for (std::size_t c = b; c < e; c += chunk) {
+    const std::size_t n = std::min(chunk, e - c);
+    within_wall_reach(reach, pz, pr, near_lo, near_hi, c, c + n, flag);
+    std::fill(flag + n, flag + (n + 7) / 8 * 8, std::uint8_t{0});
+    for (std::size_t k = 0; k < n; k += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, flag + k, sizeof word);
+      if (word == 0) continue;
+      for (std::size_t u = k; u < k + 8 && u < n; ++u)
+        if (flag[u]) wall_terms(c + u, count, worst);
+    }
   }
 }
 

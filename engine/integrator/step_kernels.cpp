@@ -126,6 +126,18 @@ CHUTEWAVE_CLONES void touch_test(const PairArrays& a, std::size_t qb, std::size_
   }
 }
 
+CHUTEWAVE_CLONES void within_wall_reach(const WallReach& w, const double* __restrict z,
+                                        const double* __restrict r,
+                                        const std::uint8_t* __restrict near_lo,
+                                        const std::uint8_t* __restrict near_hi, std::size_t b,
+                                        std::size_t e, std::uint8_t* __restrict flag) {
+  const double lo = w.lo, hi = w.hi, z_hi = w.z_hi;
+#pragma omp simd
+  for (std::size_t i = b; i < e; ++i)
+    flag[i - b] =
+        (z[i] - r[i] < lo) | ((z_hi - z[i]) - r[i] < hi) | (near_lo[i] != 0) | (near_hi[i] != 0);
+}
+
 CHUTEWAVE_CLONES void free_particle_forces(Particles& p, const std::int32_t* __restrict contacts_of,
                                            const std::uint8_t* __restrict near_lo,
                                            const std::uint8_t* __restrict near_hi,

@@ -51,6 +51,17 @@ double touching_pair_forces(const PairArrays& a, const std::int32_t* __restrict 
 // pair touches. The same geometry as the contact law's, so the two agree on every pair.
 void touch_test(const PairArrays& a, std::size_t qb, std::size_t qe, std::uint8_t* __restrict on);
 
+// The walls' reach (WallSet::reach and the upper plane), for within_wall_reach.
+struct WallReach {
+  double lo, hi, z_hi;
+};
+// flag[i - b] = 1 for the particles in [b, e) that may touch a wall now (WallSet::may_touch,
+// either side) or touched one last time (near_lo, near_hi), one particle per SIMD lane.
+void within_wall_reach(const WallReach& w, const double* __restrict z, const double* __restrict r,
+                       const std::uint8_t* __restrict near_lo,
+                       const std::uint8_t* __restrict near_hi, std::size_t b, std::size_t e,
+                       std::uint8_t* __restrict flag);
+
 // Pass 2 of the force evaluation for the particles in [b, e) that touch nothing (no contact
 // counted, no wall within reach): F = m g, tau = 0 and (kick) the second half kick, one
 // particle per SIMD lane, in the bits of the scalar gather. The other particles are left alone
