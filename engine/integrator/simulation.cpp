@@ -31,6 +31,24 @@ int threads_for(std::size_t n) {
   return n >= tuning::parallel_min_particles ? omp_get_max_threads() : 1;
 }
 
+// Calls visit(u) for every u < n with flag[u] != 0, reading the flags eight at a time: one
+// branch per eight particles where most are not flagged. flag holds n rounded up to a multiple
+// of 8 entries; the ones past n are set to zero here.
+template <class Visit>
+void for_each_flagged(std::uint8_t* flag, std::size_t n, Visit&& visit) {
+  std::fill(flag + n, flag + (n + 7) / 8 * 8, std::uint8_t{0});
+  for (std::size_t k = 0; k < n; k += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, flag + k, sizeof word);
+    if (word == 0) continue;
+    for (std::size_t u = k; u < k + 8 && u < n; ++u)
+      if (flag[u]) visit(u);
+  }
+}
+
+// Particles a chunk of flags covers (wall_forces, gather_forces).
+constexpr std::size_t flag_chunk = 256;
+
 std::string where(std::uint64_t step, double t, std::size_t i) {
   std::ostringstream m;
   m.precision(9);
@@ -438,20 +456,12 @@ void Simulation::wall_forces(std::size_t b, std::size_t e, std::int64_t& count, 
   const WallReach reach{ws.reach[0], ws.reach[1], ws.side[1].z};
   // Most particles are out of both walls' reach, and were last step: nothing to do for them.
   // The test (ws.may_touch's, both sides) vectorised a chunk at a time, and the flags scanned
-  // eight at a time: one branch per eight particles, where a scalar test took four per particle.
-  constexpr std::size_t chunk = 256;
-  alignas(8) std::uint8_t flag[chunk];
-  for (std::size_t c = b; c < e; c += chunk) {
-    const std::size_t n = std::min(chunk, e - c);
+  // eight at a time: a scalar test took four branches per particle.
+  alignas(8) std::uint8_t flag[flag_chunk];
+  for (std::size_t c = b; c < e; c += flag_chunk) {
+    const std::size_t n = std::min(flag_chunk, e - c);
     within_wall_reach(reach, pz, pr, near_lo, near_hi, c, c + n, flag);
-    std::fill(flag + n, flag + (n + 7) / 8 * 8, std::uint8_t{0});
-    for (std::size_t k = 0; k < n; k += 8) {
-      std::uint64_t word;
-      std::memcpy(&word, flag + k, sizeof word);
-      if (word == 0) continue;
-      for (std::size_t u = k; u < k + 8 && u < n; ++u)
-        if (flag[u]) wall_terms(c + u, count, worst);
-    }
+    for_each_flagged(flag, n, [&](std::size_t u) { wall_terms(c + u, count, worst); });
   }
 }
 
@@ -518,18 +528,7 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
   double *vx = p.vx.data(), *vy = p.vy.data(), *vz = p.vz.data();
   double *wx = p.wx.data(), *wy = p.wy.data(), *wz = p.wz.data();
   const std::uint8_t *near_lo = near[0], *near_hi = near[1];
-  // Dense packings: the pairs in which a particle is second member lie in other rows, and their
-  // loads missed the cache. They are requested this many particles ahead.
-  constexpr std::size_t ahead = 4;
-  for (std::size_t i = b; i < e; ++i) {
-    // The free particles are the vectorised pass's (before or after): one branch a particle,
-    // without short cuts.
-    if (sparse && ((contacts_of[i] == 0) & (near_lo[i] == 0) & (near_hi[i] == 0))) continue;
-    if (!sparse && i + ahead < e)
-      for (std::size_t k = rev[i + ahead], ke = rev[i + ahead + 1]; k < ke; ++k) {
-        const auto q = static_cast<std::size_t>(rev_pair[k]);
-        for (const double* a : {fx, fy, fz, cx, cy, cz}) __builtin_prefetch(a + q);
-      }
+  const auto gather_one = [&](std::size_t i) __attribute__((always_inline)) {
     double f[3] = {0.0, 0.0, 0.0}, c[3] = {0.0, 0.0, 0.0};
     // A pair out of contact holds exact zeros (cleared when its contact ended), and x + 0 = x:
     // summing every listed pair gives the sum over the contacts in index order, without a
@@ -579,6 +578,28 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
       wx[i] += h * t[0] * iii;
       wy[i] += h * t[1] * iii;
       wz[i] += h * t[2] * iii;
+    }
+  };
+  if (sparse) {
+    // The free particles are the vectorised pass's (before or after); the others found by a
+    // vectorised test a chunk at a time, eight flags per branch.
+    alignas(8) std::uint8_t flag[flag_chunk];
+    for (std::size_t ch = b; ch < e; ch += flag_chunk) {
+      const std::size_t n = std::min(flag_chunk, e - ch);
+      touching_something(contacts_of, near_lo, near_hi, ch, ch + n, flag);
+      for_each_flagged(flag, n, [&](std::size_t u) { gather_one(ch + u); });
+    }
+  } else {
+    // Dense packings: the pairs in which a particle is second member lie in other rows, and
+    // their loads missed the cache. They are requested this many particles ahead.
+    constexpr std::size_t ahead = 4;
+    for (std::size_t i = b; i < e; ++i) {
+      if (i + ahead < e)
+        for (std::size_t k = rev[i + ahead], ke = rev[i + ahead + 1]; k < ke; ++k) {
+          const auto q = static_cast<std::size_t>(rev_pair[k]);
+          for (const double* a : {fx, fy, fz, cx, cy, cz}) __builtin_prefetch(a + q);
+        }
+      gather_one(i);
     }
   }
   if (drift_thread >= 0) drift_block(drift_thread, b, e, sparse);

@@ -138,6 +138,15 @@ CHUTEWAVE_CLONES void within_wall_reach(const WallReach& w, const double* __rest
         (z[i] - r[i] < lo) | ((z_hi - z[i]) - r[i] < hi) | (near_lo[i] != 0) | (near_hi[i] != 0);
 }
 
+CHUTEWAVE_CLONES void touching_something(const std::int32_t* __restrict contacts_of,
+                                         const std::uint8_t* __restrict near_lo,
+                                         const std::uint8_t* __restrict near_hi, std::size_t b,
+                                         std::size_t e, std::uint8_t* __restrict flag) {
+#pragma omp simd
+  for (std::size_t i = b; i < e; ++i)
+    flag[i - b] = (contacts_of[i] != 0) | (near_lo[i] != 0) | (near_hi[i] != 0);
+}
+
 CHUTEWAVE_CLONES void free_particle_forces(Particles& p, const std::int32_t* __restrict contacts_of,
                                            const std::uint8_t* __restrict near_lo,
                                            const std::uint8_t* __restrict near_hi,

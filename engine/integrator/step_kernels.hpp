@@ -62,6 +62,13 @@ void within_wall_reach(const WallReach& w, const double* __restrict z, const dou
                        const std::uint8_t* __restrict near_hi, std::size_t b, std::size_t e,
                        std::uint8_t* __restrict flag);
 
+// flag[i - b] = 1 for the particles in [b, e) with a contact or a wall within reach
+// (free_particle_forces' test negated), one particle per SIMD lane.
+void touching_something(const std::int32_t* __restrict contacts_of,
+                        const std::uint8_t* __restrict near_lo,
+                        const std::uint8_t* __restrict near_hi, std::size_t b, std::size_t e,
+                        std::uint8_t* __restrict flag);
+
 // Pass 2 of the force evaluation for the particles in [b, e) that touch nothing (no contact
 // counted, no wall within reach): F = m g, tau = 0 and (kick) the second half kick, one
 // particle per SIMD lane, in the bits of the scalar gather. The other particles are left alone
