@@ -280,26 +280,30 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
   return done;
 }
 
-void Simulation::drift_block(int t, std::size_t b, std::size_t e, bool free_first) {
+void Simulation::drift_block(int t, std::size_t b, std::size_t e, Pending pending) {
   const double dt = cfg.time.dt, h = 0.5 * dt;
   DriftResult& mine = drift_results[static_cast<std::size_t>(t)];
   mine.bad = p.size();
   double* sum = &disp_sums[3 * static_cast<std::size_t>(t)];
   bool ok = true;
-  if (!free_first) {
+  if (pending == Pending::none) {
     ok = kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, b, e, drift_ref,
                     sum, &mine.max_dev2);
   } else {
-    // The free particles' forces and kick, then the drift, a cache-sized chunk at a time: the
-    // drift finds the arrays the first pass has just read and written in L1 (two whole passes
-    // streamed them from memory twice).
+    // What the last step left (the free particles' forces and kick, or every particle's kick),
+    // then the drift, a cache-sized chunk at a time: the drift finds the arrays the first pass
+    // has just read and written in L1 (two whole passes streamed them from memory twice).
     constexpr std::size_t chunk = 128;
     sum[0] = sum[1] = sum[2] = 0.0;
     mine.max_dev2 = 0.0;
     for (std::size_t c = b; c < e; c += chunk) {
       const std::size_t ce = std::min(e, c + chunk);
-      free_particle_forces(p, nl.contacts_of.data(), near_wall[0].data(), near_wall[1].data(),
-                           inv_mass.data(), inv_inertia.data(), cfg.gravity.data(), h, true, c, ce);
+      if (pending == Pending::free_particles)
+        free_particle_forces(p, nl.contacts_of.data(), near_wall[0].data(), near_wall[1].data(),
+                             inv_mass.data(), inv_inertia.data(), cfg.gravity.data(), h, true, c,
+                             ce);
+      else
+        half_kick(p, inv_mass.data(), inv_inertia.data(), h, c, ce);
       double part[3], dev2 = 0.0;
       ok = kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, c, ce, drift_ref,
                       part, &dev2) &&
@@ -508,6 +512,9 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
   // nothing: those in a vectorised pass, the scalar loop over the others only. The pass comes
   // first, or with a drift to follow, last, in one with the drift.
   const bool sparse = tuning::free_particle_pass && 4 * contacts < static_cast<std::int64_t>(e - b);
+  // A dense step with a drift to follow leaves the kick to it (vectorised there, and the scalar
+  // loop here holds fewer arrays).
+  const bool kick_here = kick && (sparse || drift_thread < 0);
   const std::uint8_t* near[2] = {near_wall[0].data(), near_wall[1].data()};
   if (sparse && drift_thread < 0)
     free_particle_forces(p, nl.contacts_of.data(), near[0], near[1], inv_mass.data(),
@@ -570,7 +577,7 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
     otx[i] = t[0];
     oty[i] = t[1];
     otz[i] = t[2];
-    if (kick) {  // the step's second half kick, while the particle is in cache
+    if (kick_here) {  // the step's second half kick, while the particle is in cache
       const double imi = im[i], iii = ii[i];
       vx[i] += h * fxi * imi;
       vy[i] += h * fyi * imi;
@@ -602,7 +609,8 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
       gather_one(i);
     }
   }
-  if (drift_thread >= 0) drift_block(drift_thread, b, e, sparse);
+  if (drift_thread >= 0)
+    drift_block(drift_thread, b, e, sparse ? Pending::free_particles : Pending::kick);
 }
 
 void Simulation::check_overlap() const {

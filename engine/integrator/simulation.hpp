@@ -114,9 +114,11 @@ class Simulation {
   // Forces and torques at the current positions; kick: then the second half kick of a step.
   void compute_forces(bool kick);
   // The parts of a step for thread t's slots [b, e), called by every thread of a region:
-  // first half kick and drift with the stored forces (drift_results, disp_sums); free_first:
-  // the free particles' forces and second half kick of the last step first (free_kick_drift);
-  void drift_block(int t, std::size_t b, std::size_t e, bool free_first = false);
+  // first half kick and drift with the stored forces (drift_results, disp_sums), after what
+  // the last step's gather left to it: nothing, the free particles (their forces and second
+  // half kick), or every particle's second half kick;
+  enum class Pending { none, free_particles, kick };
+  void drift_block(int t, std::size_t b, std::size_t e, Pending pending = Pending::none);
   // pass 1: forces of the pairs of rows [b, e), and of the walls on particles [b, e) (stored in
   // wall_push); each adds its contacts and largest overlap to the arguments;
   void pair_forces(int t, std::size_t b, std::size_t e, std::int64_t& count, double& worst);

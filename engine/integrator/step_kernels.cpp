@@ -64,6 +64,25 @@ CHUTEWAVE_CLONES bool kick_drift(Particles& p, NeighborList& nl, const double* _
   return bad == 0.0;
 }
 
+CHUTEWAVE_CLONES void half_kick(Particles& p, const double* __restrict inv_m,
+                                const double* __restrict inv_i, double h, std::size_t b,
+                                std::size_t e) {
+  In fx = p.fx.data(), fy = p.fy.data(), fz = p.fz.data();
+  In tx = p.tx.data(), ty = p.ty.data(), tz = p.tz.data();
+  Out vx = p.vx.data(), vy = p.vy.data(), vz = p.vz.data();
+  Out wx = p.wx.data(), wy = p.wy.data(), wz = p.wz.data();
+#pragma omp simd
+  for (std::size_t i = b; i < e; ++i) {
+    const double im = inv_m[i], ii = inv_i[i];
+    vx[i] += h * fx[i] * im;
+    vy[i] += h * fy[i] * im;
+    vz[i] += h * fz[i] * im;
+    wx[i] += h * tx[i] * ii;
+    wy[i] += h * ty[i] * ii;
+    wz[i] += h * tz[i] * ii;
+  }
+}
+
 CHUTEWAVE_CLONES double touching_pair_forces(const PairArrays& a,
                                              const std::int32_t* __restrict hot, std::size_t nh,
                                              double dt, const ContactParams& law) {

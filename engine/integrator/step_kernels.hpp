@@ -41,6 +41,11 @@ bool kick_drift(Particles& p, NeighborList& nl, const double* __restrict inv_m,
                 const double* __restrict inv_i, double h, double dt, const Box& box, std::size_t b,
                 std::size_t e, const double ref[3], double sum[3], double* max_dev2);
 
+// The second half kick of the particles in [b, e) with their stored forces: v += h F/m,
+// w += h tau/I, in the bits of the gather's.
+void half_kick(Particles& p, const double* __restrict inv_m, const double* __restrict inv_i,
+               double h, std::size_t b, std::size_t e);
+
 // Contact law of the touching pairs hot[0..nh), one pair per SIMD lane: the pair's force on its
 // first member and n x F_t into the pair's slots, its spring updated. Returns the largest
 // overlap.
