@@ -510,7 +510,7 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
   const double h = 0.5 * cfg.time.dt;
   // With fewer contacts than a quarter of the particles (each involves two), most of them touch
   // nothing: those in a vectorised pass, the scalar loop over the others only. The pass comes
-  // first, or with a drift to follow, last, in one with the drift.
+  // first, or with a drift to follow, after the loop, chunk by chunk with the drift.
   const bool sparse = tuning::free_particle_pass && 4 * contacts < static_cast<std::int64_t>(e - b);
   // A dense step with a drift to follow leaves the kick to it (vectorised there, and the scalar
   // loop here holds fewer arrays).

@@ -125,8 +125,9 @@ class Simulation {
   void wall_forces(std::size_t b, std::size_t e, std::int64_t& count, double& worst);
   void wall_terms(std::size_t i, std::int64_t& count, double& worst);  // one particle's walls
   // pass 2, after a barrier: each particle's forces summed and stored, then (kick) its second
-  // half kick; contacts: those pass 1 found in these rows. drift_thread >= 0: then the next
-  // step's drift_block of [b, e) as that thread.
+  // half kick; contacts: those pass 1 found in these rows. drift_thread >= 0 (with kick only):
+  // then the next step's drift_block of [b, e) as that thread, which takes over part of the
+  // kick (Pending).
   void gather_forces(std::size_t b, std::size_t e, bool kick, std::int64_t contacts,
                      int drift_thread);
   // NumericalError naming the first particle that a drift found bad, if any.
