@@ -5,6 +5,7 @@
 
 #include "analysis/spectrum_file.hpp"
 #include "chutewave_version.hpp"
+#include "common/errors.hpp"
 
 namespace chutewave::analysis {
 
@@ -151,14 +152,43 @@ Classification classify(const RunSeries& run, const AnalysisConfig& c, double do
   return k;
 }
 
+namespace {
+
+// A wall's parameters from its run.h5 attribute (null when the file predates them).
+nlohmann::json wall_params(const RunSeries& run, const std::string& text, const char* attr) {
+  if (text.empty()) return nullptr;
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j["geometry"].is_string() ||
+      !j["friction"].is_number()) {
+    throw InputError(run.path + ": attribute " + attr +
+                     " is not a JSON object with geometry and friction");
+  }
+  return j;
+}
+
+// The wall's class as a two-letter code: flat or bumpy, rough (friction > 0) or smooth. A named
+// wall keeps its code (FR, BS); the parameters decide the others (FS, BR).
+std::string wall_class(const std::string& kind, const nlohmann::json& params) {
+  if (params.is_null()) return wall_code(kind);
+  const bool flat = params["geometry"] == "flat";
+  const bool rough = params["friction"].get<double>() > 0.0;
+  return std::string(flat ? "F" : "B") + (rough ? "R" : "S");
+}
+
+}  // namespace
+
 nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const AnalysisConfig& c,
                             const Classification& k) {
   using nlohmann::json;
   json m;
   m["format"] = "chutewave-metrics/1";
-  m["walls"] = wall_code(run.wall_lo) + "-" + wall_code(run.wall_hi);
+  const json lo = wall_params(run, run.wall_lo_params, "wall_lo_params");
+  const json hi = wall_params(run, run.wall_hi_params, "wall_hi_params");
+  m["walls"] = wall_class(run.wall_lo, lo) + "-" + wall_class(run.wall_hi, hi);
   m["wall_lo"] = run.wall_lo;
   m["wall_hi"] = run.wall_hi;
+  m["wall_lo_params"] = lo;
+  m["wall_hi_params"] = hi;
   m["phi"] = run.phi_actual;
   m["phi_target"] = run.phi_target ? json(*run.phi_target) : json(nullptr);
   m["seed"] = run.seed;

@@ -84,6 +84,11 @@ RunSeries read_run_series(const std::string& path) {
   r.phi_actual = h5::read_double_attribute(f, "phi_actual", path);
   r.wall_lo = h5::read_string_attribute(f, "wall_lo", path);
   r.wall_hi = h5::read_string_attribute(f, "wall_hi", path);
+  // Absent in files written before walls had parameters (issue 17).
+  if (h5::has_attribute(f, "wall_lo_params"))
+    r.wall_lo_params = h5::read_string_attribute(f, "wall_lo_params", path);
+  if (h5::has_attribute(f, "wall_hi_params"))
+    r.wall_hi_params = h5::read_string_attribute(f, "wall_hi_params", path);
   if (h5::has_attribute(f, "config_yaml")) {
     r.config_yaml = h5::read_string_attribute(f, "config_yaml", path);
     r.phi_target = phi_from_config(r.config_yaml);

@@ -17,8 +17,9 @@ struct RunSeries {
   std::int64_t seed = 0;
   double phi_actual = 0.0;
   std::string wall_lo, wall_hi;
-  std::string config_yaml;           // resolved run config ("" if absent)
-  std::optional<double> phi_target;  // particles.phi of config_yaml, if it has one
+  std::string wall_lo_params, wall_hi_params;  // JSON objects (run.h5 wall_*_params); may be empty
+  std::string config_yaml;                     // resolved run config ("" if absent)
+  std::optional<double> phi_target;            // particles.phi of config_yaml, if it has one
   // /series, one value per sample.
   std::vector<double> t;
   std::vector<double> com_z;  // z component of /series/com

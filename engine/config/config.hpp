@@ -9,24 +9,45 @@
 
 namespace chutewave {
 
-enum class WallKind { flat_rough, bumpy_smooth };
+// How a wall was given: by one of the paper's names, or as a mapping of its parameters.
+enum class WallKind { flat_rough, bumpy_smooth, custom };
+enum class WallGeometry { flat, bumpy };
+// Wall-sphere lattices: hexagonal close packing (the paper's) or square.
+enum class WallLattice { hex, square };
 
 struct Box {
   double lx = 0.05, ly = 0.05, lz = 0.05;  // m; periodic in x and y, walls at z = 0 and z = lz
 };
 
+// One wall (walls.lo / walls.hi): a name, or {geometry, friction, diameter, spacing, lattice}.
+// A named wall keeps the paper's meaning (flat-rough: the plane with the particles' mu;
+// bumpy-smooth: the `bumpy:` spheres, no friction); wall_params() resolves either form.
+struct WallSpec {
+  WallKind kind = WallKind::flat_rough;
+  // A custom wall's keys; diameter and spacing default to the `bumpy:` block's.
+  WallGeometry geometry = WallGeometry::flat;
+  double friction = 0.0;  // Coulomb coefficient at the wall; 0 = smooth (normal force only)
+  std::optional<double> diameter, spacing;  // m, bumpy only
+  WallLattice lattice = WallLattice::hex;   // bumpy only
+
+  WallSpec() = default;
+  WallSpec(WallKind k) : kind(k) {}  // NOLINT: implicit, so `walls.lo = WallKind::...` reads
+  bool operator==(const WallSpec&) const = default;
+  friend bool operator==(const WallSpec& w, WallKind k) { return w.kind == k; }
+};
+
 struct Walls {
-  WallKind lo = WallKind::flat_rough;
-  WallKind hi = WallKind::bumpy_smooth;
+  WallSpec lo{WallKind::flat_rough};
+  WallSpec hi{WallKind::bumpy_smooth};
 };
 
 struct ParticleSpec {
-  double diameter = 0.002;       // nominal d, m
-  double polydispersity = 0.10;  // diameters uniform in [d(1-p), d(1+p)]
-  double density = 2500.0;       // kg/m^3
-  std::optional<double> phi;     // target solid fraction ...
+  double diameter = 0.002;                  // nominal d, m
+  double polydispersity = 0.10;             // diameters uniform in [d(1-p), d(1+p)]
+  double density = 2500.0;                  // kg/m^3
+  std::optional<double> phi;                // target solid fraction ...
   std::optional<std::string> initial_file;  // ... or given particles (CSV, or HDF5 run/checkpoint)
-  double release_speed = 0.01;   // m/s, scale of random initial velocities
+  double release_speed = 0.01;              // m/s, scale of random initial velocities
 };
 
 // Table 1 of the paper; the same constants for every pair and for flat-rough walls.
@@ -38,9 +59,11 @@ struct ContactParams {
   double mu = 0.5;
 };
 
+// Wall spheres: the `bumpy:` block (defaults of every bumpy wall) or one bumpy wall's own.
 struct BumpySpec {
   double diameter = 0.002;  // wall sphere diameter d_w
   double spacing = 0.002;   // centre spacing a (before stretching to the periodic box)
+  WallLattice lattice = WallLattice::hex;  // not a key of `bumpy:` (that block is always hex)
 };
 
 struct TimeSpec {
@@ -52,7 +75,7 @@ struct OutputSpec {
   double sample_every = 1.0e-3;  // s, /series rows
   double wall_layer = 0.004;     // m, slab next to each wall for temperature_lo/hi
   int profile_bins = 25;
-  double profile_every = 0.1;    // s
+  double profile_every = 0.1;                    // s
   std::vector<double> snapshots{0.0, 0.5, 1.0};  // s
   double checkpoint_every = 300.0;               // s of wall-clock time
 };
@@ -70,6 +93,19 @@ struct Config {
   std::string source_yaml;  // the config file's text as read (for provenance)
 };
 
-const char* to_string(WallKind kind);  // "flat-rough" / "bumpy-smooth"
+const char* to_string(WallKind kind);   // "flat-rough" / "bumpy-smooth" / "custom"
+const char* to_string(WallGeometry g);  // "flat" / "bumpy"
+const char* to_string(WallLattice l);   // "hex" / "square"
+
+// What a wall acts with, whichever way it was given (side 0 = lo, 1 = hi).
+struct WallParams {
+  WallGeometry geometry = WallGeometry::flat;
+  double friction = 0.0;  // 0: normal force only
+  BumpySpec bumpy;        // bumpy walls only
+};
+WallParams wall_params(const Config& config, int side);
+// "flat-rough" / "bumpy-smooth" for a named wall; otherwise its parameters in words, e.g.
+// "bumpy hex d_w=0.003 a=0.003 mu=0" or "flat mu=0.3".
+std::string wall_label(const Config& config, int side);
 
 }  // namespace chutewave

@@ -53,13 +53,42 @@ std::string flow_list(const double* v, std::size_t n) {
 
 }  // namespace
 
+namespace {
+
+// A named wall as its name; a custom one with every key, its defaults filled.
+std::string wall_yaml(const Config& c, int side) {
+  const WallSpec& w = side == 0 ? c.walls.lo : c.walls.hi;
+  if (w.kind != WallKind::custom) return std::string(" ") + to_string(w.kind) + "\n";
+  const WallParams p = wall_params(c, side);
+  std::string out = std::string("\n    geometry: ") + to_string(p.geometry) +
+                    "\n    friction: " + yaml_double(p.friction) + "\n";
+  if (p.geometry == WallGeometry::bumpy) {
+    out += "    diameter: " + yaml_double(p.bumpy.diameter) +
+           "\n    spacing: " + yaml_double(p.bumpy.spacing) +
+           "\n    lattice: " + to_string(p.bumpy.lattice) + "\n";
+  }
+  return out;
+}
+
+bool same_wall(const Config& a, const Config& b, int side) {
+  const WallParams pa = wall_params(a, side), pb = wall_params(b, side);
+  return (side == 0 ? a.walls.lo.kind : a.walls.hi.kind) ==
+             (side == 0 ? b.walls.lo.kind : b.walls.hi.kind) &&
+         pa.geometry == pb.geometry && pa.friction == pb.friction &&
+         pa.bumpy.diameter == pb.bumpy.diameter && pa.bumpy.spacing == pb.bumpy.spacing &&
+         pa.bumpy.lattice == pb.bumpy.lattice;
+}
+
+}  // namespace
+
 std::string resolved_yaml(const Config& c) {
   std::ostringstream y;
   const auto& p = c.particles;
   y << "seed: " << c.seed << "\n";
   y << "box:\n  lx: " << yaml_double(c.box.lx) << "\n  ly: " << yaml_double(c.box.ly)
     << "\n  lz: " << yaml_double(c.box.lz) << "\n";
-  y << "walls:\n  lo: " << to_string(c.walls.lo) << "\n  hi: " << to_string(c.walls.hi) << "\n";
+  y << "walls:\n";
+  for (int s = 0; s < 2; ++s) y << (s == 0 ? "  lo:" : "  hi:") << wall_yaml(c, s);
   y << "particles:\n  diameter: " << yaml_double(p.diameter)
     << "\n  polydispersity: " << yaml_double(p.polydispersity)
     << "\n  density: " << yaml_double(p.density) << "\n";
@@ -101,8 +130,8 @@ std::string describe(const Config& c, const Derived& dv, std::size_t n, double p
       "steps per contact:  %.1f at 1 m/s, %.1f at 10 m/s (dt = %g s, limit t_c(1 m/s)/10 = %g s)\n"
       "schedule:           %llu steps to t_end = %g s; /series every %llu steps, /profiles every "
       "%llu steps, %zu snapshots\n",
-      c.box.lx, c.box.ly, c.box.lz, to_string(c.walls.lo), to_string(c.walls.hi), n, phi_actual,
-      initial.c_str(), dv.particle_mass, c.particles.diameter, c.particles.density,
+      c.box.lx, c.box.ly, c.box.lz, wall_label(c, 0).c_str(), wall_label(c, 1).c_str(), n,
+      phi_actual, initial.c_str(), dv.particle_mass, c.particles.diameter, c.particles.density,
       dv.t_contact_1ms * 1e6, dv.t_contact_10ms * 1e6, dv.restitution, dv.steps_per_contact_1ms,
       dv.steps_per_contact_10ms, c.time.dt, dv.t_contact_1ms / 10.0,
       static_cast<unsigned long long>(s.n_steps), c.time.t_end,
@@ -117,7 +146,7 @@ bool same_settings(const Config& a, const Config& b) {
   const auto& pa = a.particles;
   const auto& pb = b.particles;
   return a.seed == b.seed && a.box.lx == b.box.lx && a.box.ly == b.box.ly && a.box.lz == b.box.lz &&
-         a.walls.lo == b.walls.lo && a.walls.hi == b.walls.hi && pa.diameter == pb.diameter &&
+         same_wall(a, b, 0) && same_wall(a, b, 1) && pa.diameter == pb.diameter &&
          pa.polydispersity == pb.polydispersity && pa.density == pb.density && pa.phi == pb.phi &&
          pa.initial_file == pb.initial_file && pa.release_speed == pb.release_speed &&
          a.contact.kappa_n == b.contact.kappa_n && a.contact.kappa_t == b.contact.kappa_t &&

@@ -58,11 +58,11 @@ struct Schedule {
 // not a whole number of samples, or two snapshot times fall on the same step.
 Schedule schedule(const Config& config);
 
-// Room a wall takes beyond its plane: 0 for a flat-rough wall, d_w/2 for a bumpy-smooth wall
+// Room a wall takes beyond its plane: 0 for a flat wall, d_w/2 for a bumpy wall
 // (its spheres' centres lie in the plane). A centre at least r + wall_clearance from the plane
 // touches no wall sphere wherever the lattice sits (used for the minimum box.lz and for the
 // first placement of a packing, which then lets particles into the hollows).
-double wall_clearance(WallKind kind, const BumpySpec& bumpy);
+double wall_clearance(const WallParams& wall);
 
 // Every key with its value, defaults filled, in the order of design §2; doubles written in
 // the shortest form that reads back to the same bits (always with '.' and a signed exponent,

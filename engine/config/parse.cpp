@@ -137,13 +137,54 @@ class Reader {
     return node.Scalar();
   }
 
-  WallKind wall(const YAML::Node& node, const std::string& key) const {
-    const std::string valid = "valid: flat-rough, bumpy-smooth";
+  // A wall: one of the paper's names, or the mapping of its parameters (config.hpp, WallSpec).
+  WallSpec wall(const YAML::Node& node, const std::string& key) const {
+    const std::string valid =
+        "valid: flat-rough, bumpy-smooth, or a mapping {geometry: flat | bumpy, friction: mu_w "
+        ">= 0, diameter: m, spacing: m, lattice: hex | square}";
+    if (node.IsMap()) return custom_wall(node, key);
     if (!node.IsScalar())
       fail(node, key, "expected a wall kind, got " + what_is(node) + "; " + valid);
     if (node.Scalar() == "flat-rough") return WallKind::flat_rough;
     if (node.Scalar() == "bumpy-smooth") return WallKind::bumpy_smooth;
     fail(node, key, "unknown wall kind " + what_is(node) + "; " + valid);
+  }
+
+  WallSpec custom_wall(const YAML::Node& node, const std::string& key) const {
+    WallSpec w(WallKind::custom);
+    bool has_geometry = false, has_friction = false;
+    std::vector<std::string> bumpy_only;
+    for (const auto& [k, v] :
+         mapping(node, key, {"geometry", "friction", "diameter", "spacing", "lattice"})) {
+      const std::string full = key + "." + k;
+      if (k == "geometry") {
+        const std::string g = string(v, full);
+        if (g != "flat" && g != "bumpy")
+          fail(v, full, "unknown geometry " + what_is(v) + "; valid: flat, bumpy");
+        w.geometry = g == "flat" ? WallGeometry::flat : WallGeometry::bumpy;
+        has_geometry = true;
+      } else if (k == "friction") {
+        w.friction = number(v, full, "Coulomb coefficient, 0 = smooth");
+        has_friction = true;
+      } else if (k == "lattice") {
+        const std::string l = string(v, full);
+        if (l != "hex" && l != "square")
+          fail(v, full, "unknown lattice " + what_is(v) + "; valid: hex, square");
+        w.lattice = l == "hex" ? WallLattice::hex : WallLattice::square;
+        bumpy_only.push_back(k);
+      } else {
+        (k == "diameter" ? w.diameter : w.spacing) = number(v, full, "m");
+        bumpy_only.push_back(k);
+      }
+    }
+    if (!has_geometry) fail(node, key + ".geometry", "missing; valid: flat, bumpy");
+    if (!has_friction)
+      fail(node, key + ".friction", "missing; valid: a number >= 0 (0 = smooth, 0.5 = table 1)");
+    if (w.geometry == WallGeometry::flat && !bumpy_only.empty()) {
+      fail(node, key + "." + bumpy_only.front(),
+           "belongs to bumpy walls only; valid keys of a flat wall: geometry, friction");
+    }
+    return w;
   }
 
   std::vector<double> numbers(const YAML::Node& node, const std::string& key,

@@ -13,11 +13,54 @@
 namespace chutewave {
 
 const char* to_string(WallKind kind) {
-  return kind == WallKind::flat_rough ? "flat-rough" : "bumpy-smooth";
+  return kind == WallKind::flat_rough     ? "flat-rough"
+         : kind == WallKind::bumpy_smooth ? "bumpy-smooth"
+                                          : "custom";
+}
+const char* to_string(WallGeometry g) { return g == WallGeometry::flat ? "flat" : "bumpy"; }
+const char* to_string(WallLattice l) { return l == WallLattice::hex ? "hex" : "square"; }
+
+WallParams wall_params(const Config& c, int side) {
+  const WallSpec& w = side == 0 ? c.walls.lo : c.walls.hi;
+  WallParams out;
+  switch (w.kind) {
+    case WallKind::flat_rough:  // table 2: the particles' own law, mu included
+      out.geometry = WallGeometry::flat;
+      out.friction = c.contact.mu;
+      break;
+    case WallKind::bumpy_smooth:  // table 2: normal force only
+      out.geometry = WallGeometry::bumpy;
+      out.friction = 0.0;
+      out.bumpy = c.bumpy;
+      out.bumpy.lattice = WallLattice::hex;
+      break;
+    case WallKind::custom:
+      out.geometry = w.geometry;
+      out.friction = w.friction;
+      out.bumpy.diameter = w.diameter.value_or(c.bumpy.diameter);
+      out.bumpy.spacing = w.spacing.value_or(c.bumpy.spacing);
+      out.bumpy.lattice = w.lattice;
+      break;
+  }
+  return out;
 }
 
-double wall_clearance(WallKind kind, const BumpySpec& bumpy) {
-  return kind == WallKind::bumpy_smooth ? 0.5 * bumpy.diameter : 0.0;
+std::string wall_label(const Config& c, int side) {
+  const WallSpec& w = side == 0 ? c.walls.lo : c.walls.hi;
+  if (w.kind != WallKind::custom) return to_string(w.kind);
+  const WallParams p = wall_params(c, side);
+  char buf[160];
+  if (p.geometry == WallGeometry::flat) {
+    std::snprintf(buf, sizeof buf, "flat mu=%g", p.friction);
+  } else {
+    std::snprintf(buf, sizeof buf, "bumpy %s d_w=%g a=%g mu=%g", to_string(p.bumpy.lattice),
+                  p.bumpy.diameter, p.bumpy.spacing, p.friction);
+  }
+  return buf;
+}
+
+double wall_clearance(const WallParams& w) {
+  return w.geometry == WallGeometry::bumpy ? 0.5 * w.bumpy.diameter : 0.0;
 }
 
 namespace {
@@ -45,6 +88,32 @@ void positive(const std::string& key, double v, const char* unit) {
 
 void non_negative(const std::string& key, double v, const char* unit) {
   if (!(v >= 0.0)) out_of_range(key, v, key + " >= 0 " + unit);
+}
+
+// A custom wall's values (a named wall's are the contact and bumpy blocks', checked there).
+// Whether its lattice fits the periodic box is the lattice's own check (walls/bumpy_wall.hpp),
+// made when the walls are built.
+void validate_wall(const Config& c, int side) {
+  const WallSpec& w = side == 0 ? c.walls.lo : c.walls.hi;
+  if (w.kind != WallKind::custom) return;
+  const std::string key = side == 0 ? "walls.lo" : "walls.hi";
+  non_negative(key + ".friction", w.friction, "(0 = smooth: normal force only)");
+  if (w.geometry != WallGeometry::bumpy) return;
+  const WallParams p = wall_params(c, side);
+  positive(key + ".diameter", p.bumpy.diameter, "m");
+  positive(key + ".spacing", p.bumpy.spacing, "m");
+  if (!(p.bumpy.spacing >= p.bumpy.diameter)) {
+    out_of_range(key + ".spacing", p.bumpy.spacing,
+                 key + ".spacing >= " + key + ".diameter = " + num(p.bumpy.diameter) +
+                     " m (wall spheres do not overlap)");
+  }
+  for (const auto& [bk, len] : {std::pair{"box.lx", c.box.lx}, std::pair{"box.ly", c.box.ly}}) {
+    if (!(p.bumpy.spacing <= 0.5 * len)) {
+      out_of_range(key + ".spacing", p.bumpy.spacing,
+                   key + ".spacing <= " + std::string(bk) + "/2 = " + num(0.5 * len) +
+                       " m (two wall spheres across the periodic box)");
+    }
+  }
 }
 
 }  // namespace
@@ -172,11 +241,12 @@ void validate(const Config& c) {
                        " m (four of the largest particles across the periodic box)");
     }
   }
-  const double clear = wall_clearance(c.walls.lo, c.bumpy) + wall_clearance(c.walls.hi, c.bumpy);
+  for (int s = 0; s < 2; ++s) validate_wall(c, s);
+  const double clear = wall_clearance(wall_params(c, 0)) + wall_clearance(wall_params(c, 1));
   if (!(b.lz > d_max + clear)) {
     out_of_range("box.lz", b.lz,
                  "box.lz > " + num(d_max + clear) +
-                     " m (the largest particle, d(1+p), plus d_w/2 per bumpy-smooth wall)");
+                     " m (the largest particle, d(1+p), plus d_w/2 per bumpy wall)");
   }
   for (const auto& [key, len] : {std::pair{"box.lx", b.lx}, std::pair{"box.ly", b.ly}}) {
     if (!(c.bumpy.spacing <= 0.5 * len)) {

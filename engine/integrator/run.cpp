@@ -50,7 +50,7 @@ std::array<double, 2> bumpy_spacing(const Simulation& sim) {
   std::array<double, 2> a{};
   for (int s = 0; s < 2; ++s) {
     const WallSide& w = sim.walls().side[static_cast<std::size_t>(s)];
-    if (w.kind != WallKind::bumpy_smooth) continue;
+    if (w.geometry != WallGeometry::bumpy) continue;
     const double across = std::hypot(0.5 * w.lattice.ax, w.lattice.ay);
     a[static_cast<std::size_t>(s)] = std::max(w.lattice.ax, across);
   }
@@ -113,8 +113,10 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
     info.n_particles = static_cast<std::int64_t>(sim->particles().size());
     info.phi_actual = pk.phi_actual;
     info.dt = cfg.time.dt;
-    info.wall_lo = to_string(cfg.walls.lo);
-    info.wall_hi = to_string(cfg.walls.hi);
+    info.wall_lo = wall_label(cfg, 0);
+    info.wall_hi = wall_label(cfg, 1);
+    info.wall_lo_params = wall_params_json(cfg, 0);
+    info.wall_hi_params = wall_params_json(cfg, 1);
     info.box = {cfg.box.lx, cfg.box.ly, cfg.box.lz};
     info.d = cfg.particles.diameter;
     info.g = norm3(cfg.gravity);

@@ -483,8 +483,7 @@ __attribute__((noinline)) void Simulation::wall_terms(std::size_t i, std::int64_
       if (near_wall[s][i]) {
         near_wall[s][i] = 0;
         load[0][u] = load[1][u] = load[2][u] = 0.0;
-        if (ws.side[s].kind == WallKind::flat_rough)
-          ws.xi[s][0][u] = ws.xi[s][1][u] = ws.xi[s][2][u] = 0.0;
+        ws.forget(s, u);
       }
       continue;
     }
@@ -696,22 +695,7 @@ double Simulation::elastic_energy() const {
       e += normal_elastic_energy(delta, law) +
            tangential_elastic_energy(Vec3{nl.xi_x[q], nl.xi_y[q], nl.xi_z[q]}, delta, law);
     }
-    const double dlo = p.radius[i] - p.z[i], dhi = p.radius[i] - (cfg.box.lz - p.z[i]);
-    if (ws.side[0].kind == WallKind::flat_rough)
-      e +=
-          normal_elastic_energy(dlo, law) +
-          tangential_elastic_energy(Vec3{ws.xi[0][0][u], ws.xi[0][1][u], ws.xi[0][2][u]}, dlo, law);
-    if (ws.side[1].kind == WallKind::flat_rough)
-      e +=
-          normal_elastic_energy(dhi, law) +
-          tangential_elastic_energy(Vec3{ws.xi[1][0][u], ws.xi[1][1][u], ws.xi[1][2][u]}, dhi, law);
-    for (int s = 0; s < 2; ++s) {
-      if (ws.side[s].kind != WallKind::bumpy_smooth) continue;
-      std::vector<BumpyContact> bc;
-      bumpy_contacts(ws.side[s].lattice, ws.side[s].z, Vec3{p.x[i], p.y[i], p.z[i]},
-                     Vec3{p.vx[i], p.vy[i], p.vz[i]}, p.radius[i], law, bc);
-      for (const auto& b : bc) e += normal_elastic_energy(b.delta, law);
-    }
+    for (int s = 0; s < 2; ++s) e += ws.elastic_energy(s, i, u, p);
   }
   return e;
 }

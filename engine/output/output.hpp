@@ -9,6 +9,8 @@
 //                    created, host, threads, config_yaml, config_sha256, seed, n_particles,
 //                    phi_actual, dt, wall_lo, wall_hi, box [3], d, g (= |gravity|, m/s^2),
 //                    + gravity [3], + bumpy_spacing [2] (lo, hi; 0 for a flat wall),
+//                    + wall_lo_params, + wall_hi_params (JSON: each wall's parameters and
+//                    derived lattice numbers, walls/walls.hpp wall_params_json),
 //                    + compiler, + compiler_flags, + started, + finished, + wall_time_s
 //   /series/         t [S], com [S,3], vel [S,3], ke, temperature, temperature_lo,
 //                    temperature_hi [S], wall_force_lo, wall_force_hi [S,3], contacts [S] int64,
@@ -50,10 +52,11 @@ struct RunInfo {
   std::int64_t n_particles = 0;
   double phi_actual = 0.0;
   double dt = 0.0;
-  std::string wall_lo, wall_hi;  // "flat-rough" / "bumpy-smooth"
-  std::array<double, 3> box{};   // Lx, Ly, Lz, m
-  double d = 0.0;                // nominal diameter, m
-  double g = 0.0;                // |gravity|, m/s^2
+  std::string wall_lo, wall_hi;  // "flat-rough" / "bumpy-smooth" / a custom wall's label
+  std::string wall_lo_params, wall_hi_params;  // JSON objects; "" in files written before them
+  std::array<double, 3> box{};                 // Lx, Ly, Lz, m
+  double d = 0.0;                              // nominal diameter, m
+  double g = 0.0;                              // |gravity|, m/s^2
   std::array<double, 3> gravity{};
   std::array<double, 2> bumpy_spacing{};  // stretched lattice spacing used (lo, hi), 0 if flat
   int threads = 1;

@@ -113,6 +113,8 @@ void write_info(hid_t root, const char* format, const RunInfo& info) {
   h5::attr_double(root, "dt", info.dt);
   h5::attr_string(root, "wall_lo", info.wall_lo);
   h5::attr_string(root, "wall_hi", info.wall_hi);
+  if (!info.wall_lo_params.empty()) h5::attr_string(root, "wall_lo_params", info.wall_lo_params);
+  if (!info.wall_hi_params.empty()) h5::attr_string(root, "wall_hi_params", info.wall_hi_params);
   h5::attr_doubles(root, "box", info.box.data(), 3);
   h5::attr_double(root, "d", info.d);
   h5::attr_double(root, "g", info.g);
@@ -151,6 +153,10 @@ void read_info(hid_t root, const std::string& file, RunInfo& info) {
   info.dt = h5::read_attr_double(root, "dt", file);
   info.wall_lo = h5::read_attr_string(root, "wall_lo", file);
   info.wall_hi = h5::read_attr_string(root, "wall_hi", file);
+  for (auto [name, dst] : {std::pair{"wall_lo_params", &info.wall_lo_params},
+                           std::pair{"wall_hi_params", &info.wall_hi_params}}) {
+    if (h5::has_attr(root, name)) *dst = h5::read_attr_string(root, name, file);
+  }
   const auto copy = [&](const char* name, double* out, std::size_t n) {
     const auto v = h5::read_attr_doubles(root, name, file);
     if (v.size() != n)

@@ -125,22 +125,26 @@ struct Grid {
   }
 };
 
-// Fixed spheres the particles must not overlap: the wall spheres of bumpy-smooth walls.
+// Fixed spheres the particles must not overlap: the wall spheres of bumpy walls.
 struct Obstacles {
-  std::vector<double> x, y, z;
-  double radius = 0.0;
+  std::vector<double> x, y, z, r;
+  double r_max = 0.0;
 };
 
-// The spheres of a bumpy-smooth wall in plane z_w: the lattice the engine's walls use
-// (walls/walls.hpp), sphere (m + k%2 / 2) ax, k ay for rows k < ny and columns m < nx.
-void add_wall_spheres(Obstacles& o, const Config& c, double z_w) {
-  const BumpyLattice lat = make_bumpy_lattice(c.box, c.bumpy);
-  o.radius = lat.radius;
+// The spheres of bumpy wall `side`: the lattice the engine's walls use (walls/bumpy_wall.hpp),
+// sphere (m + shift(k)) ax, k ay for rows k < ny and columns m < nx. A flat wall adds none.
+void add_wall_spheres(Obstacles& o, const Config& c, int side) {
+  const WallParams w = wall_params(c, side);
+  if (w.geometry != WallGeometry::bumpy) return;
+  const BumpyLattice lat = make_bumpy_lattice(c.box, w.bumpy);
+  const double z_w = side == 0 ? 0.0 : c.box.lz;
+  o.r_max = std::max(o.r_max, lat.radius);
   for (int k = 0; k < lat.ny; ++k) {
     for (int m = 0; m < lat.nx; ++m) {
-      o.x.push_back((m + (k % 2 ? 0.5 : 0.0)) * lat.ax);
+      o.x.push_back((m + lat.row_shift(k)) * lat.ax);
       o.y.push_back(k * lat.ay);
       o.z.push_back(z_w);
+      o.r.push_back(lat.radius);
     }
   }
 }
@@ -302,7 +306,7 @@ class Relaxer {
     z0_ = z_;
     s_build_ = s_;
     // Skin: a fifth of d, less where the box is so small that three cells must still fit.
-    const double reach = s_ * r_max_ + std::max(s_ * r_max_, ob_.radius);
+    const double reach = s_ * r_max_ + std::max(s_ * r_max_, ob_.r_max);
     skin_ = std::min({0.2 * d_, lx_ / 3.0 - reach, ly_ / 3.0 - reach});
     skin_ = std::max(skin_, 1e-3 * d_);
     Grid g(lx_, ly_, zlo_, zhi_, reach + skin_);
@@ -324,7 +328,7 @@ class Relaxer {
         if (j <= i) return;
         const double dx = min_image(ax[j] - x_[i], lx_), dy = min_image(ay[j] - y_[i], ly_);
         const double dz = az[j] - z_[i];
-        const double cut = s_ * r_[i] + (j < n_ ? s_ * r_[j] : ob_.radius) + skin_;
+        const double cut = s_ * r_[i] + (j < n_ ? s_ * r_[j] : ob_.r[j - n_]) + skin_;
         if (dx * dx + dy * dy + dz * dz >= cut * cut) return;
         if (j < n_) {
           list_.push_back(static_cast<int>(j));
@@ -352,7 +356,7 @@ class Relaxer {
         const auto j = static_cast<std::size_t>(list_ob_[k]);
         const double dx = min_image(ob_.x[j] - x_[i], lx_), dy = min_image(ob_.y[j] - y_[i], ly_);
         const double dz = ob_.z[j] - z_[i];
-        const double sum = ri + ob_.radius;
+        const double sum = ri + ob_.r[j];
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= sum * sum) continue;
         const double dist = std::sqrt(d2);
@@ -484,8 +488,8 @@ Packing make_packing(const Config& c) {
   out.phi_actual = solid / volume;
 
   // 2. Positions between the walls (see packing.hpp for what that means).
-  const double z_lo = wall_clearance(c.walls.lo, c.bumpy);
-  const double z_hi = lz - wall_clearance(c.walls.hi, c.bumpy);
+  const double z_lo = wall_clearance(wall_params(c, 0));
+  const double z_hi = lz - wall_clearance(wall_params(c, 1));
   const double phi_between = solid / (lx * ly * (z_hi - z_lo));
   const double scale0 = phi_between <= rsa_phi ? 1.0 : std::cbrt(rsa_phi / phi_between);
   std::vector<double> x(n), y(n), z(n);
@@ -511,34 +515,39 @@ Packing make_packing(const Config& c) {
   // The relaxation lets particles settle into the hollows of a bumpy wall: hard planes at
   // z = 0 and lz, the wall spheres as fixed obstacles.
   Obstacles wall_spheres;
-  if (c.walls.lo == WallKind::bumpy_smooth) add_wall_spheres(wall_spheres, c, 0.0);
-  if (c.walls.hi == WallKind::bumpy_smooth) add_wall_spheres(wall_spheres, c, lz);
+  add_wall_spheres(wall_spheres, c, 0);
+  add_wall_spheres(wall_spheres, c, 1);
   Relaxer relax(x, y, z, r, wall_spheres, lx, ly, 0.0, lz, d);
   const Relaxer::Result res = relax.run(scale0);
   if (!res.reached) {
     // Where it jammed (with the overlaps left there), and what is certainly free of overlap.
     const double jammed = std::pow(res.scale, 3) * out.phi_actual;
     const double safe = std::pow(std::max(res.scale_ok, 0.0), 3) * out.phi_actual;
-    const int bumpy = (c.walls.lo == WallKind::bumpy_smooth ? 1 : 0) +
-                      (c.walls.hi == WallKind::bumpy_smooth ? 1 : 0);
     std::string bumpy_note;
-    if (bumpy > 0) {
+    double fill_all = 0.0;
+    int bumpy = 0;
+    for (int side = 0; side < 2; ++side) {
+      const WallParams w = wall_params(c, side);
+      if (w.geometry != WallGeometry::bumpy) continue;
       // The halves of a bumpy wall's spheres inside the box, (2/3) pi R^3 per lattice cell
       // ax ay, take the place of particles: a random packing meshes with them as with more
       // particles, so the particles' share of the box drops by that volume.
-      const BumpyLattice lat = make_bumpy_lattice(c.box, c.bumpy);
+      const BumpyLattice lat = make_bumpy_lattice(c.box, w.bumpy);
       const double fill =
           2.0 / 3.0 * std::numbers::pi * std::pow(lat.radius, 3) / (lat.ax * lat.ay);
-      bumpy_note = "; the half spheres of each bumpy-smooth wall fill " + num(1e3 * fill, 3) +
-                   " mm of the " + num(1e3 * lz, 4) + " mm between the walls, " +
-                   num(100.0 * bumpy * fill / lz, 2) + " % of the box in all";
+      bumpy_note += std::string("; the half spheres of the ") + (side == 0 ? "lo" : "hi") +
+                    " wall fill " + num(1e3 * fill, 3) + " mm of the " + num(1e3 * lz, 4) +
+                    " mm between the walls";
+      fill_all += fill;
+      ++bumpy;
     }
+    if (bumpy > 0) bumpy_note += ", " + num(100.0 * fill_all / lz, 2) + " % of the box in all";
     throw InputError(
         "particles.phi = " + num(phi) + " cannot be reached: the random packing of " +
         std::to_string(n) + " particles jammed at phi = " + num(jammed, 4) +
         " with overlaps up to " + num(100.0 * res.overlap / d, 2) +
-        " % of d left (walls lo = " + to_string(c.walls.lo) + ", hi = " + to_string(c.walls.hi) +
-        ", box " + num(lx) + " x " + num(ly) + " x " + num(lz) + " m" + bumpy_note +
+        " % of d left (walls lo = " + wall_label(c, 0) + ", hi = " + wall_label(c, 1) + ", box " +
+        num(lx) + " x " + num(ly) + " x " + num(lz) + " m" + bumpy_note +
         "); valid: a lower particles.phi (without any overlap this packing held phi = " +
         num(safe, 3) + ")");
   }
@@ -581,8 +590,8 @@ OverlapReport measure_overlaps(const Particles& pt, const Config& c) {
   if (n == 0) return rep;
   const double lx = c.box.lx, ly = c.box.ly, lz = c.box.lz;
   Obstacles ob;
-  if (c.walls.lo == WallKind::bumpy_smooth) add_wall_spheres(ob, c, 0.0);
-  if (c.walls.hi == WallKind::bumpy_smooth) add_wall_spheres(ob, c, lz);
+  add_wall_spheres(ob, c, 0);
+  add_wall_spheres(ob, c, 1);
   // Particles first, wall spheres after (index n and up), all wrapped into the box.
   std::vector<double> x(n + ob.x.size()), y(n + ob.x.size()), z(pt.z);
   std::vector<double> r(pt.radius);
@@ -594,7 +603,7 @@ OverlapReport measure_overlaps(const Particles& pt, const Config& c) {
     x[n + k] = wrap(ob.x[k], lx);
     y[n + k] = wrap(ob.y[k], ly);
     z.push_back(ob.z[k]);
-    r.push_back(ob.radius);
+    r.push_back(ob.r[k]);
   }
   const double r_max = *std::max_element(r.begin(), r.end());
   Grid g(lx, ly, 0.0, lz, std::min({2.0 * r_max, lx / 3.0, ly / 3.0}));

@@ -1,3 +1,3 @@
-# Flat-rough and bumpy-smooth walls (analytic contact search, no neighbour list).
-add_library(chutewave_walls STATIC walls.cpp)
+# Walls (analytic contact search, no neighbour list): one file per geometry, WallSet over both.
+add_library(chutewave_walls STATIC walls.cpp flat_wall.cpp bumpy_wall.cpp)
 target_link_libraries(chutewave_walls PUBLIC chutewave_common chutewave_contact chutewave_particles)

@@ -1,33 +1,21 @@
 #pragma once
-// The two walls z = 0 (lo) and z = lz (hi), design §2 / table 2 of the paper. No neighbour list:
-// a particle finds its wall contacts analytically from its own position.
-//  flat-rough:   the plane; full contact law (normal + tangential spring + Coulomb), wall at rest,
-//                lever arm r_i, one spring per (particle, wall).
-//  bumpy-smooth: fixed hexagonal close-packed spheres (diameter d_w, spacing a) centred in the
-//                wall plane, the spacing stretched by the least amount that makes the lattice
-//                commensurate with the periodic box; normal force only (kappa_n, gamma_n).
-// Each wall produces (delta, n, v) and calls the same law (contact/contact_law.hpp).
+// The two walls z = 0 (lo) and z = lz (hi), design §2 / table 2 of the paper, each flat or
+// bumpy, smooth or rough (walls/flat_wall.hpp, walls/bumpy_wall.hpp). No neighbour list: a
+// particle finds its wall contacts analytically from its own position. Each wall produces
+// (delta, n, v) and calls the same law (contact/contact_law.hpp), with the wall's friction
+// as mu.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "config/config.hpp"
 #include "contact/vec3.hpp"
 #include "particles/particles.hpp"
+#include "walls/bumpy_wall.hpp"
 
 namespace chutewave {
-
-// Triangular lattice of wall spheres: rows along x (spacing ax), row k at y = k ay, odd rows
-// shifted by ax/2. nx = floor(lx / a) and ny = the largest even number <= ly / (a sqrt(3)/2), so
-// ax >= a and ay >= a sqrt(3)/2 are the least stretch keeping the hexagonal pattern periodic
-// (ny even: the row shift repeats).
-struct BumpyLattice {
-  int nx = 0, ny = 0;
-  double ax = 0.0, ay = 0.0;  // m
-  double radius = 0.0;        // d_w / 2
-};
-BumpyLattice make_bumpy_lattice(const Box& box, const BumpySpec& spec);  // throws InputError
 
 // What one particle's wall contacts contributed in one evaluation.
 struct WallEffect {
@@ -39,11 +27,18 @@ struct WallEffect {
 };
 
 struct WallSide {
-  WallKind kind = WallKind::flat_rough;
+  WallKind kind = WallKind::flat_rough;  // as given (a name, or custom)
+  WallGeometry geometry = WallGeometry::flat;
+  bool rough = true;  // friction > 0: tangential springs
   bool is_lo = true;
   double z = 0.0;  // wall plane
   BumpyLattice lattice;
+  ContactParams law;  // the particles' law with mu = the wall's friction
 };
+
+// Springs of one particle with the spheres of a rough bumpy wall: a particle touches at most a
+// few at once (3 in a hex hollow, 4 in a square one); a free slot has id -1.
+inline constexpr int bump_slots = 6;
 
 class WallSet {
  public:
@@ -51,9 +46,8 @@ class WallSet {
   WallSet(const Config& cfg, std::size_t n_particles);
 
   // Contacts of particle i with wall side s (0 = lo, 1 = hi) at the current state; advances the
-  // flat-rough spring of (i, s), stored at index hist (the particle's original index: the
-  // springs do not move when the integrator reorders the particles). Call once per particle,
-  // side and step.
+  // springs of (i, s), stored at index hist (the particle's original index: the springs do not
+  // move when the integrator reorders the particles). Call once per particle, side and step.
   WallEffect apply(int s, std::size_t i, std::size_t hist, const Particles& p, double dt) const;
   WallEffect apply(int s, std::size_t i, const Particles& p, double dt) const {
     return apply(s, i, i, p, dt);
@@ -62,26 +56,30 @@ class WallSet {
   bool may_touch(int s, double z, double r) const {
     return s == 0 ? z - r < reach[0] : (side[1].z - z) - r < reach[1];
   }
+  // Out of reach: the springs of (hist, s) are forgotten.
+  void forget(int s, std::size_t hist) const;
+  // Elastic energy stored in particle i's contacts with side s (tests check balances).
+  double elastic_energy(int s, std::size_t i, std::size_t hist, const Particles& p) const;
 
+  // Checkpoint history: j = wall_lo / wall_hi for the plane's spring, bump_partner(s, id) for a
+  // wall sphere's.
   void export_history(std::vector<ContactHistoryEntry>& out) const;
   void import_history(const std::vector<ContactHistoryEntry>& in);  // throws InputError
+  static std::int64_t bump_partner(int s, int id) { return -3 - 2 * std::int64_t{id} - s; }
 
   std::array<WallSide, 2> side;
   std::array<double, 2> reach{};  // how far past the plane a wall reaches (0 flat, d_w/2 bumpy)
-  ContactParams law;
-  // Flat-rough springs, per particle and side (mutable: apply() is const for the particle loop,
-  // each particle writes only its own entries).
+  ContactParams law;              // the particles' own
+  // Springs per particle and side (mutable: apply() is const for the particle loop, each
+  // particle writes only its own entries): the plane's, and a rough bumpy wall's spheres'.
   mutable std::vector<double> xi[2][3];
+  mutable std::vector<std::int32_t> bump_id[2][bump_slots];
+  mutable std::vector<double> bump_xi[2][bump_slots][3];
 };
 
-// Contacts of a sphere (centre c, velocity v, radius r) with the bumpy lattice in plane z_w, the
-// normal force of each added to e. Exposed for tests (they check each force lies along its n).
-struct BumpyContact {
-  Vec3 n;  // unit normal from the particle to the wall sphere
-  double delta = 0.0;
-  Vec3 force;  // on the particle
-};
-void bumpy_contacts(const BumpyLattice& lat, double z_w, Vec3 c, Vec3 v, double r,
-                    const ContactParams& law, std::vector<BumpyContact>& out);
+// A wall's parameters and derived numbers, as a JSON object (run.h5 wall_lo_params /
+// wall_hi_params) and in words (chute validate).
+std::string wall_params_json(const Config& cfg, int side);
+std::string describe_walls(const Config& cfg);
 
 }  // namespace chutewave
