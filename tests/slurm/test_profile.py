@@ -17,7 +17,7 @@ import pytest
 
 import estimate
 import status
-from slurm_helpers import HERE, PROFILE, run_snakemake, tail
+from slurm_helpers import HERE, PROFILE, TOP, run_snakemake, tail
 
 TOY = HERE / "toy"
 SLOW = ["0.35/1", "0.35/2"]  # interrupted below: 0.35/1 requeued, 0.35/2 killed and retried
@@ -89,6 +89,12 @@ def test_estimate_leaves_out_excluded_runs(tmp_path):
     rows, core_hours = estimate.study_table(study, threads=1)
     assert [(round(r["phi"], 2), r["runs"]) for r in rows] == [(0.30, 4), (0.40, 2)]
     assert core_hours == pytest.approx(sum(r["seconds"] * r["runs"] for r in rows) / 3600.0)
+
+
+def test_estimate_counts_the_runs_of_wall_axes():
+    # params/wall-design.yaml: 24 hi-wall designs less 4 with overlapping spheres, 2 seeds, one phi
+    rows, _ = estimate.study_table(TOP / "params" / "wall-design.yaml", threads=1)
+    assert [r["runs"] for r in rows] == [40]
 
 
 def test_toy_workflow_through_profile(slurm, tmp_path):

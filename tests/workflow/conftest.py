@@ -100,7 +100,7 @@ def write_provenance(path, n=40, phi_actual=0.351, wall_time=7.25, threads=1):
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     rec = {"n_particles": n, "phi_actual": phi_actual, "wall_time_s": wall_time, "threads": threads,
            "run": {"walls": "FR-FR", "phi": phi_actual, "seed": 1}, "engine": {"engine_version": "0.1.0", "git_commit": "0123", "compiler": "GNU", "flags": "-O3"},
-           "outputs": [{"path": "run.h5", "sha256": "0" * 64, "bytes": 1}], "config": {"file": {"sha256": "1" * 64}},
+           "outputs": [{"path": "run.h5", "sha256": "0" * 64, "bytes": 1}], "config": {"file": {"sha256": "1" * 64}, "resolved_sha256": "2" * 64},
            "host": "testhost", "created": "2026-12-15T00:00:00Z", "started": "2026-12-15T00:00:00Z",
            "finished": "2026-12-15T00:00:07Z"}
     Path(path).write_text(json.dumps(rec))

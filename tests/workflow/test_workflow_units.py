@@ -79,12 +79,16 @@ def test_run_config_merges_study_settings_with_grid_values():
     assert rc["time"] == {"dt": 2e-6, "t_end": 0.25}
     assert set(rc) == {"seed", "walls", "box", "particles", "contact", "bumpy", "gravity", "time", "output"}
     assert "phi" not in cfg["run"]["particles"], "make_run_config must not modify the study config"
+    # a mapping wall of wall_kinds goes to the engine as written (its defaults are the engine's)
+    assert cwflow.make_run_config(cfg, "FR-BR", 0.35, 1)["walls"] == {
+        "lo": "flat-rough", "hi": {"geometry": "bumpy", "friction": 0.5, "spacing": 0.0025}}
 
 
 def test_grid_expansion_and_unknown_wall_code():
     cfg = smoke()
     runs = cwflow.grid_runs(cfg)
-    assert len(runs) == 3 * 3 * 2 and runs[0] == ("FR-FR", "0.25", 1) and runs[-1] == ("FR-BS", "0.45", 2)
+    # 3 pairs x 3 phi x 2 seeds, and FR-BR at phi 0.35 only (grid.exclude)
+    assert len(runs) == 3 * 3 * 2 + 2 and runs[0] == ("FR-FR", "0.25", 1) and runs[-1] == ("FR-BR", "0.35", 2)
     cfg["grid"]["walls"].append("FR-XX")
     with pytest.raises(cwflow.StudyError, match="'XX'.*wall_kinds"):
         cwflow.grid_runs(cfg)
@@ -98,7 +102,7 @@ def test_grid_exclude_leaves_out_exactly_the_listed_combinations():
     cfg = smoke()
     cfg["grid"]["exclude"] = [{"walls": "BS-BS", "phi": 0.45}, {"walls": "FR-BS", "phi": 0.25, "seed": 2}]
     runs = cwflow.grid_runs(cfg)
-    assert len(runs) == 18 - 2 - 1
+    assert len(runs) == 24 - 2 - 1  # FR-BR's own exclusions replaced: 4 pairs x 3 phi x 2 seeds
     assert ("BS-BS", "0.45", 1) not in runs and ("BS-BS", "0.45", 2) not in runs and ("FR-BS", "0.25", 2) not in runs
     assert ("FR-BS", "0.25", 1) in runs and ("FR-FR", "0.45", 1) in runs
     cfg["grid"]["exclude"] = [{"walls": "BS-FR"}]

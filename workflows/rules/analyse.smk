@@ -63,7 +63,9 @@ rule classify:
         "{input.tool} classify {input.h5} {input.spectrum} --out {output} --config {input.analysis} > {log} 2>&1"
 
 
-# tables/regimes.csv (one row per run) and tables/frequencies.csv (per walls x phi over seeds).
+# tables/regimes.csv (one row per run, with its walls' parameters), tables/frequencies.csv
+# (per walls x phi over seeds) and tables/wall_design.csv (near-wall temperatures and their
+# ratio per wall design x phi over seeds).
 rule aggregate:
     input:
         metrics=run_files("metrics.json"),
@@ -71,9 +73,11 @@ rule aggregate:
     output:
         regimes=R + "/tables/regimes.csv",
         frequencies=R + "/tables/frequencies.csv",
+        wall_design=R + "/tables/wall_design.csv",
     log:
         R + "/logs/aggregate.log",
     params:
         runs=[list(r) for r in RUNS],
+        designs={w: cwflow.design_record(d) for w, d in DESIGNS.items()},
     script:
         "../scripts/aggregate.py"

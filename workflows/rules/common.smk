@@ -9,6 +9,8 @@ except cwflow.StudyError as e:
 STUDY = config["study"]
 R = f"results/{STUDY}"
 RUNS = cwflow.grid_runs(config)
+# Wall designs of the grid (walls label -> lo/hi wall, parameters, readable labels), in grid order.
+DESIGNS = cwflow.wall_designs(config)
 RUN = R + "/runs/{walls}/phi{phi}/seed{seed}"
 CHUTE = "build/bin/chute"
 ANALYZE = "build/bin/chute-analyze"
@@ -16,7 +18,7 @@ CONFIGFILES = cwflow.study_configfiles(workflow)
 
 
 wildcard_constraints:
-    walls="[A-Z]+-[A-Z]+",
+    walls=cwflow.WALLS_LABEL_PATTERN,
     phi=r"[0-9]+\.[0-9]{2}",
     seed="[0-9]+",
 
@@ -44,9 +46,10 @@ CHUTE_SOURCES = sorted(set(CHUTE_SOURCES))
 ANALYZE_SOURCES = sorted(set(ANALYZE_SOURCES))
 
 FIG = R + "/figures"
-FIGURE_NAMES = ["fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature"]
+FIGURE_NAMES = ["fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature",
+                "fig7_wall_ratio"]
 FIGURES = [f"{FIG}/{n}.{ext}" for n in FIGURE_NAMES for ext in ("png", "pdf")]
-TABLES = [f"{R}/tables/regimes.csv", f"{R}/tables/frequencies.csv"]
+TABLES = [f"{R}/tables/regimes.csv", f"{R}/tables/frequencies.csv", f"{R}/tables/wall_design.csv"]
 REPORT = f"reports/{STUDY}/index.html"
 ARCHIVE = [f"reports/{STUDY}/ro-crate-metadata.json", f"reports/{STUDY}/SHA256SUMS", f"reports/{STUDY}.tar.gz"]
 
@@ -62,6 +65,14 @@ def runs_of(walls=None, phi=None):
 def pick_phi(target):
     """The grid phi nearest a figure's target, as its directory string."""
     return cwflow.nearest(grid_phis(), target)
+
+
+def design_of(walls):
+    """A figure's wall choice as a walls label of the grid: the label itself, or for a bare pair
+    code (figures.fig4_walls: FR-BS) the first design of that pair; None if the grid has neither."""
+    if walls in DESIGNS:
+        return walls
+    return next((label for label, d in DESIGNS.items() if d["pair"] == walls), None)
 
 
 def pick_run(walls, target):

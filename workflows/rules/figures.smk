@@ -1,4 +1,5 @@
-# Figures fig2-fig6 of design §5, PNG and PDF, each with its provenance in its own metadata.
+# Figures fig2-fig6 of design §5 and fig7 (wall design), PNG and PDF, each with its provenance in
+# its own metadata.
 FIGCFG = config["figures"]
 T_END = config["run"]["time"]["t_end"]
 FIG_CONFIGS = [R + "/study.yaml", R + "/analysis.yaml"]
@@ -15,9 +16,15 @@ def fig_params(name):
     )
 
 
+# Wall designs in grid order; a figure's wall choice may be a bare pair code (design_of).
+DESIGN_LABELS = list(DESIGNS)
+FIG4_WALLS = design_of(FIGCFG["fig4_walls"]) or FIGCFG["fig4_walls"]
+FIG5_WALLS = [w for w in (design_of(x) for x in FIGCFG["fig5_walls"]) if w]
+FIG6_WALLS = design_of(FIGCFG["fig6_walls"]) or FIGCFG["fig6_walls"]
+
 # fig6 shows every seed of one wall configuration at the phi nearest figures.fig6_phi.
-_fig6 = pick_run(FIGCFG["fig6_walls"], FIGCFG["fig6_phi"])
-FIG6_RUNS = runs_of(FIGCFG["fig6_walls"], _fig6[1]) if _fig6 else []
+_fig6 = pick_run(FIG6_WALLS, FIGCFG["fig6_phi"])
+FIG6_RUNS = runs_of(FIG6_WALLS, _fig6[1]) if _fig6 else []
 
 
 # fig2: regime map, wall configuration x phi.
@@ -32,7 +39,8 @@ rule fig2_regime_map:
         R + "/logs/fig2_regime_map.log",
     params:
         **fig_params("fig2_regime_map"),
-        walls=config["grid"]["walls"],
+        walls=DESIGN_LABELS,
+        labels=[DESIGNS[w]["short"] for w in DESIGN_LABELS],
         phis=grid_phis(),
     script:
         "../scripts/figures.py"
@@ -41,8 +49,8 @@ rule fig2_regime_map:
 # fig3: z_COM(t) of each wall configuration at the phi nearest figures.fig3_phi.
 rule fig3_zcom:
     input:
-        h5=one_run_files("run.h5", config["grid"]["walls"], FIGCFG["fig3_phi"]),
-        metrics=one_run_files("metrics.json", config["grid"]["walls"], FIGCFG["fig3_phi"]),
+        h5=one_run_files("run.h5", DESIGN_LABELS, FIGCFG["fig3_phi"]),
+        metrics=one_run_files("metrics.json", DESIGN_LABELS, FIGCFG["fig3_phi"]),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig3_zcom.png",
@@ -51,7 +59,7 @@ rule fig3_zcom:
         R + "/logs/fig3_zcom.log",
     params:
         **fig_params("fig3_zcom"),
-        walls=[w for w in config["grid"]["walls"] if pick_run(w, FIGCFG["fig3_phi"])],
+        walls=[w for w in DESIGN_LABELS if pick_run(w, FIGCFG["fig3_phi"])],
     script:
         "../scripts/figures.py"
 
@@ -60,7 +68,7 @@ rule fig3_zcom:
 # times scaled to this study's t_end.
 rule fig4_snapshots:
     input:
-        h5=one_run_files("run.h5", [FIGCFG["fig4_walls"]], FIGCFG["fig4_phi"]),
+        h5=one_run_files("run.h5", [FIG4_WALLS], FIGCFG["fig4_phi"]),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig4_snapshots.png",
@@ -69,7 +77,7 @@ rule fig4_snapshots:
         R + "/logs/fig4_snapshots.log",
     params:
         **fig_params("fig4_snapshots"),
-        walls=FIGCFG["fig4_walls"],
+        walls=FIG4_WALLS,
         times=cwflow.scaled_times(FIGCFG["fig4_times_paper"], T_END, FIGCFG["paper_t_end"]),
     script:
         "../scripts/figures.py"
@@ -88,7 +96,7 @@ rule fig5_scaled_frequency:
         R + "/logs/fig5_scaled_frequency.log",
     params:
         **fig_params("fig5_scaled_frequency"),
-        walls=FIGCFG["fig5_walls"],
+        walls=FIG5_WALLS or FIGCFG["fig5_walls"],
     script:
         "../scripts/figures.py"
 
@@ -106,7 +114,25 @@ rule fig6_wall_temperature:
         R + "/logs/fig6_wall_temperature.log",
     params:
         **fig_params("fig6_wall_temperature"),
-        walls=FIGCFG["fig6_walls"],
+        walls=FIG6_WALLS,
         seeds=[s for _, _, s in FIG6_RUNS],
+    script:
+        "../scripts/figures.py"
+
+
+# fig7: near-wall temperature ratio T_hi/T_lo of each wall design (tables/wall_design.csv)
+# against each wall parameter the grid varies, with the line T_hi/T_lo = 1.
+rule fig7_wall_ratio:
+    input:
+        wall_design=R + "/tables/wall_design.csv",
+        configs=FIG_CONFIGS,
+    output:
+        png=FIG + "/fig7_wall_ratio.png",
+        pdf=FIG + "/fig7_wall_ratio.pdf",
+    log:
+        R + "/logs/fig7_wall_ratio.log",
+    params:
+        **fig_params("fig7_wall_ratio"),
+        d=config["run"]["particles"]["diameter"],
     script:
         "../scripts/figures.py"

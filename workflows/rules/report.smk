@@ -5,7 +5,7 @@ RUN_CONFIGS = run_files("config.yaml")
 
 
 # reports/<study>/index.html: regime map, figures, per-run table, the paper's claims evaluated
-# from the data, provenance of everything.
+# from the data, the wall designs' temperature ratio, provenance of everything.
 rule report:
     input:
         template="reports/index.html.j2",
@@ -13,6 +13,7 @@ rule report:
         analysis=R + "/analysis.yaml",
         regimes=R + "/tables/regimes.csv",
         frequencies=R + "/tables/frequencies.csv",
+        wall_design=R + "/tables/wall_design.csv",
         figures=FIGURES,
         provenance=PROVENANCE,
         metrics=METRICS,

@@ -21,7 +21,23 @@ properties:
     type: object
     additionalProperties: false
     required: [walls, phi, seeds]
-    description: the runs are every combination walls x phi x seeds
+    description: >
+      the runs are every combination walls x wall axes x phi x seeds. A wall axis is a key
+      wall_lo.<key> or wall_hi.<key> (key one of geometry, friction, diameter, spacing, lattice:
+      the keys of a wall mapping, see wall_kinds) holding a list of values; each value overrides
+      that key of the lo or hi wall of every grid.walls pair (a named wall becomes its
+      equivalent mapping first). A run's walls label, its directory under runs/, is the pair
+      code plus one segment _<side>.<key><value> per axis (numbers as %g; sides lo then hi,
+      keys in the order above), e.g. FR-BS_hi.friction0.5_hi.spacing0.003
+    patternProperties:
+      # any wall_* key reaches the workflow's own check (cwflow.check_axes), which names what
+      # is wrong with a bad side or key; the valid ones are typed here
+      "^wall_": {type: array, minItems: 1, uniqueItems: true}
+      "^wall_(lo|hi)\\.geometry$": {items: {enum: [flat, bumpy]}, description: "wall geometry: flat plane or a layer of fixed spheres"}
+      "^wall_(lo|hi)\\.friction$": {items: {type: number, minimum: 0}, description: "wall friction coefficient mu_w (0 = smooth: normal force only)"}
+      "^wall_(lo|hi)\\.diameter$": {items: {type: number, exclusiveMinimum: 0}, description: "wall sphere diameter d_w, m (bumpy walls)"}
+      "^wall_(lo|hi)\\.spacing$": {items: {type: number, exclusiveMinimum: 0}, description: "wall sphere centre spacing a, m (bumpy walls; a < d_w is refused)"}
+      "^wall_(lo|hi)\\.lattice$": {items: {enum: [hex, square]}, description: "wall sphere lattice (bumpy walls)"}
     properties:
       walls:
         type: array
@@ -47,20 +63,41 @@ properties:
         description: >
           combinations left out of the grid, e.g. {walls: BS-BS, phi: 0.62} where the spheres of
           bumpy-smooth walls leave too little room for that solid fraction (chute validate says
-          which phi a packing reaches); a missing phi or walls key matches every value
+          which phi a packing reaches); a missing key matches every value. walls matches the pair
+          code of grid.walls; a wall axis key (e.g. wall_hi.spacing: 0.002) matches that axis
+          value, so that {wall_hi.spacing: 0.002, wall_hi.diameter: 0.003} leaves out a design
+          whose wall spheres would overlap
         items:
           type: object
           additionalProperties: false
           minProperties: 1
+          patternProperties:
+            "^wall_": {type: [string, number]}
           properties:
             walls: {type: string}
             phi: {type: number}
             seed: {type: integer}
   wall_kinds:
     type: object
-    additionalProperties: {type: string}
+    propertyNames: {pattern: "^[A-Z]+$"}
+    additionalProperties:
+      oneOf:
+        - type: string
+          description: "a named wall of the engine: flat-rough (= {geometry: flat, friction: run.contact.mu}) or bumpy-smooth (= {geometry: bumpy, friction: 0, diameter: run.bumpy.diameter, spacing: run.bumpy.spacing, lattice: hex})"
+        - type: object
+          description: a parametric wall; diameter, spacing and lattice are for bumpy walls only
+          additionalProperties: false
+          required: [geometry, friction]
+          properties:
+            geometry: {enum: [flat, bumpy], description: "flat plane or a layer of fixed spheres centred in the wall plane"}
+            friction: {type: number, minimum: 0, description: "wall friction coefficient mu_w; 0 = smooth (normal force only)"}
+            diameter: {type: number, exclusiveMinimum: 0, description: "wall sphere diameter d_w, m (bumpy; default run.bumpy.diameter)"}
+            spacing: {type: number, exclusiveMinimum: 0, description: "wall sphere centre spacing a, m, before stretching to the box (bumpy; default run.bumpy.spacing; a < d_w is refused)"}
+            lattice: {enum: [hex, square], description: "wall sphere lattice (bumpy; default hex)"}
     default: {FR: flat-rough, BS: bumpy-smooth}
-    description: wall code used in grid.walls -> the engine's wall kind (walls.lo / walls.hi)
+    description: >
+      wall code used in grid.walls -> the wall it stands for (walls.lo / walls.hi of the run's
+      config): a named kind or a mapping, e.g. BR: {geometry: bumpy, friction: 0.5, spacing: 0.0025}
   threads:
     type: integer
     minimum: 1
@@ -104,7 +141,7 @@ properties:
         type: object
         additionalProperties: false
         default: {}
-        description: wall spheres of bumpy-smooth walls
+        description: wall spheres of bumpy-smooth walls, and the defaults of every bumpy wall mapping (always hex)
         properties:
           diameter: {type: number, exclusiveMinimum: 0, default: 0.002, description: "m"}
           spacing: {type: number, exclusiveMinimum: 0, default: 0.002, description: "centre spacing a before stretching to the box, m"}

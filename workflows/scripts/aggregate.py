@@ -1,7 +1,9 @@
-"""The study's tables: tables/regimes.csv (one row per run) and tables/frequencies.csv (one row
-per wall configuration x phi, statistics over seeds of the runs that oscillate). The tables hold
-results only (no wall times or hosts), so that the same runs give byte-identical tables on any
-machine or scheduler; how long a run took is in its provenance.json."""
+"""The study's tables: tables/regimes.csv (one row per run, with the parameters of its two
+walls), tables/frequencies.csv (one row per wall configuration x phi, statistics over seeds of
+the runs that oscillate) and tables/wall_design.csv (walldesign.py: near-wall temperatures and
+their ratio per wall design x phi). The tables hold results only (no wall times or hosts), so
+that the same runs give byte-identical tables on any machine or scheduler; how long a run took
+is in its provenance.json."""
 
 
 import csv
@@ -11,11 +13,20 @@ import math
 from collections import Counter
 
 import cwflow
+import walldesign
 
 REGIMES = ["accelerated", "jammed", "oscillatory", "decaying", "steady"]  # design §4 test order
 OSCILLATING = ("oscillatory", "decaying")
+# Each wall's parameters: the design's (cwflow.wall_params: defaults filled, spacing before the
+# engine stretches it to the box) and, from chute-analyze's wall_<side>_params, the spacings the
+# engine used along x and y, the fraction of the wall plane its spheres cover and the depth of
+# the hollows between them.
+WALL_PARAM_COLUMNS = walldesign.WALL_PARAM_COLUMNS
+ENGINE_WALL_COLUMNS = {"ax": "ax_m", "ay": "ay_m", "coverage": "coverage", "hollow_depth": "hollow_depth_m"}
+WALL_COLUMNS = ["pair", "wall_class", "wall_lo", "wall_hi"] + [
+    f"{side}_{c}" for side in cwflow.SIDES for c in [*WALL_PARAM_COLUMNS.values(), *ENGINE_WALL_COLUMNS.values()]]
 RUN_COLUMNS = ["walls", "phi", "seed", "n_particles", "phi_actual", "regime", "frequency_hz", "scaled_frequency",
-               "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final"]
+               "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final", *WALL_COLUMNS]
 FREQ_COLUMNS = ["walls", "phi", "n_runs", "regime", "regime_counts", "n_oscillating", "scaled_frequency_mean",
                 "scaled_frequency_std", "scaled_frequency_min", "scaled_frequency_max", "frequency_hz_mean"]
 
@@ -30,7 +41,46 @@ def _num(x):
     return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else x
 
 
-def run_rows(runs, metrics_files, provenance_files) -> list[dict]:
+def _same(a, b) -> bool:
+    if isinstance(a, str) or isinstance(b, str):
+        return a == b
+    return math.isclose(float(a), float(b), rel_tol=1e-9, abs_tol=1e-15)
+
+
+def wall_columns(walls: str, design: dict | None, metrics: dict, where: str) -> dict:
+    """The wall columns of one run: from its design (the study's grid) and the engine's
+    wall_<side>_params in metrics.json, which must agree with the design where both say."""
+    out = {}
+    if design:
+        out.update(pair=design["pair"], wall_class=design["class"], wall_lo=design["lo"]["text"], wall_hi=design["hi"]["text"])
+    else:
+        out["pair"] = walls.split("_", 1)[0]
+    classes = []
+    for side in cwflow.SIDES:
+        asked = (design or {}).get(side, {}).get("params") or {}
+        engine = metrics.get(f"wall_{side}_params")
+        if isinstance(engine, str):  # as the run.h5 attribute: a JSON object in a string
+            engine = json.loads(engine)
+        engine = engine or {}
+        for key in cwflow.WALL_KEYS:
+            if key in asked and key in engine and not _same(asked[key], engine[key]):
+                raise ValueError(f"{where}: wall_{side}_params.{key} = {engine[key]!r} from the engine, but the study's "
+                                 f"design {walls} asks for {asked[key]!r}")
+        params = asked or {k: engine[k] for k in cwflow.WALL_KEYS if k in engine}
+        for key, col in WALL_PARAM_COLUMNS.items():
+            out[f"{side}_{col}"] = params.get(key)
+        for key, col in ENGINE_WALL_COLUMNS.items():
+            out[f"{side}_{col}"] = engine.get(key)
+        if not asked and "geometry" in params and "friction" in params:
+            out[f"wall_{side}"] = cwflow.wall_text(params, float(metrics.get("d") or 0.002))
+            classes.append(cwflow.wall_class(params))
+    if not design and len(classes) == 2:
+        out["wall_class"] = "-".join(classes)
+    return out
+
+
+def run_rows(runs, metrics_files, provenance_files, designs: dict | None = None) -> list[dict]:
+    """One row per run; `designs` maps walls labels to cwflow.wall_designs records."""
     rows = []
     for (walls, phi, seed), mf, pf in zip(runs, metrics_files, provenance_files):
         with open(mf) as f:
@@ -45,6 +95,7 @@ def run_rows(runs, metrics_files, provenance_files) -> list[dict]:
             "frequency_hz": m.get("frequency_hz"), "scaled_frequency": m.get("scaled_frequency"),
             "amplitude_m": m.get("amplitude_m"), "mean_vy_final": m.get("mean_vy_final"),
             "temperature_lo_final": m.get("temperature_lo_final"), "temperature_hi_final": m.get("temperature_hi_final"),
+            **wall_columns(walls, (designs or {}).get(walls), m, mf),
         })
     return rows
 
@@ -87,14 +138,18 @@ def read_csv(path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
-def aggregate(runs, metrics_files, provenance_files, regimes_csv, frequencies_csv) -> tuple[list, list]:
-    rows = run_rows(runs, metrics_files, provenance_files)
+def aggregate(runs, metrics_files, provenance_files, regimes_csv, frequencies_csv, wall_design_csv=None,
+              designs: dict | None = None) -> tuple[list, list]:
+    rows = run_rows(runs, metrics_files, provenance_files, designs)
     freq = frequency_rows(rows)
     cwflow.write_text_atomic(regimes_csv, to_csv(rows, RUN_COLUMNS))
     cwflow.write_text_atomic(frequencies_csv, to_csv(freq, FREQ_COLUMNS))
+    if wall_design_csv is not None:
+        cwflow.write_text_atomic(wall_design_csv, to_csv(walldesign.design_rows(rows), walldesign.COLUMNS))
     return rows, freq
 
 
 if __name__ == "__main__":
     sm = snakemake  # noqa: F821 - injected by Snakemake's script directive
-    aggregate(sm.params.runs, list(sm.input.metrics), list(sm.input.provenance), sm.output.regimes, sm.output.frequencies)
+    aggregate(sm.params.runs, list(sm.input.metrics), list(sm.input.provenance), sm.output.regimes, sm.output.frequencies,
+              sm.output.wall_design, designs=dict(sm.params.designs))

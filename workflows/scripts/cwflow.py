@@ -6,9 +6,11 @@ provenance records. Imported by the Snakefile's rules and by the scripts; no def
 import copy
 import datetime as _dt
 import hashlib
+import itertools
 import json
 import os
 import platform
+import re
 import socket
 import subprocess
 import sys
@@ -39,23 +41,134 @@ def run_label(walls: str, phi, seed) -> str:
     return f"walls={walls} phi={float(phi):.2f} seed={int(seed)}"
 
 
+# ---- walls: named kinds, mappings, grid axes --------------------------------------------------
+#
+# A wall (walls.lo / walls.hi of a run, a value of wall_kinds) is an engine name or a mapping
+# {geometry: flat|bumpy, friction: mu_w, diameter, spacing, lattice: hex|square} (issue 17);
+# the last three are for bumpy walls only and default to the run's bumpy block and hex.
+
+SIDES = ("lo", "hi")
+WALL_KEYS = ("geometry", "friction", "diameter", "spacing", "lattice")  # the label's order too
+BUMPY_ONLY = ("diameter", "spacing", "lattice")
+GEOMETRIES = ("flat", "bumpy")
+LATTICES = ("hex", "square")
+GRID_KEYS = ("walls", "phi", "seeds", "exclude")
+# A run's walls label: the pair code of grid.walls, then one segment per wall axis of the grid,
+# _<side>.<key><value> with numbers as %g, sides lo before hi and keys in WALL_KEYS order
+# (whatever order the grid lists them in), e.g. FR-BS_hi.friction0.5_hi.spacing0.003.
+WALLS_LABEL_PATTERN = (r"[A-Z]+-[A-Z]+(?:_(?:lo|hi)\.(?:" + "|".join(WALL_KEYS) + r")[A-Za-z0-9.+-]+)*")
+_SEGMENT = re.compile(r"_(lo|hi)\.(" + "|".join(WALL_KEYS) + r")([A-Za-z0-9.+-]+)")
+
+
+def axis_name(side: str, key: str) -> str:
+    return f"wall_{side}.{key}"
+
+
+def fmt_value(v) -> str:
+    """A wall parameter as it appears in a label and in grid.exclude matching: numbers %g."""
+    return v if isinstance(v, str) else f"{float(v):g}"
+
+
+def wall_axes(grid: dict) -> list[tuple[str, str, list]]:
+    """The grid's wall axes as (side, key, values), in label order. Keys that are not of the
+    form wall_<side>.<key> are left to check_axes."""
+    found = {}
+    for name, values in grid.items():
+        m = re.fullmatch(r"wall_(lo|hi)\.(" + "|".join(WALL_KEYS) + ")", name)
+        if m:
+            found[(m.group(1), m.group(2))] = list(values)
+    return [(side, key, found[(side, key)]) for side in SIDES for key in WALL_KEYS if (side, key) in found]
+
+
+def walls_label(pair: str, axes: dict) -> str:
+    """The run-directory label of a wall design: pair code + one segment per axis value.
+    `axes` maps (side, key) to a value."""
+    return pair + "".join(f"_{side}.{key}{fmt_value(axes[(side, key)])}"
+                          for side in SIDES for key in WALL_KEYS if (side, key) in axes)
+
+
+def parse_walls_label(label: str) -> tuple[str, list[tuple[str, str, str]]]:
+    """(pair, [(side, key, value as written)]) of a walls label; StudyError if it is not one."""
+    if not re.fullmatch(WALLS_LABEL_PATTERN, label):
+        raise StudyError(f"walls label {label!r} is not of the form LO-HI[_<lo|hi>.<key><value>...]")
+    pair = re.match(r"[A-Z]+-[A-Z]+", label).group(0)
+    return pair, [m.groups() for m in _SEGMENT.finditer(label, len(pair))]
+
+
+def expand_grid(grid: dict) -> list[tuple[str, dict, str, int]]:
+    """Every grid point as (pair, {(side, key): value}, phi string with 2 decimals, seed), in
+    grid order (walls, wall axes, phi, seeds), less grid.exclude. Needs the grid only."""
+    axes = wall_axes(grid)
+    combos = [dict(zip([(s, k) for s, k, _ in axes], vals)) for vals in itertools.product(*[v for _, _, v in axes])]
+    return [(w, a, f"{float(p):.2f}", int(s)) for w in grid["walls"] for a in combos for p in grid["phi"]
+            for s in grid["seeds"] if not any(excluded(x, w, p, s, a) for x in grid.get("exclude", []))]
+
+
 def grid_runs(config: dict) -> list[tuple[str, str, int]]:
-    """Every run of the grid as (walls, phi string with 2 decimals, seed), in grid order."""
+    """Every run of the grid as (walls label, phi string with 2 decimals, seed), in grid order."""
     check_grid(config)
-    g = config["grid"]
-    return [(w, f"{float(p):.2f}", int(s)) for w in g["walls"] for p in g["phi"] for s in g["seeds"]
-            if not any(excluded(x, w, p, s) for x in g.get("exclude", []))]
+    return [(walls_label(w, a), p, s) for w, a, p, s in expand_grid(config["grid"])]
 
 
-def excluded(rule: dict, walls: str, phi, seed) -> bool:
-    """Whether one grid.exclude entry (walls, phi, seed; each optional) matches this run."""
+def excluded(rule: dict, walls: str, phi, seed, axes: dict | None = None) -> bool:
+    """Whether one grid.exclude entry (walls, phi, seed, wall_<side>.<key>; each optional)
+    matches this run. `walls` is the pair code of grid.walls; wall axis values compare as %g
+    (as in the label), and an entry naming an axis value never matches a run without it."""
+    axes = axes or {}
+    for name, value in rule.items():
+        m = re.fullmatch(r"wall_(lo|hi)\.(\w+)", name)
+        if m and (m.group(1), m.group(2)) not in axes:
+            return False
+        if m and fmt_value(axes[(m.group(1), m.group(2))]) != fmt_value(value):
+            return False
     return (rule.get("walls", walls) == walls and f"{float(rule.get('phi', phi)):.2f}" == f"{float(phi):.2f}"
             and int(rule.get("seed", seed)) == int(seed))
 
 
+def _check_value(where: str, key: str, v) -> None:
+    if key == "geometry" and v not in GEOMETRIES:
+        raise StudyError(f"{where}: geometry {v!r} is not one of {', '.join(GEOMETRIES)}")
+    if key == "lattice" and v not in LATTICES:
+        raise StudyError(f"{where}: lattice {v!r} is not one of {', '.join(LATTICES)}")
+    if key in ("friction", "diameter", "spacing"):
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise StudyError(f"{where}: {key} {v!r} is not a number")
+        if key == "friction" and not v >= 0:
+            raise StudyError(f"{where}: friction {v} must be >= 0 (0 = smooth)")
+        if key != "friction" and not v > 0:
+            raise StudyError(f"{where}: {key} {v} must be > 0 (m)")
+
+
+def check_axes(grid: dict) -> None:
+    """Keys of grid beyond walls, phi, seeds and exclude must be wall axes with valid values."""
+    for name, values in grid.items():
+        if name in GRID_KEYS:
+            continue
+        m = re.fullmatch(r"wall_([^.]*)\.(.*)", name)
+        if not m:
+            raise StudyError(f"grid.{name}: not a grid key (valid: {', '.join(GRID_KEYS)}, "
+                             f"wall_lo.<key>, wall_hi.<key> with key one of {', '.join(WALL_KEYS)})")
+        side, key = m.groups()
+        if side not in SIDES:
+            raise StudyError(f"grid.{name}: wall side {side!r} is not lo or hi")
+        if key not in WALL_KEYS:
+            raise StudyError(f"grid.{name}: wall key {key!r} is not one of {', '.join(WALL_KEYS)}")
+        if not isinstance(values, list) or not values:
+            raise StudyError(f"grid.{name}: must be a non-empty list of values, not {values!r}")
+        for v in values:
+            _check_value(f"grid.{name}", key, v)
+        names = [fmt_value(v) for v in values]
+        if len(set(names)) != len(names):
+            raise StudyError(f"grid.{name}: values {values} collide as %g (run directory labels)")
+
+
 def check_grid(config: dict) -> None:
+    grid = config["grid"]
     kinds = config["wall_kinds"]
-    for w in config["grid"]["walls"]:
+    for code, kind in kinds.items():
+        if isinstance(kind, dict):
+            _check_mapping(f"wall_kinds.{code}", kind)
+    for w in grid["walls"]:
         lo, _, hi = w.partition("-")
         for code in (lo, hi):
             if code not in kinds:
@@ -63,19 +176,178 @@ def check_grid(config: dict) -> None:
                     f"grid.walls: wall code {code!r} in {w!r} is not in wall_kinds "
                     f"(known: {', '.join(sorted(kinds))})"
                 )
-    for x in config["grid"].get("exclude", []):
-        if "walls" in x and x["walls"] not in config["grid"]["walls"]:
-            raise StudyError(f"grid.exclude: walls {x['walls']!r} is not in grid.walls {config['grid']['walls']}")
-        if "phi" in x and f"{float(x['phi']):.2f}" not in {f"{float(p):.2f}" for p in config["grid"]["phi"]}:
-            raise StudyError(f"grid.exclude: phi {x['phi']} is not in grid.phi {config['grid']['phi']}")
-    names = [f"{float(p):.2f}" for p in config["grid"]["phi"]]
+    names = [f"{float(p):.2f}" for p in grid["phi"]]
     if len(set(names)) != len(names):
-        raise StudyError(f"grid.phi: values {config['grid']['phi']} collide at 2 decimals (run directories phi<x.xx>)")
+        raise StudyError(f"grid.phi: values {grid['phi']} collide at 2 decimals (run directories phi<x.xx>)")
+    check_axes(grid)
+    axes = {(s, k): v for s, k, v in wall_axes(grid)}
+    for x in grid.get("exclude", []):
+        if "walls" in x and x["walls"] not in grid["walls"]:
+            raise StudyError(f"grid.exclude: walls {x['walls']!r} is not in grid.walls {grid['walls']}")
+        if "phi" in x and f"{float(x['phi']):.2f}" not in {f"{float(p):.2f}" for p in grid["phi"]}:
+            raise StudyError(f"grid.exclude: phi {x['phi']} is not in grid.phi {grid['phi']}")
+        for name, value in x.items():
+            if name in ("walls", "phi", "seed"):
+                continue
+            m = re.fullmatch(r"wall_(lo|hi)\.(\w+)", name)
+            if not m or (m.group(1), m.group(2)) not in axes:
+                raise StudyError(f"grid.exclude: {name!r} is not a wall axis of the grid "
+                                 f"(axes: {', '.join(axis_name(s, k) for s, k in axes) or 'none'})")
+            if fmt_value(value) not in {fmt_value(v) for v in axes[(m.group(1), m.group(2))]}:
+                raise StudyError(f"grid.exclude: {name} {value!r} is not in grid.{name} {axes[(m.group(1), m.group(2))]}")
+    seen = set()
+    for w, a, _, _ in expand_grid(grid):
+        if (w, tuple(sorted(a.items()))) not in seen:
+            seen.add((w, tuple(sorted(a.items()))))
+            _design(config, w, a)  # every wall of every design resolves and is valid
 
 
-def walls_kinds(config: dict, walls: str) -> tuple[str, str]:
-    lo, _, hi = walls.partition("-")
-    return config["wall_kinds"][lo], config["wall_kinds"][hi]
+def _check_mapping(where: str, spec: dict) -> None:
+    for key in ("geometry", "friction"):
+        if key not in spec:
+            raise StudyError(f"{where}: {key} is required in a wall mapping")
+    for key, v in spec.items():
+        if key not in WALL_KEYS:
+            raise StudyError(f"{where}: {key!r} is not a wall key (valid: {', '.join(WALL_KEYS)})")
+        _check_value(where, key, v)
+    extra = [k for k in BUMPY_ONLY if k in spec]
+    if spec["geometry"] == "flat" and extra:
+        raise StudyError(f"{where}: {', '.join(extra)} applies to bumpy walls only (geometry is flat)")
+
+
+def _run_setting(config: dict, section: str, key: str):
+    try:
+        return config["run"][section][key]
+    except KeyError:
+        raise StudyError(f"run.{section}.{key} is not set: validate the study config against "
+                         "workflows/schemas/study.schema.yaml, which holds the defaults") from None
+
+
+def named_wall(config: dict, name: str) -> dict | None:
+    """The mapping a named wall kind stands for (issue 17), or None for a name without one."""
+    if name == "flat-rough":
+        return {"geometry": "flat", "friction": _run_setting(config, "contact", "mu")}
+    if name == "bumpy-smooth":
+        return {"geometry": "bumpy", "friction": 0.0, "diameter": _run_setting(config, "bumpy", "diameter"),
+                "spacing": _run_setting(config, "bumpy", "spacing"), "lattice": "hex"}
+    return None
+
+
+def wall_params(config: dict, spec) -> dict:
+    """Every parameter a wall acts with (defaults filled), for records and labels."""
+    if isinstance(spec, str):
+        m = named_wall(config, spec)
+        if m is None:
+            raise StudyError(f"wall kind {spec!r}: no parametric equivalent known to the workflow "
+                             "(known: flat-rough, bumpy-smooth; or give a mapping)")
+        spec = m
+    out = {"geometry": spec["geometry"], "friction": float(spec["friction"])}
+    if spec["geometry"] == "bumpy":
+        out["diameter"] = float(spec.get("diameter", _run_setting(config, "bumpy", "diameter")))
+        out["spacing"] = float(spec.get("spacing", _run_setting(config, "bumpy", "spacing")))
+        out["lattice"] = spec.get("lattice", "hex")
+    return out
+
+
+def wall_class(params: dict) -> str:
+    """FR, FS, BS or BR: geometry flat/bumpy, friction > 0 rough, = 0 smooth (as chute-analyze's
+    metrics.json `walls`)."""
+    return ("F" if params["geometry"] == "flat" else "B") + ("R" if params["friction"] > 0 else "S")
+
+
+def _g(x: float) -> str:
+    return f"{x:.4g}"
+
+
+def wall_text(params: dict, d: float, name: str | None = None) -> str:
+    """A wall in words, lengths relative to the nominal particle diameter d, e.g.
+    'bumpy a=1.5d d_w=1d μ=0 hex'; a named wall unchanged by the grid keeps its name first."""
+    if params["geometry"] == "flat":
+        text = f"flat μ={_g(params['friction'])}"
+    else:
+        text = (f"bumpy a={_g(params['spacing'] / d)}d d_w={_g(params['diameter'] / d)}d "
+                f"μ={_g(params['friction'])} {params['lattice']}")
+    return f"{name} ({text})" if name else text
+
+
+def axis_text(key: str, value, d: float) -> str:
+    if key == "friction":
+        return f"μ={_g(float(value))}"
+    if key in ("diameter", "spacing"):
+        return f"{'d_w' if key == 'diameter' else 'a'}={_g(float(value) / d)}d"
+    return str(value)
+
+
+def _design(config: dict, pair: str, axes: dict) -> dict:
+    """One wall design: the run config's walls.lo / walls.hi and everything the records need.
+    A named wall becomes its equivalent mapping when an axis overrides one of its keys."""
+    label = walls_label(pair, axes)
+    d = _run_setting(config, "particles", "diameter")
+    out = {"label": label, "pair": pair, "axes": {axis_name(s, k): v for (s, k), v in axes.items()}}
+    codes = dict(zip(SIDES, pair.split("-")))
+    for side in SIDES:
+        kind = config["wall_kinds"][codes[side]]
+        over = {k: v for (s, k), v in axes.items() if s == side}
+        where = f"walls {label}, {side} wall ({codes[side]})"
+        if not over:
+            spec = copy.deepcopy(kind)
+        else:
+            base = named_wall(config, kind) if isinstance(kind, str) else dict(kind)
+            if base is None:
+                raise StudyError(f"{where}: grid.{axis_name(side, next(iter(over)))} overrides wall kind {kind!r}, "
+                                 "which has no parametric equivalent (known: flat-rough, bumpy-smooth; or give wall_kinds a mapping)")
+            if over.get("geometry") == "flat":
+                base = {k: v for k, v in base.items() if k not in BUMPY_ONLY}
+            spec = {**base, **over}
+            spec = {k: spec[k] for k in WALL_KEYS if k in spec}
+            extra = [k for k in BUMPY_ONLY if k in over and spec["geometry"] == "flat"]
+            if extra:
+                raise StudyError(f"{where}: grid.{axis_name(side, extra[0])} applies to bumpy walls only, "
+                                 f"and this wall is flat")
+        params = wall_params(config, spec) if isinstance(spec, dict) or named_wall(config, spec) else None
+        if params and params["geometry"] == "bumpy" and params["spacing"] < params["diameter"]:
+            fix = {axis_name(side, k): axes[(side, k)] for k in ("spacing", "diameter") if (side, k) in axes}
+            raise StudyError(f"{where}: spacing {params['spacing']:g} m < diameter {params['diameter']:g} m "
+                             "(wall spheres would overlap)" + (f"; leave it out with grid.exclude: {fix}" if fix else ""))
+        out[side] = {"code": codes[side], "kind": kind, "spec": spec, "params": params,
+                     "name": kind if isinstance(kind, str) and not over else None,
+                     "text": wall_text(params, d, kind if isinstance(kind, str) and not over else None) if params else str(kind)}
+    out["class"] = "-".join(wall_class(out[s]["params"]) if out[s]["params"] else "?" for s in SIDES)
+    parts = {s: ", ".join(axis_text(k, v, d) for (ss, k), v in axes.items() if ss == s) for s in SIDES}
+    out["short"] = pair + "".join(f" {s}: {parts[s]}" for s in SIDES if parts[s])
+    return out
+
+
+def wall_designs(config: dict) -> dict:
+    """Every wall design of the grid, label -> design (see _design), in grid order."""
+    check_grid(config)
+    out = {}
+    for w, a, _, _ in expand_grid(config["grid"]):
+        label = walls_label(w, a)
+        if label not in out:
+            out[label] = _design(config, w, a)
+    return out
+
+
+def design_record(design: dict) -> dict:
+    """A design as plain JSON values (rule params, tables)."""
+    return json.loads(json.dumps(design))
+
+
+def wall_design(config: dict, walls: str) -> dict:
+    """The design of one walls label of the grid (a bare pair of known codes also works)."""
+    designs = wall_designs(config)
+    if walls in designs:
+        return designs[walls]
+    pair, segments = parse_walls_label(walls)
+    if not segments and all(c in config["wall_kinds"] for c in pair.split("-")):
+        return _design(config, pair, {})
+    raise StudyError(f"walls {walls!r} is not a wall design of this study's grid (designs: {', '.join(designs)})")
+
+
+def walls_kinds(config: dict, walls: str) -> tuple:
+    d = wall_design(config, walls)
+    return d["lo"]["spec"], d["hi"]["spec"]
 
 
 def make_run_config(config: dict, walls: str, phi: float, seed: int) -> dict:

@@ -1,4 +1,4 @@
-"""Figures fig2-fig6 of design §5 (matplotlib, PNG and PDF). Each file carries its provenance in
+"""Figures fig2-fig6 of design §5 and fig7, the wall design's temperature ratio (matplotlib, PNG and PDF). Each file carries its provenance in
 its own metadata: PNG tEXt chunks and PDF info entries `Provenance` (JSON: git commit, the
 configs and inputs with their sha256, the engine that made the runs) and `Command` (the one
 command that rebuilds it)."""
@@ -19,6 +19,7 @@ from matplotlib.patches import Patch  # noqa: E402
 
 import aggregate  # noqa: E402
 import cwflow  # noqa: E402
+import walldesign  # noqa: E402
 
 REGIME_COLOURS = {
     "accelerated": "#d62728",
@@ -216,11 +217,14 @@ def _placeholder(ax, text):
 # ---- the figures ----------------------------------------------------------------------------
 
 
-def fig2_regime_map(frequencies_csv: str, walls_order, phis, png, pdf, prov):
-    """Regime map: wall configuration x phi, one colour per regime (paper fig. 2b)."""
+def fig2_regime_map(frequencies_csv: str, walls_order, phis, png, pdf, prov, labels=None):
+    """Regime map: wall configuration (any wall design of the grid, one row each, labelled by
+    `labels` where given) x phi, one colour per regime (paper fig. 2b)."""
     rows = aggregate.read_csv(frequencies_csv)
     cell = {(r["walls"], r["phi"]): r for r in rows}
-    fig, ax = plt.subplots(figsize=(max(6.0, 1.6 + 0.6 * len(phis)), 2.2 + 0.6 * len(walls_order)))
+    labels = list(labels) if labels else list(walls_order)
+    width = max(6.0, 1.6 + 0.6 * len(phis) + 0.07 * max((len(t) for t in labels), default=0))
+    fig, ax = plt.subplots(figsize=(width, 2.2 + 0.4 * max(len(walls_order), 1.5)))
     for j, walls in enumerate(walls_order):
         for i, phi in enumerate(phis):
             r = cell.get((walls, phi))
@@ -233,12 +237,12 @@ def fig2_regime_map(frequencies_csv: str, walls_order, phis, png, pdf, prov):
     ax.set_xlim(-0.6, len(phis) - 0.4)
     ax.set_ylim(-0.6, len(walls_order) - 0.4)
     ax.set_xticks(range(len(phis)), phis, rotation=60 if len(phis) > 10 else 0)
-    ax.set_yticks(range(len(walls_order)), walls_order)
+    ax.set_yticks(range(len(walls_order)), labels, fontsize=8 if len(walls_order) > 6 else None)
     ax.set_xlabel(r"solid fraction $\bar\phi$")
     ax.set_title("flow regime, majority over seeds (n/m: seeds disagree)", fontsize=9)
     handles = [Patch(color=REGIME_COLOURS[k], label=REGIME_LABELS[k]) for k in REGIME_COLOURS]
     fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False)
-    fig.tight_layout(rect=(0, 0.14, 1, 1))
+    fig.tight_layout(rect=(0, min(0.14, 0.75 / fig.get_figheight()), 1, 1))  # the legend needs about 0.75 in
     save_figure(fig, png, pdf, prov)
 
 
@@ -358,6 +362,76 @@ def fig6_wall_temperature(runs, walls, png, pdf, prov):
     save_figure(fig, png, pdf, prov)
 
 
+def fig7_wall_ratio(wall_design_csv, d, png, pdf, prov):
+    """T_hi/T_lo (log axis; error bars one standard error over seeds, walldesign.py) of each wall
+    design against each wall parameter the designs vary, one panel per parameter, with the line
+    T_hi/T_lo = 1. A line joins the designs that differ in that parameter alone."""
+    rows = [r for r in aggregate.read_csv(wall_design_csv) if r["ratio"] != ""]
+    params = walldesign.varied(rows)
+    if not rows:
+        fig, ax = plt.subplots(figsize=(6, 2.5))
+        _placeholder(ax, "no wall design with a positive near-wall temperature on both walls: T_hi/T_lo undefined")
+        save_figure(fig, png, pdf, prov)
+        return
+    panels = params or [None]
+    ncol = min(3, len(panels))
+    nrow = -(-len(panels) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.4 * nrow + 0.4), sharey=True, squeeze=False)
+    phis = sorted({r["phi"] for r in rows}, key=float)
+    for ax, p in zip(axes.ravel(), panels):
+        if p is None:  # one design, or designs that differ in nothing the table records
+            cats = [r["walls"] for r in rows]
+        elif p.split("_", 1)[1] in walldesign.NUMERIC:
+            cats = None
+        else:
+            cats = sorted({walldesign._key(r[p]) for r in rows})
+        def xof(r):
+            if p is None:
+                return cats.index(r["walls"])
+            return walldesign.param_x(p, r[p], d) if cats is None else cats.index(walldesign._key(r[p]))
+        groups = {}
+        for r in rows:
+            if p is not None and r[p] == "":
+                continue
+            others = tuple(walldesign._key(r[c]) for c in params if c != p)
+            groups.setdefault((r["phi"], others), []).append(r)
+        name_lines = len(phis) == 1 and 1 < len(groups) <= 8
+        for k, ((phi, _), rs) in enumerate(sorted(groups.items())):
+            rs = sorted(rs, key=xof)
+            x = [xof(r) for r in rs]
+            y = np.array([float(r["ratio"]) for r in rs])
+            lo = np.array([float(r["ratio_low"]) if r["ratio_low"] != "" else float(r["ratio"]) for r in rs])
+            hi = np.array([float(r["ratio_high"]) if r["ratio_high"] != "" else float(r["ratio"]) for r in rs])
+            colour = f"C{phis.index(phi) % 10}" if len(phis) > 1 else f"C{k % 10}"
+            if len(phis) > 1:
+                label = f"φ̄ = {phi}"
+            elif name_lines:
+                label = walldesign.params_text({c: rs[0][c] for c in params if c != p}, d)
+            else:
+                label = None
+            ax.errorbar(x, y, yerr=[y - lo, hi - y], marker="o", ms=4, lw=0.8, capsize=2, color=colour, alpha=0.8,
+                        label=label or None)
+        ax.axhline(1.0, color="k", lw=0.8, ls="--")
+        ax.set_yscale("log")
+        if p is None:
+            ax.set_xticks(range(len(cats)), cats, rotation=30, ha="right", fontsize=7)
+        elif cats is not None:
+            ax.set_xticks(range(len(cats)), cats)
+            ax.set_xlabel(walldesign.param_name(p))
+        else:
+            ax.set_xlabel(walldesign.param_name(p) + (" / d" if p.split("_", 1)[1] in walldesign.LENGTHS else ""))
+        ax.set_ylabel(r"$T_{hi}/T_{lo}$")
+        handles, labels = ax.get_legend_handles_labels()
+        if handles:
+            uniq = dict(zip(labels, handles))
+            ax.legend(uniq.values(), uniq.keys(), fontsize=6)
+    for ax in axes.ravel()[len(panels):]:
+        ax.set_visible(False)
+    fig.suptitle("near-wall temperature ratio of each wall design (dashed: T_hi = T_lo; bars: one s.e. over seeds)", fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, png, pdf, prov)
+
+
 if __name__ == "__main__":
     sm = snakemake  # noqa: F821 - injected by Snakemake's script directive
     p = sm.params
@@ -366,7 +440,7 @@ if __name__ == "__main__":
                              p.command, extra={"dpi": p.dpi})
     png, pdf = sm.output.png, sm.output.pdf
     if sm.rule == "fig2_regime_map":
-        fig2_regime_map(sm.input.frequencies, p.walls, p.phis, png, pdf, prov)
+        fig2_regime_map(sm.input.frequencies, p.walls, p.phis, png, pdf, prov, labels=p.labels)
     elif sm.rule == "fig3_zcom":
         fig3_zcom(list(zip(p.walls, sm.input.h5, sm.input.metrics)), png, pdf, prov)
     elif sm.rule == "fig4_snapshots":
@@ -375,5 +449,7 @@ if __name__ == "__main__":
         fig5_scaled_frequency(sm.input.regimes, sm.input.frequencies, p.walls, png, pdf, prov)
     elif sm.rule == "fig6_wall_temperature":
         fig6_wall_temperature(list(zip(sm.input.h5, p.seeds, sm.input.metrics)), p.walls, png, pdf, prov)
+    elif sm.rule == "fig7_wall_ratio":
+        fig7_wall_ratio(sm.input.wall_design, p.d, png, pdf, prov)
     else:
         raise ValueError(f"figures.py: unknown rule {sm.rule}")

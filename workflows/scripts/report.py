@@ -12,6 +12,7 @@ import aggregate
 import claims
 import cwflow
 import figures
+import walldesign
 
 CAPTIONS = {
     "fig2_regime_map": "Flow regime map: wall configuration × solid fraction, majority regime over seeds (paper fig. 2b).",
@@ -19,6 +20,8 @@ CAPTIONS = {
     "fig4_snapshots": "Snapshots in the z–y plane at the paper's times scaled to this study's t_end, coloured by v_z (paper fig. 4).",
     "fig5_scaled_frequency": "Scaled oscillation frequency f·sqrt(d/g) against solid fraction (paper fig. 5).",
     "fig6_wall_temperature": "Granular temperature next to each wall against time (paper fig. 6).",
+    "fig7_wall_ratio": "Near-wall temperature ratio T_hi/T_lo of each wall design against each wall parameter the designs vary "
+                       "(log axis, bars one standard error over seeds; dashed: T_hi = T_lo).",
 }
 
 
@@ -33,9 +36,11 @@ def _figure_entry(png: str, pdf: str) -> dict:
 
 
 def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regimes_csv, frequencies_csv,
-                  figure_files, provenance_files, chute, analyze, metrics_files=()) -> dict:
+                  figure_files, provenance_files, chute, analyze, metrics_files=(), wall_design_csv=None) -> dict:
     runs = aggregate.read_csv(regimes_csv)
     freq = aggregate.read_csv(frequencies_csv)
+    design = aggregate.read_csv(wall_design_csv) if wall_design_csv else []
+    d = float(study_cfg["run"]["particles"]["diameter"])
     provs = []
     for k, p in enumerate(provenance_files):
         with open(p) as f:
@@ -62,8 +67,11 @@ def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regim
         "runs": runs,
         "freq": freq,
         "claims": claims.evaluate(runs, freq),
+        "n_designs": len({r["walls"] for r in runs}),
+        "wall_design": design,
+        "wall_findings": walldesign.findings(design, d) if design else [],
         "figures": figs,
-        "tables": [cwflow.file_record(regimes_csv), cwflow.file_record(frequencies_csv)],
+        "tables": [cwflow.file_record(t) for t in (regimes_csv, frequencies_csv, wall_design_csv) if t],
         "configs": [cwflow.file_record(c) for c in [*configfiles, study_yaml, analysis_yaml]],
         "provenance": provs,
         "engines": [{"engine_version": k[0], "git_commit": k[1], "compiler": k[2], "flags": k[3], "runs": n} for k, n in engines.items()],
@@ -96,4 +104,4 @@ if __name__ == "__main__":
                  study_yaml=sm.input.study, analysis_yaml=sm.input.analysis, regimes_csv=sm.input.regimes,
                  frequencies_csv=sm.input.frequencies, figure_files=list(sm.input.figures),
                  provenance_files=list(sm.input.provenance), chute=sm.input.chute, analyze=sm.input.analyze,
-                 metrics_files=list(sm.input.metrics))
+                 metrics_files=list(sm.input.metrics), wall_design_csv=sm.input.wall_design)

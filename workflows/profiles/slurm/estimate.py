@@ -168,10 +168,9 @@ def study_table(study_path: str | Path, threads: int | None = None) -> tuple[lis
     threads = int(threads or study.get("threads", 1))
     tp = load_throughput()
     rows, core_hours = [], 0.0
-    excluded = grid.get("exclude") or []
+    points = cwflow.expand_grid({**grid, "exclude": grid.get("exclude") or []})  # wall axes and grid.exclude too
     for phi in phis:
-        runs = sum(1 for w in walls for s in seeds
-                   if not any(cwflow.excluded(x, w, phi, s) for x in excluded))
+        runs = sum(1 for _, _, p, _ in points if p == f"{float(phi):.2f}")
         if runs == 0:
             continue
         cfg = run_config_from(study_path, {"phi": phi})
