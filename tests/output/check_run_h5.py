@@ -7,6 +7,7 @@ usage: check_run_h5.py RUN.h5 [--rows S] [--windows P] [--bins B] [--snapshots K
 """
 import argparse
 import hashlib
+import json
 import os
 import sys
 import xml.etree.ElementTree as ET
@@ -48,8 +49,22 @@ def check(path, rows=None, windows=None, bins=None, snapshots=None, particles=No
         expect(a["config_sha256"] == want, "config_sha256 is not sha256(config_yaml)")
         if sha:
             expect(a["config_sha256"] == sha, "config_sha256 differs from the C++ sha256_hex")
-        expect(a["wall_lo"] in ("flat-rough", "bumpy-smooth"), f"wall_lo {a['wall_lo']!r}")
-        expect(a["wall_hi"] in ("flat-rough", "bumpy-smooth"), f"wall_hi {a['wall_hi']!r}")
+        for side in ("lo", "hi"):
+            label = a[f"wall_{side}"]
+            params = json.loads(a.get(f"wall_{side}_params", "null") or "null")
+            expect(isinstance(params, dict), f"wall_{side}_params missing or not a JSON object")
+            if not isinstance(params, dict):
+                continue
+            expect(params.get("label") == label, f"wall_{side}_params label {params.get('label')!r} != {label!r}")
+            expect(params.get("geometry") in ("flat", "bumpy"), f"wall_{side}_params geometry {params.get('geometry')!r}")
+            expect(isinstance(params.get("friction"), (int, float)) and params["friction"] >= 0,
+                   f"wall_{side}_params friction {params.get('friction')!r}")
+            if label in ("flat-rough", "bumpy-smooth"):
+                expect(params["geometry"] == label.split("-")[0], f"wall_{side} {label!r} has geometry {params['geometry']!r}")
+            if params.get("geometry") == "bumpy":
+                expect(params.get("spacing", 0) >= params.get("diameter", 1) and params.get("nx", 0) >= 2
+                       and params.get("ny", 0) >= 2 and 0 < params.get("coverage", 0) < 1,
+                       f"wall_{side}_params lattice numbers {params!r}")
         expect(len(a["created"]) == 20 and a["created"].endswith("Z"), f"created {a['created']!r}")
 
         s = f["series"]
