@@ -51,8 +51,11 @@ def check(path, rows=None, windows=None, bins=None, snapshots=None, particles=No
             expect(a["config_sha256"] == sha, "config_sha256 differs from the C++ sha256_hex")
         for side in ("lo", "hi"):
             label = a[f"wall_{side}"]
-            params = json.loads(a.get(f"wall_{side}_params", "null") or "null")
-            expect(isinstance(params, dict), f"wall_{side}_params missing or not a JSON object")
+            if f"wall_{side}_params" not in a:  # optional (written by chute run, not by every writer)
+                expect(label in ("flat-rough", "bumpy-smooth"), f"wall_{side} {label!r} without wall_{side}_params")
+                continue
+            params = json.loads(a[f"wall_{side}_params"])
+            expect(isinstance(params, dict), f"wall_{side}_params is not a JSON object")
             if not isinstance(params, dict):
                 continue
             expect(params.get("label") == label, f"wall_{side}_params label {params.get('label')!r} != {label!r}")
