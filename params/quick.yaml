@@ -1,5 +1,5 @@
 # Quick study (the default): the paper's three wall configurations over its phi range in a
-# reduced chute, sized for about an hour on 2 cores (README.md, "The three studies": its
+# reduced chute, sized for about an hour on 2 cores (README.md, "The studies": its
 # reductions against the paper and how its cost was estimated).
 study: quick
 description: >

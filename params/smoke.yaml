@@ -3,12 +3,21 @@
 study: smoke
 description: >
   Smoke test of the whole workflow: three wall configurations, three solid fractions, two seeds
-  in a 12 mm box for 0.25 s. Every run is still accelerating at the end; the study exercises
-  the DAG, not the physics.
+  in a 12 mm box for 0.25 s, and a parametric bumpy-rough hi wall (FR-BR) at one solid fraction.
+  The study exercises the DAG, not the physics.
+# BR: a parametric wall (issue 17), so that every smoke run exercises a mapping wall end to end
+wall_kinds:
+  FR: flat-rough
+  BS: bumpy-smooth
+  BR: {geometry: bumpy, friction: 0.5, spacing: 0.0025}
 grid:
-  walls: [FR-FR, BS-BS, FR-BS]
+  walls: [FR-FR, BS-BS, FR-BS, FR-BR]
   phi: [0.25, 0.35, 0.45]
   seeds: [1, 2]
+  # FR-BR at phi 0.35 only: two runs more, not six
+  exclude:
+    - {walls: FR-BR, phi: 0.25}
+    - {walls: FR-BR, phi: 0.45}
 threads: 1
 run:
   box: {lx: 0.012, ly: 0.012, lz: 0.012}

@@ -86,7 +86,7 @@ def test_smoke_study_on_slurm_matches_local_run(slurm, tmp_path):
     # Every simulate job of the grid ran as a SLURM job, once, and completed.
     runs = [(row["walls"], row["phi"], row["seed"]) for row in
             csv.DictReader(io.StringIO((local / TABLES[0]).read_text()))]
-    assert len(runs) == 18, f"smoke grid is 3 walls x 3 phi x 2 seeds, table has {len(runs)} rows"
+    assert len(runs) == 20, f"smoke grid is 3 walls x 3 phi x 2 seeds and FR-BR at one phi x 2 seeds, table has {len(runs)} rows"
     # every job Snakemake submitted must be in the accounting before it is read
     submitted = {int(j) for j in re.findall(r"with external jobid '(\d+)", r.stdout + r.stderr)}
     assert submitted, "no external job ids in Snakemake's output:\n" + tail(r.stdout + r.stderr)

@@ -344,6 +344,22 @@ def test_finding_when_the_ratio_crosses_one_between_designs(tmp_path):
     assert "toward 1 with" not in s  # across 1 there is no single direction
 
 
+def test_finding_leaves_out_designs_with_the_same_wall_on_both_sides(tmp_path):
+    cfg = validated({"study": "s", "grid": {"walls": ["FR-FR", "BS-BS", "FR-BS"], "phi": [0.35], "seeds": [1, 2]}})
+    temps = {("FR-FR", 1): (1.0, 1.0), ("FR-FR", 2): (1.0, 1.1), ("BS-BS", 1): (5.0, 5.0), ("BS-BS", 2): (5.0, 4.0),
+             ("FR-BS", 1): (1.0, 200.0), ("FR-BS", 2): (2.0, 200.0)}
+    runs, mf, pf, designs = _design_study(tmp_path, cfg, temps)
+    aggregate.aggregate(runs, mf, pf, tmp_path / "r.csv", tmp_path / "f.csv", tmp_path / "w.csv", designs=designs)
+    rows = aggregate.read_csv(tmp_path / "w.csv")
+    assert [walldesign.symmetric(r) for r in rows] == [True, True, False]
+    (s,) = walldesign.findings(rows, 0.002)
+    assert s.startswith("At φ̄ = 0.35 (1 wall design, leaving out FR-FR, BS-BS: the same wall on both sides, T_hi/T_lo = 1 by symmetry), "
+                        "no design reaches T_hi/T_lo = 1 within its uncertainty")
+    assert "The closest is FR-BS (lo flat-rough (flat μ=0.5); hi bumpy-smooth (bumpy a=1d d_w=1d μ=0 hex)): T_hi/T_lo = 141" in s
+    (s,) = walldesign.findings(rows[:2], 0.002)
+    assert "every design has the same wall on both sides (FR-FR, BS-BS)" in s
+
+
 # ---- figures and report ---------------------------------------------------------------------
 
 

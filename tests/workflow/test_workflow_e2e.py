@@ -22,7 +22,9 @@ import figures
 
 SNAKEMAKE = "/usr/bin/snakemake"
 SMOKE = "params/smoke.yaml"
-N_RUNS = 3 * 3 * 2  # smoke grid: walls x phi x seeds
+N_RUNS = 3 * 3 * 2 + 2  # smoke grid: walls x phi x seeds, and FR-BR (a parametric hi wall) at one phi x seeds
+FIGURE_NAMES = ("fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature",
+                "fig7_wall_ratio")
 
 pytestmark = pytest.mark.e2e
 
@@ -101,8 +103,7 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
     jobs = job_counts(res.text)
     for rule in ("simulate", "spectrum", "classify", "provenance", "run_config"):
         assert jobs.get(rule) == N_RUNS, f"{rule}: {jobs.get(rule)} jobs, expected {N_RUNS}"
-    for rule in ("build_chute", "build_chute_analyze", "aggregate", "report", "archive", "fig2_regime_map",
-                 "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature"):
+    for rule in ("build_chute", "build_chute_analyze", "aggregate", "report", "archive", *FIGURE_NAMES):
         assert jobs.get(rule) == 1, f"{rule}: {jobs.get(rule)} jobs, expected 1"
     r = repo / "results/smoke"
     rows = list(__import__("csv").DictReader(open(r / "tables/regimes.csv")))
@@ -116,10 +117,10 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
         assert abs(float(row["phi_actual"]) - phi) < 2 * v_mean / lx ** 3, row
         assert abs(n - phi * lx ** 3 / v_mean) < 0.1 * n, row
     freq = list(__import__("csv").DictReader(open(r / "tables/frequencies.csv")))
-    assert len(freq) == 9
+    assert len(freq) == 10
     # each figure carries its provenance; the recorded sha256 of its inputs match the files
     commit = cwflow.git_info(repo)["commit"]
-    for name in ("fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature"):
+    for name in FIGURE_NAMES:
         for meta in (figures.read_png_text(r / f"figures/{name}.png"), figures.read_pdf_info(r / f"figures/{name}.pdf")):
             prov = json.loads(meta["Provenance"])
             assert prov["figure"] == name and prov["git"]["commit"] == commit
@@ -135,7 +136,7 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
         assert prov["config"]["file"]["sha256"] == cwflow.sha256_file(d / "config.yaml")
         assert prov["engine"]["compiler"] and prov["engine"]["git_commit"] and prov["wall_time_s"] > 0
     html = (repo / "reports/smoke/index.html").read_text()
-    assert html.count('src="data:image/png;base64,') == 6, "report must embed the regime map and all five figures"
+    assert html.count('src="data:image/png;base64,') == 7, "report must embed the regime map and all six figures"
     assert html.count('<td class="r-') >= N_RUNS
     res = subprocess.run(["sha256sum", "-c", "--quiet", "SHA256SUMS"], cwd=repo / "reports/smoke", capture_output=True, text=True)
     assert res.returncode == 0, res.stdout + res.stderr
@@ -155,7 +156,7 @@ def test_threshold_change_reruns_analysis_and_no_simulation(smoke):
     assert res.returncode == 0, res.text[-3000:]
     jobs = job_counts(res.text)
     assert jobs.get("classify") == N_RUNS and jobs.get("aggregate") == 1 and jobs.get("report") == 1, jobs
-    for fig in ("fig2_regime_map", "fig3_zcom", "fig5_scaled_frequency", "fig6_wall_temperature"):
+    for fig in ("fig2_regime_map", "fig3_zcom", "fig5_scaled_frequency", "fig6_wall_temperature", "fig7_wall_ratio"):
         assert jobs.get(fig) == 1, f"{fig} not rerun: {jobs}"
     for rule in ("simulate", "run_config", "build_chute", "build_chute_analyze", "provenance"):
         assert rule not in jobs, f"{rule} rerun after a threshold change: {jobs}"
@@ -185,13 +186,66 @@ def test_adding_a_phi_runs_only_the_new_simulations(smoke):
     plan = snakemake(repo, "--configfile", SMOKE, "-n")
     assert plan.returncode == 0, plan.text[-3000:]
     new = sorted(planned_outputs(plan.text, "simulate"))
-    assert new == sorted(f"results/smoke/runs/{w}/phi0.30/seed{s}/run.h5" for w in ("FR-FR", "BS-BS", "FR-BS") for s in (1, 2)), new
+    # FR-BR's exclusions name 0.25 and 0.45: at the new phi it runs too
+    pairs = ("FR-FR", "BS-BS", "FR-BS", "FR-BR")
+    assert new == sorted(f"results/smoke/runs/{w}/phi0.30/seed{s}/run.h5" for w in pairs for s in (1, 2)), new
     res = snakemake(repo, "--configfile", SMOKE)
     assert res.returncode == 0, res.text[-3000:]
     jobs = job_counts(res.text)
-    assert jobs.get("simulate") == 6 and jobs.get("classify") == 6 and "build_chute" not in jobs, jobs
+    assert jobs.get("simulate") == 8 and jobs.get("classify") == 8 and "build_chute" not in jobs, jobs
     rows = list(__import__("csv").DictReader(open(repo / "results/smoke/tables/regimes.csv")))
-    assert len(rows) == N_RUNS + 6
+    assert len(rows) == N_RUNS + 8
+
+
+def test_parametric_wall_reaches_the_engine_and_the_records(smoke):
+    """FR-BR of the smoke study: a wall_kinds mapping, through run config, run.h5 and metrics.json
+    to the tables."""
+    repo = smoke["repo"]
+    run = repo / cwflow.run_dir("smoke", "FR-BR", 0.35, 1)
+    assert yaml.safe_load(open(run / "config.yaml"))["walls"] == {
+        "lo": "flat-rough", "hi": {"geometry": "bumpy", "friction": 0.5, "spacing": 0.0025}}
+    hi = json.loads(cwflow.h5_root_attrs(run / "run.h5")["wall_hi_params"])
+    assert (hi["geometry"], hi["friction"], hi["diameter"], hi["spacing"], hi["lattice"]) == ("bumpy", 0.5, 0.002, 0.0025, "hex")
+    assert json.load(open(run / "metrics.json"))["walls"] == "FR-BR"
+    rows = [r for r in __import__("csv").DictReader(open(repo / "results/smoke/tables/regimes.csv"))
+            if r["walls"] == "FR-BR" and r["phi"] == "0.35"]  # the test before adds phi 0.30
+    assert len(rows) == 2 and rows[0]["wall_hi"] == "bumpy a=1.25d d_w=1d μ=0.5 hex" and rows[0]["wall_class"] == "FR-BR"
+    assert float(rows[0]["hi_ax_m"]) >= 0.0025  # the engine stretches a to fit the periodic box, never shrinks it
+    design = {r["walls"]: r for r in __import__("csv").DictReader(open(repo / "results/smoke/tables/wall_design.csv"))}
+    assert set(design) == {"FR-FR", "BS-BS", "FR-BS", "FR-BR"}
+
+
+def test_adding_a_wall_axis_value_runs_only_the_new_simulations(smoke):
+    """A study with a wall axis (wall_hi.spacing): one value first, then a second one, which
+    must add its own simulations only."""
+    repo = smoke["repo"]
+    cfg = yaml.safe_load(open(repo / SMOKE))
+    cfg["study"] = "smoke-walls"
+    cfg["grid"] = {"walls": ["FR-BS"], "phi": [0.35], "seeds": [1], "wall_hi.spacing": [0.002]}
+    cfg["figures"] = {"fig5_walls": ["FR-BS"]}
+    path = repo / "params/smoke-walls.yaml"
+    with open(path, "w") as f:
+        yaml.safe_dump(cfg, f, sort_keys=False)
+    res = snakemake(repo, "--configfile", "params/smoke-walls.yaml")
+    assert res.returncode == 0, res.text[-3000:]
+    assert job_counts(res.text).get("simulate") == 1
+    edit_yaml(path, lambda c: c["grid"]["wall_hi.spacing"].append(0.003))
+    plan = snakemake(repo, "--configfile", "params/smoke-walls.yaml", "-n")
+    assert plan.returncode == 0, plan.text[-3000:]
+    assert planned_outputs(plan.text, "simulate") == ["results/smoke-walls/runs/FR-BS_hi.spacing0.003/phi0.35/seed1/run.h5"]
+    res = snakemake(repo, "--configfile", "params/smoke-walls.yaml")
+    assert res.returncode == 0, res.text[-3000:]
+    jobs = job_counts(res.text)
+    assert jobs.get("simulate") == 1 and jobs.get("run_config") == 1 and jobs.get("fig7_wall_ratio") == 1, jobs
+    run = repo / "results/smoke-walls/runs/FR-BS_hi.spacing0.003/phi0.35/seed1"
+    assert yaml.safe_load(open(run / "config.yaml"))["walls"]["hi"] == {
+        "geometry": "bumpy", "friction": 0.0, "diameter": 0.002, "spacing": 0.003, "lattice": "hex"}
+    assert json.loads(cwflow.h5_root_attrs(run / "run.h5")["wall_hi_params"])["spacing"] == 0.003
+    rows = list(__import__("csv").DictReader(open(repo / "results/smoke-walls/tables/wall_design.csv")))
+    assert [r["walls"] for r in rows] == ["FR-BS_hi.spacing0.002", "FR-BS_hi.spacing0.003"]
+    assert [r["hi_spacing_m"] for r in rows] == ["0.002", "0.003"]
+    html = (repo / "reports/smoke-walls/index.html").read_text()
+    assert "At φ̄ = 0.35 (2 wall designs)" in html and "bumpy a=1.5d d_w=1d μ=0 hex" in html
 
 
 def test_failing_simulation_leaves_no_run_file_and_is_named(smoke):

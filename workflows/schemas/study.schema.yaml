@@ -203,7 +203,7 @@ properties:
     properties:
       dpi: {type: integer, minimum: 50, default: 150, description: "PNG resolution"}
       fig3_phi: {type: number, default: 0.35, description: "fig3 shows z_COM(t) of each wall configuration at the grid phi nearest this"}
-      fig4_walls: {type: string, default: FR-BS, description: "wall configuration of the fig4 snapshots"}
+      fig4_walls: {type: string, default: FR-BS, description: "wall configuration of the fig4 snapshots: a walls label, or a pair code of grid.walls (its first wall design)"}
       fig4_phi: {type: number, default: 0.35, description: "solid fraction of the fig4 snapshots (nearest grid phi)"}
       fig4_times_paper:
         type: array
@@ -215,6 +215,6 @@ properties:
         type: array
         items: {type: string}
         default: [FR-FR, BS-BS]
-        description: "wall configurations of the scaled-frequency plot"
-      fig6_walls: {type: string, default: FR-BS, description: "wall configuration of the near-wall temperature plot"}
+        description: "wall configurations of the scaled-frequency plot: walls labels, or pair codes (their first wall design)"
+      fig6_walls: {type: string, default: FR-BS, description: "wall configuration of the near-wall temperature plot: a walls label, or a pair code (its first wall design)"}
       fig6_phi: {type: number, default: 0.35, description: "solid fraction of fig6 (nearest grid phi)"}

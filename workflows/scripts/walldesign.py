@@ -170,15 +170,28 @@ def _unit(col: str) -> str:
     return "d" if col.split("_", 1)[1] in LENGTHS else "unit of μ"
 
 
+def symmetric(r: dict) -> bool:
+    """Whether a design has the same wall on both sides (its T_hi/T_lo is 1 by symmetry)."""
+    lo = [_key(r.get(f"lo_{c}")) for c in WALL_PARAM_COLUMNS.values()]
+    return bool(lo[0]) and lo == [_key(r.get(f"hi_{c}")) for c in WALL_PARAM_COLUMNS.values()]
+
+
 def findings(rows: list[dict], d: float) -> list[str]:
     """One sentence per solid fraction, computed from tables/wall_design.csv rows: the design
     whose T_hi/T_lo is closest to 1 with its uncertainty, or that none reaches 1 and which way
-    the trend points."""
+    the trend points. Designs with the same wall on both sides are left out: they answer the
+    question by symmetry."""
     out = []
     for phi in sorted({r["phi"] for r in rows}, key=float):
-        at = [r for r in rows if r["phi"] == phi]
+        sym = [r["walls"] for r in rows if r["phi"] == phi and symmetric(r)]
+        at = [r for r in rows if r["phi"] == phi and not symmetric(r)]
         pts = [r for r in at if _f(r.get("log10_ratio_mean")) is not None]
-        head = f"At φ̄ = {phi} ({len(at)} wall design{'s' if len(at) != 1 else ''})"
+        left = f", leaving out {', '.join(sym)}: the same wall on both sides, T_hi/T_lo = 1 by symmetry" if sym else ""
+        if not at:
+            out.append(f"At φ̄ = {phi} every design has the same wall on both sides ({', '.join(sym)}): "
+                       "there is no design whose wall could agitate the flow like a different wall opposite it.")
+            continue
+        head = f"At φ̄ = {phi} ({len(at)} wall design{'s' if len(at) != 1 else ''}{left})"
         if not pts:
             out.append(f"{head}: no design has a positive near-wall temperature on both walls, so T_hi/T_lo is undefined.")
             continue
