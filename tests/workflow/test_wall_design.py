@@ -356,6 +356,8 @@ def test_finding_leaves_out_designs_with_the_same_wall_on_both_sides(tmp_path):
     assert s.startswith("At φ̄ = 0.35 (1 wall design, leaving out FR-FR, BS-BS: the same wall on both sides, T_hi/T_lo = 1 by symmetry), "
                         "no design reaches T_hi/T_lo = 1 within its uncertainty")
     assert "The closest is FR-BS (lo flat-rough (flat μ=0.5); hi bumpy-smooth (bumpy a=1d d_w=1d μ=0 hex)): T_hi/T_lo = 141" in s
+    # FR-FR, BS-BS, FR-BS differ in both walls' geometry and friction, and BS walls (only) have spacing 1 d
+    assert walldesign.varied(rows) == ["lo_geometry", "lo_friction", "hi_geometry", "hi_friction"]
     (s,) = walldesign.findings(rows[:2], 0.002)
     assert "every design has the same wall on both sides (FR-FR, BS-BS)" in s
 

@@ -413,6 +413,8 @@ def fig7_wall_ratio(wall_design_csv, d, png, pdf, prov):
                         label=label or None)
         ax.axhline(1.0, color="k", lw=0.8, ls="--")
         ax.set_yscale("log")
+        if cats is not None:
+            ax.set_xlim(-0.5, len(cats) - 0.5)
         if p is None:
             ax.set_xticks(range(len(cats)), cats, rotation=30, ha="right", fontsize=7)
         elif cats is not None:

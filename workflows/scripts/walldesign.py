@@ -97,9 +97,10 @@ def _isnum(v) -> bool:
 
 
 def varied(rows: list[dict]) -> list[str]:
-    """The wall parameter columns whose value differs between the rows (the design axes of the
-    grid, or whatever differs between its wall pairs)."""
-    return [c for c in PARAM_COLUMNS if len({_key(r.get(c)) for r in rows}) > 1]
+    """The wall parameter columns that take more than one value over the rows (the design axes
+    of the grid, or whatever differs between its wall pairs); a flat wall's empty sphere keys
+    are no value."""
+    return [c for c in PARAM_COLUMNS if len({_key(r.get(c)) for r in rows} - {""}) > 1]
 
 
 def param_name(col: str) -> str:
@@ -144,24 +145,28 @@ def trends(rows: list[dict], d: float) -> list[dict]:
     the mean of log10 T_hi/T_lo per value."""
     pts = [r for r in rows if _f(r.get("log10_ratio_mean")) is not None]
     cols = varied(pts)
-    num = [c for c in cols if c.split("_", 1)[1] in NUMERIC and all(param_x(c, r.get(c), d) is not None for r in pts)]
+    numeric = [c for c in cols if c.split("_", 1)[1] in NUMERIC]
+    # the joint fit needs every design to have the parameter (a flat wall has no sphere spacing)
+    joint = [c for c in numeric if all(param_x(c, r.get(c), d) is not None for r in pts)]
+    if len(pts) <= len(joint) + 1:
+        joint = []
     out = []
-    y = np.array([_f(r["log10_ratio_mean"]) for r in pts])
-    if num and len(pts) > len(num) + 1:
-        x = np.array([[param_x(c, r[c], d) for c in num] + [1.0] for r in pts])
-        coef, *_ = np.linalg.lstsq(x, y, rcond=None)
-        out += [{"param": c, "kind": "slope", "slope": float(b), "fit": "joint"} for c, b in zip(num, coef[:-1])]
-    else:
-        for c in num:
-            xs = np.array([param_x(c, r[c], d) for r in pts])
-            if len(set(xs)) > 1:
-                out.append({"param": c, "kind": "slope", "slope": float(np.polyfit(xs, y, 1)[0]), "fit": "alone"})
+    if joint:
+        x = np.array([[param_x(c, r[c], d) for c in joint] + [1.0] for r in pts])
+        coef, *_ = np.linalg.lstsq(x, np.array([_f(r["log10_ratio_mean"]) for r in pts]), rcond=None)
+        out += [{"param": c, "kind": "slope", "slope": float(b), "fit": "joint"} for c, b in zip(joint, coef[:-1])]
     for c in cols:
-        if c in num:
+        have = [r for r in pts if _key(r.get(c))]
+        if c in joint:
+            continue
+        if c in numeric:
+            xs = np.array([param_x(c, r[c], d) for r in have])
+            ys = np.array([_f(r["log10_ratio_mean"]) for r in have])
+            out.append({"param": c, "kind": "slope", "slope": float(np.polyfit(xs, ys, 1)[0]), "fit": "alone"})
             continue
         means = {}
-        for r in pts:
-            means.setdefault(_key(r.get(c)) or "none", []).append(_f(r["log10_ratio_mean"]))
+        for r in have:
+            means.setdefault(_key(r[c]), []).append(_f(r["log10_ratio_mean"]))
         out.append({"param": c, "kind": "means", "means": {k: sum(v) / len(v) for k, v in means.items()}})
     return out
 
@@ -220,7 +225,8 @@ def findings(rows: list[dict], d: float) -> list[str]:
             sign = 0
         else:
             sign = 1 if above else -1
-            text += f" Every design leaves the hi wall {'hotter' if sign > 0 else 'colder'} than the lo wall."
+            text += (f" {'Every design leaves' if len(pts) > 1 else 'It leaves'} the hi wall {'hotter' if sign > 0 else 'colder'}"
+                     " than the lo wall.")
         toward, parts = [], []
         for t in trends(pts, d):
             name = param_name(t["param"])
