@@ -15,7 +15,10 @@ description: >
   closest to T_hi/T_lo = 1, or says that none does and which way the trend points.
 grid:
   walls: [FR-BS]
-  phi: [0.45]        # PLACEHOLDER: to be set after measuring (see the run block below)
+  # phi 0.35, the paper's FR-BS case: in this 20 mm box the flow engages both walls within 2 s
+  # and stays steady (v_y about -6 m/s), with T_hi/T_lo about 1.5 for the paper's bumpy-smooth
+  # wall (docs/walls.md, "Choosing the geometry")
+  phi: [0.35]
   seeds: [1, 2]
   # the hi wall's spheres, as multiples of d = 2 mm: a = 1, 1.25, 1.5, 2 d; d_w = 0.5, 1, 1.5 d
   wall_hi.spacing: [0.002, 0.0025, 0.003, 0.004]
@@ -26,8 +29,8 @@ grid:
     - {wall_hi.spacing: 0.002, wall_hi.diameter: 0.003}
     - {wall_hi.spacing: 0.0025, wall_hi.diameter: 0.003}
 threads: 1
-# ---- PLACEHOLDERS: box, phi (grid.phi above), t_end and analysis.skip are first guesses, to be
-# ---- set after measuring what develops a flow in this box (and what it costs).
+# A 20 mm chute (10 d wall to wall) instead of the paper's 50 mm, 6 s instead of 400 s: the
+# flow is developed from about 2 s, and the near-wall temperatures are averaged over 2-6 s.
 run:
   box: {lx: 0.02, ly: 0.02, lz: 0.02}
   time: {dt: 2.0e-6, t_end: 6.0}
@@ -39,9 +42,10 @@ run:
     snapshots: [0.0, 0.3, 0.525, 0.675, 0.75, 0.9, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
     checkpoint_every: 300
 analysis:
-  skip: 3.0
-# ---- end of placeholders
+  skip: 2.0
+  # T_lo, T_hi (and v_y) averaged over the whole developed window, 2-6 s, not its last quarter
+  final_window: 1.0
 figures:
-  fig3_phi: 0.45
-  fig4_phi: 0.45
-  fig6_phi: 0.45
+  fig3_phi: 0.35
+  fig4_phi: 0.35
+  fig6_phi: 0.35
