@@ -2,7 +2,7 @@
 // Thresholds and window choices of the analysis (design §4), read from the `analysis:` section
 // of a study config. Every threshold is dimensionless in the run's d, g and sqrt(g d), so one
 // set holds at any scale; only the transient `skip` is in seconds. Defaults and meanings are
-// documented in README.md, section "Analysis".
+// documented in docs/analysis.md.
 #include <string>
 
 namespace chutewave::analysis {

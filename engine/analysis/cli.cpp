@@ -20,7 +20,7 @@ constexpr const char* usage =
     "  chute-analyze spectrum RUN.h5 --out SPECTRUM.h5 [--config STUDY.yaml]\n"
     "  chute-analyze classify RUN.h5 SPECTRUM.h5 --out METRICS.json [--config STUDY.yaml]\n"
     "  chute-analyze --version\n"
-    "Thresholds come from the `analysis:` section of STUDY.yaml (defaults in README.md).\n";
+    "Thresholds come from the `analysis:` section of STUDY.yaml (defaults in docs/analysis.md).\n";
 
 struct Args {
   std::vector<std::string> positional;

@@ -181,7 +181,7 @@ properties:
     description: >
       thresholds of chute-analyze, written to results/<study>/analysis.yaml and passed with
       --config. Their defaults live in chute-analyze itself (engine/analysis/analysis_config.hpp,
-      README "Analysis"), so that the tool alone gives the same answer; every value used is
+      docs/analysis.md), so that the tool alone gives the same answer; every value used is
       recorded in each run's metrics.json.
     properties:
       skip: {type: number, minimum: 0, description: "s of transient left out before the analysis window"}

@@ -1,7 +1,7 @@
 # Snakemake 7.21 profile: every job of a study becomes one SLURM batch job.
 #   snakemake --profile workflows/profiles/slurm --configfile params/paper.yaml
 # Account and partition come from sbatch's environment (export SBATCH_ACCOUNT=...,
-# SBATCH_PARTITION=...); see README.md, "Cluster (SLURM)", for why --cluster and not --slurm.
+# SBATCH_PARTITION=...); see docs/cluster.md for why --cluster and not --slurm.
 cluster: submit.py              # sbatch wrapper: threads, memory, wall time per job
 cluster-status: status.py       # sacct, falling back on scontrol
 jobscript: jobscript.sh         # outlives the job's processes, so chute's SIGTERM checkpoint completes

@@ -13,7 +13,7 @@ particle_steps_per_core_second:
   0.58: 1.53e7
   0.62: 4.53e6
 # OpenMP parallel efficiency by thread count. 2 threads: 1.72-1.87x one thread in bench/
-# (README "Benchmarks", 3780b6c, the shared VM), i.e. 0.86-0.94; 0.9 here. 8 and 16 are NOT
+# (docs/benchmarks.md, 3780b6c, the shared VM), i.e. 0.86-0.94; 0.9 here. 8 and 16 are NOT
 # measured (the development machine has 2 cores): assumptions to replace with
 # `estimate.py measure --threads 1 8 16` run alone on a compute node.
 parallel_efficiency:
