@@ -24,7 +24,7 @@ SNAKEMAKE = "/usr/bin/snakemake"
 SMOKE = "params/smoke.yaml"
 N_RUNS = 3 * 3 * 2 + 2  # smoke grid: walls x phi x seeds, and FR-BR (a parametric hi wall) at one phi x seeds
 FIGURE_NAMES = ("fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature",
-                "fig7_wall_ratio")
+                "fig7_wall_ratio", "fig8_hopf")
 
 pytestmark = pytest.mark.e2e
 
@@ -156,7 +156,8 @@ def test_threshold_change_reruns_analysis_and_no_simulation(smoke):
     assert res.returncode == 0, res.text[-3000:]
     jobs = job_counts(res.text)
     assert jobs.get("classify") == N_RUNS and jobs.get("aggregate") == 1 and jobs.get("report") == 1, jobs
-    for fig in ("fig2_regime_map", "fig3_zcom", "fig5_scaled_frequency", "fig6_wall_temperature", "fig7_wall_ratio"):
+    for fig in ("fig2_regime_map", "fig3_zcom", "fig5_scaled_frequency", "fig6_wall_temperature", "fig7_wall_ratio",
+                "fig8_hopf"):
         assert jobs.get(fig) == 1, f"{fig} not rerun: {jobs}"
     for rule in ("simulate", "run_config", "build_chute", "build_chute_analyze", "provenance"):
         assert rule not in jobs, f"{rule} rerun after a threshold change: {jobs}"

@@ -1,4 +1,4 @@
-# Figures fig2-fig6 of design §5 and fig7 (wall design), PNG and PDF, each with its provenance in
+# Figures fig2-fig6 of design §5, fig7 (wall design) and fig8 (Hopf fit), PNG and PDF, each with its provenance in
 # its own metadata.
 FIGCFG = config["figures"]
 T_END = config["run"]["time"]["t_end"]
@@ -136,3 +136,21 @@ rule fig7_wall_ratio:
         d=config["run"]["particles"]["diameter"],
     script:
         "../scripts/figures.py"
+
+
+# fig8: ref. [7]'s Hopf bifurcation: A² of the oscillating FR-FR and BS-BS runs against phi and
+# the fit A² = b (phi_cr - phi) over the band's upper branch (workflows/scripts/hopf.py).
+rule fig8_hopf:
+    input:
+        regimes=R + "/tables/regimes.csv",
+        configs=FIG_CONFIGS,
+    output:
+        png=FIG + "/fig8_hopf.png",
+        pdf=FIG + "/fig8_hopf.pdf",
+    log:
+        R + "/logs/fig8_hopf.log",
+    params:
+        **fig_params("fig8_hopf"),
+    script:
+        "../scripts/figures.py"
+

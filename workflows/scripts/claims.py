@@ -5,6 +5,8 @@ Verdicts: "supported", "partly supported", "contradicted", "not testable" (the g
 wall configurations or regimes the claim is about)."""
 
 
+import hopf
+
 OSC = ("oscillatory", "decaying")
 # Paper §3: decreasing phi goes from jammed through steady and oscillatory to accelerated.
 ORDER_RANK = {"accelerated": 0, "oscillatory": 1, "decaying": 1, "steady": 2, "jammed": 3}
@@ -151,7 +153,38 @@ def bumpy_hotter(runs, phi_target=0.35):
     return _claim("bs-hotter", paper, found, verdict, phi=phi, pairs=settled)
 
 
+def hopf_onset(runs, freq):
+    paper = ("Ref. [7] (via the paper): the oscillatory band ends at a Hopf bifurcation, so near its upper edge the "
+             "amplitude grows as sqrt(phi_cr - phi), vanishing at a critical solid fraction phi_cr.")
+    parts, verdicts, fits = [], [], {}
+    for w in ("FR-FR", "BS-BS"):
+        osc = [r for r in runs if r["walls"] == w and r["regime"] in OSC]
+        if not osc:
+            continue
+        res = hopf.fit(osc)
+        if res is None:
+            parts.append(f"{w}: oscillation at {len({r['phi'] for r in osc})} solid fraction(s), fewer than three on "
+                         "the band's upper branch, no fit")
+            continue
+        last = max(float(r["phi"]) for r in osc)
+        above = sorted(float(r["phi"]) for r in freq if r["walls"] == w and float(r["phi"]) > last)
+        first_after = above[0] if above else None
+        v = hopf.claim_verdict(res, last, first_after)
+        verdicts.append(v)
+        fits[w] = {k: res[k] for k in ("phi_cr", "phi_cr_se", "slope", "r2", "n", "f_onset")}
+        f_on = f", scaled frequency at onset {res['f_onset']:.3g}" if res["f_onset"] is not None else ""
+        edge = f"first non-oscillating phi above it {first_after:.2f}" if first_after is not None else "the grid ends in the band"
+        parts.append(f"{w}: A² against phi over phi = {res['points'][0][0]:.2f}..{res['points'][-1][0]:.2f} ({res['n']} runs): "
+                     f"phi_cr = {res['phi_cr']:.3f} ± {res['phi_cr_se']:.3f} (fit's standard error), R² = {res['r2']:.2f}, "
+                     f"slope {res['slope']:.3g} m²{f_on}; last oscillating phi {last:.2f}, {edge} ({v})")
+    if not verdicts:
+        found = "; ".join(parts) + "." if parts else "No FR-FR or BS-BS run oscillates."
+        return _claim("hopf", paper, found, "not testable", fits=fits)
+    verdict = (verdicts[0] if len(set(verdicts)) == 1 else "partly supported")
+    return _claim("hopf", paper, "; ".join(parts) + ".", verdict, fits=fits)
+
+
 def evaluate(runs: list[dict], freq: list[dict]) -> list[dict]:
     """All claims, from the rows of tables/regimes.csv and tables/frequencies.csv."""
     return [regime_order(freq), bumpy_wider(freq), symmetric_sustained(runs), asymmetric_decays(runs),
-            frequency_decreases(freq), flat_rough_faster(freq), bumpy_hotter(runs)]
+            frequency_decreases(freq), flat_rough_faster(freq), bumpy_hotter(runs), hopf_onset(runs, freq)]

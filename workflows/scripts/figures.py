@@ -19,6 +19,7 @@ from matplotlib.patches import Patch  # noqa: E402
 
 import aggregate  # noqa: E402
 import cwflow  # noqa: E402
+import hopf  # noqa: E402
 import walldesign  # noqa: E402
 
 REGIME_COLOURS = {
@@ -434,6 +435,43 @@ def fig7_wall_ratio(wall_design_csv, d, png, pdf, prov):
     save_figure(fig, png, pdf, prov)
 
 
+def fig8_hopf(regimes_csv, png, pdf, prov):
+    """Ref. [7]'s Hopf bifurcation (hopf.py): the squared z_COM amplitude A² of every oscillating
+    FR-FR and BS-BS run against phi, with the line A² = b (phi_cr - phi) fitted over the band's
+    upper branch and phi_cr with one standard error."""
+    runs = aggregate.read_csv(regimes_csv)
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    notes = []
+    for k, w in enumerate(("FR-FR", "BS-BS")):
+        osc = [r for r in runs if r["walls"] == w and r["regime"] in hopf.OSC and r["amplitude_m"] != ""]
+        if not osc:
+            notes.append(f"{w}: no oscillating run")
+            continue
+        colour = f"C{k}"
+        ax.plot([float(r["phi"]) for r in osc], [1e6 * float(r["amplitude_m"]) ** 2 for r in osc], "o", ms=4,
+                color=colour, alpha=0.7, label=f"{w} runs")
+        res = hopf.fit(osc)
+        if res is None:
+            notes.append(f"{w}: fewer than three phi on the upper branch, no fit")
+            continue
+        x0 = res["points"][0][0]
+        xs = np.linspace(x0, res["phi_cr"], 50)
+        ax.plot(xs, 1e6 * res["slope"] * (xs - res["phi_cr"]), "-", color=colour, lw=1,
+                label=f"{w}: φ̄_cr = {res['phi_cr']:.3f} ± {res['phi_cr_se']:.3f}")
+        ax.errorbar([res["phi_cr"]], [0.0], xerr=[res["phi_cr_se"]], marker="v", color=colour, capsize=3)
+    if not ax.lines:
+        _placeholder(ax, "; ".join(notes) or "no oscillating FR-FR or BS-BS run")
+    else:
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.set_xlabel(r"$\bar\phi$")
+        ax.set_ylabel(r"$A^2$ (mm²), z$_{COM}$ amplitude squared")
+        ax.legend(fontsize=7)
+        if notes:
+            ax.set_title("; ".join(notes), fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, png, pdf, prov)
+
+
 if __name__ == "__main__":
     sm = snakemake  # noqa: F821 - injected by Snakemake's script directive
     p = sm.params
@@ -453,5 +491,7 @@ if __name__ == "__main__":
         fig6_wall_temperature(list(zip(sm.input.h5, p.seeds, sm.input.metrics)), p.walls, png, pdf, prov)
     elif sm.rule == "fig7_wall_ratio":
         fig7_wall_ratio(sm.input.wall_design, p.d, png, pdf, prov)
+    elif sm.rule == "fig8_hopf":
+        fig8_hopf(sm.input.regimes, png, pdf, prov)
     else:
         raise ValueError(f"figures.py: unknown rule {sm.rule}")

@@ -22,6 +22,8 @@ CAPTIONS = {
     "fig6_wall_temperature": "Granular temperature next to each wall against time (paper fig. 6).",
     "fig7_wall_ratio": "Near-wall temperature ratio T_hi/T_lo of each wall design against each wall parameter the designs vary "
                        "(log axis, bars one standard error over seeds; dashed: T_hi = T_lo).",
+    "fig8_hopf": "Ref. [7]'s Hopf bifurcation: squared z_COM amplitude of the oscillating FR-FR and BS-BS runs against solid "
+                 "fraction, the line A² = b (φ̄_cr − φ̄) fitted over the band's upper branch, φ̄_cr with one standard error.",
 }
 
 
