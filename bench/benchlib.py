@@ -81,6 +81,20 @@ def export_last_snapshot(h5_path: str | os.PathLike) -> tuple[dict[str, np.ndarr
         return state, float(last.attrs["t"])
 
 
+def export_snapshot(h5_path: str | os.PathLike, t: float) -> tuple[dict[str, np.ndarray], float]:
+    """The snapshot of a run file nearest time t, as a state and its time."""
+    import h5py
+
+    with h5py.File(h5_path, "r") as f:
+        if "snapshots" not in f or len(f["snapshots"]) == 0:
+            raise BenchError(f"{h5_path}: no /snapshots in the run file")
+        g = min((f["snapshots"][k] for k in f["snapshots"]), key=lambda g: abs(float(g.attrs["t"]) - t))
+        pos, vel, om = (np.asarray(g[k]) for k in ("position", "velocity", "omega"))
+        state = {"x": pos[:, 0], "y": pos[:, 1], "z": pos[:, 2], "vx": vel[:, 0], "vy": vel[:, 1], "vz": vel[:, 2],
+                 "wx": om[:, 0], "wy": om[:, 1], "wz": om[:, 2], "radius": np.asarray(g["radius"])}
+        return state, float(g.attrs["t"])
+
+
 def boosted(state: dict[str, np.ndarray], dvy: float) -> dict[str, np.ndarray]:
     """The same particles with dvy added to every v_y (a uniform downward flow)."""
     out = {k: v.copy() for k, v in state.items()}

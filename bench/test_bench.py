@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -165,3 +166,65 @@ def _chute() -> Path | None:
 def test_series_matches_engine_before_optimisation(tmp_path):
     res = check_series.check(_chute(), threads=[1, 2], workdir=tmp_path)
     assert res["ok"], "\n".join(res["lines"])
+
+
+# ---- the second-engine check of the waves (bench/wave_compare.py)
+
+import wave_compare  # noqa: E402
+
+
+def test_wave_thermo_parse_keeps_rows_once_and_stops_at_loop():
+    cols = wave_compare.THERMO_COLUMNS
+    row = lambda step: " ".join(str(float(step + k)) for k in range(len(cols)))  # noqa: E731
+    text = "\n".join(["LIGGGHTS (3.8.0)", "    Step x y", row(0), row(500), "Loop time of 1 on 1 procs",
+                      "    Step x y", row(500), row(1000), "WARNING: something", "Loop time of 1 on 1 procs", row(9)])
+    th = wave_compare.parse_thermo(text)
+    assert list(th["step"]) == [0.0, 500.0, 1000.0]
+    assert list(th["zc"]) == [3.0, 503.0, 1003.0]
+    with pytest.raises(benchlib.BenchError, match="no thermo rows"):
+        wave_compare.parse_thermo("nothing here")
+
+
+def test_wave_layer_temperature_is_chutes_mass_weighted_definition():
+    rng = np.random.default_rng(3)
+    m = rng.uniform(1e-5, 2e-5, 50)
+    v = rng.normal(0.0, 0.3, (50, 3)) + [0.0, -5.0, 0.0]
+    # Two passes, as engine/observables does: the layer's mean, then fluctuations about it.
+    mean = (m[:, None] * v).sum(0) / m.sum()
+    want = (m[:, None] * (v - mean) ** 2).sum() / (3 * m.sum())
+    th = {"m_lo": np.array([m.sum(), 0.0])}
+    for k, c in enumerate("xyz"):
+        th[f"p{c}_lo"] = np.array([(m * v[:, k]).sum(), 0.0])
+        th[f"e{c}_lo"] = np.array([(m * v[:, k] ** 2).sum(), 0.0])
+    got = wave_compare.layer_temperature(th, "lo")
+    assert got[0] == pytest.approx(want, rel=1e-10)
+    assert got[1] == 0.0, "an empty layer has temperature 0, as in chute"
+
+
+@pytest.mark.skipif(shutil.which("liggghts") is None or _chute() is None, reason="needs LIGGGHTS and a chute build")
+def test_wave_conversion_reproduces_chutes_first_series_row(tmp_path):
+    """LIGGGHTS's step 0, read from chute's initial packing and converted, gives chute's own
+    first /series row: centre of mass, mean velocity and near-wall temperatures."""
+    import h5py
+
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("seed: 4\nbox: {lx: 0.012, ly: 0.012, lz: 0.012}\nwalls: {lo: flat-rough, hi: flat-rough}\n"
+                   "particles: {phi: 0.3, release_speed: 0.5}\ntime: {dt: 2.0e-6, t_end: 0.002}\n"
+                   "output: {sample_every: 1.0e-3, wall_layer: 0.003, profile_every: 0.002, snapshots: [0.0]}\n")
+    subprocess.run([str(_chute()), "run", str(cfg), "--out", str(tmp_path / "c.h5")], check=True, capture_output=True)
+    state, _ = benchlib.export_snapshot(tmp_path / "c.h5", 0.0)
+    benchlib.write_liggghts_data(tmp_path / "l.data", state, (0.012, 0.012, 0.012), benchlib.DENSITY)
+    res = subprocess.run(["liggghts", "-in", str(BENCH / "liggghts" / "in.wave"), "-var", "data", str(tmp_path / "l.data"),
+                          "-var", "steps", "0", "-var", "every", "500", "-var", "skin", "4e-4", "-var", "dt", "2e-6",
+                          "-var", "lz", "0.012", "-var", "layer", "0.003"], capture_output=True, text=True, cwd=tmp_path)
+    assert res.returncode == 0, res.stdout[-2000:]
+    th = wave_compare.parse_thermo(res.stdout)
+    with h5py.File(tmp_path / "c.h5", "r") as f:
+        s = f["series"]
+        com, vel = s["com"][0], s["vel"][0]
+        t_lo, t_hi = s["temperature_lo"][0], s["temperature_hi"][0]
+    assert th["zc"][0] == pytest.approx(com[2], rel=1e-9)
+    assert th["vy"][0] == pytest.approx(vel[1], abs=1e-9)
+    assert wave_compare.layer_temperature(th, "lo")[0] == pytest.approx(t_lo, rel=1e-6)
+    assert wave_compare.layer_temperature(th, "hi")[0] == pytest.approx(t_hi, rel=1e-6)
+    assert t_lo > 0.01, "test setup: the release speed should give a near-wall temperature"
