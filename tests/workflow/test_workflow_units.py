@@ -194,6 +194,9 @@ def _claims(tmp_path, table):
 
 def test_claims_all_supported_by_a_paper_like_study(tmp_path):
     c = _claims(tmp_path, PAPER_LIKE)
+    # Ref. [7]'s Hopf fit needs three solid fractions on the band's upper branch; this table has
+    # fewer (tests/workflow/test_hopf.py tests the fit itself).
+    assert c.pop("hopf")["verdict"] == "not testable"
     assert {k: v["verdict"] for k, v in c.items()} == {k: "supported" for k in c}, {k: v["finding"] for k, v in c.items()}
     assert "-0.0" in c["frequency-decreases"]["finding"] or "-" in c["frequency-decreases"]["finding"]
     assert c["bs-wider"]["data"]["bs"] == [0.35, 0.50, 0.56] and c["bs-wider"]["data"]["fr"] == [0.35, 0.50]
