@@ -228,3 +228,20 @@ def test_wave_conversion_reproduces_chutes_first_series_row(tmp_path):
     assert wave_compare.layer_temperature(th, "lo")[0] == pytest.approx(t_lo, rel=1e-6)
     assert wave_compare.layer_temperature(th, "hi")[0] == pytest.approx(t_hi, rel=1e-6)
     assert t_lo > 0.01, "test setup: the release speed should give a near-wall temperature"
+
+
+def test_onset_finds_when_the_flow_leaves_free_fall():
+    import onset
+
+    g = 9.81
+    t = np.arange(0.0, 3.0, 1e-3)
+    vy = -g * t
+    # From 1.2 s the walls hold the flow back: its acceleration drops to 0.2 g.
+    late = t > 1.2
+    vy[late] = -g * 1.2 - 0.2 * g * (t[late] - 1.2)
+    te = onset.engagement_time(t, vy, g, fraction=0.01)
+    # 1 % lag: g t_e - (g 1.2 + 0.2 g (t_e - 1.2)) = 0.01 g t_e  ->  t_e = 1.2 * 0.8 / 0.79
+    assert te == pytest.approx(1.2 * 0.8 / 0.79, abs=2e-3)
+    assert onset.engagement_time(t, -g * t, g) is None, "exact free fall never engages"
+    noisy = -g * t + np.where(t < 0.005, 0.01, 0.0)  # release-velocity noise at the start only
+    assert onset.engagement_time(t, noisy, g) is None
