@@ -133,7 +133,7 @@ def main(argv=None) -> int:
         f"output: {{sample_every: 1.0e-3, wall_layer: {a.layer!r}, profile_every: {a.t_end!r}, "
         f"snapshots: [0.0, {a.t_end!r}], checkpoint_every: 600}}\n")
     study = out / "analysis.yaml"
-    study.write_text(f"skip: {a.skip!r}\n")
+    study.write_text(f"analysis:\n  skip: {a.skip!r}\n")  # the analysis: section of a study config
     timing = {}
     if a.only != "liggghts":
         t0 = time.time()
