@@ -2,12 +2,14 @@
 """When does a released packing engage the walls? (issue 16, item 1)
 
 A packing released with small random velocities first falls freely: the mean flow velocity
-follows v_y = v_y(0) - g t. The walls engage when friction and collisions with them start to hold
-the material back. `engagement_time` reads a run file's /series and returns the first time at
-which the mean v_y lags free fall by more than `fraction` of the free-fall speed gained (default
-1 %), with the flow speed then and the near-wall temperatures.
+follows v_y = v_y(0) - g t. The walls engage when friction and collisions with them start to carry
+the weight. `engagement_time` reads a run file's /series and returns the first time at which the
+mean flow's acceleration, over the preceding `window` seconds, falls below `share` of g (default:
+the walls carry half the weight, over 0.1 s), with the flow speed then and the near-wall
+temperatures. Early collisions of a fast release slow the flow by a fixed amount and are not an
+engagement; a flow held back by the walls is.
 
-usage: onset.py RUN.h5 [RUN.h5 ...] [--fraction 0.01]   (prints one line per run)"""
+usage: onset.py RUN.h5 [RUN.h5 ...] [--share 0.5] [--window 0.1]   (prints one line per run)"""
 
 
 import argparse
@@ -16,19 +18,20 @@ import sys
 import numpy as np
 
 
-def engagement_time(t, vy, g, fraction=0.01):
-    """First t > 0 at which vy - vy0 > -(1 - fraction) g t, i.e. the flow has lost more than
-    `fraction` of the speed free fall would have given it; None if it never does."""
+def engagement_time(t, vy, g, share=0.5, window=0.1):
+    """First t at which -(vy(t) - vy(t - window)) / window < share * g, i.e. the mean flow gains
+    speed at less than `share` of free fall's rate over the last `window` s; None if it never does."""
     t, vy = np.asarray(t, float), np.asarray(vy, float)
-    gained = -(vy - vy[0])
-    free = g * (t - t[0])
-    lag = np.flatnonzero((free > 0) & (gained < (1.0 - fraction) * free))
-    # Ignore the first samples, where g t is below the release velocities' noise.
-    lag = lag[free[lag] > 0.05]
-    return float(t[lag[0]]) if lag.size else None
+    dt = (t[-1] - t[0]) / (len(t) - 1)
+    k = max(1, int(round(window / dt)))
+    if len(t) <= k:
+        return None
+    accel = -(vy[k:] - vy[:-k]) / (t[k:] - t[:-k])
+    slow = np.flatnonzero(accel < share * g)
+    return float(t[k + slow[0]]) if slow.size else None
 
 
-def summary(path, fraction=0.01):
+def summary(path, share=0.5, window=0.1):
     import h5py
 
     with h5py.File(path, "r") as f:
@@ -38,7 +41,7 @@ def summary(path, fraction=0.01):
         g = float(f.attrs["g"])
         out = {"path": str(path), "n": int(f.attrs["n_particles"]), "box": [float(x) for x in f.attrs["box"]],
                "t_end": float(t[-1]), "vy_end": float(vy[-1]), "free_fall_end": float(vy[0] - g * (t[-1] - t[0]))}
-    te = engagement_time(t, vy, g, fraction)
+    te = engagement_time(t, vy, g, share, window)
     out["t_engage"] = te
     if te is not None:
         i = int(np.searchsorted(t, te))
@@ -50,10 +53,11 @@ def summary(path, fraction=0.01):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("runs", nargs="+")
-    ap.add_argument("--fraction", type=float, default=0.01)
+    ap.add_argument("--share", type=float, default=0.5, help="engaged when the flow accelerates at less than this share of g")
+    ap.add_argument("--window", type=float, default=0.1, help="s over which the acceleration is measured")
     a = ap.parse_args(argv)
     for p in a.runs:
-        s = summary(p, a.fraction)
+        s = summary(p, a.share, a.window)
         te = f"{s['t_engage']:.3f} s at v_y = {s['vy_engage']:.2f} m/s" if s["t_engage"] is not None else \
             f"not within {s['t_end']:.2f} s (v_y = {s['vy_end']:.2f} m/s, free fall {s['free_fall_end']:.2f})"
         print(f"{p}: N = {s['n']}, box {s['box']}: engages {te}")

@@ -239,9 +239,13 @@ def test_onset_finds_when_the_flow_leaves_free_fall():
     # From 1.2 s the walls hold the flow back: its acceleration drops to 0.2 g.
     late = t > 1.2
     vy[late] = -g * 1.2 - 0.2 * g * (t[late] - 1.2)
-    te = onset.engagement_time(t, vy, g, fraction=0.01)
-    # 1 % lag: g t_e - (g 1.2 + 0.2 g (t_e - 1.2)) = 0.01 g t_e  ->  t_e = 1.2 * 0.8 / 0.79
-    assert te == pytest.approx(1.2 * 0.8 / 0.79, abs=2e-3)
+    te = onset.engagement_time(t, vy, g)
+    # Over the 0.1 s before t the acceleration is g (before 1.2 s) and 0.2 g (after): it falls
+    # below g/2 once 5/8 of the window lies after 1.2 s.
+    assert te == pytest.approx(1.2 + 0.0625, abs=2e-3)
     assert onset.engagement_time(t, -g * t, g) is None, "exact free fall never engages"
+    # A fast release's first collisions slow the flow by a fixed amount: no engagement.
+    kicked = -g * t + np.where(t > 0.01, 0.06, 0.6 * t / 0.01 * 0.1)
+    assert onset.engagement_time(t, kicked, g) is None
     noisy = -g * t + np.where(t < 0.005, 0.01, 0.0)  # release-velocity noise at the start only
     assert onset.engagement_time(t, noisy, g) is None
