@@ -9,7 +9,8 @@ the walls carry half the weight, over 0.1 s), with the flow speed then and the n
 temperatures. Early collisions of a fast release slow the flow by a fixed amount and are not an
 engagement; a flow held back by the walls is.
 
-usage: onset.py RUN.h5 [RUN.h5 ...] [--share 0.5] [--window 0.1]   (prints one line per run)"""
+usage: onset.py RUN.h5 [RUN.h5 ...] [--share 0.5] [--window 0.1] [--plot FIG.png]
+(prints one line per run; --plot draws v_y + g t and z_COM of every run against t)"""
 
 
 import argparse
@@ -50,12 +51,39 @@ def summary(path, share=0.5, window=0.1):
     return out
 
 
+def plot(runs, png) -> None:
+    import h5py
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for p in runs:
+        with h5py.File(p, "r") as f:
+            s = f["series"]
+            t, vy, z = s["t"][:], s["vel"][:, 1], s["com"][:, 2]
+            g, d = float(f.attrs["g"]), float(f.attrs["d"])
+        label = str(p).rsplit("/", 1)[-1].removesuffix(".h5")
+        a1.plot(t, vy + g * t, lw=0.8, label=label)
+        a2.plot(t, (z - z[0]) / d, lw=0.6, label=label)
+    a1.set_ylabel(r"$\bar v_y + g t$ (m/s): lag behind free fall")
+    a2.set_ylabel(r"$z_{COM}(t) - z_{COM}(0)$ (d)")
+    a2.set_xlabel("t (s)")
+    a1.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--share", type=float, default=0.5, help="engaged when the flow accelerates at less than this share of g")
     ap.add_argument("--window", type=float, default=0.1, help="s over which the acceleration is measured")
+    ap.add_argument("--plot", help="PNG: v_y + g t (the lag behind free fall) and z_COM against t")
     a = ap.parse_args(argv)
+    if a.plot:
+        plot(a.runs, a.plot)
     for p in a.runs:
         s = summary(p, a.share, a.window)
         te = f"{s['t_engage']:.3f} s at v_y = {s['vy_engage']:.2f} m/s" if s["t_engage"] is not None else \
