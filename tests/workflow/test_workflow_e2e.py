@@ -136,7 +136,7 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
         assert prov["config"]["file"]["sha256"] == cwflow.sha256_file(d / "config.yaml")
         assert prov["engine"]["compiler"] and prov["engine"]["git_commit"] and prov["wall_time_s"] > 0
     html = (repo / "reports/smoke/index.html").read_text()
-    assert html.count('src="data:image/png;base64,') == 7, "report must embed the regime map and all six figures"
+    assert html.count('src="data:image/png;base64,') == len(FIGURE_NAMES) + 1, "report must embed the regime map and every figure"
     assert html.count('<td class="r-') >= N_RUNS
     res = subprocess.run(["sha256sum", "-c", "--quiet", "SHA256SUMS"], cwd=repo / "reports/smoke", capture_output=True, text=True)
     assert res.returncode == 0, res.stdout + res.stderr
