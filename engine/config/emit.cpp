@@ -51,10 +51,6 @@ std::string flow_list(const double* v, std::size_t n) {
   return out + "]";
 }
 
-}  // namespace
-
-namespace {
-
 // A named wall as its name; a custom one with every key, its defaults filled.
 std::string wall_yaml(const Config& c, int side) {
   const WallSpec& w = side == 0 ? c.walls.lo : c.walls.hi;

@@ -14,9 +14,11 @@ namespace chutewave {
 namespace {
 
 BumpyLattice lattice_of(const Config& cfg, int s, const WallParams& w) {
-  const std::string key = cfg.walls.lo.kind == WallKind::custom && s == 0   ? "walls.lo.spacing"
-                          : cfg.walls.hi.kind == WallKind::custom && s == 1 ? "walls.hi.spacing"
-                                                                            : "bumpy.spacing";
+  // The key that set the spacing: the wall's own, or the `bumpy:` block's for a named wall.
+  const WallSpec& spec = s == 0 ? cfg.walls.lo : cfg.walls.hi;
+  const std::string key = spec.kind != WallKind::custom ? "bumpy.spacing"
+                          : s == 0                      ? "walls.lo.spacing"
+                                                        : "walls.hi.spacing";
   return make_bumpy_lattice(cfg.box, w.bumpy, key);
 }
 
