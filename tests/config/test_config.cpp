@@ -11,24 +11,13 @@
 
 #include "common/errors.hpp"
 #include "config/load.hpp"
+#include "config_errors.hpp"
 
 namespace cw = chutewave;
 
 namespace {
 
-// The message of the InputError that parsing `yaml` throws ("" if it parses).
-std::string error_of(const std::string& yaml, const std::string& origin = "run.yaml") {
-  try {
-    cw::parse_config(yaml, origin);
-  } catch (const cw::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-#define EXPECT_MENTIONS(msg, part)               \
-  EXPECT_NE((msg).find(part), std::string::npos) \
-      << "message should name '" << (part) << "': " << (msg)
+using chutewave::testing::error_of;
 
 const std::string base = "particles: {phi: 0.35}\n";
 

@@ -6,6 +6,7 @@
 
 #include "common/errors.hpp"
 #include "config/load.hpp"
+#include "config_errors.hpp"
 #include "particles/packing.hpp"
 #include "walls/walls.hpp"
 
@@ -13,18 +14,7 @@ namespace cw = chutewave;
 
 namespace {
 
-std::string error_of(const std::string& yaml) {
-  try {
-    cw::parse_config(yaml, "run.yaml");
-  } catch (const cw::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-#define EXPECT_MENTIONS(msg, part)               \
-  EXPECT_NE((msg).find(part), std::string::npos) \
-      << "message should name '" << (part) << "': " << (msg)
+using chutewave::testing::error_of;
 
 const std::string base = "particles: {phi: 0.35}\n";
 
