@@ -113,6 +113,41 @@ def test_grid_exclude_leaves_out_exactly_the_listed_combinations():
         cwflow.grid_runs(cfg)
 
 
+def test_overrides_change_exactly_the_runs_they_match():
+    cfg = smoke()
+    cfg["overrides"] = [{"walls": "FR-BS", "run": {"time": {"t_end": 60.0}, "output": {"snapshots": [0, 20, 60]}}},
+                        {"walls": "FR-BS", "phi": 0.35, "seed": 2, "run": {"particles": {"release_speed": 1.0}}}]
+    validated(cfg)
+    long = cwflow.make_run_config(cfg, "FR-BS", 0.35, 1)
+    assert long["time"] == {"dt": 2e-6, "t_end": 60.0}, "the override replaces t_end and keeps dt"
+    assert long["output"]["snapshots"] == [0, 20, 60] and long["output"]["sample_every"] == 1e-3
+    assert long["particles"]["release_speed"] == 0.01 and long["particles"]["phi"] == 0.35
+    assert cwflow.make_run_config(cfg, "FR-BS", 0.35, 2)["particles"]["release_speed"] == 1.0
+    assert cwflow.make_run_config(cfg, "FR-BS", 0.35, 2)["time"]["t_end"] == 60.0, "entries apply in order, both"
+    assert cwflow.make_run_config(cfg, "FR-FR", 0.35, 1)["time"]["t_end"] == 0.25, "FR-FR is not matched"
+    assert cfg["run"]["time"]["t_end"] == 0.25, "an override must not modify the study config"
+    assert len(cwflow.grid_runs(cfg)) == len(cwflow.grid_runs(smoke())), "overrides add or drop no run"
+
+
+@pytest.mark.parametrize("over, message", [
+    ({"walls": "BS-FR", "run": {"time": {"t_end": 1.0}}}, r"overrides\[0\]: walls 'BS-FR'"),
+    ({"phi": 0.5, "run": {"time": {"t_end": 1.0}}}, r"overrides\[0\]: phi 0.5"),
+    ({"run": {"time": {"t_endd": 1.0}}}, r"overrides\[0\].run.time.t_endd: not a run setting \(valid here: dt, t_end\)"),
+    ({"run": {"particles": {"phi": 0.4}}}, r"overrides\[0\].run.particles.phi: not a run setting"),
+    ({"run": {"time": 5}}, r"overrides\[0\].run.time: must be a mapping of dt, t_end"),
+])
+def test_overrides_refuse_what_they_cannot_change_naming_the_key(over, message):
+    cfg = smoke()
+    cfg["overrides"] = [over]
+    with pytest.raises(cwflow.StudyError, match=message):
+        cwflow.grid_runs(cfg)
+
+
+def test_fig4_times_are_the_papers_once_the_run_lasts_past_them():
+    assert cwflow.fig4_times([0, 20, 35, 45, 50, 60], 60.0, 400) == [0, 20, 35, 45, 50, 60]
+    assert cwflow.fig4_times([0, 20, 60], 4.0, 400) == pytest.approx([0, 0.2, 0.6])
+
+
 def test_scaled_snapshot_times_and_nearest_grid_value():
     assert cwflow.scaled_times([0, 20, 35, 60], 4.0, 400) == pytest.approx([0, 0.2, 0.35, 0.6])
     assert cwflow.nearest(["0.25", "0.33", "0.45"], 0.35) == "0.33"
@@ -415,3 +450,14 @@ def test_snakemake_refuses_a_bad_study_config_naming_the_key(tmp_path, edit, mes
     assert res.returncode != 0, "snakemake accepted a bad study config"
     assert message in res.stdout + res.stderr, res.stdout[-2000:] + res.stderr[-2000:]
     assert not (tmp_path / "results").exists(), "a refused config must not produce outputs"
+
+
+def test_fig3_shows_the_oscillating_run_nearest_its_phi(tmp_path):
+    runs, mf, _ = _study_files(tmp_path, PAPER_LIKE)
+    rows = [(w, p, s, f"{w}{p}.h5", m) for (w, p, s), m in zip(runs, mf)]
+    chosen = {w: h5 for w, h5, _ in figures.fig3_choice(rows, ["FR-FR", "BS-BS", "FR-BS"], 0.56)}
+    # FR-FR at 0.56 is steady: its oscillatory 0.50 is shown; BS-BS oscillates at 0.56 itself;
+    # FR-BS has no oscillatory run, so its decaying one is shown
+    assert chosen == {"FR-FR": "FR-FR0.50.h5", "BS-BS": "BS-BS0.56.h5", "FR-BS": "FR-BS0.35.h5"}
+    steady_only = [r for r in rows if r[0] == "FR-BS" and r[1] == "0.50"]
+    assert figures.fig3_choice(steady_only, ["FR-BS"], 0.35)[0][1] == "FR-BS0.50.h5", "no oscillation: nearest phi"

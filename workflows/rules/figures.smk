@@ -1,7 +1,6 @@
 # Figures fig2-fig6 of design §5, fig7 (wall design) and fig8 (Hopf fit), PNG and PDF, each with its provenance in
 # its own metadata.
 FIGCFG = config["figures"]
-T_END = config["run"]["time"]["t_end"]
 FIG_CONFIGS = [R + "/study.yaml", R + "/analysis.yaml"]
 
 
@@ -46,11 +45,16 @@ rule fig2_regime_map:
         "../scripts/figures.py"
 
 
-# fig3: z_COM(t) of each wall configuration at the phi nearest figures.fig3_phi.
+# fig3: z_COM(t) of one run per wall configuration: its oscillating run (oscillatory, else
+# decaying) at the phi nearest figures.fig3_phi, or the run nearest fig3_phi when none
+# oscillates. The choice reads metrics.json, so fig3 takes every run of each configuration.
+FIG3_RUNS = [r for w in DESIGN_LABELS for r in runs_of(w)]
+
+
 rule fig3_zcom:
     input:
-        h5=one_run_files("run.h5", DESIGN_LABELS, FIGCFG["fig3_phi"]),
-        metrics=one_run_files("metrics.json", DESIGN_LABELS, FIGCFG["fig3_phi"]),
+        h5=run_files("run.h5", FIG3_RUNS),
+        metrics=run_files("metrics.json", FIG3_RUNS),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig3_zcom.png",
@@ -59,13 +63,17 @@ rule fig3_zcom:
         R + "/logs/fig3_zcom.log",
     params:
         **fig_params("fig3_zcom"),
-        walls=[w for w in DESIGN_LABELS if pick_run(w, FIGCFG["fig3_phi"])],
+        runs=[list(r) for r in FIG3_RUNS],
+        walls=[w for w in DESIGN_LABELS if runs_of(w)],
+        target=FIGCFG["fig3_phi"],
     script:
         "../scripts/figures.py"
 
 
 # fig4: snapshots of figures.fig4_walls at the phi nearest figures.fig4_phi, at the paper's
-# times scaled to this study's t_end.
+# times, scaled to the run's t_end when the run is shorter than them (overrides may lengthen it).
+_fig4 = pick_run(FIG4_WALLS, FIGCFG["fig4_phi"])
+FIG4_T_END = (cwflow.run_settings(config, *_fig4) if _fig4 else config["run"])["time"]["t_end"]
 rule fig4_snapshots:
     input:
         h5=one_run_files("run.h5", [FIG4_WALLS], FIGCFG["fig4_phi"]),
@@ -78,7 +86,7 @@ rule fig4_snapshots:
     params:
         **fig_params("fig4_snapshots"),
         walls=FIG4_WALLS,
-        times=cwflow.scaled_times(FIGCFG["fig4_times_paper"], T_END, FIGCFG["paper_t_end"]),
+        times=cwflow.fig4_times(FIGCFG["fig4_times_paper"], FIG4_T_END, FIGCFG["paper_t_end"]),
     script:
         "../scripts/figures.py"
 

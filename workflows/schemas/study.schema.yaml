@@ -174,6 +174,24 @@ properties:
             default: [0.0, 0.5, 1.0]
             description: "times (s) of /snapshots; fig4 shows the ones nearest its scaled times"
           checkpoint_every: {type: number, exclusiveMinimum: 0, default: 300, description: "s of wall-clock time between checkpoints"}
+  overrides:
+    type: array
+    default: []
+    description: >
+      run settings that differ for some runs, e.g. {walls: FR-BS, phi: 0.35, run: {time: {t_end: 60}}}:
+      walls, phi and seed match runs as in grid.exclude (a missing key matches every value), and
+      run is merged into the run section for the runs it matches, entries in file order. Only
+      run settings can change (the workflow names a key that is not one); the run's
+      config.yaml records the result, so an override reruns exactly the runs it reaches.
+    items:
+      type: object
+      additionalProperties: false
+      required: [run]
+      properties:
+        walls: {type: string}
+        phi: {type: number}
+        seed: {type: integer}
+        run: {type: object, minProperties: 1}
   analysis:
     type: object
     default: {}
@@ -202,7 +220,7 @@ properties:
     default: {}
     properties:
       dpi: {type: integer, minimum: 50, default: 150, description: "PNG resolution"}
-      fig3_phi: {type: number, default: 0.35, description: "fig3 shows z_COM(t) of each wall configuration at the grid phi nearest this"}
+      fig3_phi: {type: number, default: 0.35, description: "fig3 shows z_COM(t) of each wall configuration: its oscillating run (oscillatory, else decaying) at the phi nearest this, else its run nearest this"}
       fig4_walls: {type: string, default: FR-BS, description: "wall configuration of the fig4 snapshots: a walls label, or a pair code of grid.walls (its first wall design)"}
       fig4_phi: {type: number, default: 0.35, description: "solid fraction of the fig4 snapshots (nearest grid phi)"}
       fig4_times_paper:

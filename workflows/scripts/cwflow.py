@@ -195,6 +195,7 @@ def check_grid(config: dict) -> None:
                                  f"(axes: {', '.join(axis_name(s, k) for s, k in axes) or 'none'})")
             if fmt_value(value) not in {fmt_value(v) for v in axes[(m.group(1), m.group(2))]}:
                 raise StudyError(f"grid.exclude: {name} {value!r} is not in grid.{name} {axes[(m.group(1), m.group(2))]}")
+    check_overrides(config)
     seen = set()
     for w, a, _, _ in expand_grid(grid):
         if (w, tuple(sorted(a.items()))) not in seen:
@@ -350,10 +351,58 @@ def walls_kinds(config: dict, walls: str) -> tuple:
     return d["lo"]["spec"], d["hi"]["spec"]
 
 
-def make_run_config(config: dict, walls: str, phi: float, seed: int) -> dict:
-    """The config.yaml of one run (design §2): the study's run settings plus grid values."""
-    check_grid(config)
+def _merge(base: dict, over: dict) -> dict:
+    """base with over's leaves written in (mappings merge key by key, anything else replaces)."""
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
+    return out
+
+
+def _check_override_keys(where: str, over, known) -> None:
+    """Every key of an override's run section must be a run setting (config["run"] holds them
+    all once the schema's defaults are filled); particles.phi, seed and walls come from the grid."""
+    for k, v in over.items():
+        if not isinstance(known, dict) or k not in known:
+            valid = ", ".join(sorted(known)) if isinstance(known, dict) else "none (a value, not a section)"
+            raise StudyError(f"{where}.{k}: not a run setting (valid here: {valid})")
+        if isinstance(v, dict):
+            _check_override_keys(f"{where}.{k}", v, known[k])
+        elif isinstance(known[k], dict):
+            raise StudyError(f"{where}.{k}: must be a mapping of {', '.join(sorted(known[k]))}, not {v!r}")
+
+
+def check_overrides(config: dict) -> None:
+    """overrides: entries match runs as grid.exclude does, and change only run settings."""
+    grid = config["grid"]
+    for i, x in enumerate(config.get("overrides", [])):
+        where = f"overrides[{i}]"
+        if "walls" in x and x["walls"] not in grid["walls"]:
+            raise StudyError(f"{where}: walls {x['walls']!r} is not in grid.walls {grid['walls']}")
+        if "phi" in x and f"{float(x['phi']):.2f}" not in {f"{float(p):.2f}" for p in grid["phi"]}:
+            raise StudyError(f"{where}: phi {x['phi']} is not in grid.phi {grid['phi']}")
+        if not x.get("run"):
+            raise StudyError(f"{where}: needs a non-empty run: mapping (the settings it changes)")
+        _check_override_keys(f"{where}.run", x["run"], config["run"])
+
+
+def run_settings(config: dict, walls: str, phi, seed) -> dict:
+    """The run settings of one run: config["run"] with every matching overrides entry merged
+    in, in file order (walls matches the pair code of the run's walls label)."""
+    pair = parse_walls_label(walls)[0]
     run = copy.deepcopy(config["run"])
+    for x in config.get("overrides", []):
+        match = {k: v for k, v in x.items() if k in ("walls", "phi", "seed")}
+        if excluded(match, pair, phi, seed):
+            run = _merge(run, x["run"])
+    return run
+
+
+def make_run_config(config: dict, walls: str, phi: float, seed: int) -> dict:
+    """The config.yaml of one run (design §2): the study's run settings (with its overrides)
+    plus grid values."""
+    check_grid(config)
+    run = run_settings(config, walls, phi, seed)
     lo, hi = walls_kinds(config, walls)
     particles = dict(run.get("particles", {}))
     particles["phi"] = round(float(phi), 2)
@@ -379,6 +428,14 @@ def nearest(values, target: float):
 def scaled_times(times_paper, t_end: float, paper_t_end: float) -> list[float]:
     """Design §5: fig4's paper times scaled to the study's t_end."""
     return [float(t) * float(t_end) / float(paper_t_end) for t in times_paper]
+
+
+def fig4_times(times_paper, t_end: float, paper_t_end: float) -> list[float]:
+    """fig4's times: the paper's own when the run lasts past the last of them (a run as long
+    as the paper's decay shows the same moments), else scaled to the run's t_end."""
+    if float(t_end) >= max(float(t) for t in times_paper):
+        return [float(t) for t in times_paper]
+    return scaled_times(times_paper, t_end, paper_t_end)
 
 
 # ---- files ----------------------------------------------------------------------------------
