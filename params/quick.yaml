@@ -1,30 +1,59 @@
-# Quick study (the default): the paper's three wall configurations over its phi range in a
-# reduced chute, sized for about an hour on 2 cores (README.md, "The studies": its
-# reductions against the paper and how its cost was estimated).
+# Quick study (the default): the paper's wall gap, its three wall configurations and its phi
+# range in a thin chute, sized for about 1.5 h on 2 cores. docs/reductions.md gives the evidence
+# for the thin chute (onset of wall contact, the wave against lx, ly, dt and LIGGGHTS) and what
+# it cannot show; README.md gives the measured cost and the regimes found.
 study: quick
 description: >
-  Reduced version of the paper's study: a 20 mm chute (10 d across instead of 25 d), 7 solid
-  fractions from 0.20 to 0.61, walls FR-FR, BS-BS and FR-BS, one seed, 8 s of flow at dt = 2 us
-  instead of 400 s at 1 us.
+  The paper's 50 mm wall gap in a thin chute: 10 mm (5 d) across in x and 20 mm (10 d) along
+  the flow, both periodic, instead of 50 x 50 mm. Walls FR-FR, BS-BS and FR-BS; solid fractions
+  0.20 to 0.62 with steps of 0.02 from 0.48 to 0.62; seeds 1 and 2 from 0.45 to 0.58 for the
+  symmetric walls, seed 1 elsewhere; 4 s of flow at dt = 2 us (60 s for FR-BS at 0.35, the
+  paper's decay time) instead of 400 s at 1 us. The packing is released cold (0.01 m/s random
+  velocities), as the paper's text says.
 grid:
   walls: [FR-FR, BS-BS, FR-BS]
-  phi: [0.20, 0.27, 0.35, 0.42, 0.49, 0.56, 0.61]
-  seeds: [1]
-  # what a random packing reaches in a 20 mm box (engine/particles/packing.hpp): FR-FR 0.619,
-  # FR-BS 0.595, BS-BS 0.570; the spheres of bumpy-smooth walls take room from the box
+  phi: [0.20, 0.30, 0.35, 0.40, 0.45, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60, 0.62]
+  seeds: [1, 2]
   exclude:
-    - {walls: BS-BS, phi: 0.61}
-    - {walls: FR-BS, phi: 0.61}
+    # a random packing with bumpy-smooth walls reaches 0.6175 in this box (chute validate)
+    - {walls: BS-BS, phi: 0.62}
+    # the second seed where the band and its edges are (docs/reductions.md), not in free fall or jammed
+    - {seed: 2, phi: 0.20}
+    - {seed: 2, phi: 0.30}
+    - {seed: 2, phi: 0.35}
+    - {seed: 2, phi: 0.40}
+    - {seed: 2, phi: 0.60}
+    - {seed: 2, phi: 0.62}
+    # FR-BS: one seed, the paper's figure-2 solid fractions
+    - {walls: FR-BS, seed: 2}
+    - {walls: FR-BS, phi: 0.30}
+    - {walls: FR-BS, phi: 0.40}
+    - {walls: FR-BS, phi: 0.48}
+    - {walls: FR-BS, phi: 0.52}
+    - {walls: FR-BS, phi: 0.56}
+    - {walls: FR-BS, phi: 0.58}
+    - {walls: FR-BS, phi: 0.62}
 threads: 1
 run:
-  box: {lx: 0.02, ly: 0.02, lz: 0.02}
-  time: {dt: 2.0e-6, t_end: 8.0}
+  box: {lx: 0.01, ly: 0.02, lz: 0.05}
+  time: {dt: 2.0e-6, t_end: 4.0}
   output:
     sample_every: 1.0e-3
-    profile_bins: 10
+    profile_bins: 25
     profile_every: 0.2
-    # fig4's paper times 0, 20, 35, 45, 50, 60 s scaled by t_end / 400 s, then every 2 s
-    snapshots: [0.0, 0.4, 0.7, 0.9, 1.0, 1.2, 2.0, 4.0, 6.0, 8.0]
+    # fig4's paper times 0, 20, 35, 45, 50, 60 s scaled by t_end / 400 s, and the end
+    snapshots: [0.0, 0.2, 0.35, 0.45, 0.5, 0.6, 2.0, 4.0]
     checkpoint_every: 300
+overrides:
+  # the paper's FR-BS decay takes about 50 s (its figs. 4 and 6): this run lasts past it, and
+  # fig4 then shows the paper's own times
+  - walls: FR-BS
+    phi: 0.35
+    run:
+      time: {t_end: 60.0}
+      output: {profile_every: 1.0, snapshots: [0.0, 20.0, 35.0, 45.0, 50.0, 60.0]}
 analysis:
+  # the packing engages the walls after 0.5-1.8 s when it does (docs/reductions.md)
   skip: 2.0
+figures:
+  fig3_phi: 0.50
