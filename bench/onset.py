@@ -10,7 +10,11 @@ temperatures. Early collisions of a fast release slow the flow by a fixed amount
 engagement; a flow held back by the walls is.
 
 usage: onset.py RUN.h5 [RUN.h5 ...] [--share 0.5] [--window 0.1] [--plot FIG.png]
-(prints one line per run; --plot draws v_y + g t and z_COM of every run against t)"""
+(prints one line per run; --plot draws v_y + g t and z_COM of every run against t)
+
+Each line also says whether a wall was touched at all after `--after` seconds (default 1 s): the
+share of /series samples with a non-zero wall force on each side and the last time one was. A
+packing in free fall may still brush a wall; one that never does cannot be engaged by it."""
 
 
 import argparse
@@ -32,7 +36,18 @@ def engagement_time(t, vy, g, share=0.5, window=0.1):
     return float(t[k + slow[0]]) if slow.size else None
 
 
-def summary(path, share=0.5, window=0.1):
+def wall_touches(t, force, after):
+    """(share of samples at t >= after with a non-zero wall force, last such t or None)."""
+    t = np.asarray(t, float)
+    touched = np.linalg.norm(np.asarray(force, float), axis=1) > 0
+    late = t >= after
+    if not late.any():
+        return 0.0, None
+    hits = np.flatnonzero(touched & late)
+    return float(touched[late].mean()), (float(t[hits[-1]]) if hits.size else None)
+
+
+def summary(path, share=0.5, window=0.1, after=1.0):
     import h5py
 
     with h5py.File(path, "r") as f:
@@ -40,10 +55,14 @@ def summary(path, share=0.5, window=0.1):
         t, vy = s["t"][:], s["vel"][:, 1]
         tlo, thi = s["temperature_lo"][:], s["temperature_hi"][:]
         g = float(f.attrs["g"])
+        touches = {side: wall_touches(t, s[f"wall_force_{side}"][:], after) for side in ("lo", "hi")}
         out = {"path": str(path), "n": int(f.attrs["n_particles"]), "box": [float(x) for x in f.attrs["box"]],
                "t_end": float(t[-1]), "vy_end": float(vy[-1]), "free_fall_end": float(vy[0] - g * (t[-1] - t[0]))}
     te = engagement_time(t, vy, g, share, window)
     out["t_engage"] = te
+    out["after"] = after
+    for side, (share_touched, last) in touches.items():
+        out[f"touched_{side}"], out[f"last_touch_{side}"] = share_touched, last
     if te is not None:
         i = int(np.searchsorted(t, te))
         out["vy_engage"] = float(vy[i])
@@ -80,15 +99,19 @@ def main(argv=None) -> int:
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--share", type=float, default=0.5, help="engaged when the flow accelerates at less than this share of g")
     ap.add_argument("--window", type=float, default=0.1, help="s over which the acceleration is measured")
+    ap.add_argument("--after", type=float, default=1.0, help="s from which wall touches are counted")
     ap.add_argument("--plot", help="PNG: v_y + g t (the lag behind free fall) and z_COM against t")
     a = ap.parse_args(argv)
     if a.plot:
         plot(a.runs, a.plot)
     for p in a.runs:
-        s = summary(p, a.share, a.window)
+        s = summary(p, a.share, a.window, a.after)
         te = f"{s['t_engage']:.3f} s at v_y = {s['vy_engage']:.2f} m/s" if s["t_engage"] is not None else \
             f"not within {s['t_end']:.2f} s (v_y = {s['vy_end']:.2f} m/s, free fall {s['free_fall_end']:.2f})"
-        print(f"{p}: N = {s['n']}, box {s['box']}: engages {te}")
+        walls = "; ".join(f"{side} wall touched in {100 * s[f'touched_{side}']:.3g} % of samples after {s['after']:g} s"
+                          + (f", last at {s[f'last_touch_{side}']:.3f} s" if s[f"last_touch_{side}"] is not None else "")
+                          for side in ("lo", "hi"))
+        print(f"{p}: N = {s['n']}, box {s['box']}: engages {te}; {walls}")
     return 0
 
 

@@ -249,3 +249,16 @@ def test_onset_finds_when_the_flow_leaves_free_fall():
     assert onset.engagement_time(t, kicked, g) is None
     noisy = -g * t + np.where(t < 0.005, 0.01, 0.0)  # release-velocity noise at the start only
     assert onset.engagement_time(t, noisy, g) is None
+
+
+def test_wall_touches_count_only_samples_after_the_given_time():
+    import onset
+
+    t = np.arange(0.0, 2.0, 0.1)  # 20 samples, 10 of them at t >= 1
+    force = np.zeros((20, 3))
+    force[3] = [0.0, 1e-3, 0.0]  # touched early only: does not count
+    assert onset.wall_touches(t, force, 1.0) == (0.0, None)
+    force[[12, 15]] = [[1e-6, 0.0, 0.0], [0.0, 0.0, -2.0]]
+    share, last = onset.wall_touches(t, force, 1.0)
+    assert share == pytest.approx(0.2) and last == pytest.approx(1.5)
+    assert onset.wall_touches(t, force, 5.0) == (0.0, None), "nothing after the end of the run"
