@@ -117,9 +117,15 @@ def state_summary(state: dict[str, np.ndarray], box: tuple[float, float, float])
 
 
 def write_liggghts_data(path: str | os.PathLike, state: dict[str, np.ndarray],
-                        box: tuple[float, float, float], density: float) -> None:
+                        box: tuple[float, float, float], density: float,
+                        wall_spheres: np.ndarray | None = None, wall_density: float | None = None,
+                        types: int = 1) -> None:
     """LIGGGHTS data file for atom_style granular: Atoms 'id type diameter density x y z',
-    Velocities 'id vx vy vz wx wy wz'. Coordinates are wrapped into the periodic x-y box."""
+    Velocities 'id vx vy vz wx wy wz'. Coordinates are wrapped into the periodic x-y box.
+    Particles are type 1. wall_spheres, rows (x, y, z, diameter), are type 2 at rest (a bumpy
+    wall's fixed spheres, given wall_density); `types` is how many atom types the file declares
+    (in.bench has 1, in.wave 2), and the z extent reaches past the walls by the largest wall
+    sphere so that spheres centred on a wall plane lie inside it."""
     n = state["radius"].size
     lx, ly, lz = box
     x = np.mod(state["x"], lx)
@@ -129,16 +135,38 @@ def write_liggghts_data(path: str | os.PathLike, state: dict[str, np.ndarray],
     if outside.size:
         raise BenchError(f"{path}: particle {outside[0]} has its centre at z = {z[outside[0]]!r}, "
                          f"outside the walls (0, {lz!r})")
-    ids = np.arange(1, n + 1)
+    walls = np.zeros((0, 4)) if wall_spheres is None else np.asarray(wall_spheres, float).reshape(-1, 4)
+    if walls.size and (wall_density is None or types < 2):
+        raise BenchError(f"{path}: wall spheres need a wall_density and types >= 2 (got {wall_density}, {types})")
+    margin = float(walls[:, 3].max()) if walls.size else 0.0
+    nw = walls.shape[0]
+    ids = np.arange(1, n + nw + 1)
     with open(path, "w") as f:
         f.write("chutewave benchmark state (bench/benchlib.py)\n\n")
-        f.write(f"{n} atoms\n1 atom types\n\n")
-        f.write(f"0 {lx!r} xlo xhi\n0 {ly!r} ylo yhi\n0 {lz!r} zlo zhi\n\nAtoms\n\n")
-        atoms = np.column_stack([ids, np.ones(n), 2.0 * state["radius"], np.full(n, density), x, y, z])
+        f.write(f"{n + nw} atoms\n{types} atom types\n\n")
+        f.write(f"0 {lx!r} xlo xhi\n0 {ly!r} ylo yhi\n{-margin!r} {lz + margin!r} zlo zhi\n\nAtoms\n\n")
+        atoms = np.column_stack([ids[:n], np.ones(n), 2.0 * state["radius"], np.full(n, density), x, y, z])
+        if nw:
+            atoms = np.vstack([atoms, np.column_stack([ids[n:], np.full(nw, 2.0), walls[:, 3], np.full(nw, wall_density),
+                                                       np.mod(walls[:, 0], lx), np.mod(walls[:, 1], ly), walls[:, 2]])])
         np.savetxt(f, atoms, fmt=["%d", "%d", "%.17g", "%.17g", "%.17g", "%.17g", "%.17g"])
         f.write("\nVelocities\n\n")
-        vel = np.column_stack([ids] + [state[c] for c in ("vx", "vy", "vz", "wx", "wy", "wz")])
+        vel = np.column_stack([ids[:n]] + [state[c] for c in ("vx", "vy", "vz", "wx", "wy", "wz")])
+        if nw:
+            vel = np.vstack([vel, np.column_stack([ids[n:]] + [np.zeros(nw)] * 6)])
         np.savetxt(f, vel, fmt=["%d"] + ["%.17g"] * 6)
+
+
+def bumpy_wall_spheres(params: dict, z_wall: float) -> np.ndarray:
+    """Centres and diameters (x, y, z, d) of a bumpy wall's spheres as the engine places them
+    (engine/walls/bumpy_wall.hpp): rows k at y = k ay, sphere m of a row at x = (m + s_k) ax with
+    s_k = 1/2 on odd rows of a hex lattice, all in the wall plane. params is the run file's
+    wall_lo_params / wall_hi_params."""
+    nx, ny, ax, ay = int(params["nx"]), int(params["ny"]), float(params["ax"]), float(params["ay"])
+    hex_ = params.get("lattice", "hex") == "hex"
+    rows = [((m + (0.5 if hex_ and k % 2 else 0.0)) * ax, k * ay, z_wall, float(params["diameter"]))
+            for k in range(ny) for m in range(nx)]
+    return np.array(rows, float)
 
 
 # ------------------------------------------------------------------ LIGGGHTS's constants

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import re
 import shutil
 import subprocess
 import sys
@@ -202,22 +203,31 @@ def test_wave_layer_temperature_is_chutes_mass_weighted_definition():
 
 
 @pytest.mark.skipif(shutil.which("liggghts") is None or _chute() is None, reason="needs LIGGGHTS and a chute build")
-def test_wave_conversion_reproduces_chutes_first_series_row(tmp_path):
+@pytest.mark.parametrize("walls", ["FR-FR", "BS-BS"])
+def test_wave_conversion_reproduces_chutes_first_series_row(tmp_path, walls):
     """LIGGGHTS's step 0, read from chute's initial packing and converted, gives chute's own
-    first /series row: centre of mass, mean velocity and near-wall temperatures."""
+    first /series row: centre of mass, mean velocity and near-wall temperatures; with
+    bumpy-smooth walls the fixed wall spheres are atoms too and must stay out of all of these."""
     import h5py
 
+    lo, hi = wave_compare.WALLS[walls]
     cfg = tmp_path / "c.yaml"
-    cfg.write_text("seed: 4\nbox: {lx: 0.012, ly: 0.012, lz: 0.012}\nwalls: {lo: flat-rough, hi: flat-rough}\n"
+    cfg.write_text(f"seed: 4\nbox: {{lx: 0.012, ly: 0.012, lz: 0.012}}\nwalls: {{lo: {lo}, hi: {hi}}}\n"
                    "particles: {phi: 0.3, release_speed: 0.5}\ntime: {dt: 2.0e-6, t_end: 0.002}\n"
                    "output: {sample_every: 1.0e-3, wall_layer: 0.003, profile_every: 0.002, snapshots: [0.0]}\n")
     subprocess.run([str(_chute()), "run", str(cfg), "--out", str(tmp_path / "c.h5")], check=True, capture_output=True)
     state, _ = benchlib.export_snapshot(tmp_path / "c.h5", 0.0)
-    benchlib.write_liggghts_data(tmp_path / "l.data", state, (0.012, 0.012, 0.012), benchlib.DENSITY)
+    spheres, wtypes = wave_compare.liggghts_walls(tmp_path / "c.h5", (0.012, 0.012, 0.012))
+    assert (spheres is None) == (walls == "FR-FR") and wtypes == {"FR-FR": (1, 1), "BS-BS": (2, 2)}[walls]
+    benchlib.write_liggghts_data(tmp_path / "l.data", state, (0.012, 0.012, 0.012), benchlib.DENSITY, wall_spheres=spheres,
+                                 wall_density=wave_compare.WALL_SPHERE_DENSITY, types=2)
     res = subprocess.run(["liggghts", "-in", str(BENCH / "liggghts" / "in.wave"), "-var", "data", str(tmp_path / "l.data"),
                           "-var", "steps", "0", "-var", "every", "500", "-var", "skin", "4e-4", "-var", "dt", "2e-6",
-                          "-var", "lz", "0.012", "-var", "layer", "0.003"], capture_output=True, text=True, cwd=tmp_path)
+                          "-var", "lz", "0.012", "-var", "layer", "0.003", "-var", "wtype_lo", str(wtypes[0]),
+                          "-var", "wtype_hi", str(wtypes[1])], capture_output=True, text=True, cwd=tmp_path)
     assert res.returncode == 0, res.stdout[-2000:]
+    n_atoms = int(re.search(r"(\d+) atoms", (tmp_path / "l.data").read_text()).group(1))
+    assert n_atoms == state["radius"].size + (0 if spheres is None else len(spheres))
     th = wave_compare.parse_thermo(res.stdout)
     with h5py.File(tmp_path / "c.h5", "r") as f:
         s = f["series"]
@@ -262,3 +272,18 @@ def test_wall_touches_count_only_samples_after_the_given_time():
     share, last = onset.wall_touches(t, force, 1.0)
     assert share == pytest.approx(0.2) and last == pytest.approx(1.5)
     assert onset.wall_touches(t, force, 5.0) == (0.0, None), "nothing after the end of the run"
+
+
+def test_bumpy_wall_spheres_follow_the_engines_lattice():
+    # the paper's wall in the default study's chute: 5 x 10 spheres, rows 2 mm apart, odd rows shifted
+    p = {"geometry": "bumpy", "friction": 0, "diameter": 0.002, "lattice": "hex", "nx": 5, "ny": 10, "ax": 0.002, "ay": 0.002}
+    s = benchlib.bumpy_wall_spheres(p, 0.05)
+    assert s.shape == (50, 4) and np.all(s[:, 2] == 0.05) and np.all(s[:, 3] == 0.002)
+    assert s[0, :2].tolist() == [0.0, 0.0] and s[5, :2].tolist() == pytest.approx([0.001, 0.002])
+    # nearest neighbours across the periodic box: never closer than ax or the hex row distance
+    dx = np.abs(s[:, None, 0] - s[None, :, 0]); dx = np.minimum(dx, 0.01 - dx)
+    dy = np.abs(s[:, None, 1] - s[None, :, 1]); dy = np.minimum(dy, 0.02 - dy)
+    dist = np.hypot(dx, dy)[~np.eye(50, dtype=bool)]
+    assert dist.min() == pytest.approx(0.002)
+    square = benchlib.bumpy_wall_spheres(dict(p, lattice="square"), 0.0)
+    assert square[5, :2].tolist() == pytest.approx([0.0, 0.002])

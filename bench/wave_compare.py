@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
 """Second-engine check of the waves (issue 16, item 2): one chute cell run by chute and, from the
 same initial packing, by LIGGGHTS 3.8 (bench/liggghts/in.wave: table 1's constants through
-LIGGGHTS's Hertz formulas, flat frictional walls), then both series analysed by the same
+LIGGGHTS's Hertz formulas; flat frictional walls, or for bumpy-smooth walls chute's own wall
+spheres as fixed frictionless atoms before a smooth plane), then both series analysed by the same
 `chute-analyze spectrum` and `classify`. LIGGGHTS's series (centre of mass, mean velocity, the
 near-wall sums of m, m v, m v^2) are converted into a run file with the datasets chute-analyze
 reads, so the two analyses are the same code.
 
 usage: wave_compare.py --out DIR [--chute build/bin/chute] [--analyze build/bin/chute-analyze]
                        [--box 0.01 0.05 0.05] [--phi 0.5] [--seed 1] [--t-end 3.5] [--dt 2e-6]
-                       [--skip 1.5] [--liggghts liggghts]
+                       [--skip 1.5] [--walls FR-FR|BS-BS|FR-BS] [--liggghts liggghts]
 
 Writes DIR/chute.h5, DIR/liggghts.h5 (converted), their spectra and metrics, DIR/compare.json,
 and prints a table: regime, f, f sqrt(d/g), amplitude, near-wall T of each engine."""
@@ -72,6 +73,35 @@ def layer_temperature(th: dict[str, np.ndarray], side: str) -> np.ndarray:
     return np.divide(fluct, 3.0 * m, out=np.zeros_like(m), where=m > 0)
 
 
+# Wall pairs this check runs: chute's named walls, lo then hi.
+WALLS = {"FR-FR": ("flat-rough", "flat-rough"), "BS-BS": ("bumpy-smooth", "bumpy-smooth"),
+         "FR-BS": ("flat-rough", "bumpy-smooth")}
+# Fixed wall spheres are atoms here; a density 10^6 times the particles' makes their mass, and so
+# the effective mass of a contact with them, the particle's own, as for chute's immovable spheres.
+WALL_SPHERE_DENSITY = 2.5e9
+
+
+def liggghts_walls(chute_h5, box) -> tuple[np.ndarray, tuple[int, int]]:
+    """The wall spheres (x, y, z, d) of chute's run file and the in.wave plane type of each side:
+    1 (frictional, flat-rough) or 2 (smooth, the plate behind a bumpy-smooth layer). Only the
+    walls LIGGGHTS's two atom types can express: flat with friction 0.5, bumpy without friction."""
+    import h5py
+
+    with h5py.File(chute_h5, "r") as f:
+        params = [json.loads(f.attrs[f"wall_{side}_params"]) for side in ("lo", "hi")]
+    spheres, types = [], []
+    for side, p, z in zip(("lo", "hi"), params, (0.0, box[2])):
+        if p["geometry"] == "flat" and p["friction"] == 0.5:
+            types.append(1)
+        elif p["geometry"] == "bumpy" and p["friction"] == 0:
+            spheres.append(benchlib.bumpy_wall_spheres(p, z))
+            types.append(2)
+        else:
+            raise benchlib.BenchError(f"{chute_h5}: wall_{side} {p} is neither flat with friction 0.5 nor bumpy and "
+                                      "smooth; in.wave's types express only those")
+    return (np.vstack(spheres) if spheres else None), tuple(types)
+
+
 def write_series_h5(path, th, dt, attrs: dict) -> None:
     """A run file (format chutewave-run/1) holding what chute-analyze reads: /series t, com, vel,
     ke, temperature_lo, temperature_hi and the root attributes d, g, seed, phi_actual, wall_lo,
@@ -117,6 +147,7 @@ def main(argv=None) -> int:
     ap.add_argument("--skip", type=float, default=1.5, help="s of transient before the analysis window")
     ap.add_argument("--layer", type=float, default=0.004, help="near-wall layer, m (chute's output.wall_layer)")
     ap.add_argument("--skin", type=float, default=4.0e-4, help="LIGGGHTS neighbour skin, m")
+    ap.add_argument("--walls", choices=sorted(WALLS), default="FR-FR", help="wall pair (lo-hi)")
     ap.add_argument("--only", choices=["chute", "liggghts"], help="run one engine only (the other's files must exist)")
     a = ap.parse_args(argv)
     out = a.out
@@ -127,7 +158,7 @@ def main(argv=None) -> int:
     cfg = out / "chute.yaml"
     cfg.write_text(
         f"seed: {a.seed}\nbox: {{lx: {box[0]!r}, ly: {box[1]!r}, lz: {box[2]!r}}}\n"
-        "walls: {lo: flat-rough, hi: flat-rough}\n"
+        f"walls: {{lo: {WALLS[a.walls][0]}, hi: {WALLS[a.walls][1]}}}\n"
         f"particles: {{phi: {a.phi!r}}}\n"
         f"time: {{dt: {a.dt!r}, t_end: {a.t_end!r}}}\n"
         f"output: {{sample_every: 1.0e-3, wall_layer: {a.layer!r}, profile_every: {a.t_end!r}, "
@@ -148,11 +179,14 @@ def main(argv=None) -> int:
             raise benchlib.BenchError(f"{a.liggghts}: not installed (Debian: apt-get install liggghts)")
         state, t_snap = benchlib.export_snapshot(out / "chute.h5", 0.0)
         data = out / "liggghts.data"
-        benchlib.write_liggghts_data(data, state, box, benchlib.DENSITY)
+        spheres, wtypes = liggghts_walls(out / "chute.h5", box)
+        benchlib.write_liggghts_data(data, state, box, benchlib.DENSITY, wall_spheres=spheres,
+                                     wall_density=WALL_SPHERE_DENSITY, types=2)
         t0 = time.time()
         res = subprocess.run([lig, "-in", str(BENCH / "liggghts" / "in.wave"), "-var", "data", str(data),
                               "-var", "steps", str(steps), "-var", "every", str(every), "-var", "skin", repr(a.skin),
-                              "-var", "dt", repr(a.dt), "-var", "lz", repr(box[2]), "-var", "layer", repr(a.layer)],
+                              "-var", "dt", repr(a.dt), "-var", "lz", repr(box[2]), "-var", "layer", repr(a.layer),
+                              "-var", "wtype_lo", str(wtypes[0]), "-var", "wtype_hi", str(wtypes[1])],
                              capture_output=True, text=True, cwd=out)
         (out / "liggghts.log").write_text(res.stdout + res.stderr)
         if res.returncode != 0:
@@ -161,8 +195,8 @@ def main(argv=None) -> int:
         import h5py
 
         with h5py.File(out / "chute.h5", "r") as f:
-            attrs = {k: f.attrs[k] for k in ("d", "g", "seed", "phi_actual", "n_particles")}
-        attrs.update(format="chutewave-run/1", wall_lo="flat-rough", wall_hi="flat-rough",
+            attrs = {k: f.attrs[k] for k in ("d", "g", "seed", "phi_actual", "n_particles", "wall_lo", "wall_hi")}
+        attrs.update(format="chutewave-run/1",
                      engine_version="LIGGGHTS 3.8.0 (Debian), series converted by bench/wave_compare.py",
                      dt=a.dt, box=np.array(box))
         write_series_h5(out / "liggghts.h5", parse_thermo(res.stdout), a.dt, attrs)
@@ -172,7 +206,7 @@ def main(argv=None) -> int:
         m = analyse(a.analyze, out / f"{eng}.h5", study, out / eng)
         rows[eng] = {k: m.get(k) for k in ("regime", "frequency_hz", "scaled_frequency", "amplitude_m", "prominence",
                                            "mean_vy_final", "temperature_lo_final", "temperature_hi_final")}
-    summary = {"box": box, "phi": a.phi, "seed": a.seed, "t_end": a.t_end, "dt": a.dt, "skip": a.skip,
+    summary = {"box": box, "walls": a.walls, "phi": a.phi, "seed": a.seed, "t_end": a.t_end, "dt": a.dt, "skip": a.skip,
                "engines": rows, "timing": timing}
     f_c, f_l = rows["chute"]["frequency_hz"], rows["liggghts"]["frequency_hz"]
     if f_c and f_l:
