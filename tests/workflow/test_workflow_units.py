@@ -461,3 +461,13 @@ def test_fig3_shows_the_oscillating_run_nearest_its_phi(tmp_path):
     assert chosen == {"FR-FR": "FR-FR0.50.h5", "BS-BS": "BS-BS0.56.h5", "FR-BS": "FR-BS0.35.h5"}
     steady_only = [r for r in rows if r[0] == "FR-BS" and r[1] == "0.50"]
     assert figures.fig3_choice(steady_only, ["FR-BS"], 0.35)[0][1] == "FR-BS0.50.h5", "no oscillation: nearest phi"
+
+
+def test_band_counts_a_solid_fraction_where_one_seed_oscillates(tmp_path):
+    # the default study's FR-FR: at 0.50 one seed oscillates and the other has not engaged yet
+    table = [("FR-FR", 0.48, 1, "accelerated", None), ("FR-FR", 0.50, 1, "oscillatory", 17.0),
+             ("FR-FR", 0.50, 2, "accelerated", None), ("FR-FR", 0.56, 1, "steady", None),
+             ("BS-BS", 0.50, 1, "accelerated", None), ("BS-BS", 0.50, 2, "accelerated", None)]
+    c = _claims(tmp_path, table)["bs-wider"]
+    assert c["verdict"] == "contradicted", c["finding"]
+    assert c["data"]["fr"] == [0.50] and c["data"]["bs"] == [] and "FR-FR 1 (0.50)" in c["finding"]

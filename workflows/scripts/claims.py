@@ -48,9 +48,14 @@ def bumpy_wider(freq):
     walls = {r["walls"] for r in freq}
     if not {"FR-FR", "BS-BS"} <= walls:
         return _claim("bs-wider", paper, "FR-FR and BS-BS are not both in this study's grid.", "not testable")
-    osc = {w: [p for p, r in _majority_by_phi(freq, w) if r == "oscillatory"] for w in ("FR-FR", "BS-BS")}
+    # A solid fraction belongs to the band when any seed sustains an oscillation there: the onset
+    # of wall contact is stochastic (docs/reductions.md), so a seed still in free fall at t_end
+    # says the walls have not engaged yet, not that the regime is another.
+    osc = {w: sorted({float(r["phi"]) for r in freq if r["walls"] == w
+                      and "oscillatory" in dict(kv.split(":") for kv in r["regime_counts"].split())})
+           for w in ("FR-FR", "BS-BS")}
     n_fr, n_bs = len(osc["FR-FR"]), len(osc["BS-BS"])
-    found = (f"Grid solid fractions with sustained oscillation (majority over seeds): FR-FR {n_fr} "
+    found = (f"Grid solid fractions at which a seed sustains an oscillation: FR-FR {n_fr} "
              f"({', '.join(f'{p:.2f}' for p in osc['FR-FR']) or 'none'}), BS-BS {n_bs} "
              f"({', '.join(f'{p:.2f}' for p in osc['BS-BS']) or 'none'}).")
     if n_fr == 0 and n_bs == 0:

@@ -231,16 +231,24 @@ def fig2_regime_map(frequencies_csv: str, walls_order, phis, png, pdf, prov, lab
             r = cell.get((walls, phi))
             if r is None:
                 continue
-            ax.add_patch(plt.Rectangle((i - 0.45, j - 0.4), 0.9, 0.8, color=REGIME_COLOURS[r["regime"]]))
-            n_major = dict(kv.split(":") for kv in r["regime_counts"].split()).get(r["regime"])
-            if n_major is not None and int(n_major) < int(r["n_runs"]):
-                ax.text(i, j, f"{n_major}/{r['n_runs']}", ha="center", va="center", fontsize=7, color="white")
+            # Where seeds disagree the cell is split, the majority regime first, each part as wide
+            # as its share of the runs: a stochastic onset shows as a split, not as one colour.
+            counts = {k: int(v) for k, v in (kv.split(":") for kv in r["regime_counts"].split())}
+            parts = [(r["regime"], counts.get(r["regime"], 0))] + sorted(
+                ((k, n) for k, n in counts.items() if k != r["regime"]), key=lambda kn: (-kn[1], kn[0]))
+            total, x0 = max(sum(counts.values()), 1), i - 0.45
+            for regime, n in parts:
+                if n:
+                    ax.add_patch(plt.Rectangle((x0, j - 0.4), 0.9 * n / total, 0.8, color=REGIME_COLOURS[regime]))
+                    x0 += 0.9 * n / total
+            if len(counts) > 1:
+                ax.text(i, j, "+".join(str(n) for _, n in parts if n), ha="center", va="center", fontsize=7, color="white")
     ax.set_xlim(-0.6, len(phis) - 0.4)
     ax.set_ylim(-0.6, len(walls_order) - 0.4)
     ax.set_xticks(range(len(phis)), phis, rotation=60 if len(phis) > 10 else 0)
     ax.set_yticks(range(len(walls_order)), labels, fontsize=8 if len(walls_order) > 6 else None)
     ax.set_xlabel(r"solid fraction $\bar\phi$")
-    ax.set_title("flow regime, majority over seeds (n/m: seeds disagree)", fontsize=9)
+    ax.set_title("flow regime over seeds; where seeds disagree the cell is split by runs (majority left, a+b: runs of each)", fontsize=9)
     handles = [Patch(color=REGIME_COLOURS[k], label=REGIME_LABELS[k]) for k in REGIME_COLOURS]
     fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False)
     fig.tight_layout(rect=(0, min(0.14, 0.75 / fig.get_figheight()), 1, 1))  # the legend needs about 0.75 in
