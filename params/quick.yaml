@@ -1,6 +1,6 @@
 # Quick study (the default): the paper's wall gap, its three wall configurations and its phi
-# range in a thin chute, sized for about 1.5 h on 2 cores. docs/reductions.md gives the evidence
-# for the thin chute (onset of wall contact, the wave against lx, ly, dt and LIGGGHTS) and what
+# range in a thin chute: 57 runs, 62 min measured on 2 cores from a fresh clone.
+# docs/reductions.md gives the evidence for the thin chute (onset of wall contact, the wave against lx, ly, dt and LIGGGHTS) and what
 # it cannot show; README.md gives the measured cost and the regimes found.
 study: quick
 description: >
