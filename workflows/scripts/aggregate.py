@@ -31,6 +31,11 @@ FREQ_COLUMNS = ["walls", "phi", "n_runs", "regime", "regime_counts", "n_oscillat
                 "scaled_frequency_std", "scaled_frequency_min", "scaled_frequency_max", "frequency_hz_mean"]
 
 
+def parse_regime_counts(text: str) -> dict[str, int]:
+    """frequencies.csv's regime_counts ("accelerated:1 oscillatory:1") as {regime: runs}."""
+    return {k: int(v) for k, v in (kv.split(":") for kv in text.split())}
+
+
 def majority(regimes: list[str]) -> str:
     """Most frequent regime among seeds; a tie goes to the regime tested first (design §4 order)."""
     counts = Counter(regimes)

@@ -5,6 +5,7 @@ Verdicts: "supported", "partly supported", "contradicted", "not testable" (the g
 wall configurations or regimes the claim is about)."""
 
 
+import aggregate
 import hopf
 
 OSC = ("oscillatory", "decaying")
@@ -52,7 +53,7 @@ def bumpy_wider(freq):
     # of wall contact is stochastic (docs/reductions.md), so a seed still in free fall at t_end
     # says the walls have not engaged yet, not that the regime is another.
     osc = {w: sorted({float(r["phi"]) for r in freq if r["walls"] == w
-                      and "oscillatory" in dict(kv.split(":") for kv in r["regime_counts"].split())})
+                      and "oscillatory" in aggregate.parse_regime_counts(r["regime_counts"])})
            for w in ("FR-FR", "BS-BS")}
     n_fr, n_bs = len(osc["FR-FR"]), len(osc["BS-BS"])
     found = (f"Grid solid fractions at which a seed sustains an oscillation: FR-FR {n_fr} "

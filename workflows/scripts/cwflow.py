@@ -162,6 +162,14 @@ def check_axes(grid: dict) -> None:
             raise StudyError(f"grid.{name}: values {values} collide as %g (run directory labels)")
 
 
+def _check_match(where: str, entry: dict, grid: dict) -> None:
+    """The walls and phi an exclude or overrides entry matches must be in the grid."""
+    if "walls" in entry and entry["walls"] not in grid["walls"]:
+        raise StudyError(f"{where}: walls {entry['walls']!r} is not in grid.walls {grid['walls']}")
+    if "phi" in entry and f"{float(entry['phi']):.2f}" not in {f"{float(p):.2f}" for p in grid["phi"]}:
+        raise StudyError(f"{where}: phi {entry['phi']} is not in grid.phi {grid['phi']}")
+
+
 def check_grid(config: dict) -> None:
     grid = config["grid"]
     kinds = config["wall_kinds"]
@@ -182,10 +190,7 @@ def check_grid(config: dict) -> None:
     check_axes(grid)
     axes = {(s, k): v for s, k, v in wall_axes(grid)}
     for x in grid.get("exclude", []):
-        if "walls" in x and x["walls"] not in grid["walls"]:
-            raise StudyError(f"grid.exclude: walls {x['walls']!r} is not in grid.walls {grid['walls']}")
-        if "phi" in x and f"{float(x['phi']):.2f}" not in {f"{float(p):.2f}" for p in grid["phi"]}:
-            raise StudyError(f"grid.exclude: phi {x['phi']} is not in grid.phi {grid['phi']}")
+        _check_match("grid.exclude", x, grid)
         for name, value in x.items():
             if name in ("walls", "phi", "seed"):
                 continue
@@ -377,10 +382,7 @@ def check_overrides(config: dict) -> None:
     grid = config["grid"]
     for i, x in enumerate(config.get("overrides", [])):
         where = f"overrides[{i}]"
-        if "walls" in x and x["walls"] not in grid["walls"]:
-            raise StudyError(f"{where}: walls {x['walls']!r} is not in grid.walls {grid['walls']}")
-        if "phi" in x and f"{float(x['phi']):.2f}" not in {f"{float(p):.2f}" for p in grid["phi"]}:
-            raise StudyError(f"{where}: phi {x['phi']} is not in grid.phi {grid['phi']}")
+        _check_match(where, x, grid)
         if not x.get("run"):
             raise StudyError(f"{where}: needs a non-empty run: mapping (the settings it changes)")
         _check_override_keys(f"{where}.run", x["run"], config["run"])

@@ -233,7 +233,7 @@ def fig2_regime_map(frequencies_csv: str, walls_order, phis, png, pdf, prov, lab
                 continue
             # Where seeds disagree the cell is split, the majority regime first, each part as wide
             # as its share of the runs: a stochastic onset shows as a split, not as one colour.
-            counts = {k: int(v) for k, v in (kv.split(":") for kv in r["regime_counts"].split())}
+            counts = aggregate.parse_regime_counts(r["regime_counts"])
             parts = [(r["regime"], counts.get(r["regime"], 0))] + sorted(
                 ((k, n) for k, n in counts.items() if k != r["regime"]), key=lambda kn: (-kn[1], kn[0]))
             total, x0 = max(sum(counts.values()), 1), i - 0.45
