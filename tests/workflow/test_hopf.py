@@ -104,7 +104,8 @@ def test_claim_row_from_tables():
 
 def test_fig8_draws_fit_and_placeholder(tmp_path):
     import aggregate
-    import figures
+    from figs import provenance
+    from figs.fig8_hopf import fig8_hopf
 
     rows = []
     for r in band(0.53, 2e-5, [0.47, 0.49, 0.51, 0.52]):
@@ -112,10 +113,10 @@ def test_fig8_draws_fit_and_placeholder(tmp_path):
                      "amplitude_m": r["amplitude_m"], "scaled_frequency": r["scaled_frequency"]})
     cols = list(rows[0])
     (tmp_path / "regimes.csv").write_text(aggregate.to_csv(rows, cols))
-    prov = figures.figure_provenance("fig8_hopf", "unit", [str(tmp_path / "regimes.csv")], [],
+    prov = provenance.figure_provenance("fig8_hopf", "unit", [str(tmp_path / "regimes.csv")], [],
                                      "snakemake --force fig8_hopf.png", extra={"dpi": 60})
-    figures.fig8_hopf(str(tmp_path / "regimes.csv"), str(tmp_path / "f.png"), str(tmp_path / "f.pdf"), prov)
+    fig8_hopf(str(tmp_path / "regimes.csv"), str(tmp_path / "f.png"), str(tmp_path / "f.pdf"), prov)
     assert (tmp_path / "f.png").stat().st_size > 1000 and (tmp_path / "f.pdf").exists()
     (tmp_path / "none.csv").write_text(aggregate.to_csv([{**rows[0], "regime": "steady"}], cols))
-    figures.fig8_hopf(str(tmp_path / "none.csv"), str(tmp_path / "n.png"), str(tmp_path / "n.pdf"), prov)
+    fig8_hopf(str(tmp_path / "none.csv"), str(tmp_path / "n.png"), str(tmp_path / "n.pdf"), prov)
     assert (tmp_path / "n.png").exists()

@@ -17,7 +17,9 @@ from conftest import REPO, write_metrics, write_provenance
 
 import aggregate
 import cwflow
-import figures
+from figs import provenance
+from figs.fig2_regime_map import fig2_regime_map
+from figs.fig7_wall_ratio import fig7_wall_ratio
 import report
 import walldesign
 
@@ -366,25 +368,25 @@ def test_finding_leaves_out_designs_with_the_same_wall_on_both_sides(tmp_path):
 
 
 def _prov(name, inputs):
-    return figures.figure_provenance(name, "unit", inputs, [], f"snakemake --force {name}.png", extra={"dpi": 60})
+    return provenance.figure_provenance(name, "unit", inputs, [], f"snakemake --force {name}.png", extra={"dpi": 60})
 
 
 def test_fig7_and_a_regime_map_of_wall_designs_carry_their_provenance(tmp_path):
     cfg, t = _spacing_study(tmp_path)
     out = tmp_path / "fig"
-    figures.fig7_wall_ratio(str(t / "wall_design.csv"), 0.002, out / "fig7.png", out / "fig7.pdf", _prov("fig7", [str(t / "wall_design.csv")]))
+    fig7_wall_ratio(str(t / "wall_design.csv"), 0.002, out / "fig7.png", out / "fig7.pdf", _prov("fig7", [str(t / "wall_design.csv")]))
     designs = cwflow.wall_designs(cfg)
-    figures.fig2_regime_map(str(t / "frequencies.csv"), list(designs), ["0.35"], out / "fig2.png", out / "fig2.pdf",
+    fig2_regime_map(str(t / "frequencies.csv"), list(designs), ["0.35"], out / "fig2.png", out / "fig2.pdf",
                             _prov("fig2", [str(t / "frequencies.csv")]), labels=[d["short"] for d in designs.values()])
     for k in (2, 7):
-        for meta in (figures.read_png_text(out / f"fig{k}.png"), figures.read_pdf_info(out / f"fig{k}.pdf")):
+        for meta in (provenance.read_png_text(out / f"fig{k}.png"), provenance.read_pdf_info(out / f"fig{k}.pdf")):
             prov = json.loads(meta["Provenance"])
             assert prov["figure"] == f"fig{k}" and prov["inputs"][0]["sha256"] == cwflow.sha256_file(prov["inputs"][0]["path"])
     assert walldesign.varied(aggregate.read_csv(t / "wall_design.csv")) == ["hi_spacing_m"]
     # a table without any ratio (or without varied parameters) still gives a figure
     empty = tmp_path / "empty.csv"
     empty.write_text(",".join(walldesign.COLUMNS) + "\n")
-    figures.fig7_wall_ratio(str(empty), 0.002, out / "e.png", out / "e.pdf", _prov("fig7", [str(empty)]))
+    fig7_wall_ratio(str(empty), 0.002, out / "e.png", out / "e.pdf", _prov("fig7", [str(empty)]))
     assert (out / "e.png").stat().st_size > 1000
 
 
@@ -392,7 +394,7 @@ def test_report_has_the_wall_design_section_with_its_sentence(in_tmp):
     cfg, t = _spacing_study(in_tmp)
     cfg["study"] = "unit"
     fig = in_tmp / "figures"
-    figures.fig7_wall_ratio(str(t / "wall_design.csv"), 0.002, fig / "fig7_wall_ratio.png", fig / "fig7_wall_ratio.pdf",
+    fig7_wall_ratio(str(t / "wall_design.csv"), 0.002, fig / "fig7_wall_ratio.png", fig / "fig7_wall_ratio.pdf",
                             _prov("fig7_wall_ratio", [str(t / "wall_design.csv")]))
     (in_tmp / "study.yaml").write_text(yaml.safe_dump(cfg))
     (in_tmp / "analysis.yaml").write_text("analysis: {}\n")

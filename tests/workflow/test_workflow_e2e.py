@@ -18,7 +18,7 @@ import yaml
 from conftest import REPO
 
 import cwflow
-import figures
+from figs import provenance
 
 SNAKEMAKE = "/usr/bin/snakemake"
 SMOKE = "params/smoke.yaml"
@@ -121,7 +121,7 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
     # each figure carries its provenance; the recorded sha256 of its inputs match the files
     commit = cwflow.git_info(repo)["commit"]
     for name in FIGURE_NAMES:
-        for meta in (figures.read_png_text(r / f"figures/{name}.png"), figures.read_pdf_info(r / f"figures/{name}.pdf")):
+        for meta in (provenance.read_png_text(r / f"figures/{name}.png"), provenance.read_pdf_info(r / f"figures/{name}.pdf")):
             prov = json.loads(meta["Provenance"])
             assert prov["figure"] == name and prov["git"]["commit"] == commit
             assert meta["Command"] == f"snakemake --cores 1 --configfile {SMOKE} --force results/smoke/figures/{name}.png"

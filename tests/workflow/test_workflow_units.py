@@ -19,7 +19,12 @@ import aggregate
 import archive
 import claims
 import cwflow
-import figures
+from figs import common, provenance
+from figs.fig2_regime_map import fig2_regime_map
+from figs.fig3_zcom import fig3_choice, fig3_zcom
+from figs.fig4_snapshots import fig4_snapshots
+from figs.fig5_scaled_frequency import fig5_scaled_frequency
+from figs.fig6_wall_temperature import fig6_wall_temperature
 import report
 
 SCHEMA = str(REPO / "workflows" / "schemas" / "study.schema.yaml")
@@ -279,7 +284,7 @@ def test_claim_bumpy_wall_hotter_uses_the_near_wall_temperatures(tmp_path):
 
 
 def _prov(name, inputs, configs=()):
-    return figures.figure_provenance(name, "unit", inputs, list(configs), f"snakemake --force {name}.png", extra={"dpi": 60})
+    return provenance.figure_provenance(name, "unit", inputs, list(configs), f"snakemake --force {name}.png", extra={"dpi": 60})
 
 
 def test_every_figure_carries_its_provenance_in_png_and_pdf(tmp_path):
@@ -290,16 +295,16 @@ def test_every_figure_carries_its_provenance_in_png_and_pdf(tmp_path):
     cfg = tmp_path / "study.yaml"
     cfg.write_text("study: unit\n")
     out = tmp_path / "fig"
-    figures.fig2_regime_map(str(fc), ["FR-FR", "BS-BS", "FR-BS"], ["0.20", "0.35", "0.50", "0.56", "0.62"],
+    fig2_regime_map(str(fc), ["FR-FR", "BS-BS", "FR-BS"], ["0.20", "0.35", "0.50", "0.56", "0.62"],
                             out / "fig2.png", out / "fig2.pdf", _prov("fig2", [str(fc)], [str(cfg)]))
-    figures.fig3_zcom([("FR-BS", str(h5), mf[-2])], out / "fig3.png", out / "fig3.pdf", _prov("fig3", [str(h5), mf[-2]]))
-    figures.fig4_snapshots(str(h5), [0, 0.1, 0.175, 0.225, 0.25, 0.3], "FR-BS", out / "fig4.png", out / "fig4.pdf", _prov("fig4", [str(h5)]))
-    figures.fig5_scaled_frequency(str(rc), str(fc), ["FR-FR", "BS-BS"], out / "fig5.png", out / "fig5.pdf", _prov("fig5", [str(rc), str(fc)]))
-    figures.fig6_wall_temperature([(str(h5), 1, mf[-2])], "FR-BS", out / "fig6.png", out / "fig6.pdf", _prov("fig6", [str(h5)]))
+    fig3_zcom([("FR-BS", str(h5), mf[-2])], out / "fig3.png", out / "fig3.pdf", _prov("fig3", [str(h5), mf[-2]]))
+    fig4_snapshots(str(h5), [0, 0.1, 0.175, 0.225, 0.25, 0.3], "FR-BS", out / "fig4.png", out / "fig4.pdf", _prov("fig4", [str(h5)]))
+    fig5_scaled_frequency(str(rc), str(fc), ["FR-FR", "BS-BS"], out / "fig5.png", out / "fig5.pdf", _prov("fig5", [str(rc), str(fc)]))
+    fig6_wall_temperature([(str(h5), 1, mf[-2])], "FR-BS", out / "fig6.png", out / "fig6.pdf", _prov("fig6", [str(h5)]))
     for k in range(2, 7):
         png, pdf = out / f"fig{k}.png", out / f"fig{k}.pdf"
-        meta = figures.read_png_text(png)
-        info = figures.read_pdf_info(pdf)
+        meta = provenance.read_png_text(png)
+        info = provenance.read_pdf_info(pdf)
         for m, kind in ((meta, "PNG"), (info, "PDF")):
             prov = json.loads(m["Provenance"])
             assert prov["figure"] == f"fig{k}", kind
@@ -308,8 +313,8 @@ def test_every_figure_carries_its_provenance_in_png_and_pdf(tmp_path):
             for rec in prov["inputs"] + prov["configs"]:
                 assert rec["sha256"] == hashlib.sha256(open(rec["path"], "rb").read()).hexdigest(), (kind, rec["path"])
         assert json.loads(meta["Provenance"]) == json.loads(info["Provenance"])
-    assert json.loads(figures.read_png_text(out / "fig2.png")["Provenance"])["configs"][0]["path"] == str(cfg)
-    assert figures.read_pdf_info(out / "fig2.pdf")["Keywords"] == "git " + cwflow.git_info()["commit"]
+    assert json.loads(provenance.read_png_text(out / "fig2.png")["Provenance"])["configs"][0]["path"] == str(cfg)
+    assert provenance.read_pdf_info(out / "fig2.pdf")["Keywords"] == "git " + cwflow.git_info()["commit"]
 
 
 def test_pdf_info_reader_undoes_pdf_string_escapes(tmp_path):
@@ -318,16 +323,16 @@ def test_pdf_info_reader_undoes_pdf_string_escapes(tmp_path):
     fig, _ = plt.subplots()
     tricky = r'a (nested (parens)) back\slash "quotes" {json: [1, 2]}'
     prov = {"figure": "x", "study": "s", "git": {"commit": "c"}, "command": tricky, "inputs": []}
-    figures.save_figure(fig, tmp_path / "x.png", tmp_path / "x.pdf", prov)
-    assert figures.read_pdf_info(tmp_path / "x.pdf")["Command"] == tricky
-    assert figures.read_png_text(tmp_path / "x.png")["Command"] == tricky
+    provenance.save_figure(fig, tmp_path / "x.png", tmp_path / "x.pdf", prov)
+    assert provenance.read_pdf_info(tmp_path / "x.pdf")["Command"] == tricky
+    assert provenance.read_png_text(tmp_path / "x.png")["Command"] == tricky
 
 
 def test_fig4_picks_the_snapshots_nearest_the_scaled_times(tmp_path):
     h5 = write_run_h5(tmp_path / "run.h5")
-    snaps = figures.read_snapshots(str(h5))
+    snaps = common.read_snapshots(str(h5))
     assert [s["t"] for s in snaps] == [0.0, 0.1, 0.175, 0.225, 0.25, 0.3, 2.0]
-    assert figures.analysis_start({"window": {"t_start": 0.4, "t_end": 2.0}}) == 0.4
+    assert common.analysis_start({"window": {"t_start": 0.4, "t_end": 2.0}}) == 0.4
 
 
 # ---- report and archive ---------------------------------------------------------------------
@@ -355,9 +360,9 @@ def _mini_study(tmp_path):
     for k, name in enumerate(["fig2_regime_map", "fig5_scaled_frequency"]):
         png, pdf = tmp_path / f"results/unit/figures/{name}.png", tmp_path / f"results/unit/figures/{name}.pdf"
         if k == 0:
-            figures.fig2_regime_map(str(t / "frequencies.csv"), ["FR-BS"], ["0.35"], png, pdf, _prov(name, [str(t / "frequencies.csv")]))
+            fig2_regime_map(str(t / "frequencies.csv"), ["FR-BS"], ["0.35"], png, pdf, _prov(name, [str(t / "frequencies.csv")]))
         else:
-            figures.fig5_scaled_frequency(str(t / "regimes.csv"), str(t / "frequencies.csv"), ["FR-BS"], png, pdf, _prov(name, []))
+            fig5_scaled_frequency(str(t / "regimes.csv"), str(t / "frequencies.csv"), ["FR-BS"], png, pdf, _prov(name, []))
         figs += [str(png), str(pdf)]
     cfg = validated({"study": "unit", "grid": {"walls": ["FR-BS"], "phi": [0.35], "seeds": [1, 2]}})
     (tmp_path / "params").mkdir()
@@ -455,12 +460,12 @@ def test_snakemake_refuses_a_bad_study_config_naming_the_key(tmp_path, edit, mes
 def test_fig3_shows_the_oscillating_run_nearest_its_phi(tmp_path):
     runs, mf, _ = _study_files(tmp_path, PAPER_LIKE)
     rows = [(w, p, s, f"{w}{p}.h5", m) for (w, p, s), m in zip(runs, mf)]
-    chosen = {w: h5 for w, h5, _ in figures.fig3_choice(rows, ["FR-FR", "BS-BS", "FR-BS"], 0.56)}
+    chosen = {w: h5 for w, h5, _ in fig3_choice(rows, ["FR-FR", "BS-BS", "FR-BS"], 0.56)}
     # FR-FR at 0.56 is steady: its oscillatory 0.50 is shown; BS-BS oscillates at 0.56 itself;
     # FR-BS has no oscillatory run, so its decaying one is shown
     assert chosen == {"FR-FR": "FR-FR0.50.h5", "BS-BS": "BS-BS0.56.h5", "FR-BS": "FR-BS0.35.h5"}
     steady_only = [r for r in rows if r[0] == "FR-BS" and r[1] == "0.50"]
-    assert figures.fig3_choice(steady_only, ["FR-BS"], 0.35)[0][1] == "FR-BS0.50.h5", "no oscillation: nearest phi"
+    assert fig3_choice(steady_only, ["FR-BS"], 0.35)[0][1] == "FR-BS0.50.h5", "no oscillation: nearest phi"
 
 
 def test_band_counts_a_solid_fraction_where_one_seed_oscillates(tmp_path):
@@ -471,3 +476,43 @@ def test_band_counts_a_solid_fraction_where_one_seed_oscillates(tmp_path):
     c = _claims(tmp_path, table)["bs-wider"]
     assert c["verdict"] == "contradicted", c["finding"]
     assert c["data"]["fr"] == [0.50] and c["data"]["bs"] == [] and "FR-FR 1 (0.50)" in c["finding"]
+
+
+def _imports(path) -> set[str]:
+    """Top-level names of the workflow modules a script imports (at any depth of its code)."""
+    import ast
+
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            names |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+            names.add(node.module.split(".")[0])
+    return names
+
+
+def test_workflow_scripts_import_no_circle():
+    scripts = REPO / "workflows" / "scripts"
+    mods = {p.stem: p for p in scripts.glob("*.py")}
+    graph = {m: _imports(p) & set(mods) for m, p in mods.items()}
+    # every module reachable from each module; a module that reaches itself sits on a circle
+    for m in graph:
+        seen, todo = set(), list(graph[m])
+        while todo:
+            n = todo.pop()
+            if n not in seen:
+                seen.add(n)
+                todo += graph[n]
+        assert m not in seen, f"workflows/scripts/{m}.py imports itself through {sorted(seen & set(graph))}"
+    assert "aggregate" not in graph["walldesign"] and "walldesign" in graph["aggregate"]
+
+
+def test_every_figure_rule_has_its_module_in_figs():
+    import importlib
+    import re
+
+    rules = re.findall(r"^rule (\w+):", (REPO / "workflows/rules/figures.smk").read_text(), re.M)
+    assert len(rules) >= 7, rules
+    for rule in rules:
+        mod = importlib.import_module(f"figs.{rule}")
+        assert callable(getattr(mod, "from_snakemake", None)), f"figs/{rule}.py has no from_snakemake(sm, png, pdf, prov)"

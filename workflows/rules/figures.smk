@@ -1,7 +1,15 @@
 # Figures fig2-fig6 of design §5, fig7 (wall design) and fig8 (Hopf fit), PNG and PDF, each with its provenance in
-# its own metadata.
+# its own metadata. Every rule runs workflows/scripts/figures.py, which hands it to the module of the
+# rule's name, workflows/scripts/figs/<rule>.py; that module and the shared ones are inputs, so that
+# editing a figure's code rebuilds that figure.
 FIGCFG = config["figures"]
 FIG_CONFIGS = [R + "/study.yaml", R + "/analysis.yaml"]
+
+
+def fig_code(name):
+    """The code a figure rule runs besides its script: its module and the modules all figures share
+    (beside the Snakefile, as the script is, wherever Snakemake runs)."""
+    return [os.path.join(workflow.basedir, "workflows", "scripts", "figs", f"{m}.py") for m in ("__init__", "common", "provenance", name)]
 
 
 def fig_params(name):
@@ -29,6 +37,7 @@ FIG6_RUNS = runs_of(FIG6_WALLS, _fig6[1]) if _fig6 else []
 # fig2: regime map, wall configuration x phi.
 rule fig2_regime_map:
     input:
+        code=fig_code("fig2_regime_map"),
         frequencies=R + "/tables/frequencies.csv",
         configs=FIG_CONFIGS,
     output:
@@ -53,6 +62,7 @@ FIG3_RUNS = [r for w in DESIGN_LABELS for r in runs_of(w)]
 
 rule fig3_zcom:
     input:
+        code=fig_code("fig3_zcom"),
         h5=run_files("run.h5", FIG3_RUNS),
         metrics=run_files("metrics.json", FIG3_RUNS),
         configs=FIG_CONFIGS,
@@ -76,6 +86,7 @@ _fig4 = pick_run(FIG4_WALLS, FIGCFG["fig4_phi"])
 FIG4_T_END = (cwflow.run_settings(config, *_fig4) if _fig4 else config["run"])["time"]["t_end"]
 rule fig4_snapshots:
     input:
+        code=fig_code("fig4_snapshots"),
         h5=one_run_files("run.h5", [FIG4_WALLS], FIGCFG["fig4_phi"]),
         configs=FIG_CONFIGS,
     output:
@@ -94,6 +105,7 @@ rule fig4_snapshots:
 # fig5: scaled frequency f sqrt(d/g) against phi (spread over seeds).
 rule fig5_scaled_frequency:
     input:
+        code=fig_code("fig5_scaled_frequency"),
         regimes=R + "/tables/regimes.csv",
         frequencies=R + "/tables/frequencies.csv",
         configs=FIG_CONFIGS,
@@ -112,6 +124,7 @@ rule fig5_scaled_frequency:
 # fig6: near-wall granular temperature against t for figures.fig6_walls, every seed.
 rule fig6_wall_temperature:
     input:
+        code=fig_code("fig6_wall_temperature"),
         h5=[f"{R}/runs/{w}/phi{p}/seed{s}/run.h5" for w, p, s in FIG6_RUNS],
         metrics=[f"{R}/runs/{w}/phi{p}/seed{s}/metrics.json" for w, p, s in FIG6_RUNS],
         configs=FIG_CONFIGS,
@@ -132,6 +145,7 @@ rule fig6_wall_temperature:
 # against each wall parameter the grid varies, with the line T_hi/T_lo = 1.
 rule fig7_wall_ratio:
     input:
+        code=fig_code("fig7_wall_ratio"),
         wall_design=R + "/tables/wall_design.csv",
         configs=FIG_CONFIGS,
     output:
@@ -150,6 +164,7 @@ rule fig7_wall_ratio:
 # the fit A² = b (phi_cr - phi) over the band's upper branch (workflows/scripts/hopf.py).
 rule fig8_hopf:
     input:
+        code=fig_code("fig8_hopf"),
         regimes=R + "/tables/regimes.csv",
         configs=FIG_CONFIGS,
     output:

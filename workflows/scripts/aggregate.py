@@ -6,22 +6,17 @@ that the same runs give byte-identical tables on any machine or scheduler; how l
 is in its provenance.json."""
 
 
-import csv
-import io
 import json
 import math
-from collections import Counter
 
 import cwflow
 import walldesign
+from tables import OSCILLATING, REGIMES, WALL_PARAM_COLUMNS, majority, parse_regime_counts, read_csv, regime_counts_text, to_csv  # noqa: F401 - re-exported
 
-REGIMES = ["accelerated", "jammed", "oscillatory", "decaying", "steady"]  # design §4 test order
-OSCILLATING = ("oscillatory", "decaying")
 # Each wall's parameters: the design's (cwflow.wall_params: defaults filled, spacing before the
 # engine stretches it to the box) and, from chute-analyze's wall_<side>_params, the spacings the
 # engine used along x and y, the fraction of the wall plane its spheres cover and the depth of
 # the hollows between them.
-WALL_PARAM_COLUMNS = walldesign.WALL_PARAM_COLUMNS
 ENGINE_WALL_COLUMNS = {"ax": "ax_m", "ay": "ay_m", "coverage": "coverage", "hollow_depth": "hollow_depth_m"}
 WALL_COLUMNS = ["pair", "wall_class", "wall_lo", "wall_hi"] + [
     f"{side}_{c}" for side in cwflow.SIDES for c in [*WALL_PARAM_COLUMNS.values(), *ENGINE_WALL_COLUMNS.values()]]
@@ -29,21 +24,6 @@ RUN_COLUMNS = ["walls", "phi", "seed", "n_particles", "phi_actual", "regime", "f
                "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final", *WALL_COLUMNS]
 FREQ_COLUMNS = ["walls", "phi", "n_runs", "regime", "regime_counts", "n_oscillating", "scaled_frequency_mean",
                 "scaled_frequency_std", "scaled_frequency_min", "scaled_frequency_max", "frequency_hz_mean"]
-
-
-def parse_regime_counts(text: str) -> dict[str, int]:
-    """frequencies.csv's regime_counts ("accelerated:1 oscillatory:1") as {regime: runs}."""
-    return {k: int(v) for k, v in (kv.split(":") for kv in text.split())}
-
-
-def majority(regimes: list[str]) -> str:
-    """Most frequent regime among seeds; a tie goes to the regime tested first (design §4 order)."""
-    counts = Counter(regimes)
-    return max(counts, key=lambda r: (counts[r], -REGIMES.index(r) if r in REGIMES else -len(REGIMES)))
-
-
-def _num(x):
-    return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else x
 
 
 def _same(a, b) -> bool:
@@ -112,7 +92,6 @@ def frequency_rows(rows: list[dict]) -> list[dict]:
     out = []
     for (walls, phi), rs in groups.items():
         regimes = [r["regime"] for r in rs]
-        counts = Counter(regimes)
         osc = [r for r in rs if r["regime"] in OSCILLATING and r["scaled_frequency"] is not None]
         sf = [float(r["scaled_frequency"]) for r in osc]
         fh = [float(r["frequency_hz"]) for r in osc]
@@ -121,26 +100,12 @@ def frequency_rows(rows: list[dict]) -> list[dict]:
         std = math.sqrt(sum((x - mean) ** 2 for x in sf) / (len(sf) - 1)) if len(sf) > 1 else None
         out.append({
             "walls": walls, "phi": phi, "n_runs": len(rs), "regime": majority(regimes),
-            "regime_counts": " ".join(f"{k}:{counts[k]}" for k in REGIMES if k in counts),
+            "regime_counts": regime_counts_text(regimes),
             "n_oscillating": len(osc), "scaled_frequency_mean": mean, "scaled_frequency_std": std,
             "scaled_frequency_min": min(sf) if sf else None, "scaled_frequency_max": max(sf) if sf else None,
             "frequency_hz_mean": sum(fh) / len(fh) if fh else None,
         })
     return out
-
-
-def to_csv(rows: list[dict], columns: list[str]) -> str:
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
-    w.writeheader()
-    for r in rows:
-        w.writerow({k: _num(r.get(k)) for k in columns})
-    return buf.getvalue()
-
-
-def read_csv(path) -> list[dict]:
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def aggregate(runs, metrics_files, provenance_files, regimes_csv, frequencies_csv, wall_design_csv=None,

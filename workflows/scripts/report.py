@@ -11,7 +11,7 @@ import jinja2
 import aggregate
 import claims
 import cwflow
-import figures
+from figs import provenance
 import walldesign
 
 CAPTIONS = {
@@ -31,7 +31,7 @@ def _figure_entry(png: str, pdf: str) -> dict:
     name = os.path.splitext(os.path.basename(png))[0]
     with open(png, "rb") as f:
         data = base64.b64encode(f.read()).decode()
-    meta = figures.read_png_text(png)
+    meta = provenance.read_png_text(png)
     prov = json.loads(meta["Provenance"])
     return {"name": name, "caption": CAPTIONS.get(name, name), "data": data, "png": cwflow.file_record(png),
             "pdf": cwflow.file_record(pdf), "provenance": prov, "command": meta.get("Command", "")}

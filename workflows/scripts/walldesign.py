@@ -14,15 +14,11 @@ positive gives no ratio (n_ratio counts the seeds that do)."""
 
 
 import math
-from collections import Counter
 
 import numpy as np
 
 import cwflow
-
-# The wall parameter columns of tables/regimes.csv and tables/wall_design.csv, per side.
-WALL_PARAM_COLUMNS = {"geometry": "geometry", "friction": "friction", "diameter": "diameter_m", "spacing": "spacing_m",
-                      "lattice": "lattice"}
+from tables import WALL_PARAM_COLUMNS, regime_counts_text
 PARAM_COLUMNS = [f"{side}_{c}" for side in cwflow.SIDES for c in WALL_PARAM_COLUMNS.values()]
 NUMERIC = {"friction", "diameter_m", "spacing_m"}
 LENGTHS = {"diameter_m", "spacing_m"}
@@ -50,8 +46,6 @@ def _mean_std(xs):
 
 def design_rows(run_rows: list[dict]) -> list[dict]:
     """One row per walls label x phi (in the order the runs come) from tables/regimes.csv rows."""
-    import aggregate  # the regime order lives there (and aggregate imports this module)
-
     groups: dict[tuple[str, str], list[dict]] = {}
     for r in run_rows:
         groups.setdefault((r["walls"], f"{float(r['phi']):.2f}"), []).append(r)
@@ -67,9 +61,8 @@ def design_rows(run_rows: list[dict]) -> list[dict]:
                 logs.append(math.log10(hi / lo))
         lm, ls = _mean_std(logs)
         sem = ls / math.sqrt(len(logs)) if ls is not None else None
-        counts = Counter(r["regime"] for r in rs)
         row = {"walls": walls, "phi": phi, **{k: first.get(k) for k in ("pair", "wall_class", "wall_lo", "wall_hi", *PARAM_COLUMNS)},
-               "n_seeds": len(rs), "regime_counts": " ".join(f"{k}:{counts[k]}" for k in aggregate.REGIMES if k in counts),
+               "n_seeds": len(rs), "regime_counts": regime_counts_text(r["regime"] for r in rs),
                "n_ratio": len(logs), "log10_ratio_mean": lm, "log10_ratio_sem": sem,
                "ratio": 10 ** lm if lm is not None else None,
                "ratio_low": 10 ** (lm - sem) if sem is not None else None,

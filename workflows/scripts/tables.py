@@ -1,0 +1,51 @@
+"""What every table of a study shares: the regimes in design §4's test order, the wall
+parameter columns, the regime-count text of a cell, and CSV reading and writing. It imports no
+other workflow module, so that aggregate.py (tables/regimes.csv, frequencies.csv) and
+walldesign.py (tables/wall_design.csv) both build on it without importing each other."""
+
+
+import csv
+import io
+import math
+from collections import Counter
+
+REGIMES = ["accelerated", "jammed", "oscillatory", "decaying", "steady"]  # design §4 test order
+OSCILLATING = ("oscillatory", "decaying")
+# The wall parameter columns of tables/regimes.csv and tables/wall_design.csv, per side.
+WALL_PARAM_COLUMNS = {"geometry": "geometry", "friction": "friction", "diameter": "diameter_m", "spacing": "spacing_m",
+                      "lattice": "lattice"}
+
+
+def regime_counts_text(regimes) -> str:
+    """The regimes of a cell's seeds as "accelerated:1 oscillatory:1" (design §4 order)."""
+    counts = Counter(regimes)
+    return " ".join(f"{k}:{counts[k]}" for k in REGIMES if k in counts)
+
+
+def parse_regime_counts(text: str) -> dict[str, int]:
+    """A regime_counts cell ("accelerated:1 oscillatory:1") as {regime: runs}."""
+    return {k: int(v) for k, v in (kv.split(":") for kv in text.split())}
+
+
+def majority(regimes: list[str]) -> str:
+    """Most frequent regime among seeds; a tie goes to the regime tested first (design §4 order)."""
+    counts = Counter(regimes)
+    return max(counts, key=lambda r: (counts[r], -REGIMES.index(r) if r in REGIMES else -len(REGIMES)))
+
+
+def _num(x):
+    return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else x
+
+
+def to_csv(rows: list[dict], columns: list[str]) -> str:
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: _num(r.get(k)) for k in columns})
+    return buf.getvalue()
+
+
+def read_csv(path) -> list[dict]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
