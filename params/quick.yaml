@@ -13,63 +13,26 @@ description: >
   paper's decay time) instead of 400 s at 1 us. The packing is released cold (0.01 m/s random
   velocities), as the paper's text says.
 grid:
-  walls: [FR-FR, BS-BS, FR-BS]
-  phi: [0.20, 0.30, 0.35, 0.40, 0.45, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60, 0.62]
-  seeds: [1, 2, 3, 4, 5]
-  exclude:
+  # Four sub-grids; the study is their union (`python3 workflows/scripts/cwflow.py plan` prints it).
+  # seed 1 everywhere for the symmetric walls
+  - walls: [FR-FR, BS-BS]
+    phi: [0.20, 0.30, 0.35, 0.40, 0.45, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60, 0.62]
+    seeds: [1]
     # a random packing with bumpy-smooth walls reaches 0.6175 in this box (chute validate)
-    - {walls: BS-BS, phi: 0.62}
-    # more seeds only where the band and its edges are (docs/reductions.md), not in free fall or jammed
-    - {seed: 2, phi: 0.20}
-    - {seed: 2, phi: 0.30}
-    - {seed: 2, phi: 0.35}
-    - {seed: 2, phi: 0.40}
-    - {seed: 2, phi: 0.60}
-    - {seed: 2, phi: 0.62}
-    - {seed: 3, phi: 0.20}
-    - {seed: 3, phi: 0.30}
-    - {seed: 3, phi: 0.35}
-    - {seed: 3, phi: 0.40}
-    - {seed: 3, phi: 0.60}
-    - {seed: 3, phi: 0.62}
-    - {seed: 4, phi: 0.20}
-    - {seed: 4, phi: 0.30}
-    - {seed: 4, phi: 0.35}
-    - {seed: 4, phi: 0.40}
-    - {seed: 4, phi: 0.60}
-    - {seed: 4, phi: 0.62}
-    - {seed: 5, phi: 0.20}
-    - {seed: 5, phi: 0.30}
-    - {seed: 5, phi: 0.35}
-    - {seed: 5, phi: 0.40}
-    - {seed: 5, phi: 0.60}
-    - {seed: 5, phi: 0.62}
-    # seeds 3-5: FR-FR only, where the onset of wall contact decides between free fall and the
-    # wave (docs/reductions.md); BS-BS and FR-BS never hold their flow there
-    - {walls: BS-BS, seed: 3}
-    - {walls: BS-BS, seed: 4}
-    - {walls: BS-BS, seed: 5}
-    - {walls: FR-FR, seed: 3, phi: 0.45}
-    - {walls: FR-FR, seed: 4, phi: 0.45}
-    - {walls: FR-FR, seed: 5, phi: 0.45}
-    - {walls: FR-FR, seed: 3, phi: 0.56}
-    - {walls: FR-FR, seed: 4, phi: 0.56}
-    - {walls: FR-FR, seed: 5, phi: 0.56}
-    - {walls: FR-FR, seed: 3, phi: 0.58}
-    - {walls: FR-FR, seed: 4, phi: 0.58}
-    - {walls: FR-FR, seed: 5, phi: 0.58}
-    # FR-BS: one seed, the paper's figure-2 solid fractions
-    - {walls: FR-BS, seed: 2}
-    - {walls: FR-BS, seed: 3}
-    - {walls: FR-BS, seed: 4}
-    - {walls: FR-BS, seed: 5}
-    - {walls: FR-BS, phi: 0.30}
-    - {walls: FR-BS, phi: 0.40}
-    - {walls: FR-BS, phi: 0.48}
-    - {walls: FR-BS, phi: 0.52}
-    - {walls: FR-BS, phi: 0.56}
-    - {walls: FR-BS, phi: 0.58}
-    - {walls: FR-BS, phi: 0.62}
+    exclude: [{walls: BS-BS, phi: 0.62}]
+  # FR-BS: one seed, the paper's figure-2 solid fractions
+  - walls: [FR-BS]
+    phi: [0.20, 0.35, 0.45, 0.50, 0.54, 0.60]
+    seeds: [1]
+  # a second seed where the band and its edges are (docs/reductions.md), not in free fall or jammed
+  - walls: [FR-FR, BS-BS]
+    phi: [0.45, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58]
+    seeds: [2]
+  # seeds 3-5: FR-FR only, where the onset of wall contact decides between free fall and the
+  # wave (docs/reductions.md); BS-BS and FR-BS never hold their flow there
+  - walls: [FR-FR]
+    phi: [0.48, 0.50, 0.52, 0.54]
+    seeds: [3, 4, 5]
 threads: 1
 run:
   box: {lx: 0.01, ly: 0.02, lz: 0.05}

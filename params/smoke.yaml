@@ -11,13 +11,14 @@ wall_kinds:
   BS: bumpy-smooth
   BR: {geometry: bumpy, friction: 0.5, spacing: 0.0025}
 grid:
-  walls: [FR-FR, BS-BS, FR-BS, FR-BR]
-  phi: [0.25, 0.35, 0.45]
-  seeds: [1, 2]
-  # FR-BR at phi 0.35 only: two runs more, not six
-  exclude:
-    - {walls: FR-BR, phi: 0.25}
-    - {walls: FR-BR, phi: 0.45}
+  # two sub-grids (the study is their union): every pair at every phi, and FR-BR at phi 0.35
+  # only (two runs more, not six); FR-FR at 0.35 is listed by both and runs once
+  - walls: [FR-FR, BS-BS, FR-BS]
+    phi: [0.25, 0.35, 0.45]
+    seeds: [1, 2]
+  - walls: [FR-BR, FR-FR]
+    phi: [0.35]
+    seeds: [1, 2]
 threads: 1
 run:
   box: {lx: 0.012, ly: 0.012, lz: 0.012}

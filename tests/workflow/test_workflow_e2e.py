@@ -22,7 +22,7 @@ from figs import provenance
 
 SNAKEMAKE = "/usr/bin/snakemake"
 SMOKE = "params/smoke.yaml"
-N_RUNS = 3 * 3 * 2 + 2  # smoke grid: walls x phi x seeds, and FR-BR (a parametric hi wall) at one phi x seeds
+N_RUNS = 3 * 3 * 2 + 2  # smoke sub-grids: walls x phi x seeds, and FR-BR (a parametric hi wall) at one phi x seeds
 FIGURE_NAMES = ("fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature",
                 "fig7_wall_ratio", "fig8_hopf")
 
@@ -183,19 +183,21 @@ def test_changing_analysis_source_rebuilds_only_chute_analyze(smoke):
 
 def test_adding_a_phi_runs_only_the_new_simulations(smoke):
     repo = smoke["repo"]
-    edit_yaml(repo / SMOKE, lambda c: c["grid"]["phi"].append(0.30))
+    edit_yaml(repo / SMOKE, lambda c: c["grid"][0]["phi"].append(0.30))  # the first sub-grid's
     plan = snakemake(repo, "--configfile", SMOKE, "-n")
     assert plan.returncode == 0, plan.text[-3000:]
+    assert "study smoke: 26 runs, the union of 2 sub-grids" in plan.text, "snakemake -n prints the plan table"
+    assert re.search(r"^FR-BR +\. +\. +1,2 +\. +2$", plan.text, re.M), plan.text[:1500]
     new = sorted(planned_outputs(plan.text, "simulate"))
-    # FR-BR's exclusions name 0.25 and 0.45: at the new phi it runs too
-    pairs = ("FR-FR", "BS-BS", "FR-BS", "FR-BR")
+    # FR-BR's sub-grid lists 0.35 only: the new phi runs for the first sub-grid's pairs
+    pairs = ("FR-FR", "BS-BS", "FR-BS")
     assert new == sorted(f"results/smoke/runs/{w}/phi0.30/seed{s}/run.h5" for w in pairs for s in (1, 2)), new
     res = snakemake(repo, "--configfile", SMOKE)
     assert res.returncode == 0, res.text[-3000:]
     jobs = job_counts(res.text)
-    assert jobs.get("simulate") == 8 and jobs.get("classify") == 8 and "build_chute" not in jobs, jobs
+    assert jobs.get("simulate") == 6 and jobs.get("classify") == 6 and "build_chute" not in jobs, jobs
     rows = list(__import__("csv").DictReader(open(repo / "results/smoke/tables/regimes.csv")))
-    assert len(rows) == N_RUNS + 8
+    assert len(rows) == N_RUNS + 6
 
 
 def test_parametric_wall_reaches_the_engine_and_the_records(smoke):

@@ -89,8 +89,19 @@ def test_run_config_merges_study_settings_with_grid_values():
         "lo": "flat-rough", "hi": {"geometry": "bumpy", "friction": 0.5, "spacing": 0.0025}}
 
 
-def test_grid_expansion_and_unknown_wall_code():
+# The smoke study's grid as one mapping (params/smoke.yaml writes it as two sub-grids).
+ONE_GRID = {"walls": ["FR-FR", "BS-BS", "FR-BS", "FR-BR"], "phi": [0.25, 0.35, 0.45], "seeds": [1, 2],
+            "exclude": [{"walls": "FR-BR", "phi": 0.25}, {"walls": "FR-BR", "phi": 0.45}]}
+
+
+def smoke_one_grid() -> dict:
     cfg = smoke()
+    cfg["grid"] = copy.deepcopy(ONE_GRID)
+    return cfg
+
+
+def test_grid_expansion_and_unknown_wall_code():
+    cfg = smoke_one_grid()
     runs = cwflow.grid_runs(cfg)
     # 3 pairs x 3 phi x 2 seeds, and FR-BR at phi 0.35 only (grid.exclude)
     assert len(runs) == 3 * 3 * 2 + 2 and runs[0] == ("FR-FR", "0.25", 1) and runs[-1] == ("FR-BR", "0.35", 2)
@@ -104,7 +115,7 @@ def test_grid_expansion_and_unknown_wall_code():
 
 
 def test_grid_exclude_leaves_out_exactly_the_listed_combinations():
-    cfg = smoke()
+    cfg = smoke_one_grid()
     cfg["grid"]["exclude"] = [{"walls": "BS-BS", "phi": 0.45}, {"walls": "FR-BS", "phi": 0.25, "seed": 2}]
     runs = cwflow.grid_runs(cfg)
     assert len(runs) == 24 - 2 - 1  # FR-BR's own exclusions replaced: 4 pairs x 3 phi x 2 seeds
@@ -116,6 +127,118 @@ def test_grid_exclude_leaves_out_exactly_the_listed_combinations():
     cfg["grid"]["exclude"] = [{"phi": 0.5}]
     with pytest.raises(cwflow.StudyError, match="grid.exclude: phi 0.5"):
         cwflow.grid_runs(cfg)
+
+
+def test_smoke_sub_grids_plan_the_one_grid_they_replace():
+    assert cwflow.grid_runs(smoke()) == cwflow.grid_runs(smoke_one_grid()), "same runs, same order"
+
+
+def test_quick_sub_grids_plan_exactly_the_runs_of_the_old_quick_yaml():
+    """params/quick.yaml in sub-grids against its expansion before (one grid less 48 exclude
+    entries, tests/workflow/quick_plan_before_subgrids.json): the same runs with the same run
+    configs, so that no completed run reruns, and in the same order, so the tables stay the same."""
+    before = json.loads((REPO / "tests/workflow/quick_plan_before_subgrids.json").read_text())["runs"]
+    cfg = validated(yaml.safe_load((REPO / "params/quick.yaml").read_text()))
+    assert isinstance(cfg["grid"], list) and len(cfg["grid"]) >= 2, "quick.yaml is written in sub-grids"
+    now = [[w, p, s, hashlib.sha256(json.dumps(cwflow.make_run_config(cfg, w, p, s), sort_keys=True).encode()).hexdigest()]
+           for w, p, s in cwflow.grid_runs(cfg)]
+    assert {tuple(r[:3]) for r in now} - {tuple(r[:3]) for r in before} == set(), "runs the old file did not plan"
+    assert {tuple(r[:3]) for r in before} - {tuple(r[:3]) for r in now} == set(), "runs of the old file left out"
+    changed = [r[:3] for r, b in zip(now, before) if r != b]
+    assert not changed, f"run configs (or order) differ from the old file's: {changed[:5]}"
+    assert len(now) == 57
+
+
+def _sub(walls, phi, seeds, **more):
+    return {"walls": walls, "phi": phi, "seeds": seeds, **more}
+
+
+def test_sub_grids_are_a_union_a_cell_listed_twice_runs_once():
+    cfg = smoke()
+    cfg["grid"] = [_sub(["FR-FR", "BS-BS"], [0.35, 0.25], [1], exclude=[{"walls": "BS-BS", "phi": 0.25}]),
+                   _sub(["FR-FR"], [0.35, 0.45], [1, 2, 3]),
+                   _sub(["BS-BS"], [0.25], [2])]
+    runs = cwflow.grid_runs(validated(cfg))
+    # by wall design in order of appearance, then phi, then seed; (FR-FR, 0.35, 1) once;
+    # grid[0]'s exclude leaves out its own (BS-BS, 0.25, 1) and not grid[2]'s seed 2
+    assert runs == [("FR-FR", "0.25", 1), ("FR-FR", "0.35", 1), ("FR-FR", "0.35", 2), ("FR-FR", "0.35", 3),
+                    ("FR-FR", "0.45", 1), ("FR-FR", "0.45", 2), ("FR-FR", "0.45", 3),
+                    ("BS-BS", "0.25", 2), ("BS-BS", "0.35", 1)]
+    # overrides match runs of the union: a phi of grid[1] only, a seed of grid[2] only
+    cfg["overrides"] = [{"phi": 0.45, "run": {"time": {"t_end": 1.0}}}, {"walls": "BS-BS", "seed": 2, "run": {"time": {"t_end": 2.0}}}]
+    assert cwflow.make_run_config(cfg, "FR-FR", 0.45, 3)["time"]["t_end"] == 1.0
+    assert cwflow.make_run_config(cfg, "BS-BS", 0.25, 2)["time"]["t_end"] == 2.0
+    assert cwflow.make_run_config(cfg, "FR-FR", 0.35, 1)["time"]["t_end"] == 0.25
+    # wall axes per sub-grid: each sub-grid's designs join the union's
+    cfg["overrides"] = []
+    cfg["grid"] = [_sub(["FR-BS"], [0.35], [1]), _sub(["FR-BS"], [0.35], [1], **{"wall_hi.spacing": [0.003]})]
+    assert cwflow.grid_runs(cfg) == [("FR-BS", "0.35", 1), ("FR-BS_hi.spacing0.003", "0.35", 1)]
+    assert list(cwflow.wall_designs(cfg)) == ["FR-BS", "FR-BS_hi.spacing0.003"]
+
+
+@pytest.mark.parametrize("second, message", [
+    (_sub(["FR-XX"], [0.35], [1]), r"grid\[1\]\.walls: wall code 'XX' in 'FR-XX' is not in wall_kinds"),
+    (_sub(["FR-FR"], [0.351, 0.349], [1]), r"grid\[1\]\.phi: values \[0.351, 0.349\] collide"),
+    (_sub(["FR-FR"], [0.35], [1], exclude=[{"phi": 0.25}]), r"grid\[1\]\.exclude: phi 0.25 is not in grid\[1\]\.phi \[0.35\]"),
+    (_sub(["FR-FR"], [0.35], [1], exclude=[{"walls": "BS-BS"}]), r"grid\[1\]\.exclude: walls 'BS-BS' is not in grid\[1\]\.walls"),
+    (_sub(["FR-BS"], [0.35], [1], **{"wall_hi.spasing": [0.003]}), r"grid\[1\]\.wall_hi\.spasing: wall key 'spasing'"),
+    (_sub(["FR-BS"], [0.35], [1], exclude=[{"wall_hi.spacing": 0.003}]), r"grid\[1\]\.exclude: 'wall_hi.spacing' is not a wall axis of grid\[1\]"),
+])
+def test_a_bad_sub_grid_is_named_with_its_key(second, message):
+    cfg = smoke()
+    cfg["grid"] = [_sub(["FR-FR", "BS-BS"], [0.25], [1]), second]
+    with pytest.raises(cwflow.StudyError, match=message):
+        cwflow.grid_runs(cfg)
+
+
+def test_overrides_on_sub_grids_name_the_union():
+    cfg = smoke()
+    cfg["grid"] = [_sub(["FR-FR"], [0.25], [1]), _sub(["BS-BS"], [0.35], [1])]
+    cfg["overrides"] = [{"walls": "FR-BS", "run": {"time": {"t_end": 1.0}}}]
+    with pytest.raises(cwflow.StudyError, match=r"overrides\[0\]: walls 'FR-BS' is not in any sub-grid's walls \['FR-FR', 'BS-BS'\]"):
+        cwflow.grid_runs(cfg)
+
+
+def test_schema_names_the_sub_grid_of_a_bad_value():
+    from snakemake.exceptions import WorkflowError
+
+    cfg = {"study": "s", "grid": [_sub(["FR-FR"], [0.35], [1]), _sub(["FR-FR"], [0.7], [1])]}
+    with pytest.raises(WorkflowError) as e:
+        validated(cfg)
+    assert "0.7" in str(e.value) and "['grid'][1]['phi']" in str(e.value), str(e.value)[-600:]
+    cfg["grid"][1] = _sub(["FR-FR"], [0.35], [1], sedes=[2])
+    with pytest.raises(WorkflowError) as e:
+        validated(cfg)
+    assert "'sedes'" in str(e.value) and "['grid'][1]" in str(e.value)
+    assert validated({"study": "s", "grid": [_sub(["FR-FR"], [0.35], [1])]})["grid"][0]["exclude"] == [], "defaults filled"
+
+
+def test_plan_table_shows_the_seeds_of_each_cell():
+    cfg = smoke()
+    cfg["overrides"] = [{"walls": "FR-BR", "seed": 2, "run": {"time": {"t_end": 1.0}}}]
+    assert cwflow.plan_table(cfg) == (
+        "study smoke: 20 runs, the union of 2 sub-grids; each cell lists the seeds that run there ('.' none)\n"
+        "walls \\ phi  0.25  0.35  0.45  runs\n"
+        "FR-FR         1,2   1,2   1,2     6\n"
+        "BS-BS         1,2   1,2   1,2     6\n"
+        "FR-BS         1,2   1,2   1,2     6\n"
+        "FR-BR           .  1,2*     .     2\n"
+        "* overrides change the run settings of some runs of that cell\n")
+    assert cwflow.seeds_text([5, 1, 2, 3, 7, 8]) == "1-3,5,7,8"
+
+
+def test_plan_command_prints_the_table_and_refuses_a_bad_config(tmp_path):
+    script = str(REPO / "workflows/scripts/cwflow.py")
+    res = subprocess.run(["/usr/bin/python3", script, "plan", "--configfile", str(REPO / "params/quick.yaml")],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    lines = res.stdout.splitlines()
+    assert lines[0].startswith("study quick: 57 runs, the union of 4 sub-grids")
+    assert lines[2].split() == ["FR-FR", "1", "1", "1", "1", "1,2", "1-5", "1-5", "1-5", "1-5", "1,2", "1,2", "1", "1", "32"]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({"study": "b", "grid": [_sub(["FR-FR"], [0.35], [1]), _sub(["FR-YY"], [0.35], [1])]}))
+    res = subprocess.run(["/usr/bin/python3", script, "plan", "--configfile", str(bad)], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2 and "grid[1].walls: wall code 'YY'" in res.stderr, res.stderr
 
 
 def test_overrides_change_exactly_the_runs_they_match():
@@ -441,7 +564,7 @@ def test_archive_is_an_ro_crate_with_checksums_and_a_tarball(in_tmp):
 
 
 @pytest.mark.parametrize("edit, message", [
-    (lambda c: c["grid"].update(walls=["FR-XX"]), "wall code 'XX' in 'FR-XX' is not in wall_kinds"),
+    (lambda c: c["grid"][1].update(walls=["FR-XX"]), "grid[1].walls: wall code 'XX' in 'FR-XX' is not in wall_kinds"),
     (lambda c: c["run"]["time"].update(t_end="long"), "'long' is not of type 'number'"),
     (lambda c: c.update(gird=c["grid"]), "'gird' was unexpected"),
 ])

@@ -9,6 +9,10 @@ except cwflow.StudyError as e:
 STUDY = config["study"]
 R = f"results/{STUDY}"
 RUNS = cwflow.grid_runs(config)
+# A dry run (snakemake -n) shows the design before the job list: walls x phi, the seeds of each cell.
+# Snakemake 7.21 tells the Snakefile nothing of -n, so its command line is read.
+if {"-n", "--dry-run", "--dryrun"} & set(sys.argv) or any(a.startswith("-") and not a.startswith("--") and "n" in a[1:] and a[1:].isalpha() for a in sys.argv[1:]):
+    print(cwflow.plan_table(config), file=sys.stderr)
 # Wall designs of the grid (walls label -> lo/hi wall, parameters, readable labels), in grid order.
 DESIGNS = cwflow.wall_designs(config)
 RUN = R + "/runs/{walls}/phi{phi}/seed{seed}"

@@ -18,65 +18,17 @@ properties:
     default: ""
     description: one paragraph shown at the top of the report
   grid:
-    type: object
-    additionalProperties: false
-    required: [walls, phi, seeds]
+    type: [object, array]
+    minItems: 1
+    items: {$ref: "#/definitions/subgrid"}
+    if: {type: object}
+    then: {$ref: "#/definitions/subgrid"}
     description: >
-      the runs are every combination walls x wall axes x phi x seeds. A wall axis is a key
-      wall_lo.<key> or wall_hi.<key> (key one of geometry, friction, diameter, spacing, lattice:
-      the keys of a wall mapping, see wall_kinds) holding a list of values; each value overrides
-      that key of the lo or hi wall of every grid.walls pair (a named wall becomes its
-      equivalent mapping first). A run's walls label, its directory under runs/, is the pair
-      code plus one segment _<side>.<key><value> per axis (numbers as %g; sides lo then hi,
-      keys in the order above), e.g. FR-BS_hi.friction0.5_hi.spacing0.003
-    patternProperties:
-      # any wall_* key reaches the workflow's own check (cwflow.check_axes), which names what
-      # is wrong with a bad side or key; the valid ones are typed here
-      "^wall_": {type: array, minItems: 1, uniqueItems: true}
-      "^wall_(lo|hi)\\.geometry$": {items: {enum: [flat, bumpy]}, description: "wall geometry: flat plane or a layer of fixed spheres"}
-      "^wall_(lo|hi)\\.friction$": {items: {type: number, minimum: 0}, description: "wall friction coefficient mu_w (0 = smooth: normal force only)"}
-      "^wall_(lo|hi)\\.diameter$": {items: {type: number, exclusiveMinimum: 0}, description: "wall sphere diameter d_w, m (bumpy walls)"}
-      "^wall_(lo|hi)\\.spacing$": {items: {type: number, exclusiveMinimum: 0}, description: "wall sphere centre spacing a, m (bumpy walls; a < d_w is refused)"}
-      "^wall_(lo|hi)\\.lattice$": {items: {enum: [hex, square]}, description: "wall sphere lattice (bumpy walls)"}
-    properties:
-      walls:
-        type: array
-        minItems: 1
-        uniqueItems: true
-        items: {type: string, pattern: "^[A-Z]+-[A-Z]+$"}
-        description: wall configurations as LO-HI codes of wall_kinds, e.g. FR-BS = lo flat-rough, hi bumpy-smooth
-      phi:
-        type: array
-        minItems: 1
-        uniqueItems: true
-        items: {type: number, exclusiveMinimum: 0.0, maximum: 0.64}
-        description: target mean solid fractions; run directories are named phi<value with 2 decimals>
-      seeds:
-        type: array
-        minItems: 1
-        uniqueItems: true
-        items: {type: integer, minimum: 0}
-        description: seeds of the random packing and initial velocities
-      exclude:
-        type: array
-        default: []
-        description: >
-          combinations left out of the grid, e.g. {walls: BS-BS, phi: 0.62} where the spheres of
-          bumpy-smooth walls leave too little room for that solid fraction (chute validate says
-          which phi a packing reaches); a missing key matches every value. walls matches the pair
-          code of grid.walls; a wall axis key (e.g. wall_hi.spacing: 0.002) matches that axis
-          value, so that {wall_hi.spacing: 0.002, wall_hi.diameter: 0.003} leaves out a design
-          whose wall spheres would overlap
-        items:
-          type: object
-          additionalProperties: false
-          minProperties: 1
-          patternProperties:
-            "^wall_": {type: [string, number]}
-          properties:
-            walls: {type: string}
-            phi: {type: number}
-            seed: {type: integer}
+      the study's runs: one grid (a mapping, see definitions.subgrid), or a list of sub-grids,
+      each a mapping of its own walls, phi, seeds, wall axes and exclude; the study is their
+      union, and a run listed by two sub-grids runs once. A sub-grid's exclude leaves out runs
+      of that sub-grid only; overrides match runs of the union. `cwflow.py plan` prints the
+      union as a table walls x phi with the seeds of each cell
   wall_kinds:
     type: object
     propertyNames: {pattern: "^[A-Z]+$"}
@@ -236,3 +188,65 @@ properties:
         description: "wall configurations of the scaled-frequency plot: walls labels, or pair codes (their first wall design)"
       fig6_walls: {type: string, default: FR-BS, description: "wall configuration of the near-wall temperature plot: a walls label, or a pair code (its first wall design)"}
       fig6_phi: {type: number, default: 0.35, description: "solid fraction of fig6 (nearest grid phi)"}
+definitions:
+  subgrid:
+    type: object
+    additionalProperties: false
+    required: [walls, phi, seeds]
+    description: >
+      one grid (or sub-grid): its runs are every combination walls x wall axes x phi x seeds,
+      less its exclude entries. A wall axis is a key
+      wall_lo.<key> or wall_hi.<key> (key one of geometry, friction, diameter, spacing, lattice:
+      the keys of a wall mapping, see wall_kinds) holding a list of values; each value overrides
+      that key of the lo or hi wall of every grid.walls pair (a named wall becomes its
+      equivalent mapping first). A run's walls label, its directory under runs/, is the pair
+      code plus one segment _<side>.<key><value> per axis (numbers as %g; sides lo then hi,
+      keys in the order above), e.g. FR-BS_hi.friction0.5_hi.spacing0.003
+    patternProperties:
+      # any wall_* key reaches the workflow's own check (cwflow.check_axes), which names what
+      # is wrong with a bad side or key; the valid ones are typed here
+      "^wall_": {type: array, minItems: 1, uniqueItems: true}
+      "^wall_(lo|hi)\\.geometry$": {items: {enum: [flat, bumpy]}, description: "wall geometry: flat plane or a layer of fixed spheres"}
+      "^wall_(lo|hi)\\.friction$": {items: {type: number, minimum: 0}, description: "wall friction coefficient mu_w (0 = smooth: normal force only)"}
+      "^wall_(lo|hi)\\.diameter$": {items: {type: number, exclusiveMinimum: 0}, description: "wall sphere diameter d_w, m (bumpy walls)"}
+      "^wall_(lo|hi)\\.spacing$": {items: {type: number, exclusiveMinimum: 0}, description: "wall sphere centre spacing a, m (bumpy walls; a < d_w is refused)"}
+      "^wall_(lo|hi)\\.lattice$": {items: {enum: [hex, square]}, description: "wall sphere lattice (bumpy walls)"}
+    properties:
+      walls:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, pattern: "^[A-Z]+-[A-Z]+$"}
+        description: wall configurations as LO-HI codes of wall_kinds, e.g. FR-BS = lo flat-rough, hi bumpy-smooth
+      phi:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0.0, maximum: 0.64}
+        description: target mean solid fractions; run directories are named phi<value with 2 decimals>
+      seeds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        description: seeds of the random packing and initial velocities
+      exclude:
+        type: array
+        default: []
+        description: >
+          combinations left out of the grid, e.g. {walls: BS-BS, phi: 0.62} where the spheres of
+          bumpy-smooth walls leave too little room for that solid fraction (chute validate says
+          which phi a packing reaches); a missing key matches every value. walls matches the pair
+          code of grid.walls; a wall axis key (e.g. wall_hi.spacing: 0.002) matches that axis
+          value, so that {wall_hi.spacing: 0.002, wall_hi.diameter: 0.003} leaves out a design
+          whose wall spheres would overlap
+        items:
+          type: object
+          additionalProperties: false
+          minProperties: 1
+          patternProperties:
+            "^wall_": {type: [string, number]}
+          properties:
+            walls: {type: string}
+            phi: {type: number}
+            seed: {type: integer}

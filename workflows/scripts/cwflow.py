@@ -95,13 +95,43 @@ def parse_walls_label(label: str) -> tuple[str, list[tuple[str, str, str]]]:
     return pair, [m.groups() for m in _SEGMENT.finditer(label, len(pair))]
 
 
-def expand_grid(grid: dict) -> list[tuple[str, dict, str, int]]:
-    """Every grid point as (pair, {(side, key): value}, phi string with 2 decimals, seed), in
-    grid order (walls, wall axes, phi, seeds), less grid.exclude. Needs the grid only."""
+def sub_grids(grid) -> list[tuple[str, dict]]:
+    """The grid's sub-grids as (name in messages, mapping): a mapping grid is one, named 'grid';
+    a list of sub-grids gives grid[0], grid[1], ..."""
+    if isinstance(grid, dict):
+        return [("grid", grid)]
+    return [(f"grid[{i}]", g) for i, g in enumerate(grid)]
+
+
+def _expand_one(grid: dict) -> list[tuple[str, dict, str, int]]:
     axes = wall_axes(grid)
     combos = [dict(zip([(s, k) for s, k, _ in axes], vals)) for vals in itertools.product(*[v for _, _, v in axes])]
     return [(w, a, f"{float(p):.2f}", int(s)) for w in grid["walls"] for a in combos for p in grid["phi"]
             for s in grid["seeds"] if not any(excluded(x, w, p, s, a) for x in grid.get("exclude", []))]
+
+
+def expand_grid(grid) -> list[tuple[str, dict, str, int]]:
+    """Every grid point as (pair, {(side, key): value}, phi string with 2 decimals, seed), less
+    each (sub-)grid's exclude. One grid keeps its order (walls, wall axes, phi, seeds); a list of
+    sub-grids gives their union, a point listed twice once, ordered by wall design (first
+    appearance), phi and seed. Needs the grid only."""
+    if isinstance(grid, dict):
+        return _expand_one(grid)
+    points, rank = {}, {}
+    for _, g in sub_grids(grid):
+        for w, a, p, s in _expand_one(g):
+            label = walls_label(w, a)
+            rank.setdefault(label, len(rank))
+            points.setdefault((label, p, s), (w, a, p, s))
+    return [points[k] for k in sorted(points, key=lambda k: (rank[k[0]], float(k[1]), k[2]))]
+
+
+def grid_values(grid, key: str) -> list:
+    """The values of walls, phi or seeds over every sub-grid, each once, in order of appearance."""
+    out = []
+    for _, g in sub_grids(grid):
+        out += [v for v in g[key] if v not in out]
+    return out
 
 
 def grid_runs(config: dict) -> list[tuple[str, str, int]]:
@@ -139,73 +169,83 @@ def _check_value(where: str, key: str, v) -> None:
             raise StudyError(f"{where}: {key} {v} must be > 0 (m)")
 
 
-def check_axes(grid: dict) -> None:
-    """Keys of grid beyond walls, phi, seeds and exclude must be wall axes with valid values."""
+def check_axes(grid: dict, where: str = "grid") -> None:
+    """Keys of a (sub-)grid beyond walls, phi, seeds and exclude must be wall axes with valid values."""
     for name, values in grid.items():
         if name in GRID_KEYS:
             continue
         m = re.fullmatch(r"wall_([^.]*)\.(.*)", name)
         if not m:
-            raise StudyError(f"grid.{name}: not a grid key (valid: {', '.join(GRID_KEYS)}, "
+            raise StudyError(f"{where}.{name}: not a grid key (valid: {', '.join(GRID_KEYS)}, "
                              f"wall_lo.<key>, wall_hi.<key> with key one of {', '.join(WALL_KEYS)})")
         side, key = m.groups()
         if side not in SIDES:
-            raise StudyError(f"grid.{name}: wall side {side!r} is not lo or hi")
+            raise StudyError(f"{where}.{name}: wall side {side!r} is not lo or hi")
         if key not in WALL_KEYS:
-            raise StudyError(f"grid.{name}: wall key {key!r} is not one of {', '.join(WALL_KEYS)}")
+            raise StudyError(f"{where}.{name}: wall key {key!r} is not one of {', '.join(WALL_KEYS)}")
         if not isinstance(values, list) or not values:
-            raise StudyError(f"grid.{name}: must be a non-empty list of values, not {values!r}")
+            raise StudyError(f"{where}.{name}: must be a non-empty list of values, not {values!r}")
         for v in values:
-            _check_value(f"grid.{name}", key, v)
+            _check_value(f"{where}.{name}", key, v)
         names = [fmt_value(v) for v in values]
         if len(set(names)) != len(names):
-            raise StudyError(f"grid.{name}: values {values} collide as %g (run directory labels)")
+            raise StudyError(f"{where}.{name}: values {values} collide as %g (run directory labels)")
 
 
-def _check_match(where: str, entry: dict, grid: dict) -> None:
-    """The walls and phi an exclude or overrides entry matches must be in the grid."""
-    if "walls" in entry and entry["walls"] not in grid["walls"]:
-        raise StudyError(f"{where}: walls {entry['walls']!r} is not in grid.walls {grid['walls']}")
-    if "phi" in entry and f"{float(entry['phi']):.2f}" not in {f"{float(p):.2f}" for p in grid["phi"]}:
-        raise StudyError(f"{where}: phi {entry['phi']} is not in grid.phi {grid['phi']}")
+def _check_match(where: str, entry: dict, grid, name: str = "grid") -> None:
+    """The walls and phi an exclude or overrides entry matches must be in the (sub-)grid it
+    applies to (`name` in messages); for a list of sub-grids, in one of them."""
+    walls, phis = grid_values(grid, "walls"), grid_values(grid, "phi")
+    of = f"{name}.%s" if isinstance(grid, dict) else "any sub-grid's %s"
+    if "walls" in entry and entry["walls"] not in walls:
+        raise StudyError(f"{where}: walls {entry['walls']!r} is not in {of % 'walls'} {walls}")
+    if "phi" in entry and f"{float(entry['phi']):.2f}" not in {f"{float(p):.2f}" for p in phis}:
+        raise StudyError(f"{where}: phi {entry['phi']} is not in {of % 'phi'} {phis}")
 
 
 def check_grid(config: dict) -> None:
-    grid = config["grid"]
     kinds = config["wall_kinds"]
     for code, kind in kinds.items():
         if isinstance(kind, dict):
             _check_mapping(f"wall_kinds.{code}", kind)
+    if isinstance(config["grid"], list) and not config["grid"]:
+        raise StudyError("grid: an empty list of sub-grids plans no run")
+    for where, grid in sub_grids(config["grid"]):
+        _check_sub_grid(where, grid, kinds)
+    check_overrides(config)
+    seen = set()
+    for w, a, _, _ in expand_grid(config["grid"]):
+        if (w, tuple(sorted(a.items()))) not in seen:
+            seen.add((w, tuple(sorted(a.items()))))
+            _design(config, w, a)  # every wall of every design resolves and is valid
+
+
+def _check_sub_grid(where: str, grid: dict, kinds: dict) -> None:
+    """One grid or sub-grid (`where` names it: grid, grid[1]) against the study's wall kinds."""
     for w in grid["walls"]:
         lo, _, hi = w.partition("-")
         for code in (lo, hi):
             if code not in kinds:
                 raise StudyError(
-                    f"grid.walls: wall code {code!r} in {w!r} is not in wall_kinds "
+                    f"{where}.walls: wall code {code!r} in {w!r} is not in wall_kinds "
                     f"(known: {', '.join(sorted(kinds))})"
                 )
     names = [f"{float(p):.2f}" for p in grid["phi"]]
     if len(set(names)) != len(names):
-        raise StudyError(f"grid.phi: values {grid['phi']} collide at 2 decimals (run directories phi<x.xx>)")
-    check_axes(grid)
+        raise StudyError(f"{where}.phi: values {grid['phi']} collide at 2 decimals (run directories phi<x.xx>)")
+    check_axes(grid, where)
     axes = {(s, k): v for s, k, v in wall_axes(grid)}
     for x in grid.get("exclude", []):
-        _check_match("grid.exclude", x, grid)
+        _check_match(f"{where}.exclude", x, grid, where)
         for name, value in x.items():
             if name in ("walls", "phi", "seed"):
                 continue
             m = re.fullmatch(r"wall_(lo|hi)\.(\w+)", name)
             if not m or (m.group(1), m.group(2)) not in axes:
-                raise StudyError(f"grid.exclude: {name!r} is not a wall axis of the grid "
+                raise StudyError(f"{where}.exclude: {name!r} is not a wall axis of {'the grid' if where == 'grid' else where} "
                                  f"(axes: {', '.join(axis_name(s, k) for s, k in axes) or 'none'})")
             if fmt_value(value) not in {fmt_value(v) for v in axes[(m.group(1), m.group(2))]}:
-                raise StudyError(f"grid.exclude: {name} {value!r} is not in grid.{name} {axes[(m.group(1), m.group(2))]}")
-    check_overrides(config)
-    seen = set()
-    for w, a, _, _ in expand_grid(grid):
-        if (w, tuple(sorted(a.items()))) not in seen:
-            seen.add((w, tuple(sorted(a.items()))))
-            _design(config, w, a)  # every wall of every design resolves and is valid
+                raise StudyError(f"{where}.exclude: {name} {value!r} is not in {where}.{name} {axes[(m.group(1), m.group(2))]}")
 
 
 def _check_mapping(where: str, spec: dict) -> None:
@@ -564,3 +604,84 @@ def h5_root_attrs(path) -> dict:
 def study_configfiles(workflow) -> list[str]:
     files = list(workflow.overwrite_configfiles or []) or list(workflow.configfiles)
     return [os.path.relpath(f) for f in files]
+
+
+# ---- the plan: which seeds run in which cell --------------------------------------------------
+
+
+def seeds_text(seeds) -> str:
+    """Seeds as a short list, runs of three or more consecutive seeds as a range: 1,2 or 1-5."""
+    seeds, parts, i = sorted(int(s) for s in seeds), [], 0
+    while i < len(seeds):
+        j = i
+        while j + 1 < len(seeds) and seeds[j + 1] == seeds[j] + 1:
+            j += 1
+        parts += [f"{seeds[i]}-{seeds[j]}"] if j - i >= 2 else [str(s) for s in seeds[i:j + 1]]
+        i = j + 1
+    return ",".join(parts)
+
+
+def plan_table(config: dict) -> str:
+    """The study's runs as a text table: one row per wall design, one column per phi, each cell
+    the seeds that run there ('.' none); a cell marked * has runs whose settings overrides change."""
+    runs = grid_runs(config)
+    labels = list(dict.fromkeys(w for w, _, _ in runs))
+    phis = sorted({p for _, p, _ in runs}, key=float)
+    cells, marked = {}, set()
+    for w, p, s in runs:
+        cells.setdefault((w, p), []).append(s)
+        if run_settings(config, w, p, s) != config["run"]:
+            marked.add((w, p))
+    text = {(w, p): (seeds_text(cells[(w, p)]) + ("*" if (w, p) in marked else "")) if (w, p) in cells else "."
+            for w in labels for p in phis}
+    head = ["walls \\ phi", *phis, "runs"]
+    rows = [[w, *(text[(w, p)] for p in phis), str(sum(len(cells.get((w, p), [])) for p in phis))] for w in labels]
+    widths = [max(len(r[k]) for r in [head, *rows]) for k in range(len(head))]
+    line = lambda r: "  ".join(c.ljust(widths[0]) if k == 0 else c.rjust(widths[k]) for k, c in enumerate(r)).rstrip()
+    n_sub = len(sub_grids(config["grid"]))
+    out = [f"study {config['study']}: {len(runs)} runs" + (f", the union of {n_sub} sub-grids" if isinstance(config["grid"], list) else "")
+           + "; each cell lists the seeds that run there ('.' none)", line(head), *(line(r) for r in rows)]
+    if marked:
+        out.append("* overrides change the run settings of some runs of that cell")
+    return "\n".join(out) + "\n"
+
+
+def load_study(path) -> dict:
+    """A study config validated against the schema (defaults filled) and checked as the Snakefile
+    does; StudyError naming the file and key otherwise."""
+    import yaml
+
+    try:
+        with open(path) as f:
+            config = yaml.safe_load(f)
+    except OSError as e:
+        raise StudyError(f"{path}: cannot read the study config ({e.strerror})") from None
+    from snakemake.exceptions import WorkflowError
+    from snakemake.utils import validate
+
+    try:
+        validate(config, str(Path(__file__).resolve().parents[1] / "schemas" / "study.schema.yaml"))
+    except WorkflowError as e:
+        raise StudyError(f"{path}: {e}") from None
+    check_grid(config)
+    return config
+
+
+def main(argv=None) -> int:
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="cwflow.py", description="Workflow helpers of chutewave.")
+    sub = ap.add_subparsers(dest="command", required=True)
+    plan = sub.add_parser("plan", help="print the study's runs as a table walls x phi with the seeds of each cell")
+    plan.add_argument("--configfile", default="params/quick.yaml", help="study config (default: %(default)s)")
+    args = ap.parse_args(argv)
+    try:
+        print(plan_table(load_study(args.configfile)), end="")
+    except StudyError as e:
+        print(f"cwflow.py plan: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -162,14 +162,14 @@ def study_table(study_path: str | Path, threads: int | None = None) -> tuple[lis
     with open(study_path) as f:
         study = yaml.safe_load(f)
     grid = study.get("grid") or {}
-    walls, phis, seeds = grid.get("walls", []), grid.get("phi", []), grid.get("seeds", [])
-    if not (walls and phis and seeds):
-        raise EstimateError(f"{study_path}: grid.walls, grid.phi and grid.seeds must be non-empty")
+    for where, g in cwflow.sub_grids(grid) if grid else [("grid", {})]:
+        if not (g.get("walls") and g.get("phi") and g.get("seeds")):
+            raise EstimateError(f"{study_path}: {where}.walls, {where}.phi and {where}.seeds must be non-empty")
     threads = int(threads or study.get("threads", 1))
     tp = load_throughput()
     rows, core_hours = [], 0.0
-    points = cwflow.expand_grid({**grid, "exclude": grid.get("exclude") or []})  # wall axes and grid.exclude too
-    for phi in phis:
+    points = cwflow.expand_grid(grid)  # wall axes, each sub-grid's exclude and their union too
+    for phi in cwflow.grid_values(grid, "phi"):
         runs = sum(1 for _, _, p, _ in points if p == f"{float(phi):.2f}")
         if runs == 0:
             continue
