@@ -24,7 +24,7 @@ SNAKEMAKE = "/usr/bin/snakemake"
 SMOKE = "params/smoke.yaml"
 N_RUNS = 3 * 3 * 2 + 2  # smoke sub-grids: walls x phi x seeds, and FR-BR (a parametric hi wall) at one phi x seeds
 FIGURE_NAMES = ("fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature",
-                "fig7_wall_ratio", "fig8_hopf")
+                "fig7_wall_ratio", "fig8_hopf", "fig9_engagement")
 
 pytestmark = pytest.mark.e2e
 
@@ -118,6 +118,11 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
         assert abs(n - phi * lx ** 3 / v_mean) < 0.1 * n, row
     freq = list(__import__("csv").DictReader(open(r / "tables/frequencies.csv")))
     assert len(freq) == 10
+    # per cell the seeds of each regime and the engaged share inside its Wilson interval (shares.py)
+    for row in freq:
+        n = sum(int(row[f"n_{g}"]) for g in regimes)
+        assert n == int(row["n_runs"]) and int(row["n_engaged"]) == sum(int(row[f"n_{g}"]) for g in ("oscillatory", "decaying", "steady"))
+        assert float(row["engaged_low"]) <= float(row["engaged_share"]) == int(row["n_engaged"]) / n <= float(row["engaged_high"]), row
     # each figure carries its provenance; the recorded sha256 of its inputs match the files
     commit = cwflow.git_info(repo)["commit"]
     for name in FIGURE_NAMES:

@@ -598,7 +598,7 @@ def test_band_counts_a_solid_fraction_where_one_seed_oscillates(tmp_path):
              ("BS-BS", 0.50, 1, "accelerated", None), ("BS-BS", 0.50, 2, "accelerated", None)]
     c = _claims(tmp_path, table)["bs-wider"]
     assert c["verdict"] == "contradicted", c["finding"]
-    assert c["data"]["fr"] == [0.50] and c["data"]["bs"] == [] and "FR-FR 1 (0.50)" in c["finding"]
+    assert c["data"]["fr"] == [0.50] and c["data"]["bs"] == [] and "FR-FR 1 (0.50 (1 of 2 seeds))" in c["finding"], c["finding"]
 
 
 def _imports(path) -> set[str]:

@@ -177,3 +177,22 @@ rule fig8_hopf:
     script:
         "../scripts/figures.py"
 
+
+# fig9: share of seeds the walls engage (any regime but accelerated and jammed) against phi per
+# wall configuration, with its 95 % Wilson interval (tables/frequencies.csv, shares.py).
+rule fig9_engagement:
+    input:
+        code=fig_code("fig9_engagement"),
+        frequencies=R + "/tables/frequencies.csv",
+        configs=FIG_CONFIGS,
+    output:
+        png=FIG + "/fig9_engagement.png",
+        pdf=FIG + "/fig9_engagement.pdf",
+    log:
+        R + "/logs/fig9_engagement.log",
+    params:
+        **fig_params("fig9_engagement"),
+        walls=DESIGN_LABELS,
+        labels=[DESIGNS[w]["short"] for w in DESIGN_LABELS],
+    script:
+        "../scripts/figures.py"

@@ -10,6 +10,7 @@ import json
 import math
 
 import cwflow
+import shares
 import walldesign
 from tables import OSCILLATING, REGIMES, WALL_PARAM_COLUMNS, majority, parse_regime_counts, read_csv, regime_counts_text, to_csv  # noqa: F401 - re-exported
 
@@ -24,6 +25,10 @@ RUN_COLUMNS = ["walls", "phi", "seed", "n_particles", "phi_actual", "regime", "f
                "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final", *WALL_COLUMNS]
 FREQ_COLUMNS = ["walls", "phi", "n_runs", "regime", "regime_counts", "n_oscillating", "scaled_frequency_mean",
                 "scaled_frequency_std", "scaled_frequency_min", "scaled_frequency_max", "frequency_hz_mean"]
+# Per cell (walls label x phi): the seeds in each regime and the share that engages the walls, with
+# its 95 % Wilson interval (shares.py); regimes.csv repeats them on every run of the cell.
+RUN_COLUMNS += shares.COLUMNS
+FREQ_COLUMNS += shares.COLUMNS[1:]
 
 
 def _same(a, b) -> bool:
@@ -112,6 +117,9 @@ def aggregate(runs, metrics_files, provenance_files, regimes_csv, frequencies_cs
               designs: dict | None = None) -> tuple[list, list]:
     rows = run_rows(runs, metrics_files, provenance_files, designs)
     freq = frequency_rows(rows)
+    cells = shares.by_cell(rows)
+    for r in [*rows, *freq]:
+        r.update(cells[shares.cell_of(r)])
     cwflow.write_text_atomic(regimes_csv, to_csv(rows, RUN_COLUMNS))
     cwflow.write_text_atomic(frequencies_csv, to_csv(freq, FREQ_COLUMNS))
     if wall_design_csv is not None:

@@ -21,6 +21,11 @@ def _majority_by_phi(freq, walls):
     return sorted(((float(r["phi"]), r["regime"]) for r in freq if r["walls"] == walls), key=lambda t: t[0])
 
 
+def _seeds(k: int, n: int) -> str:
+    """How many seeds of a cell support a finding there, e.g. '1 of 5 seeds'."""
+    return f"{k} of {n} seed{'s' if n != 1 else ''}"
+
+
 def _claim(cid, paper, finding, verdict, **data):
     return {"id": cid, "paper": paper, "finding": finding, "verdict": verdict, "data": data}
 
@@ -52,13 +57,15 @@ def bumpy_wider(freq):
     # A solid fraction belongs to the band when any seed sustains an oscillation there: the onset
     # of wall contact is stochastic (docs/reductions.md), so a seed still in free fall at t_end
     # says the walls have not engaged yet, not that the regime is another.
-    osc = {w: sorted({float(r["phi"]) for r in freq if r["walls"] == w
-                      and "oscillatory" in aggregate.parse_regime_counts(r["regime_counts"])})
-           for w in ("FR-FR", "BS-BS")}
+    support = {w: sorted((float(r["phi"]), aggregate.parse_regime_counts(r["regime_counts"]).get("oscillatory", 0),
+                          int(r["n_runs"])) for r in freq if r["walls"] == w
+                         and "oscillatory" in aggregate.parse_regime_counts(r["regime_counts"]))
+               for w in ("FR-FR", "BS-BS")}
+    osc = {w: [p for p, _, _ in support[w]] for w in support}
     n_fr, n_bs = len(osc["FR-FR"]), len(osc["BS-BS"])
+    where = {w: ", ".join(f"{p:.2f} ({_seeds(k, n)})" for p, k, n in support[w]) or "none" for w in support}
     found = (f"Grid solid fractions at which a seed sustains an oscillation: FR-FR {n_fr} "
-             f"({', '.join(f'{p:.2f}' for p in osc['FR-FR']) or 'none'}), BS-BS {n_bs} "
-             f"({', '.join(f'{p:.2f}' for p in osc['BS-BS']) or 'none'}).")
+             f"({where['FR-FR']}), BS-BS {n_bs} ({where['BS-BS']}).")
     if n_fr == 0 and n_bs == 0:
         verdict = "not testable"
     else:
@@ -101,14 +108,16 @@ def frequency_decreases(freq):
     paper = "The scaled frequency f·sqrt(d/g) decreases as the solid fraction increases, for both FR-FR and BS-BS walls."
     parts, slopes = [], {}
     for w in ("FR-FR", "BS-BS"):
-        pts = sorted((float(r["phi"]), float(r["scaled_frequency_mean"])) for r in freq
-                     if r["walls"] == w and _f(r["scaled_frequency_mean"]) is not None)
+        cells = sorted((float(r["phi"]), float(r["scaled_frequency_mean"]), int(r["n_oscillating"]), int(r["n_runs"]))
+                       for r in freq if r["walls"] == w and _f(r["scaled_frequency_mean"]) is not None)
+        pts = [(p, f) for p, f, _, _ in cells]
+        seeds = ", ".join(f"{p:.2f} {_seeds(k, n)}" for p, _, k, n in cells)
         if len(pts) < 2:
-            parts.append(f"{w}: oscillation at {len(pts)} solid fraction(s), too few for a trend")
+            parts.append(f"{w}: oscillation at {len(pts)} solid fraction(s){f' ({seeds})' if seeds else ''}, too few for a trend")
             continue
         slopes[w] = _slope(*zip(*pts))
         parts.append(f"{w}: least-squares slope d(f·sqrt(d/g))/dphi = {slopes[w]:.3g} over phi = "
-                     f"{pts[0][0]:.2f}..{pts[-1][0]:.2f} ({len(pts)} points)")
+                     f"{pts[0][0]:.2f}..{pts[-1][0]:.2f} ({len(pts)} points, each the mean over its oscillating seeds: {seeds})")
     found = "; ".join(parts) + "."
     if not slopes:
         verdict = "not testable"
@@ -125,11 +134,13 @@ def flat_rough_faster(freq):
     paper = "Where both symmetric configurations oscillate (paper: 0.47 < phi < 0.53), flat-rough walls oscillate at a higher frequency than bumpy-smooth walls."
     fr = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == "FR-FR" and _f(r["scaled_frequency_mean"]) is not None}
     bs = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == "BS-BS" and _f(r["scaled_frequency_mean"]) is not None}
+    n = {(r["walls"], r["phi"]): _seeds(int(r["n_oscillating"]), int(r["n_runs"])) for r in freq}
     common = sorted(set(fr) & set(bs), key=float)
     if not common:
         return _claim("fr-faster", paper, "No solid fraction at which both FR-FR and BS-BS oscillate.", "not testable")
     higher = [p for p in common if fr[p] > bs[p]]
-    found = "; ".join(f"phi {p}: FR-FR {fr[p]:.3g}, BS-BS {bs[p]:.3g}" for p in common) + "."
+    found = "; ".join(f"phi {p}: FR-FR {fr[p]:.3g} ({n[('FR-FR', p)]}), BS-BS {bs[p]:.3g} ({n[('BS-BS', p)]})"
+                      for p in common) + "."
     verdict = "supported" if len(higher) == len(common) else ("contradicted" if not higher else "partly supported")
     return _claim("fr-faster", paper, found, verdict, common=common)
 

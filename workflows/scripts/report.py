@@ -15,13 +15,16 @@ from figs import provenance
 import walldesign
 
 CAPTIONS = {
-    "fig2_regime_map": "Flow regime map: wall configuration × solid fraction, majority regime over seeds (paper fig. 2b).",
+    "fig2_regime_map": "Flow regime map: wall configuration × solid fraction (paper fig. 2b); a cell is split by its seeds' "
+                       "regimes where they disagree, majority left, each part with its number of seeds.",
     "fig3_zcom": "Centre of mass z_COM(t) − L_z/2 in units of d for each wall configuration (paper fig. 3); grey: transient before the analysis window.",
     "fig4_snapshots": "Snapshots in the z–y plane at the paper's times scaled to this study's t_end, coloured by v_z (paper fig. 4).",
     "fig5_scaled_frequency": "Scaled oscillation frequency f·sqrt(d/g) against solid fraction (paper fig. 5).",
     "fig6_wall_temperature": "Granular temperature next to each wall against time (paper fig. 6).",
     "fig7_wall_ratio": "Near-wall temperature ratio T_hi/T_lo of each wall design against each wall parameter the designs vary "
                        "(log axis, bars one standard error over seeds; dashed: T_hi = T_lo).",
+    "fig9_engagement": "Share of seeds whose flow the walls hold (any regime but accelerated and jammed) against solid "
+                       "fraction per wall configuration, with its 95 % Wilson interval; k/n: seeds engaged of seeds classified.",
     "fig8_hopf": "Ref. [7]'s Hopf bifurcation: squared z_COM amplitude of the oscillating FR-FR and BS-BS runs against solid "
                  "fraction, the line A² = b (φ̄_cr − φ̄) fitted over the band's upper branch, φ̄_cr with one standard error.",
 }

@@ -34,16 +34,19 @@ def fig2_regime_map(frequencies_csv: str, walls_order, phis, png, pdf, prov, lab
             total, x0 = max(sum(counts.values()), 1), i - 0.45
             for regime, n in parts:
                 if n:
-                    ax.add_patch(plt.Rectangle((x0, j - 0.4), 0.9 * n / total, 0.8, color=common.REGIME_COLOURS[regime]))
-                    x0 += 0.9 * n / total
-            if len(counts) > 1:
-                ax.text(i, j, "+".join(str(n) for _, n in parts if n), ha="center", va="center", fontsize=7, color="white")
+                    w = 0.9 * n / total
+                    ax.add_patch(plt.Rectangle((x0, j - 0.4), w, 0.8, color=common.REGIME_COLOURS[regime]))
+                    # the seeds of each part, printed on the part they count (a cell of one seed needs none)
+                    if total > 1:
+                        ax.text(x0 + w / 2, j, str(n), ha="center", va="center", fontsize=7, color="white")
+                    x0 += w
     ax.set_xlim(-0.6, len(phis) - 0.4)
     ax.set_ylim(-0.6, len(walls_order) - 0.4)
     ax.set_xticks(range(len(phis)), phis, rotation=60 if len(phis) > 10 else 0)
     ax.set_yticks(range(len(walls_order)), labels, fontsize=8 if len(walls_order) > 6 else None)
     ax.set_xlabel(r"solid fraction $\bar\phi$")
-    ax.set_title("flow regime over seeds; where seeds disagree the cell is split by runs (majority left, a+b: runs of each)", fontsize=9)
+    ax.set_title("flow regime over seeds: a cell is split where seeds disagree (majority left), "
+                 "each part with its seeds", fontsize=8)
     handles = [Patch(color=common.REGIME_COLOURS[k], label=common.REGIME_LABELS[k]) for k in common.REGIME_COLOURS]
     fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False)
     fig.tight_layout(rect=(0, min(0.14, 0.75 / fig.get_figheight()), 1, 1))  # the legend needs about 0.75 in
