@@ -617,7 +617,8 @@ void Simulation::check_overlap() const {
   if (max_delta <= overlap_warn_fraction * d) return;
   if (max_delta > overlap_fail_fraction * d) {
     // Find the contact (rare path: only when the run is about to stop).
-    std::size_t who = 0;
+    // slot of the particle named, so that the diagnostic can say where in the chute it is
+    std::size_t who = 0, slot = p.size();
     std::string what = "a wall";
     for (std::size_t i = 0; i < p.size(); ++i) {
       for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
@@ -626,17 +627,25 @@ void Simulation::check_overlap() const {
                      dz = p.z[j] - p.z[i];
         if (p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz) >= max_delta) {
           who = static_cast<std::size_t>(id[i]);
+          slot = i;
           what = "particle " + std::to_string(id[j]);
         }
       }
-      if (p.radius[i] - p.z[i] >= max_delta || p.radius[i] - (cfg.box.lz - p.z[i]) >= max_delta)
+      const bool lo = p.radius[i] - p.z[i] >= max_delta;
+      if (lo || p.radius[i] - (cfg.box.lz - p.z[i]) >= max_delta) {
         who = static_cast<std::size_t>(id[i]);
+        slot = i;
+        what = lo ? "the lo wall" : "the hi wall";
+      }
     }
     std::ostringstream m;
     m.precision(4);
     m << where(steps, time(), who) << ": overlap with " << what << " is " << max_delta / d
       << " d, beyond the bound " << overlap_fail_fraction
       << " d (time step too large for the impact speeds, or particles placed overlapping)";
+    if (slot < p.size())
+      m << "; position (" << p.x[slot] << ", " << p.y[slot] << ", " << p.z[slot]
+        << ") m, velocity (" << p.vx[slot] << ", " << p.vy[slot] << ", " << p.vz[slot] << ") m/s";
     throw NumericalError(m.str());
   }
   if (!warned_overlap) {

@@ -64,21 +64,18 @@ def snakemake(repo, *args, timeout=1800):
 
 
 def job_counts(text: str) -> dict:
-    """The 'Job stats' table Snakemake prints before running (or planning) jobs."""
-    m = re.search(r"Job stats:\n(.*?)\n\s*\n", text, re.S)
-    if not m:
-        return {}
+    """Jobs per rule that Snakemake ran (or, with -n, planned): the header of each job's block
+    ('rule X:', 'checkpoint X:', 'localrule X:'). The 'Job stats' table it prints first is not
+    enough: the jobs after a checkpoint (simulate) join the DAG only once it has run."""
     out = {}
-    for line in m.group(1).splitlines():
-        parts = line.split()
-        if len(parts) >= 2 and parts[1].isdigit() and parts[0] not in ("job", "total"):
-            out[parts[0]] = int(parts[1])
+    for rule in re.findall(r"^(?:local)?(?:rule|checkpoint) (\w+):$", text, re.M):
+        out[rule] = out.get(rule, 0) + 1
     return out
 
 
 def planned_outputs(text: str, rule: str) -> list[str]:
     """Outputs of every job of `rule` in Snakemake's job listing."""
-    return re.findall(rf"^(?:local)?rule {rule}:\n(?:    .*\n)*?    output: (\S+?)(?:,|\n)", text, re.M)
+    return re.findall(rf"^(?:local)?(?:rule|checkpoint) {rule}:\n(?:    .*\n)*?    output: (\S+?)(?:,|\n)", text, re.M)
 
 
 def edit_yaml(path, fn):
@@ -196,7 +193,7 @@ def test_adding_a_phi_runs_only_the_new_simulations(smoke):
     new = sorted(planned_outputs(plan.text, "simulate"))
     # FR-BR's sub-grid lists 0.35 only: the new phi runs for the first sub-grid's pairs
     pairs = ("FR-FR", "BS-BS", "FR-BS")
-    assert new == sorted(f"results/smoke/runs/{w}/phi0.30/seed{s}/run.h5" for w in pairs for s in (1, 2)), new
+    assert new == sorted(f"results/smoke/runs/{w}/phi0.30/seed{s}/outcome.json" for w in pairs for s in (1, 2)), new
     res = snakemake(repo, "--configfile", SMOKE)
     assert res.returncode == 0, res.text[-3000:]
     jobs = job_counts(res.text)
@@ -240,7 +237,7 @@ def test_adding_a_wall_axis_value_runs_only_the_new_simulations(smoke):
     edit_yaml(path, lambda c: c["grid"]["wall_hi.spacing"].append(0.003))
     plan = snakemake(repo, "--configfile", "params/smoke-walls.yaml", "-n")
     assert plan.returncode == 0, plan.text[-3000:]
-    assert planned_outputs(plan.text, "simulate") == ["results/smoke-walls/runs/FR-BS_hi.spacing0.003/phi0.35/seed1/run.h5"]
+    assert planned_outputs(plan.text, "simulate") == ["results/smoke-walls/runs/FR-BS_hi.spacing0.003/phi0.35/seed1/outcome.json"]
     res = snakemake(repo, "--configfile", "params/smoke-walls.yaml")
     assert res.returncode == 0, res.text[-3000:]
     jobs = job_counts(res.text)
@@ -256,25 +253,76 @@ def test_adding_a_wall_axis_value_runs_only_the_new_simulations(smoke):
     assert "At φ̄ = 0.35 (2 wall designs)" in html and "bumpy a=1.5d d_w=1d μ=0 hex" in html
 
 
+def _one_run_study(repo, name, seeds, **particles):
+    """A study of FR-FR at phi 0.25 with the smoke study's run settings and `particles` merged in
+    for seed 2 (an override), written to params/<name>.yaml."""
+    cfg = yaml.safe_load(open(repo / SMOKE))
+    cfg["study"] = name
+    cfg["grid"] = {"walls": ["FR-FR"], "phi": [0.25], "seeds": seeds}
+    cfg.pop("wall_kinds", None)
+    cfg["overrides"] = [{"seed": 2, "run": {"particles": particles}}] if particles else []
+    cfg["figures"] = {"fig4_walls": "FR-FR", "fig6_walls": "FR-FR"}
+    with open(repo / f"params/{name}.yaml", "w") as f:
+        yaml.safe_dump(cfg, f)
+    return f"params/{name}.yaml"
+
+
+def test_overlap_guard_stop_is_an_unresolved_run_and_the_study_completes(smoke):
+    """Issue 21, item 6: seed 2 released at 60 m/s overlaps beyond the engine's bound within a few
+    steps (chute exit code 4); seed 1 runs normally. The study completes; seed 2 is `unresolved`
+    with the engine's time, overlap and place in its unresolved.json, the tables and the report,
+    and it has no run.h5."""
+    repo = smoke["repo"]
+    cfg = _one_run_study(repo, "smoke-unresolved", [1, 2], release_speed=60.0)
+    res = snakemake(repo, "--configfile", cfg)
+    assert res.returncode == 0, f"an unresolved run failed the study:\n{res.text[-4000:]}"
+    assert "run walls=FR-FR phi=0.25 seed=2 is unresolved (chute exit code 4" in res.text, res.text[-4000:]
+    jobs = job_counts(res.text)
+    assert jobs.get("simulate") == 2 and jobs.get("unresolved") == 1 and jobs.get("classify") == 1, jobs
+    run = repo / "results/smoke-unresolved/runs/FR-FR/phi0.25/seed2"
+    assert not (run / "run.h5").exists(), "an unresolved run left run.h5 behind"
+    assert not [p.name for p in run.iterdir() if ".h5" in p.name and not p.name.endswith(".checkpoint.h5")]
+    assert not (run / "metrics.json").exists()
+    u = json.load(open(run / "unresolved.json"))
+    assert u["regime"] == "unresolved" and u["failure"] == "overlap" and u["step"] >= 1
+    # the engine's own numbers: the time is a whole number of 2 us steps, the overlap past the 0.3 d bound
+    assert u["t_stop_s"] == pytest.approx(2e-6 * u["step"]) and u["overlap_d"] > u["bound_d"] == 0.3, u
+    assert 0 <= u["z_m"] <= 0.012 and u["place"].startswith(f"particle {u['particle']} against "), u
+    assert "numerical failure" in (run / "simulate.log").read_text()
+    prov = json.load(open(run / "provenance.json"))
+    assert prov["outcome"] == "unresolved" and prov["outputs"][0]["path"].endswith("outcome.json")
+    rows = {r["seed"]: r for r in __import__("csv").DictReader(open(repo / "results/smoke-unresolved/tables/regimes.csv"))}
+    assert rows["1"]["regime"] != "unresolved" and rows["1"]["t_stop_s"] == ""
+    assert rows["2"]["regime"] == "unresolved" and float(rows["2"]["t_stop_s"]) == u["t_stop_s"]
+    assert float(rows["2"]["overlap_d"]) == u["overlap_d"] and rows["2"]["place"] == u["place"]
+    freq = list(__import__("csv").DictReader(open(repo / "results/smoke-unresolved/tables/frequencies.csv")))
+    assert len(freq) == 1 and "unresolved:1" in freq[0]["regime_counts"], freq
+    html = (repo / "reports/smoke-unresolved/index.html").read_text()
+    assert 'id="unresolved"' in html and u["place"] in html and html.count('class="r-unresolved"') == 1
+    res = snakemake(repo, "--configfile", cfg)
+    assert res.returncode == 0 and "Nothing to be done" in res.text, f"a second run did work:\n{res.text[-3000:]}"
+
+
 def test_failing_simulation_leaves_no_run_file_and_is_named(smoke):
+    """Any failing exit code but 4 still fails the job: a time step the engine refuses (exit 2)."""
     repo = smoke["repo"]
     cfg = yaml.safe_load(open(repo / SMOKE))
     cfg["study"] = "smoke-fail"
     cfg["grid"] = {"walls": ["FR-FR"], "phi": [0.25], "seeds": [7]}
-    # particles released at 60 m/s overlap by more than the engine's bound within a few steps:
-    # chute stops with exit code 4 (numerical failure) in the middle of the run
-    cfg["run"].setdefault("particles", {})["release_speed"] = 60.0
+    cfg.pop("wall_kinds", None)
+    cfg["run"]["time"]["dt"] = 1.0e-4  # above t_c(1 m/s)/10: chute refuses it with exit code 2
     with open(repo / "params/smoke-fail.yaml", "w") as f:
         yaml.safe_dump(cfg, f)
     res = snakemake(repo, "--configfile", "params/smoke-fail.yaml")
     assert res.returncode != 0, "the workflow succeeded although its only simulation must fail"
     assert "Error in rule simulate" in res.text
-    assert "simulate FAILED for run walls=FR-FR phi=0.25 seed=7: chute exit code 4" in res.text, res.text[-4000:]
+    assert "simulate FAILED for run walls=FR-FR phi=0.25 seed=7: chute exit code 2" in res.text, res.text[-4000:]
     run = repo / "results/smoke-fail/runs/FR-FR/phi0.25/seed7"
     assert not (run / "run.h5").exists(), "a failed simulation left run.h5 behind"
+    assert not (run / "outcome.json").exists(), "a failed simulation left an outcome behind"
     leftovers = [p.name for p in run.iterdir() if ".h5" in p.name and not p.name.endswith(".checkpoint.h5")]
     assert not leftovers, f"partial HDF5 files left behind: {leftovers}"
-    assert "numerical failure" in (run / "simulate.log").read_text()
+    assert "time.dt" in (run / "simulate.log").read_text()
 
 
 def test_paper_study_plans_exactly_the_paper_grid():
@@ -295,7 +343,7 @@ def test_paper_study_plans_exactly_the_paper_grid():
     grid = cwflow.grid_runs(cfg)  # walls x phi x seeds less grid.exclude
     assert len(grid) == len(g["walls"]) * len(g["phi"]) * len(g["seeds"]) - sum(
         len(g["seeds"]) if "seed" not in x else 1 for x in g.get("exclude", []))
-    expect = {f"results/paper/runs/{w}/phi{p}/seed{s}/run.h5" for w, p, s in grid}
+    expect = {f"results/paper/runs/{w}/phi{p}/seed{s}/outcome.json" for w, p, s in grid}
     # on a machine where runs exist already, only missing ones are planned: count those too
     done = {f for f in expect if (REPO / f).exists()}
     assert planned | done == expect and not planned & done, f"planned {len(planned)} simulations, grid has {len(expect)}"

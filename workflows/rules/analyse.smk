@@ -37,7 +37,8 @@ rule study_config:
 # Spectrum of z_COM(t) over the analysis window: dominant frequency, amplitude, prominence.
 rule spectrum:
     input:
-        h5=RUN + "/run.h5",
+        h5=lambda w: completed_file(run_path(w), "run.h5"),
+        outcome=RUN + "/outcome.json",
         analysis=R + "/analysis.yaml",
         tool=ANALYZE,
     output:
@@ -51,7 +52,7 @@ rule spectrum:
 # Regime of the run (accelerated, jammed, oscillatory, decaying, steady) and its metrics.
 rule classify:
     input:
-        h5=RUN + "/run.h5",
+        h5=lambda w: completed_file(run_path(w), "run.h5"),
         spectrum=RUN + "/spectrum.h5",
         analysis=R + "/analysis.yaml",
         tool=ANALYZE,
@@ -63,12 +64,12 @@ rule classify:
         "{input.tool} classify {input.h5} {input.spectrum} --out {output} --config {input.analysis} > {log} 2>&1"
 
 
-# tables/regimes.csv (one row per run, with its walls' parameters), tables/frequencies.csv
-# (per walls x phi over seeds) and tables/wall_design.csv (near-wall temperatures and their
-# ratio per wall design x phi over seeds).
+# tables/regimes.csv (one row per run, with its walls' parameters; an unresolved run's row comes
+# from its unresolved.json), tables/frequencies.csv (per walls x phi over seeds) and
+# tables/wall_design.csv (near-wall temperatures and their ratio per wall design x phi over seeds).
 rule aggregate:
     input:
-        metrics=run_files("metrics.json"),
+        metrics=lambda w: [result_file(d) for d in grid_dirs()],
         provenance=run_files("provenance.json"),
     output:
         regimes=R + "/tables/regimes.csv",

@@ -1,5 +1,8 @@
 # Names shared by the rules: the study's grid, run paths, binaries and their sources.
 import os
+import re
+
+import outcome as outcomes  # workflows/scripts/outcome.py
 
 try:
     cwflow.check_grid(config)
@@ -91,3 +94,77 @@ def pick_run(walls, target):
 
 def one_run_files(name, walls_list, target):
     return [f"{R}/runs/{w}/phi{p}/seed{s}/{name}" for w, p, s in filter(None, (pick_run(w, target) for w in walls_list))]
+
+
+# ---- outcomes (issue 21, item 6) -----------------------------------------------------------
+# A simulation ends as `completed` (run.h5) or `unresolved` (the engine's numerical guard
+# stopped it; no run.h5). simulate and branch_simulate are checkpoints whose output,
+# outcome.json, says which; the rules that read run.h5 or metrics.json ask for them through
+# these functions, so that an unresolved run gives unresolved.json in their place.
+OUTCOME_TOOL = os.path.join(workflow.basedir, "workflows", "scripts", "outcome.py")
+BRANCH_DIR_PATTERN = re.compile(re.escape(R) + r"/branches/([^/]+)/from([0-9.]+)/seed([0-9]+)/phi([0-9.]+)$")
+
+
+def run_path(w):
+    """The run directory of a job's wildcards: a grid run, or a branch link (it has src)."""
+    if "src" in w.keys():
+        return f"{R}/branches/{w.walls}/from{w.src}/seed{w.seed}/phi{w.phi}"
+    return f"{R}/runs/{w.walls}/phi{w.phi}/seed{w.seed}"
+
+
+def run_outcome(rundir):
+    """completed or unresolved, once the simulation of this run directory has run (the checkpoint
+    makes Snakemake run it first)."""
+    m = BRANCH_DIR_PATTERN.match(rundir)
+    if m:
+        job = checkpoints.branch_simulate.get(walls=m.group(1), src=m.group(2), seed=m.group(3), phi=m.group(4))
+    else:
+        walls, phi, seed = rundir[len(R) + len("/runs/"):].split("/")
+        job = checkpoints.simulate.get(walls=walls, phi=phi[len("phi"):], seed=seed[len("seed"):])
+    path = job.output.outcome
+    try:
+        return outcomes.read(path)["outcome"]
+    except (OSError, ValueError) as e:
+        raise WorkflowError(f"{path}: {e}; delete it to run that simulation again")
+
+
+def completed_file(rundir, name, allow_unresolved=False):
+    """rundir/name of a completed run; [] for an unresolved one where allowed, else an error
+    naming the run (an unresolved run has no run.h5, spectrum or metrics)."""
+    if run_outcome(rundir) == "completed":
+        path = f"{rundir}/{name}"
+        if name == "run.h5" and not os.path.exists(path):
+            raise WorkflowError(f"{path} is missing although {rundir}/outcome.json says the run completed; "
+                                f"delete {rundir}/outcome.json to run that simulation again")
+        return path
+    if allow_unresolved:
+        return []
+    raise WorkflowError(f"{rundir} is unresolved (the engine's numerical guard stopped it, see its "
+                        f"unresolved.json): it has no {name}")
+
+
+def result_file(rundir):
+    """The record the tables read for a run: metrics.json, or unresolved.json."""
+    return f"{rundir}/metrics.json" if run_outcome(rundir) == "completed" else f"{rundir}/unresolved.json"
+
+
+def grid_dirs(runs=None):
+    return [f"{R}/runs/{w}/phi{p}/seed{s}" for w, p, s in (RUNS if runs is None else runs)]
+
+
+def completed_runs(runs):
+    """The runs among `runs` that completed (the others are unresolved)."""
+    return [r for r, d in zip(runs, grid_dirs(runs)) if run_outcome(d) == "completed"]
+
+
+def completed_runs_on_disk(runs):
+    """completed_runs for a rule's params, which Snakemake evaluates again once the checkpoints its
+    input waits for are done: reads outcome.json where it exists, and never waits."""
+    out = []
+    for r, d in zip(runs, grid_dirs(runs)):
+        try:
+            if outcomes.read(f"{d}/outcome.json")["outcome"] == "completed":
+                out.append(r)
+        except (OSError, ValueError):
+            pass
+    return out

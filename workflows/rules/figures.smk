@@ -56,15 +56,16 @@ rule fig2_regime_map:
 
 # fig3: z_COM(t) of one run per wall configuration: its oscillating run (oscillatory, else
 # decaying) at the phi nearest figures.fig3_phi, or the run nearest fig3_phi when none
-# oscillates. The choice reads metrics.json, so fig3 takes every run of each configuration.
+# oscillates. The choice reads metrics.json, so fig3 takes every completed run of each
+# configuration (an unresolved run has no series to show; fig4 and fig6 leave them out too).
 FIG3_RUNS = [r for w in DESIGN_LABELS for r in runs_of(w)]
 
 
 rule fig3_zcom:
     input:
         code=fig_code("fig3_zcom"),
-        h5=run_files("run.h5", FIG3_RUNS),
-        metrics=run_files("metrics.json", FIG3_RUNS),
+        h5=lambda w: run_files("run.h5", completed_runs(FIG3_RUNS)),
+        metrics=lambda w: run_files("metrics.json", completed_runs(FIG3_RUNS)),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig3_zcom.png",
@@ -73,7 +74,7 @@ rule fig3_zcom:
         R + "/logs/fig3_zcom.log",
     params:
         **fig_params("fig3_zcom"),
-        runs=[list(r) for r in FIG3_RUNS],
+        runs=lambda w: [list(r) for r in completed_runs_on_disk(FIG3_RUNS)],
         walls=[w for w in DESIGN_LABELS if runs_of(w)],
         target=FIGCFG["fig3_phi"],
     script:
@@ -87,7 +88,7 @@ FIG4_T_END = (cwflow.run_settings(config, *_fig4) if _fig4 else config["run"])["
 rule fig4_snapshots:
     input:
         code=fig_code("fig4_snapshots"),
-        h5=one_run_files("run.h5", [FIG4_WALLS], FIGCFG["fig4_phi"]),
+        h5=lambda w: run_files("run.h5", completed_runs([_fig4] if _fig4 else [])),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig4_snapshots.png",
@@ -125,8 +126,8 @@ rule fig5_scaled_frequency:
 rule fig6_wall_temperature:
     input:
         code=fig_code("fig6_wall_temperature"),
-        h5=[f"{R}/runs/{w}/phi{p}/seed{s}/run.h5" for w, p, s in FIG6_RUNS],
-        metrics=[f"{R}/runs/{w}/phi{p}/seed{s}/metrics.json" for w, p, s in FIG6_RUNS],
+        h5=lambda w: run_files("run.h5", completed_runs(FIG6_RUNS)),
+        metrics=lambda w: run_files("metrics.json", completed_runs(FIG6_RUNS)),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig6_wall_temperature.png",
@@ -136,7 +137,7 @@ rule fig6_wall_temperature:
     params:
         **fig_params("fig6_wall_temperature"),
         walls=FIG6_WALLS,
-        seeds=[s for _, _, s in FIG6_RUNS],
+        seeds=lambda w: [s for _, _, s in completed_runs_on_disk(FIG6_RUNS)],
     script:
         "../scripts/figures.py"
 

@@ -1,6 +1,7 @@
 # The report (jinja2, self-contained HTML) and its archive (RO-Crate 1.1 + tar.gz).
 PROVENANCE = run_files("provenance.json")
-METRICS = run_files("metrics.json")
+# metrics.json of each run, unresolved.json for an unresolved one (a function: it waits for the runs)
+METRICS = lambda w: [result_file(d) for d in grid_dirs()]
 RUN_CONFIGS = run_files("config.yaml")
 
 

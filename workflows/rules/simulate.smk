@@ -19,43 +19,78 @@ rule run_config:
             print(f"wrote {output[0]} for {cwflow.run_label(wildcards.walls, wildcards.phi, wildcards.seed)}", file=f)
 
 
-# One DEM run. chute writes run.h5 atomically (and run.xdmf beside it); a checkpoint newer
-# than the config and the binary means an interrupted attempt of this very run, which is
-# resumed (retries cover preempted jobs); an older one is stale and removed.
-rule simulate:
-    input:
-        config=RUN + "/config.yaml",
-        chute=CHUTE,
-    output:
-        h5=RUN + "/run.h5",
-    log:
-        RUN + "/simulate.log",
-    benchmark:
-        RUN + "/benchmark.tsv"
-    threads: config["threads"]
-    retries: 2
-    shell:
-        r"""
-        ckpt={output.h5}.checkpoint.h5
+# One DEM run's command, shared by the grid's simulate and the branches' branch_simulate. chute
+# writes run.h5 atomically (and run.xdmf beside it); a checkpoint newer than the config and the
+# binary means an interrupted attempt of this very run, which is resumed (retries cover
+# preempted jobs); an older one is stale and removed. Exit code 4 (the numerical guard) is the
+# outcome `unresolved`, a result: outcome.json records it and the job succeeds (issue 21, item 6);
+# any other failing exit code fails the job. run.h5 is not a declared output, because an
+# unresolved run has none: the rules that read it ask for it through run_outcome().
+SIMULATE_SHELL = r"""
+        h5={params.h5}
+        rm -f "$h5" "${{h5%.h5}}.xdmf"  # a previous attempt's result is stale once this job runs
+        ckpt=$h5.checkpoint.h5
         resume=""
         if [ -f "$ckpt" ]; then
           if [ "$ckpt" -nt {input.config} ] && [ "$ckpt" -nt {input.chute} ]; then resume="--resume"; else rm -f "$ckpt"; fi
         fi
         rc=0
-        {input.chute} run {input.config} --out {output.h5} --threads {threads} $resume > {log} 2>&1 || rc=$?
-        if [ $rc -ne 0 ]; then
-          echo "simulate FAILED for run walls={wildcards.walls} phi={wildcards.phi} seed={wildcards.seed}: chute exit code $rc (2 bad input, 3 stopped by a signal, 4 numerical failure); log {log}:" >&2
+        {input.chute} run {input.config} --out "$h5" --threads {threads} $resume > {log} 2>&1 || rc=$?
+        if [ $rc -ne 0 ] && [ $rc -ne 4 ]; then
+          echo "simulate FAILED for run walls={wildcards.walls} phi={wildcards.phi} seed={wildcards.seed}: chute exit code $rc (2 bad input, 3 stopped by a signal); log {log}:" >&2
           tail -n 8 {log} >&2
           exit $rc
         fi
+        if [ $rc -eq 4 ]; then
+          echo "run walls={wildcards.walls} phi={wildcards.phi} seed={wildcards.seed} is unresolved (chute exit code 4, the numerical guard): $(grep -m1 'numerical failure' {log})" >&2
+        fi
+        /usr/bin/python3 {params.tool} record --rc $rc --log {log} --out {output.outcome} --h5 "$h5" \
+          --walls {wildcards.walls} --phi {wildcards.phi} --seed {wildcards.seed} {params.source}
         """
 
 
+# One DEM run of the grid: outcome.json says completed (run.h5 beside it) or unresolved.
+checkpoint simulate:
+    input:
+        config=RUN + "/config.yaml",
+        chute=CHUTE,
+    output:
+        outcome=RUN + "/outcome.json",
+    log:
+        RUN + "/simulate.log",
+    benchmark:
+        RUN + "/benchmark.tsv"
+    params:
+        h5=RUN + "/run.h5",
+        tool=OUTCOME_TOOL,
+        source="",
+    threads: config["threads"]
+    retries: 2
+    shell:
+        SIMULATE_SHELL
+
+
+# An unresolved run's record, read by the tables in place of metrics.json: regime `unresolved`,
+# the time, overlap and place of the engine's diagnostic (workflows/scripts/outcome.py).
+rule unresolved:
+    input:
+        outcome=RUN + "/outcome.json",
+        config=RUN + "/config.yaml",
+    output:
+        RUN + "/unresolved.json",
+    log:
+        RUN + "/unresolved.log",
+    script:
+        "../scripts/outcome.py"
+
+
 # What made the run: engine version, commit, compiler and flags, config and its hash, host,
-# threads, times and the sha256 of every input and output.
+# threads, times and the sha256 of every input and output (of an unresolved run: of the attempt,
+# with its outcome).
 rule provenance:
     input:
-        h5=RUN + "/run.h5",
+        outcome=RUN + "/outcome.json",
+        h5=lambda w: completed_file(run_path(w), "run.h5", allow_unresolved=True),
         config=RUN + "/config.yaml",
         chute=CHUTE,
     output:

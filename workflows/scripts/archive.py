@@ -67,12 +67,20 @@ def build_crate(study_cfg, crate_dir, report_html, study_yaml, analysis_yaml, co
     for (walls, phi, seed), cfg, prov_file, met in zip(runs, run_configs, provenance, metrics):
         rid = f"{walls}/phi{phi}/seed{seed}"
         rels = {}
+        # an unresolved run's record is its unresolved.json (in place of metrics.json): same name in the crate
         for name, src in (("config.yaml", cfg), ("provenance.json", prov_file), ("metrics.json", met)):
-            rels[name] = _copy(src, crate_dir, os.path.join("runs", rid, name))
+            rels[name] = _copy(src, crate_dir, os.path.join("runs", rid, os.path.basename(src) if name == "metrics.json" else name))
             parts.append(rels[name])
             entities.append(_file_entity(crate_dir, rels[name]))
         with open(prov_file) as f:
             prov = json.load(f)
+        if prov.get("outcome") == "unresolved":  # no run.h5: the simulation's result is its outcome record
+            actions.append({"@id": f"#simulate:{rid}", "@type": "CreateAction", "name": f"simulate {cwflow.run_label(walls, phi, seed)}",
+                            "instrument": {"@id": "#chute"}, "object": [{"@id": rels["config.yaml"]}],
+                            "result": [{"@id": rels["metrics.json"]}, {"@id": rels["provenance.json"]}],
+                            "actionStatus": "FailedActionStatus", "endTime": prov.get("workflow", {}).get("recorded"),
+                            "description": "unresolved: the engine's numerical guard stopped the run (see unresolved.json)"})
+            continue
         h5 = prov["outputs"][0]
         # run.h5 stays in results/ (it can be large); the crate describes it by its hash.
         h5_id = f"#run.h5:{rid}"

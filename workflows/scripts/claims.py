@@ -18,7 +18,9 @@ def _f(x):
 
 
 def _majority_by_phi(freq, walls):
-    return sorted(((float(r["phi"]), r["regime"]) for r in freq if r["walls"] == walls), key=lambda t: t[0])
+    # a cell whose majority is unresolved (the numerical guard stopped its runs) has no regime to order
+    return sorted(((float(r["phi"]), r["regime"]) for r in freq if r["walls"] == walls and r["regime"] in ORDER_RANK),
+                  key=lambda t: t[0])
 
 
 def _seeds(k: int, n: int) -> str:

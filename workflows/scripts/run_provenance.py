@@ -4,17 +4,27 @@
 import os
 
 import cwflow
+import outcome
 
 
-def run_provenance(h5: str, config: str, chute: str, out: str, walls: str, phi: str, seed: str, benchmark: str | None = None) -> dict:
-    attrs = cwflow.h5_root_attrs(h5)
-    if attrs.get("format") != cwflow.RUN_FORMAT:
+def run_provenance(h5: str | None, config: str, chute: str, out: str, walls: str, phi: str, seed: str,
+                   benchmark: str | None = None, outcome_json: str | None = None) -> dict:
+    """The record of a completed run (h5: its run.h5) or of an unresolved one (h5 None: what made
+    the attempt, its outcome.json as the output, the engine's values from the binary)."""
+    rec_outcome = outcome.read(outcome_json) if outcome_json else None
+    if h5 is None and (rec_outcome is None or rec_outcome["outcome"] != outcome.UNRESOLVED):
+        raise ValueError(f"{out}: no run.h5 given and {outcome_json} does not say the run is unresolved")
+    attrs = cwflow.h5_root_attrs(h5) if h5 else {}
+    if h5 and attrs.get("format") != cwflow.RUN_FORMAT:
         raise ValueError(f"{h5}: root attribute format is {attrs.get('format')!r}, expected {cwflow.RUN_FORMAT!r}")
     engine = cwflow.binary_version(chute)
-    xdmf = os.path.splitext(h5)[0] + ".xdmf"
-    outputs = [cwflow.file_record(h5)] + ([cwflow.file_record(xdmf)] if os.path.exists(xdmf) else [])
+    if h5:
+        xdmf = os.path.splitext(h5)[0] + ".xdmf"
+        outputs = [cwflow.file_record(h5)] + ([cwflow.file_record(xdmf)] if os.path.exists(xdmf) else [])
+    else:
+        outputs = [cwflow.file_record(outcome_json)]
     rec = {
-        "run": {"walls": walls, "phi": float(phi), "seed": int(seed), "dir": os.path.dirname(h5)},
+        "run": {"walls": walls, "phi": float(phi), "seed": int(seed), "dir": os.path.dirname(config)},
         "engine": {
             "binary": cwflow.file_record(chute),
             "version_text": engine.get("text", ""),
@@ -37,8 +47,10 @@ def run_provenance(h5: str, config: str, chute: str, out: str, walls: str, phi: 
         "started": attrs.get("started"),
         "finished": attrs.get("finished"),
         "wall_time_s": attrs.get("wall_time_s"),
-        "inputs": [cwflow.file_record(config), cwflow.file_record(chute)],
+        "inputs": [cwflow.file_record(config), cwflow.file_record(chute)] + (
+            [rec_outcome["source"]] if rec_outcome and rec_outcome.get("source") else []),
         "outputs": outputs,
+        "outcome": rec_outcome["outcome"] if rec_outcome else outcome.COMPLETED,
         "workflow": {**cwflow.git_info(), **cwflow.environment(), "recorded": cwflow.now_iso()},
     }
     if rec["wall_time_s"] is None and benchmark and os.path.exists(benchmark):
@@ -54,5 +66,7 @@ def run_provenance(h5: str, config: str, chute: str, out: str, walls: str, phi: 
 if __name__ == "__main__":
     sm = snakemake  # noqa: F821 - injected by Snakemake's script directive
     w = sm.wildcards
-    run_provenance(sm.input.h5, sm.input.config, sm.input.chute, sm.output[0], w.walls, w.phi, w.seed,
-                   benchmark=os.path.join(os.path.dirname(sm.input.h5), "benchmark.tsv"))
+    h5 = [str(x) for x in ([sm.input.h5] if isinstance(sm.input.h5, str) else sm.input.h5)]
+    run_provenance(h5[0] if h5 else None, sm.input.config, sm.input.chute, sm.output[0], w.walls, w.phi, w.seed,
+                   benchmark=os.path.join(os.path.dirname(sm.input.config), "benchmark.tsv"),
+                   outcome_json=sm.input.outcome)

@@ -11,6 +11,10 @@ from collections import Counter
 
 REGIMES = ["accelerated", "jammed", "oscillatory", "decaying", "steady"]  # design §4 test order
 OSCILLATING = ("oscillatory", "decaying")
+# A run the engine's numerical guard stopped (exit code 4; workflows/scripts/outcome.py): not a
+# regime of the classifier, a run's outcome, listed after the regimes wherever they are counted.
+UNRESOLVED = "unresolved"
+OUTCOMES = REGIMES + [UNRESOLVED]
 # The wall parameter columns of tables/regimes.csv and tables/wall_design.csv, per side.
 WALL_PARAM_COLUMNS = {"geometry": "geometry", "friction": "friction", "diameter": "diameter_m", "spacing": "spacing_m",
                       "lattice": "lattice"}
@@ -19,7 +23,7 @@ WALL_PARAM_COLUMNS = {"geometry": "geometry", "friction": "friction", "diameter"
 def regime_counts_text(regimes) -> str:
     """The regimes of a cell's seeds as "accelerated:1 oscillatory:1" (design §4 order)."""
     counts = Counter(regimes)
-    return " ".join(f"{k}:{counts[k]}" for k in REGIMES if k in counts)
+    return " ".join(f"{k}:{counts[k]}" for k in OUTCOMES if k in counts)
 
 
 def parse_regime_counts(text: str) -> dict[str, int]:
@@ -30,7 +34,7 @@ def parse_regime_counts(text: str) -> dict[str, int]:
 def majority(regimes: list[str]) -> str:
     """Most frequent regime among seeds; a tie goes to the regime tested first (design §4 order)."""
     counts = Counter(regimes)
-    return max(counts, key=lambda r: (counts[r], -REGIMES.index(r) if r in REGIMES else -len(REGIMES)))
+    return max(counts, key=lambda r: (counts[r], -OUTCOMES.index(r) if r in OUTCOMES else -len(OUTCOMES)))
 
 
 def _num(x):

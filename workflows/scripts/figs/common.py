@@ -15,6 +15,7 @@ REGIME_COLOURS = {
     "steady": "#2ca02c",
     "jammed": "#7f7f7f",
     "decaying": "#ff7f0e",
+    "unresolved": "#000000",
 }
 REGIME_LABELS = {
     "accelerated": "accelerated",
@@ -22,6 +23,7 @@ REGIME_LABELS = {
     "steady": "steady, fully developed",
     "jammed": "no flow (jammed)",
     "decaying": "decaying oscillation",
+    "unresolved": "unresolved (numerical guard)",
 }
 
 
