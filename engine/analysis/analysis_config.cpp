@@ -66,6 +66,9 @@ void validate(const AnalysisConfig& c, const std::string& origin) {
     fail(origin, "pad_factor", range_msg(c.pad_factor, "integer 1..64"));
   if (!(c.final_window > 0.0 && c.final_window <= 1.0))
     fail(origin, "final_window", range_msg(c.final_window, "0 < final_window <= 1"));
+  if (!(c.accel_window > 0.0 && c.accel_window <= 1.0))
+    fail(origin, "accel_window",
+         range_msg(c.accel_window, "0 < accel_window <= 1 (fraction of the analysis window)"));
   if (!(c.accel_slope > 0.0))
     fail(origin, "accel_slope", range_msg(c.accel_slope, "accel_slope > 0 (fraction of g)"));
   if (!(c.jammed_speed >= 0.0))
@@ -123,6 +126,7 @@ AnalysisConfig parse_analysis_config(const std::string& yaml_text, const std::st
        }},
       {"pad_factor", integer(c.pad_factor)},
       {"final_window", num(c.final_window)},
+      {"accel_window", num(c.accel_window)},
       {"accel_slope", num(c.accel_slope)},
       {"jammed_speed", num(c.jammed_speed)},
       {"min_prominence", num(c.min_prominence)},

@@ -17,8 +17,13 @@ struct AnalysisConfig {
   WindowFunction window = WindowFunction::hann;
   int pad_factor = 8;  // FFT length >= pad_factor * samples (next power of two)
   // Classification.
-  double final_window = 0.25;    // fraction of the analysis window at its end (velocity, T)
-  double accel_slope = 0.05;     // accelerated if -d<v_y>/dt over the final window > this * g
+  double final_window = 0.25;  // fraction of the analysis window at its end (velocity, T)
+  // Accelerated if the mean flow acceleration -d<v_y>/dt over the last accel_window fraction of
+  // the analysis window exceeds accel_slope * g. By momentum balance that is the walls carrying
+  // less than (1 - accel_slope) of the weight; the window is long so that a held flow's wandering
+  // mean speed (which averages out as 1/duration) is not mistaken for it (docs/analysis.md).
+  double accel_window = 1.0;
+  double accel_slope = 0.05;
   double jammed_speed = 0.1;     // jammed if |<v_y>| over the final window < this * sqrt(g d)
   double min_prominence = 50.0;  // peak power / median power around it, for a clear peak
   double oscillation_amplitude = 0.25;  // z_COM amplitude, in d, for a clear oscillation

@@ -45,13 +45,27 @@ Classification classify(const RunSeries& run, const AnalysisConfig& c, double do
   k.temperature_lo_final = mean(run.temperature_lo, k.final_first, k.final_count);
   k.temperature_hi_final = mean(run.temperature_hi, k.final_first, k.final_count);
 
+  // Acceleration window: the last accel_window fraction of the analysis window (default all of
+  // it). M d<v_y>/dt = -M g + (wall forces on the flow), so its mean slope is g times the share of
+  // the weight the walls do not carry, integrated over every step (the sampled wall forces are
+  // single steps, 1 ms apart). A held flow's mean speed wanders; over a window of duration T a
+  // wander of size dv shows as a slope of about dv / T, so the window is as long as the run allows.
+  k.accel_count = std::max<std::size_t>(
+      3, static_cast<std::size_t>(std::llround(c.accel_window * static_cast<double>(n))));
+  k.accel_count = std::min(k.accel_count, n);
+  k.accel_first = first + n - k.accel_count;
+  k.accel_t_start = run.t[k.accel_first];
+  k.slope_vy_accel =
+      fit_line(run.t.data() + k.accel_first, run.vel_y.data() + k.accel_first, k.accel_count).slope;
+
   const double sqrt_gd = std::sqrt(run.g * run.d);
   // Flow is along -y (design §2), so the flow speeds up when v_y decreases.
   Criterion accel{"accelerated",
-                  -k.slope_vy_final / run.g,
+                  -k.slope_vy_accel / run.g,
                   c.accel_slope,
                   "value > threshold",
-                  "-d<v_y>/dt over the final window, in g (threshold: analysis.accel_slope)",
+                  "-d<v_y>/dt over the acceleration window (analysis.accel_window), in g: the "
+                  "share of the weight the walls do not carry (threshold: analysis.accel_slope)",
                   false};
   accel.met = accel.value > accel.threshold;
   Criterion jam{"jammed",
@@ -206,6 +220,7 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
   m["prominence"] = peak.peak_found ? json(peak.prominence) : json(nullptr);
   m["mean_vy_final"] = k.mean_vy_final;
   m["slope_vy_final"] = k.slope_vy_final;
+  m["slope_vy_accel"] = k.slope_vy_accel;
   m["temperature_lo_final"] = k.temperature_lo_final;
   m["temperature_hi_final"] = k.temperature_hi_final;
 
@@ -223,6 +238,8 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
       {"n_samples", k.window.count},
       {"final",
        {{"t_start", k.final_t_start}, {"t_end", k.window.t_end}, {"n_samples", k.final_count}}},
+      {"accel",
+       {{"t_start", k.accel_t_start}, {"t_end", k.window.t_end}, {"n_samples", k.accel_count}}},
       {"parts", amps},
       {"strongest_part", k.strongest_window},
       {"n_parts", k.parts},
@@ -233,6 +250,7 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
       {"window", to_string(c.window)},
       {"pad_factor", c.pad_factor},
       {"final_window", c.final_window},
+      {"accel_window", c.accel_window},
       {"accel_slope", c.accel_slope},
       {"jammed_speed", c.jammed_speed},
       {"min_prominence", c.min_prominence},

@@ -28,8 +28,11 @@ struct Classification {
   AnalysisWindow window;
   std::size_t final_first = 0, final_count = 0;  // final window, indices into the series
   double final_t_start = 0.0;
-  double mean_vy_final = 0.0;                                     // m/s
-  double slope_vy_final = 0.0;                                    // m/s^2
+  double mean_vy_final = 0.0;                    // m/s
+  double slope_vy_final = 0.0;                   // m/s^2
+  std::size_t accel_first = 0, accel_count = 0;  // acceleration window, indices into the series
+  double accel_t_start = 0.0;
+  double slope_vy_accel = 0.0;  // m/s^2, least-squares slope of <v_y> over the acceleration window
   double temperature_lo_final = 0.0, temperature_hi_final = 0.0;  // m^2/s^2
   std::vector<WindowPeak> windows;   // dominant z_COM peak of each successive window
   std::size_t strongest_window = 0;  // index of the window with the largest amplitude

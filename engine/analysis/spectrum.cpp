@@ -99,16 +99,18 @@ AnalysisWindow analysis_window(const std::vector<double>& t, const AnalysisConfi
   w.count = t.size() - std::min(w.first, t.size());
   const std::size_t need =
       std::max({min_window_samples, min_window_samples * static_cast<std::size_t>(c.windows),
-                static_cast<std::size_t>(std::ceil(3.0 / c.final_window))});
+                static_cast<std::size_t>(std::ceil(3.0 / c.final_window)),
+                static_cast<std::size_t>(std::ceil(3.0 / c.accel_window))});
   if (w.count < need) {
-    throw InputError(where + ": series shorter than the analysis window: /series/t spans " +
-                     fmt(t0) + " .. " + fmt(t.back()) + " s (" + std::to_string(t.size()) +
-                     " samples); skipping " + fmt(w.skip_used) + " s (analysis.skip = " +
-                     fmt(c.skip) + " s, analysis.skip_fraction = " + fmt(c.skip_fraction) +
-                     ") leaves " + std::to_string(w.count) + " samples, need at least " +
-                     std::to_string(need) + " (" + std::to_string(min_window_samples) +
-                     " in each of analysis.windows = " + std::to_string(c.windows) +
-                     " parts, 3 in the final window)");
+    throw InputError(
+        where + ": series shorter than the analysis window: /series/t spans " + fmt(t0) + " .. " +
+        fmt(t.back()) + " s (" + std::to_string(t.size()) + " samples); skipping " +
+        fmt(w.skip_used) + " s (analysis.skip = " + fmt(c.skip) + " s, analysis.skip_fraction = " +
+        fmt(c.skip_fraction) + ") leaves " + std::to_string(w.count) + " samples, need at least " +
+        std::to_string(need) + " (" + std::to_string(min_window_samples) +
+        " in each of analysis.windows = " + std::to_string(c.windows) +
+        " parts, 3 in the final window (analysis.final_window = " + fmt(c.final_window) +
+        ") and in the acceleration window (analysis.accel_window = " + fmt(c.accel_window) + "))");
   }
   w.t_start = t[w.first];
   w.t_end = t.back();

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "analysis/spectrum_file.hpp"
+#include "common/errors.hpp"
 #include "synthetic.hpp"
 
 namespace chutewave::analysis {
@@ -72,6 +73,139 @@ TEST(Classify, FreeFallIsAccelerated) {
   EXPECT_EQ(k.regime, "accelerated");
   EXPECT_NEAR(criterion(k, "accelerated").value, 1.0, 0.01) << "slope of -g t is not g";
   EXPECT_NEAR(k.slope_vy_final, -g, 0.1);
+}
+
+// The acceleration test (issue 21): the mean acceleration over a long window tells free fall and
+// a slow but lasting gain of speed from a held wave whose mean speed wanders. The default study's
+// setting: 4 s sampled every 1 ms, skip 2 s, a 17 Hz z_COM wave of 0.4 d.
+constexpr double chute_dt = 1e-3;
+constexpr std::size_t chute_n = 4001;
+constexpr double chute_f = 17.0;
+
+AnalysisConfig chute_config() {
+  AnalysisConfig c;
+  c.skip = 2.0;
+  return c;
+}
+
+// Before issue 21 the slope was taken over final_window alone (the last 0.5 s here).
+AnalysisConfig final_window_config() {
+  AnalysisConfig c = chute_config();
+  c.accel_window = c.final_window;
+  return c;
+}
+
+testing::SyntheticRun chute_run(const testing::Signal& vy, const testing::Signal& env,
+                                std::uint64_t seed = 21) {
+  auto zn = std::make_shared<testing::Noise>(0.05 * d, seed);
+  auto vn = std::make_shared<testing::Noise>(0.05, seed + 1);
+  return testing::make_run(
+      chute_n, chute_dt, 0.0,
+      [=](double t) { return 0.025 + 0.4 * d * env(t) * std::sin(two_pi * chute_f * t) + (*zn)(); },
+      [=](double t) { return vy(t) + (*vn)(); });
+}
+
+TEST(ClassifyAcceleration, FreeFallWithNoiseIsAccelerated) {
+  auto kick = std::make_shared<testing::Noise>(0.3, 5);  // collisional noise on <v_y>, 0.3 m/s
+  const auto r = chute_run([=](double t) { return -g * t + (*kick)(); }, constant);
+  const auto k = run_classify(r, chute_config());
+  EXPECT_EQ(k.regime, "accelerated");
+  EXPECT_NEAR(criterion(k, "accelerated").value, 1.0, 0.01) << "the walls carry no weight";
+  EXPECT_NEAR(k.accel_t_start, 2.0, 1e-9) << "default accel_window is the whole analysis window";
+  EXPECT_EQ(k.accel_count, 2001u);
+}
+
+TEST(ClassifyAcceleration, WanderingMeanSpeedUnderAWaveIsOscillatory) {
+  // <v_y> = -11.4 m/s wandering by +-0.5 m/s with a 1 s period (twice the old final window), at
+  // eight phases. Over the 2 s window the least-squares slope of A sin(2 pi t / 1 s + p) is at
+  // most 3 A / (2 pi) = 0.24 m/s^2 = 0.024 g; over the last 0.5 s it reaches 0.25 g.
+  int old_accelerated = 0;
+  for (int i = 0; i < 8; ++i) {
+    const double phase = two_pi * i / 8.0;
+    const auto r =
+        chute_run([=](double t) { return -11.4 + 0.5 * std::sin(two_pi * t + phase); }, constant);
+    const auto k = run_classify(r, chute_config());
+    EXPECT_EQ(k.regime, "oscillatory") << "phase " << phase;
+    EXPECT_LT(std::abs(criterion(k, "accelerated").value), 0.0243 + 0.002) << "phase " << phase;
+    EXPECT_NEAR(k.mean_vy_final, -11.4, 0.5);
+    if (run_classify(r, final_window_config()).regime == "accelerated") ++old_accelerated;
+  }
+  // The final-window slope calls the same held wave accelerated at some phases: what the
+  // default study's FR-FR 0.52 seed 4 showed.
+  EXPECT_EQ(old_accelerated, 3) << "the 0.5 s slope is 0.18-0.25 g at three of the phases";
+}
+
+TEST(ClassifyAcceleration, RandomWalkWanderIsNotAcceleration) {
+  // An Ornstein-Uhlenbeck wander of <v_y>: standard deviation 0.25 m/s (+-0.5 m/s at 2 sigma),
+  // correlation time 0.1 s. The slope over T scatters by sqrt(24 sigma^2 tau / T^3): 0.014 g over
+  // 2 s, 0.11 g over 0.5 s. Twenty realisations: none accelerated; the 0.5 s slope errs often.
+  const double sigma = 0.25, tau = 0.1;
+  int old_accelerated = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    auto noise = std::make_shared<testing::Noise>(1.0, 100 + seed);
+    const double decay = std::exp(-chute_dt / tau);
+    auto state = std::make_shared<double>(sigma * (*noise)());
+    const auto r = chute_run(
+        [=](double) {
+          const double v = -11.4 + *state;
+          *state = decay * *state + sigma * std::sqrt(1.0 - decay * decay) * (*noise)();
+          return v;
+        },
+        constant, seed);
+    const auto k = run_classify(r, chute_config());
+    EXPECT_EQ(k.regime, "oscillatory")
+        << "seed " << seed << ": " << criterion(k, "accelerated").value << " g";
+    if (run_classify(r, final_window_config()).regime == "accelerated") ++old_accelerated;
+  }
+  EXPECT_GE(old_accelerated, 2);
+}
+
+TEST(ClassifyAcceleration, SlowGainOfSpeedAtATenthOfGIsAccelerated) {
+  // The walls carry 90 % of the weight: the flow gains 1 m/s every second without bound, under
+  // the same +-0.5 m/s wander and wave. It is still accelerating, not a developed flow.
+  for (int i = 0; i < 8; ++i) {
+    const double phase = two_pi * i / 8.0;
+    const auto r =
+        chute_run([=](double t) { return -8.0 - 0.1 * g * t + 0.5 * std::sin(two_pi * t + phase); },
+                  constant);
+    const auto k = run_classify(r, chute_config());
+    EXPECT_EQ(k.regime, "accelerated") << "phase " << phase;
+    EXPECT_NEAR(criterion(k, "accelerated").value, 0.1, 0.0243 + 0.002) << "phase " << phase;
+  }
+}
+
+TEST(ClassifyAcceleration, LateEngagementIsAcceleratedOverTheWholeWindow) {
+  // Free fall until 3.0 s, then held with a wave: over the 2 .. 4 s window the flow gained
+  // 9.8 m/s, so the walls did not carry the weight there (accelerated). An acceleration window
+  // after the engagement (here the last half, 3 .. 4 s) sees the held wave.
+  const double te = 3.0;
+  const auto r = chute_run([=](double t) { return -g * std::min(t, te); },
+                           [=](double t) { return t > te ? 1.0 : 0.0; });
+  const auto k = run_classify(r, chute_config());
+  EXPECT_EQ(k.regime, "accelerated");
+  // Least-squares slope of the hinge: g (1 - 3 (te - t0)^2 / T^2 + 2 (te - t0)^3 / T^3) with
+  // t0 = 2 s, T = 2 s: g / 2.
+  EXPECT_NEAR(criterion(k, "accelerated").value, 0.5, 0.01);
+  AnalysisConfig after = chute_config();
+  after.accel_window = 0.5;
+  const auto k2 = run_classify(r, after);
+  EXPECT_NEAR(k2.accel_t_start, 3.0, 1e-9);
+  EXPECT_EQ(k2.regime, "oscillatory");
+}
+
+TEST(ClassifyAcceleration, WindowTooShortForTheAccelerationWindowIsAnError) {
+  // accel_window is a fraction of the analysis window, so it never runs past the data; a fraction
+  // too small to hold 3 samples is refused, naming the key.
+  AnalysisConfig c = chute_config();
+  c.accel_window = 1e-4;  // 0.2 samples of 2001
+  const auto r = chute_run([](double) { return -11.4; }, constant);
+  try {
+    run_classify(r, c);
+    FAIL() << "no error for an acceleration window of 0.2 samples";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("analysis.accel_window = 0.0001"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Classify, NoFlowIsJammed) {
@@ -315,6 +449,10 @@ TEST(Classify, MetricsHoldTheDesignKeys) {
   EXPECT_DOUBLE_EQ(m["criteria"]["accelerated"]["threshold"].get<double>(), c.accel_slope);
   EXPECT_EQ(m["window"]["parts"].size(), 5u);
   EXPECT_DOUBLE_EQ(m["thresholds"]["decay_ratio"].get<double>(), c.decay_ratio);
+  EXPECT_DOUBLE_EQ(m["thresholds"]["accel_window"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(m["window"]["accel"]["t_start"].get<double>(), k.window.t_start);
+  EXPECT_EQ(m["window"]["accel"]["n_samples"].get<std::size_t>(), k.window.count);
+  EXPECT_DOUBLE_EQ(m["slope_vy_accel"].get<double>(), k.slope_vy_accel);
 }
 
 }  // namespace

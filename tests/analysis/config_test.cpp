@@ -24,6 +24,7 @@ TEST(AnalysisConfig, NoSectionGivesTheDocumentedDefaults) {
   EXPECT_EQ(c.window, WindowFunction::hann);
   EXPECT_EQ(c.pad_factor, 8);
   EXPECT_EQ(c.final_window, 0.25);
+  EXPECT_EQ(c.accel_window, 1.0);
   EXPECT_EQ(c.accel_slope, 0.05);
   EXPECT_EQ(c.jammed_speed, 0.1);
   EXPECT_EQ(c.min_prominence, 50.0);
@@ -44,6 +45,7 @@ analysis:
   window: blackman
   pad_factor: 4
   final_window: 0.2
+  accel_window: 0.6
   accel_slope: 0.02
   jammed_speed: 0.05
   min_prominence: 30
@@ -58,6 +60,7 @@ analysis:
   EXPECT_EQ(c.window, WindowFunction::blackman);
   EXPECT_EQ(c.pad_factor, 4);
   EXPECT_EQ(c.final_window, 0.2);
+  EXPECT_EQ(c.accel_window, 0.6);
   EXPECT_EQ(c.accel_slope, 0.02);
   EXPECT_EQ(c.jammed_speed, 0.05);
   EXPECT_EQ(c.min_prominence, 30.0);
@@ -92,6 +95,10 @@ TEST(AnalysisConfig, OutOfRangeValuesNameTheValidRange) {
             std::string::npos);
   EXPECT_NE(error_of("analysis: {windows: 1}").find("integer 2..1000"), std::string::npos);
   EXPECT_NE(error_of("analysis: {final_window: 0}").find("0 < final_window <= 1"),
+            std::string::npos);
+  EXPECT_NE(error_of("analysis: {accel_window: 0}").find("analysis.accel_window: value 0"),
+            std::string::npos);
+  EXPECT_NE(error_of("analysis: {accel_window: 1.5}").find("0 < accel_window <= 1"),
             std::string::npos);
   EXPECT_NE(error_of("analysis: {min_prominence: 0.5}").find("min_prominence >= 1"),
             std::string::npos);

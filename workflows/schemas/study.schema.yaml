@@ -159,7 +159,8 @@ properties:
       window: {enum: [hann, blackman, rectangular], description: "window function of the spectrum"}
       pad_factor: {type: integer, minimum: 1, description: "zero padding: FFT length >= pad_factor x samples"}
       final_window: {type: number, exclusiveMinimum: 0, maximum: 1, description: "fraction of the analysis window at its end used for v_y and T"}
-      accel_slope: {type: number, minimum: 0, description: "accelerated if -d<v_y>/dt over the final window > accel_slope g"}
+      accel_window: {type: number, exclusiveMinimum: 0, maximum: 1, description: "fraction of the analysis window at its end over which the mean flow acceleration is measured (default 1: all of it; the final_window value gives the test used before issue 21)"}
+      accel_slope: {type: number, minimum: 0, description: "accelerated if -d<v_y>/dt over the acceleration window > accel_slope g, i.e. the walls carry less than 1 - accel_slope of the weight"}
       jammed_speed: {type: number, minimum: 0, description: "jammed if |<v_y>| over the final window < jammed_speed sqrt(g d)"}
       min_prominence: {type: number, minimum: 1, description: "peak power / median power around it for a clear peak"}
       oscillation_amplitude: {type: number, minimum: 0, description: "z_COM amplitude, in d, for a clear oscillation"}
