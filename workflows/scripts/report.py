@@ -11,7 +11,7 @@ import jinja2
 import aggregate
 import claims
 import cwflow
-from figs import provenance
+from figs import drawn, provenance
 import walldesign
 
 CAPTIONS = {
@@ -30,13 +30,16 @@ CAPTIONS = {
 }
 
 
-def _figure_entry(png: str, pdf: str) -> dict:
+def _figure_entry(png: str, pdf: str, study_cfg: dict | None = None, all_runs=()) -> dict:
     name = os.path.splitext(os.path.basename(png))[0]
     with open(png, "rb") as f:
         data = base64.b64encode(f.read()).decode()
     meta = provenance.read_png_text(png)
     prov = json.loads(meta["Provenance"])
-    return {"name": name, "caption": CAPTIONS.get(name, name), "data": data, "png": cwflow.file_record(png),
+    caption = CAPTIONS.get(name, name)
+    if study_cfg is not None and prov.get("runs") is not None:  # which runs it draws (figs/drawn.py)
+        caption += " Draws " + drawn.runs_text(prov["runs"], study_cfg, all_runs)
+    return {"name": name, "caption": caption, "data": data, "png": cwflow.file_record(png),
             "pdf": cwflow.file_record(pdf), "provenance": prov, "command": meta.get("Command", "")}
 
 
@@ -58,7 +61,8 @@ def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regim
         engines.setdefault((e.get("engine_version"), e.get("git_commit"), e.get("compiler"), e.get("flags")), 0)
         engines[(e.get("engine_version"), e.get("git_commit"), e.get("compiler"), e.get("flags"))] += 1
     pngs = [f for f in figure_files if f.endswith(".png")]
-    figs = [_figure_entry(png, png[:-4] + ".pdf") for png in pngs]
+    all_runs = [(r["walls"], r["phi"], int(r["seed"])) for r in runs]
+    figs = [_figure_entry(png, png[:-4] + ".pdf", study_cfg, all_runs) for png in pngs]
     by_run = {(p["run"]["walls"], f"{float(p['run']['phi']):.2f}", int(p["run"]["seed"])): p for p in provs}
     for r in runs:  # the wall time of each run comes from its provenance record, not the table
         r["wall_time_s"] = by_run.get((r["walls"], r["phi"], int(r["seed"])), {}).get("wall_time_s")

@@ -10,12 +10,14 @@ from matplotlib.patches import Patch  # noqa: E402
 
 import tables  # noqa: E402
 from figs import common  # noqa: E402
+from figs.drawn import note_runs  # noqa: E402
 from figs.provenance import save_figure  # noqa: E402
 
 
 def fig2_regime_map(frequencies_csv: str, walls_order, phis, png, pdf, prov, labels=None):
     """Regime map: wall configuration (any wall design of the grid, one row each, labelled by
     `labels` where given) x phi, one colour per regime (paper fig. 2b)."""
+    note_runs(prov, "all")
     rows = tables.read_csv(frequencies_csv)
     cell = {(r["walls"], r["phi"]): r for r in rows}
     labels = list(labels) if labels else list(walls_order)

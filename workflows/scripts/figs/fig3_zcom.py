@@ -10,6 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 import tables  # noqa: E402
 from figs import common  # noqa: E402
+from figs.drawn import note_runs, run_of_path  # noqa: E402
 from figs.provenance import save_figure  # noqa: E402
 
 
@@ -35,6 +36,7 @@ def fig3_zcom(runs, png, pdf, prov):
     """z_COM(t) - Lz/2 in units of d for each wall configuration (paper fig. 3), with the run's
     regime and the start of the analysis window: the whole run, and beside it its last ten
     periods (of the measured frequency; the last 0.5 s when there is none) so that the waves show."""
+    note_runs(prov, [run_of_path(h5) for _, h5, _ in runs if run_of_path(h5)])
     fig, axes = plt.subplots(len(runs), 2, figsize=(10, 1.2 + 1.6 * len(runs)), squeeze=False,
                              gridspec_kw={"width_ratios": [3, 2]})
     for (ax, zoom), (walls, h5, metrics_file) in zip(axes, runs):

@@ -11,12 +11,14 @@ from matplotlib.collections import EllipseCollection  # noqa: E402
 import cwflow  # noqa: E402
 from figs import common  # noqa: E402
 from figs.common import placeholder  # noqa: E402
+from figs.drawn import note_runs, run_of_path  # noqa: E402
 from figs.provenance import save_figure  # noqa: E402
 
 
 def fig4_snapshots(h5, times, walls, png, pdf, prov):
     """Snapshots of one run at the (scaled) paper times: particles of a slab around x = Lx/2 in
     the z-y plane, drawn to size, coloured by v_z (paper fig. 4)."""
+    note_runs(prov, [run_of_path(h5)] if h5 is not None and run_of_path(h5) else [])
     if h5 is None:
         fig, ax = plt.subplots(figsize=(6, 2))
         placeholder(ax, f"{walls} is not part of this study's grid: no snapshots")

@@ -8,6 +8,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 import tables  # noqa: E402
 from figs.common import placeholder  # noqa: E402
+from figs.drawn import note_runs  # noqa: E402
 from figs.provenance import save_figure  # noqa: E402
 
 
@@ -16,6 +17,8 @@ def fig5_scaled_frequency(regimes_csv, frequencies_csv, walls_list, png, pdf, pr
     each oscillating seed as a point, the mean over seeds with its standard deviation as a line."""
     runs = tables.read_csv(regimes_csv)
     freq = tables.read_csv(frequencies_csv)
+    note_runs(prov, [(r["walls"], r["phi"], r["seed"]) for r in runs if r["walls"] in walls_list
+                     and r["regime"] in tables.OSCILLATING and r["scaled_frequency"] != ""])
     fig, ax = plt.subplots(figsize=(5.5, 4))
     markers = ["o", "s", "^", "D", "v"]
     plotted = 0
@@ -31,7 +34,7 @@ def fig5_scaled_frequency(regimes_csv, frequencies_csv, walls_list, png, pdf, pr
             ax.errorbar(p, m, yerr=s, marker=markers[k % len(markers)], capsize=3, label=f"{walls} (mean ± std)")
             plotted += 1
     if not plotted:
-        placeholder(ax, "no oscillating runs in " + ", ".join(walls_list))
+        placeholder(ax, f"no {' or '.join(walls_list)} run oscillates in this study: no frequency to plot")
     else:
         ax.set_xlabel(r"solid fraction $\bar\phi$")
         ax.set_ylabel(r"$f\sqrt{d/g}$")

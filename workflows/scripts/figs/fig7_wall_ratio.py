@@ -11,6 +11,7 @@ import numpy as np  # noqa: E402
 import tables  # noqa: E402
 import walldesign  # noqa: E402
 from figs.common import placeholder  # noqa: E402
+from figs.drawn import note_runs  # noqa: E402
 from figs.provenance import save_figure  # noqa: E402
 
 
@@ -18,6 +19,7 @@ def fig7_wall_ratio(wall_design_csv, d, png, pdf, prov):
     """T_hi/T_lo (log axis; error bars one standard error over seeds, walldesign.py) of each wall
     design against each wall parameter the designs vary, one panel per parameter, with the line
     T_hi/T_lo = 1. A line joins the designs that differ in that parameter alone."""
+    note_runs(prov, "all")
     rows = [r for r in tables.read_csv(wall_design_csv) if r["ratio"] != ""]
     params = walldesign.varied(rows)
     if not rows:

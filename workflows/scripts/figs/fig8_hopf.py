@@ -11,6 +11,7 @@ import numpy as np  # noqa: E402
 import tables  # noqa: E402
 import hopf  # noqa: E402
 from figs.common import placeholder  # noqa: E402
+from figs.drawn import note_runs  # noqa: E402
 from figs.provenance import save_figure  # noqa: E402
 
 
@@ -19,6 +20,8 @@ def fig8_hopf(regimes_csv, png, pdf, prov):
     FR-FR and BS-BS run against phi, with the line A² = b (phi_cr - phi) fitted over the band's
     upper branch and phi_cr with one standard error."""
     runs = tables.read_csv(regimes_csv)
+    note_runs(prov, [(r["walls"], r["phi"], r["seed"]) for r in runs if r["walls"] in ("FR-FR", "BS-BS")
+                     and r["regime"] in hopf.OSC and r["amplitude_m"] != ""])
     fig, ax = plt.subplots(figsize=(5.5, 4))
     notes = []
     for k, w in enumerate(("FR-FR", "BS-BS")):

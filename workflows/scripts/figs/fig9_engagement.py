@@ -10,10 +10,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 import tables  # noqa: E402
 from figs.common import placeholder  # noqa: E402
+from figs.drawn import note_runs  # noqa: E402
 from figs.provenance import save_figure  # noqa: E402
 
 
 def fig9_engagement(frequencies_csv: str, walls_order, png, pdf, prov, labels=None):
+    note_runs(prov, "all")
     rows = [r for r in tables.read_csv(frequencies_csv) if r.get("engaged_share", "") != ""]
     labels = dict(zip(walls_order, labels or walls_order))
     fig, ax = plt.subplots(figsize=(6.5, 4))
