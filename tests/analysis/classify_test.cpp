@@ -183,8 +183,8 @@ TEST(ClassifyAcceleration, LateEngagementIsAcceleratedOverTheWholeWindow) {
                            [=](double t) { return t > te ? 1.0 : 0.0; });
   const auto k = run_classify(r, chute_config());
   EXPECT_EQ(k.regime, "accelerated");
-  // Least-squares slope of the hinge: g (1 - 3 (te - t0)^2 / T^2 + 2 (te - t0)^3 / T^3) with
-  // t0 = 2 s, T = 2 s: g / 2.
+  // Least-squares slope of the hinge, free fall over the first fraction x = (te - t0) / T of the
+  // window: g (3 x^2 - 2 x^3); t0 = 2 s, T = 2 s, x = 1/2: g / 2.
   EXPECT_NEAR(criterion(k, "accelerated").value, 0.5, 0.01);
   AnalysisConfig after = chute_config();
   after.accel_window = 0.5;
