@@ -12,8 +12,15 @@ namespace chutewave {
 // How a wall was given: by one of the paper's names, or as a mapping of its parameters.
 enum class WallKind { flat_rough, bumpy_smooth, custom };
 enum class WallGeometry { flat, bumpy };
-// Wall-sphere lattices: hexagonal close packing (the paper's) or square.
-enum class WallLattice { hex, square };
+// Wall-sphere layers: hexagonal close packing (the paper's), square, or a disordered dense
+// monolayer of polydisperse spheres (issue 22).
+enum class WallLattice { hex, square, random };
+// Which way a hex lattice's close-packed rows run: along x (across the flow) or y (along it).
+enum class LatticeRows { x, y };
+// How a lattice is made periodic in the box: the spacing stretched (fewer spheres, gaps),
+// compressed (more spheres, overlapping neighbours: a smoother wall), or whichever of the two
+// changes it less, in each direction on its own.
+enum class LatticeFit { stretch, compress, nearest };
 
 struct Box {
   double lx = 0.05, ly = 0.05, lz = 0.05;  // m; periodic in x and y, walls at z = 0 and z = lz
@@ -27,8 +34,15 @@ struct WallSpec {
   // A custom wall's keys; diameter and spacing default to the `bumpy:` block's.
   WallGeometry geometry = WallGeometry::flat;
   double friction = 0.0;  // Coulomb coefficient at the wall; 0 = smooth (normal force only)
-  std::optional<double> diameter, spacing;  // m, bumpy only
+  std::optional<double> diameter, spacing;  // m, bumpy only (spacing: hex and square)
   WallLattice lattice = WallLattice::hex;   // bumpy only
+  LatticeRows rows = LatticeRows::x;        // hex only
+  LatticeFit fit = LatticeFit::stretch;     // hex and square only
+  // random only: polydispersity (default particles.polydispersity), target area fraction and
+  // seed (default the run's seed)
+  std::optional<double> polydispersity;
+  double target_coverage = 0.82;
+  std::optional<unsigned long long> seed;
 
   WallSpec() = default;
   WallSpec(WallKind k) : kind(k) {}  // NOLINT: implicit, so `walls.lo = WallKind::...` reads
@@ -64,6 +78,14 @@ struct BumpySpec {
   double diameter = 0.002;  // wall sphere diameter d_w
   double spacing = 0.002;   // centre spacing a (before stretching to the periodic box)
   WallLattice lattice = WallLattice::hex;  // not a key of `bumpy:` (that block is always hex)
+  // One wall's own (wall_params() fills them; the `bumpy:` block keeps these defaults).
+  LatticeRows rows = LatticeRows::x;
+  LatticeFit fit = LatticeFit::stretch;
+  double polydispersity = 0.0;    // random: diameters uniform in [d_w(1-p), d_w(1+p)]
+  double target_coverage = 0.82;  // random: target fraction of the wall plane under the equators
+  // random: the layer's random stream, the wall's seed (or the run's) mixed with its side by
+  // wall_params(), so that lo and hi differ
+  unsigned long long seed = 1;
 };
 
 struct TimeSpec {
@@ -95,7 +117,9 @@ struct Config {
 
 const char* to_string(WallKind kind);   // "flat-rough" / "bumpy-smooth" / "custom"
 const char* to_string(WallGeometry g);  // "flat" / "bumpy"
-const char* to_string(WallLattice l);   // "hex" / "square"
+const char* to_string(WallLattice l);   // "hex" / "square" / "random"
+const char* to_string(LatticeRows r);   // "x" / "y"
+const char* to_string(LatticeFit f);    // "stretch" / "compress" / "nearest"
 
 // What a wall acts with, whichever way it was given (side 0 = lo, 1 = hi).
 struct WallParams {

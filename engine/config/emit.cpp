@@ -58,10 +58,21 @@ std::string wall_yaml(const Config& c, int side) {
   const WallParams p = wall_params(c, side);
   std::string out = std::string("\n    geometry: ") + to_string(p.geometry) +
                     "\n    friction: " + yaml_double(p.friction) + "\n";
-  if (p.geometry == WallGeometry::bumpy) {
+  if (p.geometry == WallGeometry::bumpy && p.bumpy.lattice == WallLattice::random) {
+    // The seed is written only when the wall has its own (otherwise it follows the run's).
+    out += "    diameter: " + yaml_double(p.bumpy.diameter) +
+           "\n    lattice: random\n    polydispersity: " + yaml_double(p.bumpy.polydispersity) +
+           "\n    target_coverage: " + yaml_double(p.bumpy.target_coverage) + "\n";
+    if (w.seed) out += "    seed: " + std::to_string(*w.seed) + "\n";
+  } else if (p.geometry == WallGeometry::bumpy) {
     out += "    diameter: " + yaml_double(p.bumpy.diameter) +
            "\n    spacing: " + yaml_double(p.bumpy.spacing) +
            "\n    lattice: " + to_string(p.bumpy.lattice) + "\n";
+    // rows and fit where they differ from the defaults, so older resolved configs keep their
+    // text (and hash)
+    if (p.bumpy.rows != LatticeRows::x) out += "    rows: y\n";
+    if (p.bumpy.fit != LatticeFit::stretch)
+      out += std::string("    fit: ") + to_string(p.bumpy.fit) + "\n";
   }
   return out;
 }
@@ -72,7 +83,11 @@ bool same_wall(const Config& a, const Config& b, int side) {
              (side == 0 ? b.walls.lo.kind : b.walls.hi.kind) &&
          pa.geometry == pb.geometry && pa.friction == pb.friction &&
          pa.bumpy.diameter == pb.bumpy.diameter && pa.bumpy.spacing == pb.bumpy.spacing &&
-         pa.bumpy.lattice == pb.bumpy.lattice;
+         pa.bumpy.lattice == pb.bumpy.lattice && pa.bumpy.rows == pb.bumpy.rows &&
+         pa.bumpy.fit == pb.bumpy.fit && pa.bumpy.polydispersity == pb.bumpy.polydispersity &&
+         pa.bumpy.target_coverage == pb.bumpy.target_coverage && pa.bumpy.seed == pb.bumpy.seed &&
+         (side == 0 ? a.walls.lo.seed : a.walls.hi.seed).has_value() ==
+             (side == 0 ? b.walls.lo.seed : b.walls.hi.seed).has_value();
 }
 
 }  // namespace

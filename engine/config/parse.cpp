@@ -141,7 +141,8 @@ class Reader {
   WallSpec wall(const YAML::Node& node, const std::string& key) const {
     const std::string valid =
         "valid: flat-rough, bumpy-smooth, or a mapping {geometry: flat | bumpy, friction: mu_w "
-        ">= 0, diameter: m, spacing: m, lattice: hex | square}";
+        ">= 0, diameter: m, spacing: m, lattice: hex | square | random, rows: x | y, fit: "
+        "stretch | compress | nearest, polydispersity, target_coverage, seed}";
     if (node.IsMap()) return custom_wall(node, key);
     if (!node.IsScalar())
       fail(node, key, "expected a wall kind, got " + what_is(node) + "; " + valid);
@@ -154,8 +155,12 @@ class Reader {
     WallSpec w(WallKind::custom);
     bool has_geometry = false, has_friction = false;
     std::vector<std::string> bumpy_only;
+    // Keys that belong to some lattices only, with the first node that gave one.
+    std::vector<std::pair<std::string, YAML::Node>> lattice_keys;
     for (const auto& [k, v] :
-         mapping(node, key, {"geometry", "friction", "diameter", "spacing", "lattice"})) {
+         mapping(node, key,
+                 {"geometry", "friction", "diameter", "spacing", "lattice", "rows", "fit",
+                  "polydispersity", "target_coverage", "seed"})) {
       const std::string full = key + "." + k;
       if (k == "geometry") {
         const std::string g = string(v, full);
@@ -168,10 +173,39 @@ class Reader {
         has_friction = true;
       } else if (k == "lattice") {
         const std::string l = string(v, full);
-        if (l != "hex" && l != "square")
-          fail(v, full, "unknown lattice " + what_is(v) + "; valid: hex, square");
-        w.lattice = l == "hex" ? WallLattice::hex : WallLattice::square;
+        if (l != "hex" && l != "square" && l != "random")
+          fail(v, full, "unknown lattice " + what_is(v) + "; valid: hex, square, random");
+        w.lattice = l == "hex"      ? WallLattice::hex
+                    : l == "square" ? WallLattice::square
+                                    : WallLattice::random;
         bumpy_only.push_back(k);
+      } else if (k == "rows") {
+        const std::string s = string(v, full);
+        if (s != "x" && s != "y")
+          fail(v, full,
+               "unknown rows " + what_is(v) +
+                   "; valid: x (close-packed rows across the flow), y (along the flow)");
+        w.rows = s == "x" ? LatticeRows::x : LatticeRows::y;
+        bumpy_only.push_back(k);
+        lattice_keys.emplace_back(k, v);
+      } else if (k == "fit") {
+        const std::string s = string(v, full);
+        if (s != "stretch" && s != "compress" && s != "nearest")
+          fail(v, full, "unknown fit " + what_is(v) + "; valid: stretch, compress, nearest");
+        w.fit = s == "stretch"    ? LatticeFit::stretch
+                : s == "compress" ? LatticeFit::compress
+                                  : LatticeFit::nearest;
+        bumpy_only.push_back(k);
+        lattice_keys.emplace_back(k, v);
+      } else if (k == "polydispersity" || k == "target_coverage") {
+        (k == "target_coverage" ? w.target_coverage : w.polydispersity.emplace()) =
+            number(v, full, k == "target_coverage" ? "fraction of the wall plane" : "");
+        bumpy_only.push_back(k);
+        lattice_keys.emplace_back(k, v);
+      } else if (k == "seed") {
+        w.seed = integer<unsigned long long>(v, full);
+        bumpy_only.push_back(k);
+        lattice_keys.emplace_back(k, v);
       } else {
         (k == "diameter" ? w.diameter : w.spacing) = number(v, full, "m");
         bumpy_only.push_back(k);
@@ -183,6 +217,27 @@ class Reader {
     if (w.geometry == WallGeometry::flat && !bumpy_only.empty()) {
       fail(node, key + "." + bumpy_only.front(),
            "belongs to bumpy walls only; valid keys of a flat wall: geometry, friction");
+    }
+    // Which keys each lattice takes: rows for hex; fit and spacing for hex and square;
+    // polydispersity, target_coverage and seed for random.
+    if (w.geometry == WallGeometry::bumpy) {
+      const bool random = w.lattice == WallLattice::random;
+      for (const auto& [k, v] : lattice_keys) {
+        const bool ok = k == "rows" ? w.lattice == WallLattice::hex : k == "fit" ? !random : random;
+        if (!ok) {
+          fail(v, key + "." + k,
+               std::string("does not apply to a ") + to_string(w.lattice) +
+                   " lattice; valid: rows with lattice: hex; fit with hex or square; "
+                   "polydispersity, target_coverage and seed with lattice: random");
+        }
+      }
+      if (random && w.spacing) {
+        fail(node, key + ".spacing",
+             "does not apply to a random lattice (its spheres pack as densely as the "
+             "target_coverage "
+             "says); valid keys of a random wall: geometry, friction, diameter, lattice, "
+             "polydispersity, target_coverage, seed");
+      }
     }
     return w;
   }

@@ -18,7 +18,24 @@ const char* to_string(WallKind kind) {
                                           : "custom";
 }
 const char* to_string(WallGeometry g) { return g == WallGeometry::flat ? "flat" : "bumpy"; }
-const char* to_string(WallLattice l) { return l == WallLattice::hex ? "hex" : "square"; }
+const char* to_string(WallLattice l) {
+  return l == WallLattice::hex ? "hex" : l == WallLattice::square ? "square" : "random";
+}
+const char* to_string(LatticeRows r) { return r == LatticeRows::x ? "x" : "y"; }
+const char* to_string(LatticeFit f) {
+  return f == LatticeFit::stretch ? "stretch" : f == LatticeFit::compress ? "compress" : "nearest";
+}
+
+namespace {
+// splitmix64 (Steele et al. 2014) of the seed and side: a stream of its own for each wall,
+// unrelated to the particles' (std::mt19937_64 seeded with the run's seed itself).
+unsigned long long layer_seed(unsigned long long seed, int side) {
+  unsigned long long z = seed + 0x9e3779b97f4a7c15ULL * (2ULL + static_cast<unsigned>(side));
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+}  // namespace
 
 WallParams wall_params(const Config& c, int side) {
   const WallSpec& w = side == 0 ? c.walls.lo : c.walls.hi;
@@ -40,6 +57,11 @@ WallParams wall_params(const Config& c, int side) {
       out.bumpy.diameter = w.diameter.value_or(c.bumpy.diameter);
       out.bumpy.spacing = w.spacing.value_or(c.bumpy.spacing);
       out.bumpy.lattice = w.lattice;
+      out.bumpy.rows = w.rows;
+      out.bumpy.fit = w.fit;
+      out.bumpy.polydispersity = w.polydispersity.value_or(c.particles.polydispersity);
+      out.bumpy.target_coverage = w.target_coverage;
+      out.bumpy.seed = layer_seed(w.seed.value_or(c.seed), side);
       break;
   }
   return out;
@@ -52,15 +74,28 @@ std::string wall_label(const Config& c, int side) {
   char buf[160];
   if (p.geometry == WallGeometry::flat) {
     std::snprintf(buf, sizeof buf, "flat mu=%g", p.friction);
+  } else if (p.bumpy.lattice == WallLattice::random) {
+    std::snprintf(buf, sizeof buf, "bumpy random d_w=%g p=%g target_coverage=%g mu=%g%s",
+                  p.bumpy.diameter, p.bumpy.polydispersity, p.bumpy.target_coverage, p.friction,
+                  w.seed ? (" seed=" + std::to_string(*w.seed)).c_str() : "");
   } else {
-    std::snprintf(buf, sizeof buf, "bumpy %s d_w=%g a=%g mu=%g", to_string(p.bumpy.lattice),
-                  p.bumpy.diameter, p.bumpy.spacing, p.friction);
+    // rows and fit only where they differ from the defaults, so older labels stay as they were
+    std::snprintf(buf, sizeof buf, "bumpy %s d_w=%g a=%g mu=%g%s%s", to_string(p.bumpy.lattice),
+                  p.bumpy.diameter, p.bumpy.spacing, p.friction,
+                  p.bumpy.rows == LatticeRows::y ? " rows=y" : "",
+                  p.bumpy.fit != LatticeFit::stretch
+                      ? (std::string(" fit=") + to_string(p.bumpy.fit)).c_str()
+                      : "");
   }
   return buf;
 }
 
 double wall_clearance(const WallParams& w) {
-  return w.geometry == WallGeometry::bumpy ? 0.5 * w.bumpy.diameter : 0.0;
+  if (w.geometry != WallGeometry::bumpy) return 0.0;
+  // A random layer's largest spheres reach furthest.
+  return w.bumpy.lattice == WallLattice::random
+             ? 0.5 * w.bumpy.diameter * (1.0 + w.bumpy.polydispersity)
+             : 0.5 * w.bumpy.diameter;
 }
 
 namespace {
@@ -71,6 +106,8 @@ namespace {
 constexpr double phi_max = 0.74048;
 // A run of more particles than this is a typo in box or phi, not a study (paper: 18541).
 constexpr double max_particles = 5.0e6;
+// Densest target_coverage asked of a random wall layer.
+constexpr double max_random_coverage = 0.85;
 
 std::string num(double v) {
   char buf[32];
@@ -101,6 +138,27 @@ void validate_wall(const Config& c, int side) {
   if (w.geometry != WallGeometry::bumpy) return;
   const WallParams p = wall_params(c, side);
   positive(key + ".diameter", p.bumpy.diameter, "m");
+  if (p.bumpy.lattice == WallLattice::random) {
+    if (!(p.bumpy.polydispersity >= 0.0 && p.bumpy.polydispersity < 1.0)) {
+      out_of_range(key + ".polydispersity", p.bumpy.polydispersity,
+                   "0 <= " + key + ".polydispersity < 1 (diameters in [d_w(1-p), d_w(1+p)])");
+    }
+    // Above 2D random close packing (about 0.84) only an ordered layer fits.
+    if (!(p.bumpy.target_coverage > 0.0 && p.bumpy.target_coverage <= max_random_coverage)) {
+      out_of_range(key + ".target_coverage", p.bumpy.target_coverage,
+                   "0 < " + key + ".target_coverage <= " + num(max_random_coverage) +
+                       " (a disordered monolayer jams near 0.84)");
+    }
+    const double d_big = p.bumpy.diameter * (1.0 + p.bumpy.polydispersity);
+    for (const auto& [bk, len] : {std::pair{"box.lx", c.box.lx}, std::pair{"box.ly", c.box.ly}}) {
+      if (!(d_big <= 0.4 * len)) {
+        out_of_range(key + ".diameter", p.bumpy.diameter,
+                     key + ".diameter (1 + polydispersity) <= 0.4 " + std::string(bk) + " = " +
+                         num(0.4 * len) + " m (the largest wall spheres, 2.5 across the box)");
+      }
+    }
+    return;
+  }
   positive(key + ".spacing", p.bumpy.spacing, "m");
   if (!(p.bumpy.spacing >= p.bumpy.diameter)) {
     out_of_range(key + ".spacing", p.bumpy.spacing,

@@ -45,12 +45,20 @@ std::string hms(double s) {
 }
 
 // Bumpy lattice spacing the run used per wall (0 for a flat wall): the nearest-neighbour spacing
-// of the stretched lattice that differs most from the configured a (in-row ax or across rows).
+// of the stretched lattice that differs most from the configured a (in-row ax or across rows);
+// for a random layer, the mean nearest-neighbour distance.
 std::array<double, 2> bumpy_spacing(const Simulation& sim) {
   std::array<double, 2> a{};
   for (int s = 0; s < 2; ++s) {
     const WallSide& w = sim.walls().side[static_cast<std::size_t>(s)];
     if (w.geometry != WallGeometry::bumpy) continue;
+    if (w.lattice.layer) {
+      const std::vector<double> nn = nearest_neighbour_distances(*w.lattice.layer);
+      double mean = 0.0;
+      for (const double v : nn) mean += v / static_cast<double>(nn.size());
+      a[static_cast<std::size_t>(s)] = mean;
+      continue;
+    }
     const double across = std::hypot(0.5 * w.lattice.ax, w.lattice.ay);
     a[static_cast<std::size_t>(s)] = std::max(w.lattice.ax, across);
   }

@@ -131,21 +131,20 @@ struct Obstacles {
   double r_max = 0.0;
 };
 
-// The spheres of bumpy wall `side`: the lattice the engine's walls use (walls/bumpy_wall.hpp),
-// sphere (m + shift(k)) ax, k ay for rows k < ny and columns m < nx. A flat wall adds none.
+// The spheres of bumpy wall `side`: the layer the engine's walls use (walls/bumpy_wall.hpp), in
+// the order of their ids. A flat wall adds none.
 void add_wall_spheres(Obstacles& o, const Config& c, int side) {
   const WallParams w = wall_params(c, side);
   if (w.geometry != WallGeometry::bumpy) return;
   const BumpyLattice lat = make_bumpy_lattice(c.box, w.bumpy);
   const double z_w = side == 0 ? 0.0 : c.box.lz;
   o.r_max = std::max(o.r_max, lat.radius);
-  for (int k = 0; k < lat.ny; ++k) {
-    for (int m = 0; m < lat.nx; ++m) {
-      o.x.push_back((m + lat.row_shift(k)) * lat.ax);
-      o.y.push_back(k * lat.ay);
-      o.z.push_back(z_w);
-      o.r.push_back(lat.radius);
-    }
+  for (int id = 0; id < lat.spheres(); ++id) {
+    const auto s = lat.sphere(id);
+    o.x.push_back(s[0]);
+    o.y.push_back(s[1]);
+    o.z.push_back(z_w);
+    o.r.push_back(s[2]);
   }
 }
 
@@ -533,8 +532,9 @@ Packing make_packing(const Config& c) {
       // ax ay, take the place of particles: a random packing meshes with them as with more
       // particles, so the particles' share of the box drops by that volume.
       const BumpyLattice lat = make_bumpy_lattice(c.box, w.bumpy);
-      const double fill =
-          2.0 / 3.0 * std::numbers::pi * std::pow(lat.radius, 3) / (lat.ax * lat.ay);
+      double fill = 0.0;
+      for (int id = 0; id < lat.spheres(); ++id)
+        fill += 2.0 / 3.0 * std::numbers::pi * std::pow(lat.sphere(id)[2], 3) / (lx * ly);
       bumpy_note += std::string("; the half spheres of the ") + (side == 0 ? "lo" : "hi") +
                     " wall fill " + num(1e3 * fill, 3) + " mm of the " + num(1e3 * lz, 4) +
                     " mm between the walls";

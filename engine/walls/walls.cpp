@@ -256,7 +256,22 @@ std::string wall_params_json(const Config& cfg, int s) {
   const WallNumbers w = wall_numbers(cfg, s);
   std::string j = std::string("{\"label\": \"") + wall_label(cfg, s) + "\", \"geometry\": \"" +
                   to_string(w.p.geometry) + "\", \"friction\": " + g17(w.p.friction);
-  if (w.p.geometry == WallGeometry::bumpy) {
+  if (w.p.geometry == WallGeometry::bumpy && w.lat.layer) {
+    const WallSpec& spec = s == 0 ? cfg.walls.lo : cfg.walls.hi;
+    j += ", \"diameter\": " + g17(w.p.bumpy.diameter) +
+         ", \"lattice\": \"random\", \"polydispersity\": " + g17(w.p.bumpy.polydispersity) +
+         ", \"target_coverage\": " + g17(w.p.bumpy.target_coverage) +
+         ", \"seed\": " + std::to_string(spec.seed.value_or(cfg.seed)) +
+         ", \"spheres\": " + std::to_string(w.lat.spheres()) +
+         ", \"coverage\": " + g17(w.hollow.coverage) + ", \"nn_mean\": " + g17(w.hollow.nn_mean) +
+         ", \"nn_min\": " + g17(w.hollow.nn_min) + ", \"nn_max\": " + g17(w.hollow.nn_max) +
+         ", \"hollow_depth\": " + g17(w.hollow.depth_mean) +
+         ", \"hollow_depth_min\": " + g17(w.hollow.depth_min) +
+         ", \"hollow_depth_max\": " + g17(w.hollow.depth_max) +
+         ", \"hollows\": " + std::to_string(w.hollow.hollows) +
+         ", \"plane_share\": " + g17(w.hollow.plane_share) +
+         ", \"reaches_plane\": " + (w.hollow.reaches_plane ? "true" : "false");
+  } else if (w.p.geometry == WallGeometry::bumpy) {
     j += ", \"diameter\": " + g17(w.p.bumpy.diameter) + ", \"spacing\": " + g17(w.p.bumpy.spacing) +
          ", \"lattice\": \"" + to_string(w.p.bumpy.lattice) +
          "\", \"nx\": " + std::to_string(w.lat.nx) + ", \"ny\": " + std::to_string(w.lat.ny) +
@@ -264,6 +279,11 @@ std::string wall_params_json(const Config& cfg, int s) {
          ", \"coverage\": " + g17(w.hollow.coverage) +
          ", \"hollow_depth\": " + g17(w.hollow.depth) +
          ", \"reaches_plane\": " + (w.hollow.reaches_plane ? "true" : "false");
+    // rows and fit where they differ from the defaults: older runs' records stay as they were
+    if (w.lat.rows_y) j += ", \"rows\": \"y\"";
+    if (w.p.bumpy.fit != LatticeFit::stretch)
+      j += std::string(", \"fit\": \"") + to_string(w.p.bumpy.fit) +
+           "\", \"nn\": " + g17(w.hollow.nn_min);
   }
   return j + "}";
 }
@@ -273,18 +293,56 @@ std::string describe_walls(const Config& cfg) {
   const double d = cfg.particles.diameter;
   for (int s = 0; s < 2; ++s) {
     const WallNumbers w = wall_numbers(cfg, s);
-    char buf[640];
+    char buf[1024];
     if (w.p.geometry == WallGeometry::flat) {
       std::snprintf(buf, sizeof buf, "wall %s:            %s: flat, friction %g%s\n",
                     s == 0 ? "lo" : "hi", wall_label(cfg, s).c_str(), w.p.friction,
                     w.p.friction > 0.0 ? " (normal and tangential law)" : " (normal force only)");
+    } else if (w.lat.layer) {
+      const double dw = w.p.bumpy.diameter;
+      char plane[96] = "";
+      if (w.hollow.reaches_plane) {
+        std::snprintf(plane, sizeof plane,
+                      "; it reaches the backing plane over %.2g %% of the wall",
+                      100.0 * w.hollow.plane_share);
+      }
+      std::snprintf(
+          buf, sizeof buf,
+          "wall %s:            %s: bumpy, friction %g%s\n"
+          "  layer used:       random, %d spheres, d_w uniform in [%g, %g] m (%.3g d, "
+          "polydispersity %g), seed %llu\n"
+          "  coverage:         %.1f %% of the wall plane under the spheres' equators (%.3g "
+          "asked)\n"
+          "  neighbours:       nearest centre %.3g d_w on average (%.4g m), from %.3g to %.3g "
+          "d_w; no two spheres closer than touching (smallest gap %.2g d_w)\n"
+          "  hollows:          %d; a particle of diameter d sinks %.3g d on average (from %.3g "
+          "to %.3g d) below one on top of a sphere of the mean size%s\n",
+          s == 0 ? "lo" : "hi", wall_label(cfg, s).c_str(), w.p.friction,
+          w.p.friction > 0.0 ? " (normal and tangential law at each sphere)"
+                             : " (normal force only)",
+          w.lat.spheres(), dw * (1.0 - w.p.bumpy.polydispersity),
+          dw * (1.0 + w.p.bumpy.polydispersity), dw / d, w.p.bumpy.polydispersity,
+          (s == 0 ? cfg.walls.lo : cfg.walls.hi).seed.value_or(cfg.seed), 100.0 * w.hollow.coverage,
+          w.p.bumpy.target_coverage, w.hollow.nn_mean / dw, w.hollow.nn_mean, w.hollow.nn_min / dw,
+          w.hollow.nn_max / dw, w.lat.layer->min_gap / dw, w.hollow.hollows,
+          w.hollow.depth_mean / d, w.hollow.depth_min / d, w.hollow.depth_max / d, plane);
     } else {
       const bool hex = w.lat.kind == WallLattice::hex;
+      const double dw = w.p.bumpy.diameter;
+      const char* fit = w.p.bumpy.fit == LatticeFit::stretch    ? "stretched to fit"
+                        : w.p.bumpy.fit == LatticeFit::compress ? "compressed to fit"
+                                                                : "the nearest fit to";
+      char overlap[96] = "";
+      if (w.hollow.nn_min < dw) {
+        std::snprintf(overlap, sizeof overlap,
+                      "; neighbours %.3g d_w apart, overlapping by %.3g d_w", w.hollow.nn_min / dw,
+                      1.0 - w.hollow.nn_min / dw);
+      }
       std::snprintf(
           buf, sizeof buf,
           "wall %s:            %s: bumpy, friction %g%s\n"
           "  lattice used:     %s, %d x %d spheres of d_w = %g m (%.3g d); in-row spacing %g m, "
-          "rows %g m apart (a = %g m asked, stretched to fit the periodic box)\n"
+          "rows %g m apart%s (a = %g m asked, %s the periodic box%s)\n"
           "  coverage:         %.1f %% of the wall plane under the spheres' equators\n"
           "  hollows:          a particle of diameter d sinks %.3g d (%.3g m) between the spheres"
           "%s\n",
@@ -292,9 +350,12 @@ std::string describe_walls(const Config& cfg) {
           w.p.friction > 0.0 ? " (normal and tangential law at each sphere)"
                              : " (normal force only)",
           hex ? "hexagonal" : "square", w.lat.nx, w.lat.ny, w.p.bumpy.diameter,
-          w.p.bumpy.diameter / d, w.lat.ax, w.lat.ay, w.p.bumpy.spacing, 100.0 * w.hollow.coverage,
-          w.hollow.depth / d, w.hollow.depth,
-          w.hollow.reaches_plane ? ", down to the backing plane" : "");
+          w.p.bumpy.diameter / d, w.lat.ax, w.lat.ay,
+          !hex           ? ""
+          : w.lat.rows_y ? ", rows along y (the flow)"
+                         : "",
+          w.p.bumpy.spacing, fit, overlap, 100.0 * w.hollow.coverage, w.hollow.depth / d,
+          w.hollow.depth, w.hollow.reaches_plane ? ", down to the backing plane" : "");
     }
     o << buf;
   }
