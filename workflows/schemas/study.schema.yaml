@@ -45,7 +45,12 @@ properties:
             friction: {type: number, minimum: 0, description: "wall friction coefficient mu_w; 0 = smooth (normal force only)"}
             diameter: {type: number, exclusiveMinimum: 0, description: "wall sphere diameter d_w, m (bumpy; default run.bumpy.diameter)"}
             spacing: {type: number, exclusiveMinimum: 0, description: "wall sphere centre spacing a, m, before stretching to the box (bumpy; default run.bumpy.spacing; a < d_w is refused)"}
-            lattice: {enum: [hex, square], description: "wall sphere lattice (bumpy; default hex)"}
+            lattice: {enum: [hex, square, random], description: "wall sphere layer (bumpy; default hex): hex or square lattice, or random (a disordered dense monolayer, docs/walls.md)"}
+            rows: {enum: [x, y], description: "hex: close-packed rows along x (across the flow, default) or y (along it)"}
+            fit: {enum: [stretch, compress, nearest], description: "hex, square: how the lattice is made periodic in the box: spacing stretched (default), compressed (neighbours may overlap), or whichever changes it less"}
+            polydispersity: {type: number, minimum: 0, exclusiveMaximum: 1, description: "random: wall sphere diameters uniform in [d_w(1-p), d_w(1+p)] (default run.particles.polydispersity)"}
+            target_coverage: {type: number, exclusiveMinimum: 0, maximum: 0.85, description: "random: fraction of the wall plane under the spheres' equators (default 0.82)"}
+            seed: {type: integer, minimum: 0, description: "random: the layer's seed (default the run's seed, so each seed is another layer)"}
     default: {FR: flat-rough, BS: bumpy-smooth}
     description: >
       wall code used in grid.walls -> the wall it stands for (walls.lo / walls.hi of the run's
@@ -211,7 +216,9 @@ definitions:
       "^wall_(lo|hi)\\.friction$": {items: {type: number, minimum: 0}, description: "wall friction coefficient mu_w (0 = smooth: normal force only)"}
       "^wall_(lo|hi)\\.diameter$": {items: {type: number, exclusiveMinimum: 0}, description: "wall sphere diameter d_w, m (bumpy walls)"}
       "^wall_(lo|hi)\\.spacing$": {items: {type: number, exclusiveMinimum: 0}, description: "wall sphere centre spacing a, m (bumpy walls; a < d_w is refused)"}
-      "^wall_(lo|hi)\\.lattice$": {items: {enum: [hex, square]}, description: "wall sphere lattice (bumpy walls)"}
+      "^wall_(lo|hi)\\.lattice$": {items: {enum: [hex, square, random]}, description: "wall sphere layer (bumpy walls)"}
+      "^wall_(lo|hi)\\.rows$": {items: {enum: [x, y]}, description: "hex rows along x or y (bumpy hex walls)"}
+      "^wall_(lo|hi)\\.fit$": {items: {enum: [stretch, compress, nearest]}, description: "fit of a lattice to the box (bumpy hex and square walls)"}
     properties:
       walls:
         type: array

@@ -48,10 +48,16 @@ def run_label(walls: str, phi, seed) -> str:
 # the last three are for bumpy walls only and default to the run's bumpy block and hex.
 
 SIDES = ("lo", "hi")
-WALL_KEYS = ("geometry", "friction", "diameter", "spacing", "lattice")  # the label's order too
-BUMPY_ONLY = ("diameter", "spacing", "lattice")
+WALL_KEYS = ("geometry", "friction", "diameter", "spacing", "lattice", "rows", "fit", "polydispersity",
+             "target_coverage", "seed")  # the label's order too
+BUMPY_ONLY = ("diameter", "spacing", "lattice", "rows", "fit", "polydispersity", "target_coverage", "seed")
+# Keys that only some layers take (issue 22; the engine names a misplaced one too).
+LATTICE_ONLY = {"rows": ("hex",), "fit": ("hex", "square"), "spacing": ("hex", "square"),
+                "polydispersity": ("random",), "target_coverage": ("random",), "seed": ("random",)}
 GEOMETRIES = ("flat", "bumpy")
-LATTICES = ("hex", "square")
+LATTICES = ("hex", "square", "random")
+ROWS = ("x", "y")
+FITS = ("stretch", "compress", "nearest")
 GRID_KEYS = ("walls", "phi", "seeds", "exclude")
 # A run's walls label: the pair code of grid.walls, then one segment per wall axis of the grid,
 # _<side>.<key><value> with numbers as %g, sides lo before hi and keys in WALL_KEYS order
@@ -160,6 +166,19 @@ def _check_value(where: str, key: str, v) -> None:
         raise StudyError(f"{where}: geometry {v!r} is not one of {', '.join(GEOMETRIES)}")
     if key == "lattice" and v not in LATTICES:
         raise StudyError(f"{where}: lattice {v!r} is not one of {', '.join(LATTICES)}")
+    if key == "rows" and v not in ROWS:
+        raise StudyError(f"{where}: rows {v!r} is not one of {', '.join(ROWS)}")
+    if key == "fit" and v not in FITS:
+        raise StudyError(f"{where}: fit {v!r} is not one of {', '.join(FITS)}")
+    if key == "seed" and (isinstance(v, bool) or not isinstance(v, int) or v < 0):
+        raise StudyError(f"{where}: seed {v!r} is not an integer >= 0")
+    if key in ("polydispersity", "target_coverage"):
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise StudyError(f"{where}: {key} {v!r} is not a number")
+        if key == "polydispersity" and not 0 <= v < 1:
+            raise StudyError(f"{where}: polydispersity {v} must be in [0, 1)")
+        if key == "target_coverage" and not 0 < v <= 0.85:
+            raise StudyError(f"{where}: target_coverage {v} must be in (0, 0.85]")
     if key in ("friction", "diameter", "spacing"):
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise StudyError(f"{where}: {key} {v!r} is not a number")
@@ -259,6 +278,17 @@ def _check_mapping(where: str, spec: dict) -> None:
     extra = [k for k in BUMPY_ONLY if k in spec]
     if spec["geometry"] == "flat" and extra:
         raise StudyError(f"{where}: {', '.join(extra)} applies to bumpy walls only (geometry is flat)")
+    _check_lattice_keys(where, spec)
+
+
+def _check_lattice_keys(where: str, spec: dict) -> None:
+    """rows for hex; fit and spacing for hex and square; polydispersity, target_coverage, seed for random."""
+    if spec.get("geometry") != "bumpy":
+        return
+    lattice = spec.get("lattice", "hex")
+    for key, lattices in LATTICE_ONLY.items():
+        if key in spec and lattice not in lattices:
+            raise StudyError(f"{where}: {key} does not apply to a {lattice} lattice (it is for {', '.join(lattices)})")
 
 
 def _run_setting(config: dict, section: str, key: str):
@@ -290,8 +320,17 @@ def wall_params(config: dict, spec) -> dict:
     out = {"geometry": spec["geometry"], "friction": float(spec["friction"])}
     if spec["geometry"] == "bumpy":
         out["diameter"] = float(spec.get("diameter", _run_setting(config, "bumpy", "diameter")))
-        out["spacing"] = float(spec.get("spacing", _run_setting(config, "bumpy", "spacing")))
         out["lattice"] = spec.get("lattice", "hex")
+        if out["lattice"] == "random":  # no spacing: the layer packs to its coverage
+            out["polydispersity"] = float(spec.get("polydispersity", _run_setting(config, "particles", "polydispersity")))
+            out["target_coverage"] = float(spec.get("target_coverage", 0.82))
+            if "seed" in spec:
+                out["seed"] = int(spec["seed"])
+        else:
+            out["spacing"] = float(spec.get("spacing", _run_setting(config, "bumpy", "spacing")))
+            for key in ("rows", "fit"):
+                if key in spec:
+                    out[key] = spec[key]
     return out
 
 
@@ -311,8 +350,14 @@ def wall_text(params: dict, d: float, name: str | None = None) -> str:
     if params["geometry"] == "flat":
         text = f"flat μ={_g(params['friction'])}"
     else:
-        text = (f"bumpy a={_g(params['spacing'] / d)}d d_w={_g(params['diameter'] / d)}d "
-                f"μ={_g(params['friction'])} {params['lattice']}")
+        if params["lattice"] == "random":
+            text = (f"bumpy random d_w={_g(params['diameter'] / d)}d p={_g(params['polydispersity'])} "
+                    f"coverage={_g(params['target_coverage'])} μ={_g(params['friction'])}")
+        else:
+            text = (f"bumpy a={_g(params['spacing'] / d)}d d_w={_g(params['diameter'] / d)}d "
+                    f"μ={_g(params['friction'])} {params['lattice']}"
+                    + (" rows y" if params.get("rows") == "y" else "")
+                    + (f" {params['fit']}" if params.get("fit", "stretch") != "stretch" else ""))
     return f"{name} ({text})" if name else text
 
 
@@ -337,6 +382,8 @@ def _design(config: dict, pair: str, axes: dict) -> dict:
         where = f"walls {label}, {side} wall ({codes[side]})"
         if not over:
             spec = copy.deepcopy(kind)
+            if isinstance(spec, dict):
+                _check_lattice_keys(where, spec)
         else:
             base = named_wall(config, kind) if isinstance(kind, str) else dict(kind)
             if base is None:
@@ -345,13 +392,16 @@ def _design(config: dict, pair: str, axes: dict) -> dict:
             if over.get("geometry") == "flat":
                 base = {k: v for k, v in base.items() if k not in BUMPY_ONLY}
             spec = {**base, **over}
+            if spec.get("lattice") == "random" and "spacing" in spec and "spacing" not in over:
+                del spec["spacing"]  # a named wall's spacing, which a random layer does not take
             spec = {k: spec[k] for k in WALL_KEYS if k in spec}
+            _check_lattice_keys(where, spec)
             extra = [k for k in BUMPY_ONLY if k in over and spec["geometry"] == "flat"]
             if extra:
                 raise StudyError(f"{where}: grid.{axis_name(side, extra[0])} applies to bumpy walls only, "
                                  f"and this wall is flat")
         params = wall_params(config, spec) if isinstance(spec, dict) or named_wall(config, spec) else None
-        if params and params["geometry"] == "bumpy" and params["spacing"] < params["diameter"]:
+        if params and params["geometry"] == "bumpy" and "spacing" in params and params["spacing"] < params["diameter"]:
             fix = {axis_name(side, k): axes[(side, k)] for k in ("spacing", "diameter") if (side, k) in axes}
             raise StudyError(f"{where}: spacing {params['spacing']:g} m < diameter {params['diameter']:g} m "
                              "(wall spheres would overlap)" + (f"; leave it out with grid.exclude: {fix}" if fix else ""))

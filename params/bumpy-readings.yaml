@@ -1,0 +1,49 @@
+# Bumpy-wall readings (issue 22, item 3): the paper's bumpy-smooth wall read five ways, each run
+# as BS-BS over phi 0.44-0.60 and as FR-BS at 0.35 for 60 s, with FR-FR as the reference, in the
+# default study's thin chute (10 x 20 mm, the paper's 50 mm wall gap, dt 2 us).
+# Estimated cost (not yet measured): 118 runs, about 2.5-4 h on 2 cores (docs/walls.md, "The
+# readings study").
+study: bumpy-readings
+description: >
+  The paper's bumpy-smooth wall read five ways (docs/walls.md): BS, a hexagonal close packing
+  with rows along x (across the flow) stretched to fit the box, as today; BY, the same lattice
+  with its close-packed rows along y (the flow), fitted by the nearest count; BC, rows along x
+  compressed to fit (neighbours overlap by 3 %); BQ, a square lattice; BD, a disordered dense
+  monolayer of spheres as polydisperse as the particles (82 % coverage, a new layer for each
+  seed). Each is run as BS-BS over phi 0.44 to 0.60 (4 s) and FR-BS at 0.35 (60 s), with
+  FR-FR over the same phi as the reference; seeds 1 and 2; the 10 x 20 mm thin chute with the
+  paper's 50 mm wall gap, dt = 2 us, released cold.
+wall_kinds:
+  FR: flat-rough
+  BS: bumpy-smooth
+  BY: {geometry: bumpy, friction: 0, lattice: hex, rows: y, fit: nearest}
+  BC: {geometry: bumpy, friction: 0, lattice: hex, fit: compress}
+  BQ: {geometry: bumpy, friction: 0, lattice: square}
+  BD: {geometry: bumpy, friction: 0, lattice: random}
+grid:
+  - walls: [FR-FR, BS-BS, BY-BY, BC-BC, BQ-BQ, BD-BD]
+    phi: [0.44, 0.46, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60]
+    seeds: [1, 2]
+  - walls: [FR-BS, FR-BY, FR-BC, FR-BQ, FR-BD]
+    phi: [0.35]
+    seeds: [1, 2]
+threads: 1
+run:
+  box: {lx: 0.01, ly: 0.02, lz: 0.05}
+  time: {dt: 2.0e-6, t_end: 4.0}
+  output:
+    sample_every: 1.0e-3
+    profile_bins: 25
+    profile_every: 0.2
+    snapshots: [0.0, 2.0, 4.0]
+    checkpoint_every: 300
+overrides:
+  # FR-BS at 0.35 for 60 s, past the paper's ~50 s decay (its figs. 4 and 6)
+  - phi: 0.35
+    run:
+      time: {t_end: 60.0}
+      output: {profile_every: 1.0, snapshots: [0.0, 20.0, 35.0, 45.0, 50.0, 60.0]}
+analysis:
+  skip: 2.0
+figures:
+  fig3_phi: 0.50
