@@ -26,6 +26,7 @@ include: "workflows/rules/common.smk"
 include: "workflows/rules/build.smk"
 include: "workflows/rules/simulate.smk"
 include: "workflows/rules/analyse.smk"
+include: "workflows/rules/branches.smk"
 include: "workflows/rules/figures.smk"
 include: "workflows/rules/report.smk"
 
@@ -34,6 +35,7 @@ include: "workflows/rules/report.smk"
 rule all:
     input:
         TABLES,
+        BRANCH_TABLES,
         FIGURES,
         REPORT,
         ARCHIVE,

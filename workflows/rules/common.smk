@@ -54,7 +54,8 @@ ANALYZE_SOURCES = sorted(set(ANALYZE_SOURCES))
 
 FIG = R + "/figures"
 FIGURE_NAMES = ["fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature",
-                "fig7_wall_ratio", "fig8_hopf", "fig9_engagement"]
+                "fig7_wall_ratio", "fig8_hopf", "fig9_engagement",
+                "fig10_kymograph"]
 FIGURES = [f"{FIG}/{n}.{ext}" for n in FIGURE_NAMES for ext in ("png", "pdf")]
 TABLES = [f"{R}/tables/regimes.csv", f"{R}/tables/frequencies.csv", f"{R}/tables/wall_design.csv"]
 REPORT = f"reports/{STUDY}/index.html"
@@ -131,7 +132,8 @@ def run_outcome(rundir):
 def completed_file(rundir, name, allow_unresolved=False):
     """rundir/name of a completed run; [] for an unresolved one where allowed, else an error
     naming the run (an unresolved run has no run.h5, spectrum or metrics)."""
-    if run_outcome(rundir) == "completed":
+    state = run_outcome(rundir)
+    if state == "completed":
         path = f"{rundir}/{name}"
         if name == "run.h5" and not os.path.exists(path):
             raise WorkflowError(f"{path} is missing although {rundir}/outcome.json says the run completed; "
@@ -139,13 +141,14 @@ def completed_file(rundir, name, allow_unresolved=False):
         return path
     if allow_unresolved:
         return []
-    raise WorkflowError(f"{rundir} is unresolved (the engine's numerical guard stopped it, see its "
-                        f"unresolved.json): it has no {name}")
+    raise WorkflowError(f"{rundir} is {state} (see its outcome.json): it has no {name}")
 
 
 def result_file(rundir):
-    """The record the tables read for a run: metrics.json, or unresolved.json."""
-    return f"{rundir}/metrics.json" if run_outcome(rundir) == "completed" else f"{rundir}/unresolved.json"
+    """The record the tables read for a run: metrics.json, unresolved.json, or for a branch link
+    that could not start (its source unresolved) its outcome.json."""
+    return {"completed": f"{rundir}/metrics.json", "unresolved": f"{rundir}/unresolved.json"}.get(
+        run_outcome(rundir), f"{rundir}/outcome.json")
 
 
 def grid_dirs(runs=None):

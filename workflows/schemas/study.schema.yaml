@@ -125,12 +125,38 @@ properties:
           wall_layer: {type: number, exclusiveMinimum: 0, default: 0.004, description: "m, near-wall slab for temperature_lo/hi"}
           profile_bins: {type: integer, minimum: 1, default: 25}
           profile_every: {type: number, exclusiveMinimum: 0, default: 0.1, description: "s, profile averaging window"}
+          profile_window:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: {type: number, minimum: 0}
+            description: "[t0, t1], s: instantaneous profiles every profile_window_every inside it (/profiles_window), fine enough for a wave's kymograph; none when absent"
+          profile_window_every: {type: number, exclusiveMinimum: 0, description: "s, interval of the profiles inside profile_window (the engine's default 1 ms)"}
           snapshots:
             type: array
             items: {type: number, minimum: 0}
             default: [0.0, 0.5, 1.0]
             description: "times (s) of /snapshots; fig4 shows the ones nearest its scaled times"
           checkpoint_every: {type: number, exclusiveMinimum: 0, default: 300, description: "s of wall-clock time between checkpoints"}
+  branches:
+    type: array
+    default: []
+    description: >
+      continuation branches (issue 21; docs/branches.md), e.g. {walls: FR-FR, seeds: [1, 2], from:
+      0.54, phi: [0.52, 0.50, 0.48]}: per seed, the first link starts from the final state of the
+      grid run (walls, from, seed), thinned at random to its phi, and every later link from the
+      final state of the link before it; each phi below the one before. Links run with the run
+      settings of a grid run at their walls, phi and seed (overrides apply) in
+      results/<study>/branches/<walls>/from<from>/seed<seed>/phi<phi>/. The workflow checks the
+      keys (walls, seeds, from, phi) and names the valid ones
+    items:
+      type: object
+      required: [walls, seeds, from, phi]
+      properties:
+        walls: {type: string, description: "a walls label of the grid's runs"}
+        seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
+        from: {type: number, description: "the grid phi whose runs (walls, from, seed) the branch starts from"}
+        phi: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}, description: "the links' solid fractions, in the order followed, each below the one before"}
   overrides:
     type: array
     default: []

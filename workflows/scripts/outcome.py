@@ -25,6 +25,8 @@ import cwflow
 
 FORMAT = "chutewave-outcome/1"
 COMPLETED, UNRESOLVED = "completed", "unresolved"
+# a branch link whose source is unresolved or not run has no initial state: it is not simulated
+NOT_RUN = "not-run"
 UNRESOLVED_EXIT = 4  # design §3: numerical failure with a diagnostic
 _NUM = r"[-+0-9.eE]+|nan|-?inf"
 _WHERE = re.compile(r"at step (\d+) \(t = (" + _NUM + r") s\), particle (\d+): (.*)")
@@ -127,12 +129,22 @@ def record(rc: int, log: str, out: str, walls: str, phi, seed, h5: str | None = 
     return rec
 
 
+def not_run(out: str, walls: str, phi, seed, source_outcome: str) -> dict:
+    """outcome.json of a branch link that cannot start: its source has no final state."""
+    src = read(source_outcome)
+    rec = {"format": FORMAT, "run": {"walls": walls, "phi": float(phi), "seed": int(seed)}, "outcome": NOT_RUN,
+           "regime": "not run", "reason": f"its source {os.path.dirname(source_outcome)} is {src['outcome']}: no final state to start from",
+           "source_outcome": cwflow.file_record(source_outcome), "recorded": cwflow.now_iso()}
+    cwflow.write_json_atomic(out, rec)
+    return rec
+
+
 def read(path) -> dict:
     """outcome.json, checked: its format and outcome must be known."""
     with open(path) as f:
         rec = json.load(f)
-    if rec.get("format") != FORMAT or rec.get("outcome") not in (COMPLETED, UNRESOLVED):
-        raise ValueError(f"{path}: not a {FORMAT} record with outcome {COMPLETED} or {UNRESOLVED}")
+    if rec.get("format") != FORMAT or rec.get("outcome") not in (COMPLETED, UNRESOLVED, NOT_RUN):
+        raise ValueError(f"{path}: not a {FORMAT} record with outcome {COMPLETED}, {UNRESOLVED} or {NOT_RUN}")
     return rec
 
 
@@ -171,8 +183,14 @@ def main(argv=None) -> int:
         r.add_argument(k, required=True)
     r.add_argument("--h5")
     r.add_argument("--source")
+    n = sub.add_parser("not-run")
+    for k in ("--out", "--walls", "--phi", "--seed", "--source-outcome"):
+        n.add_argument(k, required=True)
     a = ap.parse_args(argv)
-    record(int(a.rc), a.log, a.out, a.walls, a.phi, a.seed, h5=a.h5, source=a.source)
+    if a.cmd == "not-run":
+        not_run(a.out, a.walls, a.phi, a.seed, a.source_outcome)
+    else:
+        record(int(a.rc), a.log, a.out, a.walls, a.phi, a.seed, h5=a.h5, source=a.source)
     return 0
 
 

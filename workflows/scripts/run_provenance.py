@@ -12,8 +12,8 @@ def run_provenance(h5: str | None, config: str, chute: str, out: str, walls: str
     """The record of a completed run (h5: its run.h5) or of an unresolved one (h5 None: what made
     the attempt, its outcome.json as the output, the engine's values from the binary)."""
     rec_outcome = outcome.read(outcome_json) if outcome_json else None
-    if h5 is None and (rec_outcome is None or rec_outcome["outcome"] != outcome.UNRESOLVED):
-        raise ValueError(f"{out}: no run.h5 given and {outcome_json} does not say the run is unresolved")
+    if h5 is None and (rec_outcome is None or rec_outcome["outcome"] == outcome.COMPLETED):
+        raise ValueError(f"{out}: no run.h5 given and {outcome_json} does not say the run is unresolved or not run")
     attrs = cwflow.h5_root_attrs(h5) if h5 else {}
     if h5 and attrs.get("format") != cwflow.RUN_FORMAT:
         raise ValueError(f"{h5}: root attribute format is {attrs.get('format')!r}, expected {cwflow.RUN_FORMAT!r}")
