@@ -1,0 +1,66 @@
+"""Continuation branches (issue 21, item 2): the links a branches entry expands to, their configs,
+and the errors for bad entries (each names the key and what is valid)."""
+
+import copy
+
+import pytest
+
+import branches
+import cwflow
+
+BASE = {"study": "b", "wall_kinds": {"FR": "flat-rough", "BS": "bumpy-smooth"},
+        "grid": {"walls": ["FR-FR", "BS-BS"], "phi": [0.50, 0.54], "seeds": [1, 2]},
+        "run": {"particles": {"diameter": 0.002, "polydispersity": 0.1, "density": 2500, "release_speed": 0.01},
+                "contact": {"mu": 0.5}, "bumpy": {"diameter": 0.002, "spacing": 0.002}, "time": {"dt": 2e-6, "t_end": 1.0}},
+        "overrides": [{"walls": "FR-FR", "phi": 0.50, "seed": 2, "run": {"time": {"t_end": 3.0}}}],
+        "branches": [{"walls": "FR-FR", "seeds": [1, 2], "from": 0.54, "phi": [0.52, 0.50]}]}
+
+
+def cfg(**branch):
+    c = copy.deepcopy(BASE)
+    c["branches"] = [{**c["branches"][0], **branch}]
+    return c
+
+
+def test_links_chain_from_the_grid_run_then_each_other():
+    links = branches.branch_links(BASE)
+    assert [(l["seed"], l["phi"], l["source_dir"]) for l in links] == [
+        (1, "0.52", "results/b/runs/FR-FR/phi0.54/seed1"), (1, "0.50", "results/b/branches/FR-FR/from0.54/seed1/phi0.52"),
+        (2, "0.52", "results/b/runs/FR-FR/phi0.54/seed2"), (2, "0.50", "results/b/branches/FR-FR/from0.54/seed2/phi0.52")]
+    assert [len(c) for c in branches.chains(BASE)] == [2, 2]
+
+
+def test_link_config_starts_from_the_source_and_takes_matching_overrides():
+    link = branches.find_link(BASE, "FR-FR", "0.54", 2, "0.50")
+    run = branches.make_link_config(BASE, link)
+    assert run["particles"]["initial"] == {"file": "../phi0.52/run.h5", "phi": 0.5}
+    assert "phi" not in run["particles"] and "release_speed" not in run["particles"]
+    assert run["time"]["t_end"] == 3.0 and run["seed"] == 2  # the override for FR-FR 0.50 seed 2
+    first = branches.make_link_config(BASE, branches.find_link(BASE, "FR-FR", "0.54", 1, "0.52"))
+    assert first["particles"]["initial"]["file"] == "../../../../../runs/FR-FR/phi0.54/seed1/run.h5"
+    assert first["time"]["t_end"] == 1.0
+
+
+@pytest.mark.parametrize("branch, message", [
+    ({"phis": [0.5]}, r"branches\[0\]\.phis: not a branch key \(valid: walls, seeds, from, phi\)"),
+    ({"walls": "FR-BS"}, r"branches\[0\]\.walls: 'FR-BS' is not a walls label of the grid's runs \(valid: BS-BS, FR-FR\)"),
+    ({"from": 0.52}, r"branches\[0\]\.from: FR-FR phi 0.52 seed 1 is not a run of the grid .*phi 0.50, 0.54"),
+    ({"seeds": [3]}, r"branches\[0\]\.from: FR-FR phi 0.54 seed 3 is not a run of the grid"),
+    ({"phi": [0.56]}, r"branches\[0\]\.phi: 0.56 must lie below from \(0.54\)"),
+    ({"phi": [0.52, 0.53]}, r"branches\[0\]\.phi: 0.53 must lie below the link before it \(0.52\)"),
+    ({"phi": [0.52, 0.521]}, r"0.521 must lie below the link before it \(0.52\) at 2 decimals"),
+])
+def test_bad_entries_name_the_key(branch, message):
+    with pytest.raises(cwflow.StudyError, match=message):
+        branches.check_branches(cfg(**branch))
+
+
+def test_missing_key_and_duplicate_branch():
+    c = cfg()
+    del c["branches"][0]["from"]
+    with pytest.raises(cwflow.StudyError, match=r"branches\[0\]: from is required \(keys: walls, seeds, from, phi\)"):
+        branches.check_branches(c)
+    c = copy.deepcopy(BASE)
+    c["branches"].append({"walls": "FR-FR", "seeds": [2], "from": 0.54, "phi": [0.50]})
+    with pytest.raises(cwflow.StudyError, match=r"branches\[1\]: FR-FR from 0.54 seed 2 is already a branch"):
+        branches.check_branches(c)
