@@ -41,8 +41,19 @@ def test_link_config_starts_from_the_source_and_takes_matching_overrides():
     assert first["time"]["t_end"] == 1.0
 
 
+def test_a_branch_run_section_reaches_its_links_only():
+    c = cfg(run={"time": {"t_end": 2.0}, "contact": {"mu": 0.4}})
+    for link in branches.branch_links(c):
+        run = branches.make_link_config(c, link)
+        assert run["time"] == {"dt": 2e-6, "t_end": 2.0}, link  # over the override for FR-FR 0.50 seed 2 too
+        assert run["contact"] == {"mu": 0.4}
+    assert cwflow.make_run_config(c, "FR-FR", 0.54, 1)["time"]["t_end"] == 1.0  # the grid run keeps the study's
+
+
 @pytest.mark.parametrize("branch, message", [
-    ({"phis": [0.5]}, r"branches\[0\]\.phis: not a branch key \(valid: walls, seeds, from, phi\)"),
+    ({"phis": [0.5]}, r"branches\[0\]\.phis: not a branch key \(valid: walls, seeds, from, phi, run\)"),
+    ({"run": {"time": {"t_ends": 2.0}}}, r"branches\[0\]\.run\.time\.t_ends: not a run setting \(valid here: dt, t_end\)"),
+    ({"run": {}}, r"branches\[0\]\.run: must be a non-empty mapping of run settings"),
     ({"walls": "FR-BS"}, r"branches\[0\]\.walls: 'FR-BS' is not a walls label of the grid's runs \(valid: BS-BS, FR-FR\)"),
     ({"from": 0.52}, r"branches\[0\]\.from: FR-FR phi 0.52 seed 1 is not a run of the grid .*phi 0.50, 0.54"),
     ({"seeds": [3]}, r"branches\[0\]\.from: FR-FR phi 0.54 seed 3 is not a run of the grid"),

@@ -157,6 +157,7 @@ properties:
         seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
         from: {type: number, description: "the grid phi whose runs (walls, from, seed) the branch starts from"}
         phi: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}, description: "the links' solid fractions, in the order followed, each below the one before"}
+        run: {type: object, minProperties: 1, description: "run settings for this branch's links only (e.g. time: {t_end: 2}), merged over the study's run and its overrides"}
   overrides:
     type: array
     default: []

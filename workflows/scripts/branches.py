@@ -6,7 +6,8 @@ link before it. Links are ordinary runs (same analysis and provenance) in their 
 results/<study>/branches/<walls>/from<from>/seed<seed>/phi<phi>/.
 
 A link's run settings are the study's run: with every overrides entry that matches its walls,
-its own (target) phi and its seed merged in, as for a grid run at that phi; particles.phi is
+its own (target) phi and its seed merged in, as for a grid run at that phi, and last the branch's
+own optional run: (e.g. a shorter t_end: a link starts from a developed state); particles.phi is
 replaced by particles.initial {file: the source's run.h5, relative to the link's directory, phi:
 the target}. A link whose source is unresolved (the engine's numerical guard stopped it: it has
 no final state) cannot run: the branch ends there, and the links after it are listed as
@@ -20,6 +21,7 @@ import os
 import cwflow
 
 BRANCH_KEYS = ("walls", "seeds", "from", "phi")
+OPTIONAL_KEYS = ("run",)  # run settings for this branch's links, merged over the study's and its overrides
 NOT_RUN = "not run"
 
 
@@ -39,8 +41,12 @@ def check_branches(config: dict) -> None:
         if not isinstance(b, dict):
             raise cwflow.StudyError(f"{where}: must be a mapping of {', '.join(BRANCH_KEYS)}, not {b!r}")
         for k in b:
-            if k not in BRANCH_KEYS:
-                raise cwflow.StudyError(f"{where}.{k}: not a branch key (valid: {', '.join(BRANCH_KEYS)})")
+            if k not in BRANCH_KEYS + OPTIONAL_KEYS:
+                raise cwflow.StudyError(f"{where}.{k}: not a branch key (valid: {', '.join(BRANCH_KEYS + OPTIONAL_KEYS)})")
+        if "run" in b:
+            if not isinstance(b["run"], dict) or not b["run"]:
+                raise cwflow.StudyError(f"{where}.run: must be a non-empty mapping of run settings, not {b['run']!r}")
+            cwflow._check_override_keys(f"{where}.run", b["run"], config["run"])
         for k in BRANCH_KEYS:
             if k not in b:
                 raise cwflow.StudyError(f"{where}: {k} is required (keys: {', '.join(BRANCH_KEYS)})")
@@ -87,7 +93,7 @@ def branch_links(config: dict) -> list[dict]:
             for k, p in enumerate(b["phi"]):
                 d = f"{base}/phi{_phi2(p)}"
                 out.append({"walls": b["walls"], "src": _phi2(b["from"]), "seed": int(s), "phi": _phi2(p), "index": k,
-                            "dir": d, "source_dir": source})
+                            "dir": d, "source_dir": source, "run": b.get("run", {})})
                 source = d
     return out
 
@@ -111,6 +117,8 @@ def make_link_config(config: dict, link: dict) -> dict:
     """The config.yaml of one link: the run config of a grid run at the link's walls, phi and seed
     (so overrides that match it apply), with particles.phi replaced by particles.initial."""
     run = cwflow.make_run_config(config, link["walls"], float(link["phi"]), link["seed"])
+    if link.get("run"):
+        run = cwflow._merge(run, link["run"])
     particles = copy.deepcopy(run["particles"])
     particles.pop("phi", None)
     # release_speed sets the velocities of a fresh packing; a link keeps its source's velocities
