@@ -24,7 +24,8 @@ SNAKEMAKE = "/usr/bin/snakemake"
 SMOKE = "params/smoke.yaml"
 N_RUNS = 3 * 3 * 2 + 2  # smoke sub-grids: walls x phi x seeds, and FR-BR (a parametric hi wall) at one phi x seeds
 FIGURE_NAMES = ("fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature",
-                "fig7_wall_ratio", "fig8_hopf", "fig9_engagement")
+                "fig7_wall_ratio", "fig8_hopf", "fig9_engagement",
+                "fig10_kymograph")
 
 pytestmark = pytest.mark.e2e
 

@@ -197,3 +197,25 @@ rule fig9_engagement:
         labels=[DESIGNS[w]["short"] for w in DESIGN_LABELS],
     script:
         "../scripts/figures.py"
+
+
+# fig10: kymograph of phi(z, t) and v_y(z, t) across the gap, with z_COM(t), of the oscillating run
+# fig3 shows (/profiles_window where the run records it: output.profile_window).
+rule fig10_kymograph:
+    input:
+        code=fig_code("fig10_kymograph") + fig_code("fig3_zcom")[-1:],
+        h5=lambda w: run_files("run.h5", completed_runs(FIG3_RUNS)),
+        metrics=lambda w: run_files("metrics.json", completed_runs(FIG3_RUNS)),
+        configs=FIG_CONFIGS,
+    output:
+        png=FIG + "/fig10_kymograph.png",
+        pdf=FIG + "/fig10_kymograph.pdf",
+    log:
+        R + "/logs/fig10_kymograph.log",
+    params:
+        **fig_params("fig10_kymograph"),
+        runs=lambda w: [list(r) for r in completed_runs_on_disk(FIG3_RUNS)],
+        walls=[w for w in DESIGN_LABELS if runs_of(w)],
+        target=FIGCFG["fig3_phi"],
+    script:
+        "../scripts/figures.py"

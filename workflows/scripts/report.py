@@ -25,6 +25,9 @@ CAPTIONS = {
                        "(log axis, bars one standard error over seeds; dashed: T_hi = T_lo).",
     "fig9_engagement": "Share of seeds whose flow the walls hold (any regime but accelerated and jammed) against solid "
                        "fraction per wall configuration, with its 95 % Wilson interval; k/n: seeds engaged of seeds classified.",
+    "fig10_kymograph": "The wave in space and time: solid fraction φ(z, t) and streamwise velocity v_y(z, t) across the gap "
+                       "(z from the lo wall, in d) of the oscillating run fig3 shows, z_COM(t) drawn over both; from the "
+                       "instantaneous profiles of output.profile_window where the run has them.",
     "fig8_hopf": "Ref. [7]'s Hopf bifurcation: squared z_COM amplitude of the oscillating FR-FR and BS-BS runs against solid "
                  "fraction, the line A² = b (φ̄_cr − φ̄) fitted over the band's upper branch, φ̄_cr with one standard error.",
 }
