@@ -1,5 +1,5 @@
 # Quick study (the default): the paper's wall gap, its three wall configurations and its phi
-# range in a thin chute: 57 runs, 62 min measured on 2 cores from a fresh clone.
+# range in a thin chute, by cold release (35 runs) and by continuation (4 branches, 20 links).
 # docs/reductions.md gives the evidence for the thin chute (onset of wall contact, the wave
 # against lx, ly, dt and LIGGGHTS) and what it cannot show; README.md gives the measured cost
 # and the regimes found.
@@ -7,14 +7,14 @@ study: quick
 description: >
   The paper's 50 mm wall gap in a thin chute: 10 mm (5 d) across in x and 20 mm (10 d) along
   the flow, both periodic, instead of 50 x 50 mm. Walls FR-FR, BS-BS and FR-BS; solid fractions
-  0.20 to 0.62 with steps of 0.02 from 0.48 to 0.62; seeds 1 and 2 from 0.45 to 0.58 for the
-  symmetric walls and seeds 3 to 5 for FR-FR from 0.48 to 0.54, where the onset of wall contact
-  decides between free fall and the wave; seed 1 elsewhere; 4 s of flow at dt = 2 us (60 s for FR-BS at 0.35, the
-  paper's decay time) instead of 400 s at 1 us. The packing is released cold (0.01 m/s random
-  velocities), as the paper's text says.
+  0.20 to 0.62 with steps of 0.02 from 0.48 to 0.62, seed 1, released cold (0.01 m/s random
+  velocities) as the paper's text says; 4 s of flow at dt = 2 us (60 s for FR-BS at 0.35, the
+  paper's decay time) instead of 400 s at 1 us. Continuation branches, two seeds each, follow
+  FR-FR down from its steady flow at 0.56 and BS-BS down from its jammed state at 0.60, in steps
+  of 0.02 and 3 s a link, each link starting from the developed state of the one before.
 grid:
-  # Four sub-grids; the study is their union (`python3 workflows/scripts/cwflow.py plan` prints it).
-  # seed 1 everywhere for the symmetric walls
+  # Three sub-grids; the study is their union (`python3 workflows/scripts/cwflow.py plan` prints it).
+  # The cold release, the paper's own protocol: seed 1 everywhere for the symmetric walls
   - walls: [FR-FR, BS-BS]
     phi: [0.20, 0.30, 0.35, 0.40, 0.45, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60, 0.62]
     seeds: [1]
@@ -24,15 +24,30 @@ grid:
   - walls: [FR-BS]
     phi: [0.20, 0.35, 0.45, 0.50, 0.54, 0.60]
     seeds: [1]
-  # a second seed where the band and its edges are (docs/reductions.md), not in free fall or jammed
-  - walls: [FR-FR, BS-BS]
-    phi: [0.45, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58]
-    seeds: [2]
-  # seeds 3-5: FR-FR only, where the onset of wall contact decides between free fall and the
-  # wave (docs/reductions.md); BS-BS and FR-BS never hold their flow there
+  # a second seed for the branches' sources (below): FR-FR's densest flowing state (steady for
+  # both seeds in the 57-run study) and BS-BS's densest state (jammed); the branches replace the
+  # extra seeds of the band's coin-flip cells, where a cold release engages by chance
   - walls: [FR-FR]
-    phi: [0.48, 0.50, 0.52, 0.54]
-    seeds: [3, 4, 5]
+    phi: [0.56]
+    seeds: [2]
+  - walls: [BS-BS]
+    phi: [0.60]
+    seeds: [2]
+# Continuation (issue 21; docs/branches.md): each link thins the developed state of the one
+# before by 0.02 and runs 3 s (2 s to settle, the analysis window after analysis.skip). A branch
+# follows one branch of states down in phi until it falls into free fall.
+branches:
+  - walls: FR-FR
+    seeds: [1, 2]
+    from: 0.56
+    phi: [0.54, 0.52, 0.50, 0.48, 0.46, 0.44]
+    run: {time: {t_end: 3.0}}
+  # BS-BS never holds a cold-released flow at this wall gap: follow it down from jammed
+  - walls: BS-BS
+    seeds: [1, 2]
+    from: 0.60
+    phi: [0.58, 0.56, 0.54, 0.52]
+    run: {time: {t_end: 3.0}}
 threads: 1
 run:
   box: {lx: 0.01, ly: 0.02, lz: 0.05}

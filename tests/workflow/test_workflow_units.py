@@ -134,11 +134,12 @@ def test_smoke_sub_grids_plan_the_one_grid_they_replace():
 
 
 def test_quick_sub_grids_plan_exactly_the_runs_of_the_old_quick_yaml():
-    """params/quick.yaml in sub-grids against its expansion before (one grid less 48 exclude
-    entries, tests/workflow/quick_plan_before_subgrids.json): the same runs with the same run
-    configs, so that no completed run reruns, and in the same order, so the tables stay the same."""
+    """quick.yaml as rewritten in sub-grids (commit 29dbe28, kept as tests/workflow/quick_subgrids_v1.yaml;
+    the study has since changed its design on purpose) against its expansion before (one grid less
+    48 exclude entries, tests/workflow/quick_plan_before_subgrids.json): the same runs with the same
+    run configs, so that no completed run reruns, and in the same order, so the tables stay the same."""
     before = json.loads((REPO / "tests/workflow/quick_plan_before_subgrids.json").read_text())["runs"]
-    cfg = validated(yaml.safe_load((REPO / "params/quick.yaml").read_text()))
+    cfg = validated(yaml.safe_load((REPO / "tests/workflow/quick_subgrids_v1.yaml").read_text()))
     assert isinstance(cfg["grid"], list) and len(cfg["grid"]) >= 2, "quick.yaml is written in sub-grids"
     now = [[w, p, s, hashlib.sha256(json.dumps(cwflow.make_run_config(cfg, w, p, s), sort_keys=True).encode()).hexdigest()]
            for w, p, s in cwflow.grid_runs(cfg)]
@@ -233,8 +234,9 @@ def test_plan_command_prints_the_table_and_refuses_a_bad_config(tmp_path):
                          capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     lines = res.stdout.splitlines()
-    assert lines[0].startswith("study quick: 57 runs, the union of 4 sub-grids")
-    assert lines[2].split() == ["FR-FR", "1", "1", "1", "1", "1,2", "1-5", "1-5", "1-5", "1-5", "1,2", "1,2", "1", "1", "32"]
+    assert lines[0].startswith("study quick: 33 runs, the union of 4 sub-grids")
+    assert lines[2].split() == ["FR-FR", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1,2", "1", "1", "1", "14"]
+    assert lines[3].split() == ["BS-BS", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1,2", ".", "13"]
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({"study": "b", "grid": [_sub(["FR-FR"], [0.35], [1]), _sub(["FR-YY"], [0.35], [1])]}))
     res = subprocess.run(["/usr/bin/python3", script, "plan", "--configfile", str(bad)], capture_output=True, text=True, timeout=120)

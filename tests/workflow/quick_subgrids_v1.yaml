@@ -1,0 +1,59 @@
+# Quick study (the default): the paper's wall gap, its three wall configurations and its phi
+# range in a thin chute: 57 runs, 62 min measured on 2 cores from a fresh clone.
+# docs/reductions.md gives the evidence for the thin chute (onset of wall contact, the wave
+# against lx, ly, dt and LIGGGHTS) and what it cannot show; README.md gives the measured cost
+# and the regimes found.
+study: quick
+description: >
+  The paper's 50 mm wall gap in a thin chute: 10 mm (5 d) across in x and 20 mm (10 d) along
+  the flow, both periodic, instead of 50 x 50 mm. Walls FR-FR, BS-BS and FR-BS; solid fractions
+  0.20 to 0.62 with steps of 0.02 from 0.48 to 0.62; seeds 1 and 2 from 0.45 to 0.58 for the
+  symmetric walls and seeds 3 to 5 for FR-FR from 0.48 to 0.54, where the onset of wall contact
+  decides between free fall and the wave; seed 1 elsewhere; 4 s of flow at dt = 2 us (60 s for FR-BS at 0.35, the
+  paper's decay time) instead of 400 s at 1 us. The packing is released cold (0.01 m/s random
+  velocities), as the paper's text says.
+grid:
+  # Four sub-grids; the study is their union (`python3 workflows/scripts/cwflow.py plan` prints it).
+  # seed 1 everywhere for the symmetric walls
+  - walls: [FR-FR, BS-BS]
+    phi: [0.20, 0.30, 0.35, 0.40, 0.45, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60, 0.62]
+    seeds: [1]
+    # a random packing with bumpy-smooth walls reaches 0.6175 in this box (chute validate)
+    exclude: [{walls: BS-BS, phi: 0.62}]
+  # FR-BS: one seed, the paper's figure-2 solid fractions
+  - walls: [FR-BS]
+    phi: [0.20, 0.35, 0.45, 0.50, 0.54, 0.60]
+    seeds: [1]
+  # a second seed where the band and its edges are (docs/reductions.md), not in free fall or jammed
+  - walls: [FR-FR, BS-BS]
+    phi: [0.45, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58]
+    seeds: [2]
+  # seeds 3-5: FR-FR only, where the onset of wall contact decides between free fall and the
+  # wave (docs/reductions.md); BS-BS and FR-BS never hold their flow there
+  - walls: [FR-FR]
+    phi: [0.48, 0.50, 0.52, 0.54]
+    seeds: [3, 4, 5]
+threads: 1
+run:
+  box: {lx: 0.01, ly: 0.02, lz: 0.05}
+  time: {dt: 2.0e-6, t_end: 4.0}
+  output:
+    sample_every: 1.0e-3
+    profile_bins: 25
+    profile_every: 0.2
+    # fig4's paper times 0, 20, 35, 45, 50, 60 s scaled by t_end / 400 s, and the end
+    snapshots: [0.0, 0.2, 0.35, 0.45, 0.5, 0.6, 2.0, 4.0]
+    checkpoint_every: 300
+overrides:
+  # the paper's FR-BS decay takes about 50 s (its figs. 4 and 6): this run lasts past it, and
+  # fig4 then shows the paper's own times
+  - walls: FR-BS
+    phi: 0.35
+    run:
+      time: {t_end: 60.0}
+      output: {profile_every: 1.0, snapshots: [0.0, 20.0, 35.0, 45.0, 50.0, 60.0]}
+analysis:
+  # the packing engages the walls after 0.5-1.8 s when it does (docs/reductions.md)
+  skip: 2.0
+figures:
+  fig3_phi: 0.50
