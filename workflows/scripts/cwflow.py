@@ -693,7 +693,23 @@ def plan_table(config: dict) -> str:
            + "; each cell lists the seeds that run there ('.' none)", line(head), *(line(r) for r in rows)]
     if marked:
         out.append("* overrides change the run settings of some runs of that cell")
+    out += branch_plan_lines(config)
     return "\n".join(out) + "\n"
+
+
+def branch_plan_lines(config: dict) -> list[str]:
+    """One line per branches entry: its walls, source, seeds and links in the order followed."""
+    entries = config.get("branches", [])
+    if not entries:
+        return []
+    n = sum(len(b["seeds"]) * len(b["phi"]) for b in entries)
+    out = [f"branches: {len(entries)} entries, {n} links; each link starts from the final state of the one before"]
+    for b in entries:
+        t_end = b.get("run", {}).get("time", {}).get("t_end")
+        out.append(f"  {b['walls']} from {float(b['from']):.2f}, seeds {seeds_text(b['seeds'])}: "
+                   + " > ".join(f"{float(p):.2f}" for p in b["phi"])
+                   + (f" ({t_end:g} s a link)" if t_end is not None else ""))
+    return out
 
 
 def load_study(path) -> dict:
