@@ -2,10 +2,18 @@
 paper's statement, what this study measured, and a verdict.
 
 Verdicts: "supported", "partly supported", "contradicted", "not testable" (the grid lacks the
-wall configurations or regimes the claim is about)."""
+wall configurations or regimes the claim is about).
+
+Every claim says which protocol its verdict uses (`protocol`): "cold release" for the grid runs,
+each released from a random packing (the paper's protocol), or "branch" for the links of the
+study's continuation branches (branches.py), each started from the developed state of its
+neighbour in phi. bs-wider, frequency-decreases and fr-faster are evaluated on both where the
+study has branches; on a branch a link waves when its wave is sustained (`oscillatory`) and it
+lies on the wave branch, before the branch falls into free fall or stops (branch_summary.edge)."""
 
 
 import aggregate
+import branch_summary
 import hopf
 
 OSC = ("oscillatory", "decaying")
@@ -28,8 +36,8 @@ def _seeds(k: int, n: int) -> str:
     return f"{k} of {n} seed{'s' if n != 1 else ''}"
 
 
-def _claim(cid, paper, finding, verdict, **data):
-    return {"id": cid, "paper": paper, "finding": finding, "verdict": verdict, "data": data}
+def _claim(cid, paper, finding, verdict, protocol="cold release", **data):
+    return {"id": cid, "paper": paper, "finding": finding, "verdict": verdict, "protocol": protocol, "data": data}
 
 
 def regime_order(freq):
@@ -51,8 +59,15 @@ def regime_order(freq):
     return _claim("regime-order", paper, found, verdict, sequence=seq)
 
 
+PAPER_BS_WIDER = ("With both walls bumpy-smooth (BS-BS) the oscillatory regime extends over a broader range of solid "
+                  "fractions than with both walls flat-rough.")
+PAPER_FREQ_DECREASES = "The scaled frequency f·sqrt(d/g) decreases as the solid fraction increases, for both FR-FR and BS-BS walls."
+PAPER_FR_FASTER = ("Where both symmetric configurations oscillate (paper: 0.47 < phi < 0.53), flat-rough walls oscillate at "
+                   "a higher frequency than bumpy-smooth walls.")
+
+
 def bumpy_wider(freq):
-    paper = "With both walls bumpy-smooth (BS-BS) the oscillatory regime extends over a broader range of solid fractions than with both walls flat-rough."
+    paper = PAPER_BS_WIDER
     walls = {r["walls"] for r in freq}
     if not {"FR-FR", "BS-BS"} <= walls:
         return _claim("bs-wider", paper, "FR-FR and BS-BS are not both in this study's grid.", "not testable")
@@ -107,7 +122,7 @@ def _slope(xs, ys):
 
 
 def frequency_decreases(freq):
-    paper = "The scaled frequency f·sqrt(d/g) decreases as the solid fraction increases, for both FR-FR and BS-BS walls."
+    paper = PAPER_FREQ_DECREASES
     parts, slopes = [], {}
     for w in ("FR-FR", "BS-BS"):
         cells = sorted((float(r["phi"]), float(r["scaled_frequency_mean"]), int(r["n_oscillating"]), int(r["n_runs"]))
@@ -133,7 +148,7 @@ def frequency_decreases(freq):
 
 
 def flat_rough_faster(freq):
-    paper = "Where both symmetric configurations oscillate (paper: 0.47 < phi < 0.53), flat-rough walls oscillate at a higher frequency than bumpy-smooth walls."
+    paper = PAPER_FR_FASTER
     fr = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == "FR-FR" and _f(r["scaled_frequency_mean"]) is not None}
     bs = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == "BS-BS" and _f(r["scaled_frequency_mean"]) is not None}
     n = {(r["walls"], r["phi"]): _seeds(int(r["n_oscillating"]), int(r["n_runs"])) for r in freq}
@@ -203,7 +218,139 @@ def hopf_onset(runs, freq):
     return _claim("hopf", paper, "; ".join(parts) + ".", verdict, fits=fits)
 
 
-def evaluate(runs: list[dict], freq: list[dict]) -> list[dict]:
-    """All claims, from the rows of tables/regimes.csv and tables/frequencies.csv."""
-    return [regime_order(freq), bumpy_wider(freq), symmetric_sustained(runs), asymmetric_decays(runs),
-            frequency_decreases(freq), flat_rough_faster(freq), bumpy_hotter(runs), hopf_onset(runs, freq)]
+# ---- the same claims on the continuation branches ---------------------------------------------
+SYMMETRIC = ("FR-FR", "BS-BS")
+
+
+def _branches_of(branch_rows, walls) -> dict:
+    """The links of each branch (from, seed) of one walls label, in the order followed."""
+    out: dict[tuple, list] = {}
+    for r in branch_rows:
+        if r["walls"] == walls:
+            out.setdefault((f"{float(r['from']):.2f}", int(r["seed"])), []).append(r)
+    return {k: sorted(v, key=lambda l: int(l["link"])) for k, v in out.items()}
+
+
+def _branch_list(branch_rows) -> str:
+    keys = sorted({(r["walls"], f"{float(r['from']):.2f}", int(r["seed"])) for r in branch_rows})
+    return ", ".join(f"{w} from {p} seed {s}" for w, p, s in keys) or "none"
+
+
+def _missing(branch_rows, pairs=SYMMETRIC) -> str | None:
+    """None when every pair has a branch, else the finding that says which pair has none."""
+    have = {r["walls"] for r in branch_rows}
+    absent = [w for w in pairs if w not in have]
+    if not absent:
+        return None
+    return f"No {' or '.join(absent)} branch in this study (its branches: {_branch_list(branch_rows)})."
+
+
+def _waving_links(branch_rows, walls, source_regimes) -> list[dict]:
+    """The oscillatory links of every branch of `walls` that lie on the wave branch (before it falls
+    into free fall or stops), with each branch's source when it waves (as a row with phi and
+    seed; no frequency of its own here, it is a cold-release run)."""
+    out = []
+    for (src, seed), links in _branches_of(branch_rows, walls).items():
+        source_regime = source_regimes.get((walls, src, seed))
+        if source_regime == "oscillatory":
+            out.append({"phi": src, "seed": seed, "source": True})
+        e = branch_summary.edge(source_regime, links)
+        out += [{**l, "source": False} for l in e["on_branch"] if l["regime"] == "oscillatory"]
+    return out
+
+
+def _source_regimes(runs) -> dict:
+    return {(r["walls"], f"{float(r['phi']):.2f}", int(r["seed"])): r["regime"] for r in runs}
+
+
+def bumpy_wider_branches(branch_rows, runs):
+    missing = _missing(branch_rows)
+    if missing:
+        return _claim("bs-wider", PAPER_BS_WIDER, missing, "not testable", protocol="branch")
+    src = _source_regimes(runs)
+    spans, parts = {}, []
+    for w in SYMMETRIC:
+        phis = sorted({float(l["phi"]) for l in _waving_links(branch_rows, w, src)})
+        summary = [branch_summary.edge(src.get((w, k[0], k[1])), ls) for k, ls in _branches_of(branch_rows, w).items()]
+        bound = [e for e in summary if e["end"] != "free fall"]
+        spans[w] = phis[-1] - phis[0] if phis else None
+        if not phis:
+            parts.append(f"{w}: no branch state sustains a wave")
+            continue
+        parts.append(f"{w}: waves from {phis[-1]:.2f} down to {phis[0]:.2f} (span {spans[w]:.2f}; {len(phis)} solid fractions: "
+                     f"{', '.join(f'{p:.2f}' for p in phis)})" + (
+                         f", the lower edge a bound ({len(bound)} of {len(summary)} branches end before free fall)" if bound else ""))
+    found = "Solid fractions at which a branch state (link, or the grid run it starts from) sustains a wave: " + "; ".join(parts) + "."
+    if spans["FR-FR"] is None and spans["BS-BS"] is None:
+        verdict = "not testable"
+    else:
+        verdict = "supported" if (spans["BS-BS"] or 0) > (spans["FR-FR"] or 0) else "contradicted"
+    return _claim("bs-wider", PAPER_BS_WIDER, found, verdict, protocol="branch", spans=spans)
+
+
+def _branch_frequency_points(branch_rows, walls, runs) -> dict:
+    """phi -> scaled frequencies of the oscillatory links on the wave branch (sources left out:
+    their frequency belongs to the cold-release protocol)."""
+    pts: dict[float, list] = {}
+    for l in _waving_links(branch_rows, walls, _source_regimes(runs)):
+        if not l["source"] and _f(l.get("scaled_frequency")) is not None:
+            pts.setdefault(float(l["phi"]), []).append(float(l["scaled_frequency"]))
+    return pts
+
+
+def frequency_decreases_branches(branch_rows, runs):
+    parts, slopes = [], {}
+    for w in SYMMETRIC:
+        if not any(r["walls"] == w for r in branch_rows):
+            parts.append(f"{w}: no branch in this study")
+            continue
+        pts = _branch_frequency_points(branch_rows, w, runs)
+        if len(pts) < 2:
+            parts.append(f"{w}: waving links at {len(pts)} solid fraction(s), too few for a trend")
+            continue
+        xs = [p for p, fs in sorted(pts.items()) for _ in fs]
+        ys = [f for _, fs in sorted(pts.items()) for f in fs]
+        slopes[w] = _slope(xs, ys)
+        parts.append(f"{w}: least-squares slope d(f·sqrt(d/g))/dphi = {slopes[w]:.3g} over the {len(ys)} waving links at "
+                     f"phi = {min(pts):.2f}..{max(pts):.2f}")
+    found = "; ".join(parts) + "."
+    if not slopes:
+        verdict = "not testable"
+    elif all(s < 0 for s in slopes.values()):
+        verdict = "supported" if len(slopes) == 2 else "partly supported"
+    elif all(s > 0 for s in slopes.values()):
+        verdict = "contradicted"
+    else:
+        verdict = "partly supported"
+    return _claim("frequency-decreases", PAPER_FREQ_DECREASES, found, verdict, protocol="branch", slopes=slopes)
+
+
+def flat_rough_faster_branches(branch_rows, runs):
+    missing = _missing(branch_rows)
+    if missing:
+        return _claim("fr-faster", PAPER_FR_FASTER, missing, "not testable", protocol="branch")
+    mean = {w: {p: (sum(fs) / len(fs), len(fs)) for p, fs in _branch_frequency_points(branch_rows, w, runs).items()}
+            for w in SYMMETRIC}
+    common = sorted(set(mean["FR-FR"]) & set(mean["BS-BS"]))
+    if not common:
+        return _claim("fr-faster", PAPER_FR_FASTER, "No solid fraction at which both an FR-FR and a BS-BS branch link waves.",
+                      "not testable", protocol="branch")
+    higher = [p for p in common if mean["FR-FR"][p][0] > mean["BS-BS"][p][0]]
+    found = "; ".join(f"phi {p:.2f}: FR-FR {mean['FR-FR'][p][0]:.3g} ({mean['FR-FR'][p][1]} link(s)), "
+                      f"BS-BS {mean['BS-BS'][p][0]:.3g} ({mean['BS-BS'][p][1]} link(s))" for p in common) + "."
+    verdict = "supported" if len(higher) == len(common) else ("contradicted" if not higher else "partly supported")
+    return _claim("fr-faster", PAPER_FR_FASTER, found, verdict, protocol="branch", common=common)
+
+
+def evaluate(runs: list[dict], freq: list[dict], branch_rows: list[dict] | None = None) -> list[dict]:
+    """All claims, from the rows of tables/regimes.csv and tables/frequencies.csv, and where the
+    study has branches (branch_rows: tables/branches.csv) bs-wider, frequency-decreases and
+    fr-faster evaluated on them too, each after its cold-release verdict."""
+    out = [regime_order(freq), bumpy_wider(freq), symmetric_sustained(runs), asymmetric_decays(runs),
+           frequency_decreases(freq), flat_rough_faster(freq), bumpy_hotter(runs), hopf_onset(runs, freq)]
+    if branch_rows is None:
+        return out
+    on_branches = {"bs-wider": bumpy_wider_branches(branch_rows, runs),
+                   "frequency-decreases": frequency_decreases_branches(branch_rows, runs),
+                   "fr-faster": flat_rough_faster_branches(branch_rows, runs)}
+    return [x for c in out for x in ([c, on_branches[c["id"]]] if c["id"] in on_branches else [c])]
