@@ -10,7 +10,8 @@ try:
     CHAINS = branch_chain.chains(config)
 except cwflow.StudyError as e:
     raise WorkflowError(f"study config: {e}")
-BRANCH_TABLES = [R + "/tables/branches.csv"] if CHAINS else []
+# tables/branches.csv (per link) and tables/branch_summary.csv (per branch: phi_min, phi_cr)
+BRANCH_TABLES = [R + "/tables/branches.csv", R + "/tables/branch_summary.csv"] if CHAINS else []
 
 
 wildcard_constraints:
@@ -174,3 +175,21 @@ rule branches_table:
         branch_chain.branches_table(list(input.chains), output[0], params.d)
         with open(log[0], "w") as f:
             print(f"wrote {output[0]} from {len(input.chains)} branches", file=f)
+
+
+# tables/branch_summary.csv: per branch phi_min (the lowest phi with a sustained wave before the
+# branch falls into free fall) and phi_cr (hopf.fit over its links), beside the cold-release band
+# and the paper's 0.47 < phi < 0.53 (workflows/scripts/branch_summary.py).
+rule branch_summary:
+    input:
+        branches=R + "/tables/branches.csv",
+        regimes=R + "/tables/regimes.csv",
+        code=os.path.join(workflow.basedir, "workflows", "scripts", "hopf.py"),
+    output:
+        R + "/tables/branch_summary.csv",
+    log:
+        R + "/logs/branch_summary.log",
+    params:
+        d=config["run"]["particles"]["diameter"],
+    script:
+        "../scripts/branch_summary.py"

@@ -219,3 +219,26 @@ rule fig10_kymograph:
         target=FIGCFG["fig3_phi"],
     script:
         "../scripts/figures.py"
+
+
+# fig11: the bifurcation diagram (issue 21, item 4): amplitude/d and f sqrt(d/g) against phi per wall
+# pair, the cold-release runs as points, each branch as a line with arrows in the order followed
+# (tables/branches.csv) and its phi_cr (tables/branch_summary.csv); cold release only without branches.
+rule fig11_bifurcation:
+    input:
+        code=fig_code("fig11_bifurcation") + [os.path.join(workflow.basedir, "workflows", "scripts", m)
+                                              for m in ("branch_summary.py", "figs/drawn.py")],
+        regimes=R + "/tables/regimes.csv",
+        branches=BRANCH_TABLES[:1],
+        summary=BRANCH_TABLES[1:],
+        configs=FIG_CONFIGS,
+    output:
+        png=FIG + "/fig11_bifurcation.png",
+        pdf=FIG + "/fig11_bifurcation.pdf",
+    log:
+        R + "/logs/fig11_bifurcation.log",
+    params:
+        **fig_params("fig11_bifurcation"),
+        d=config["run"]["particles"]["diameter"],
+    script:
+        "../scripts/figures.py"

@@ -15,6 +15,9 @@ rule report:
         regimes=R + "/tables/regimes.csv",
         frequencies=R + "/tables/frequencies.csv",
         wall_design=R + "/tables/wall_design.csv",
+        # the continuation branches (empty without branches): per link and per branch
+        branches=BRANCH_TABLES[:1],
+        branch_summary=BRANCH_TABLES[1:],
         figures=FIGURES,
         provenance=PROVENANCE,
         metrics=METRICS,
@@ -38,7 +41,7 @@ rule archive:
         report=REPORT,
         study=R + "/study.yaml",
         analysis=R + "/analysis.yaml",
-        tables=TABLES,
+        tables=TABLES + BRANCH_TABLES,
         figures=FIGURES,
         provenance=PROVENANCE,
         metrics=METRICS,

@@ -28,6 +28,12 @@ CAPTIONS = {
     "fig10_kymograph": "The wave in space and time: solid fraction φ(z, t) and streamwise velocity v_y(z, t) across the gap "
                        "(z from the lo wall, in d) of the oscillating run fig3 shows, z_COM(t) drawn over both; from the "
                        "instantaneous profiles of output.profile_window where the run has them.",
+    "fig11_bifurcation": "Bifurcation diagram: amplitude/d (top) and f·sqrt(d/g) (bottom) against solid fraction per wall "
+                         "pair. Circles: cold-release runs in their regime's colour, filled where the wave is sustained "
+                         "(oscillatory). Lines: continuation branches, from the grid run each starts at through its links, "
+                         "arrows in the order followed; squares filled where a link sustains a wave, hollow where it does not "
+                         "(at its own amplitude); black X: link unresolved, grey bar: link not run; triangle: the branch's "
+                         "φ̄_cr ± 1 s.e. (Hopf fit over its links); grey band: the paper's 0.47 < φ̄ < 0.53.",
     "fig8_hopf": "Ref. [7]'s Hopf bifurcation: squared z_COM amplitude of the oscillating FR-FR and BS-BS runs against solid "
                  "fraction, the line A² = b (φ̄_cr − φ̄) fitted over the band's upper branch, φ̄_cr with one standard error.",
 }
@@ -42,13 +48,19 @@ def _figure_entry(png: str, pdf: str, study_cfg: dict | None = None, all_runs=()
     caption = CAPTIONS.get(name, name)
     if study_cfg is not None and prov.get("runs") is not None:  # which runs it draws (figs/drawn.py)
         caption += " Draws " + drawn.runs_text(prov["runs"], study_cfg, all_runs)
+    if prov.get("links"):  # continuation-branch links: not grid runs, their own protocol
+        caption += " " + drawn.links_text(prov["links"])
     return {"name": name, "caption": caption, "data": data, "png": cwflow.file_record(png),
             "pdf": cwflow.file_record(pdf), "provenance": prov, "command": meta.get("Command", "")}
 
 
 def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regimes_csv, frequencies_csv,
-                  figure_files, provenance_files, chute, analyze, metrics_files=(), wall_design_csv=None) -> dict:
+                  figure_files, provenance_files, chute, analyze, metrics_files=(), wall_design_csv=None,
+                  branches_csv=None, branch_summary_csv=None) -> dict:
     runs = aggregate.read_csv(regimes_csv)
+    # continuation branches (issue 21): per link and per branch; None where the study has none
+    branch_rows = aggregate.read_csv(branches_csv) if branches_csv else None
+    branch_summary = aggregate.read_csv(branch_summary_csv) if branch_summary_csv else []
     freq = aggregate.read_csv(frequencies_csv)
     design = aggregate.read_csv(wall_design_csv) if wall_design_csv else []
     d = float(study_cfg["run"]["particles"]["diameter"])
@@ -82,12 +94,15 @@ def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regim
         "threads": study_cfg["threads"],
         "runs": runs,
         "freq": freq,
-        "claims": claims.evaluate(runs, freq),
+        "claims": claims.evaluate(runs, freq, branch_rows),
+        "branch_links": branch_rows or [],
+        "branch_summary": branch_summary,
         "n_designs": len({r["walls"] for r in runs}),
         "wall_design": design,
         "wall_findings": walldesign.findings(design, d) if design else [],
         "figures": figs,
-        "tables": [cwflow.file_record(t) for t in (regimes_csv, frequencies_csv, wall_design_csv) if t],
+        "tables": [cwflow.file_record(t) for t in (regimes_csv, frequencies_csv, wall_design_csv, branches_csv,
+                                                   branch_summary_csv) if t],
         "configs": [cwflow.file_record(c) for c in [*configfiles, study_yaml, analysis_yaml]],
         "provenance": provs,
         "engines": [{"engine_version": k[0], "git_commit": k[1], "compiler": k[2], "flags": k[3], "runs": n} for k, n in engines.items()],
@@ -99,6 +114,11 @@ def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regim
         "total_wall_time_s": sum(wall_times),
         "analysis_yaml": open(analysis_yaml).read(),
     }
+
+
+def _one(x):
+    """A named input of at most one file (empty in a study without branches)."""
+    return x if isinstance(x, str) else (str(x[0]) if len(x) else None)
 
 
 def render(template: str, ctx: dict) -> str:
@@ -120,4 +140,5 @@ if __name__ == "__main__":
                  study_yaml=sm.input.study, analysis_yaml=sm.input.analysis, regimes_csv=sm.input.regimes,
                  frequencies_csv=sm.input.frequencies, figure_files=list(sm.input.figures),
                  provenance_files=list(sm.input.provenance), chute=sm.input.chute, analyze=sm.input.analyze,
-                 metrics_files=list(sm.input.metrics), wall_design_csv=sm.input.wall_design)
+                 metrics_files=list(sm.input.metrics), wall_design_csv=sm.input.wall_design,
+                 branches_csv=_one(sm.input.branches), branch_summary_csv=_one(sm.input.branch_summary))

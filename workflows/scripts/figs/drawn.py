@@ -23,6 +23,26 @@ def note_runs(prov: dict, runs) -> dict:
     return prov
 
 
+def note_links(prov: dict, links) -> dict:
+    """Records the continuation-branch links a figure draws (walls, from, seed, phi each): they are
+    not grid runs, and their protocol is the branch's, not a cold release."""
+    prov["links"] = [[str(w), f"{float(src):.2f}", int(s), f"{float(p):.2f}"] for w, src, s, p in links]
+    return prov
+
+
+def links_text(links) -> str:
+    """The branch links of a figure in words: per branch its walls, start, seed and phi in the
+    order followed, and the protocol."""
+    if not links:
+        return ""
+    chains: dict[tuple, list] = {}
+    for w, src, s, p in links:
+        chains.setdefault((w, src, int(s)), []).append(p)
+    parts = [f"{w} from φ̄ {src} seed {s} through φ̄ {', '.join(ps)}" for (w, src, s), ps in chains.items()]
+    return (f"Branch links ({len(links)}): " + "; ".join(parts) + "; protocol: continuation (each link starts from the "
+            "final state of the run before it, the first from the grid run at its start, thinned at random to its φ̄).")
+
+
 def protocol(study_cfg: dict, walls: str, phi, seed) -> str:
     """How a run's initial state was made: a cold release of a random packing (the paper's) or a
     given initial state."""

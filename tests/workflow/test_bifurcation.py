@@ -1,0 +1,106 @@
+"""fig11, the bifurcation diagram, and the report's branch section (issue 21, item 4), on synthetic
+tables: what is drawn where, the caption's runs and links, the φ̄_min / φ̄_cr table and the claims'
+protocols."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from conftest import REPO
+
+import branch_summary
+import branches
+import report
+import tables
+from figs import fig11_bifurcation as fig11, provenance
+
+D = 0.002
+REGIME_COLUMNS = ["walls", "phi", "seed", "regime", "amplitude_m", "scaled_frequency"]
+
+
+def _tables(tmp_path):
+    runs = [{"walls": "FR-FR", "phi": "0.54", "seed": 1, "regime": "oscillatory", "amplitude_m": 0.5 * D, "scaled_frequency": 0.09},
+            {"walls": "FR-FR", "phi": "0.50", "seed": 1, "regime": "accelerated", "amplitude_m": 0.1 * D, "scaled_frequency": ""},
+            {"walls": "FR-FR", "phi": "0.50", "seed": 2, "regime": "unresolved", "amplitude_m": "", "scaled_frequency": ""},
+            {"walls": "BS-BS", "phi": "0.54", "seed": 1, "regime": "jammed", "amplitude_m": 0.01 * D, "scaled_frequency": ""}]
+    links = [{"walls": "FR-FR", "from": "0.54", "seed": 1, "link": k + 1, "phi": p, "regime": reg, "amplitude_d": a,
+              "scaled_frequency": f, "source": "x"} for k, (p, reg, a, f) in enumerate(
+        [("0.52", "oscillatory", 1.0, 0.10), ("0.50", "oscillatory", 1.5, 0.11), ("0.48", "decaying", 0.6, 0.12),
+         ("0.46", "unresolved", "", ""), ("0.44", "not run", "", "")])]
+    (tmp_path / "regimes.csv").write_text(tables.to_csv(runs, REGIME_COLUMNS))
+    (tmp_path / "branches.csv").write_text(tables.to_csv(links, branches.BRANCH_COLUMNS))
+    branch_summary.write(str(tmp_path / "branches.csv"), str(tmp_path / "regimes.csv"), str(tmp_path / "summary.csv"), D)
+    return [str(tmp_path / n) for n in ("regimes.csv", "branches.csv", "summary.csv")]
+
+
+def _capture(monkeypatch):
+    seen = {}
+    monkeypatch.setattr(fig11, "save_figure", lambda fig, png, pdf, prov: seen.update(fig=fig, prov=prov))
+    return seen
+
+
+def test_branch_drawn_as_arrows_in_the_order_followed_with_hollow_and_stop_marks(tmp_path, monkeypatch):
+    regimes, links, summary = _tables(tmp_path)
+    seen = _capture(monkeypatch)
+    fig11.fig11_bifurcation(regimes, links, summary, D, "x.png", "x.pdf", {"command": ""})
+    axes = seen["fig"].axes
+    assert len(axes) == 4  # FR-FR (with a branch) and BS-BS (cold release only), amplitude over frequency
+    amp, freq = axes[0], axes[2]
+    arrows = [(a.xyann, a.xy) for a in amp.texts if getattr(a, "arrow_patch", None) is not None]
+    # source 0.54 -> 0.52 -> 0.50 -> 0.48: one arrow per step, each pointing to lower phi
+    assert [(round(x0, 2), round(x1, 2)) for (x0, _), (x1, _) in arrows] == [(0.54, 0.52), (0.52, 0.50), (0.50, 0.48)]
+    assert arrows[0][0][1] == pytest.approx(0.5) and arrows[-1][1][1] == pytest.approx(0.6)  # amplitude / d
+    squares = {round(float(l.get_xdata()[0]), 2): l.get_markerfacecolor() for l in amp.lines if l.get_marker() == "s"}
+    assert squares[0.48] == "none" and squares[0.52] != "none", squares  # the decaying link hollow
+    marks = {l.get_marker(): round(float(l.get_xdata()[0]), 2) for l in amp.lines if l.get_marker() in ("X", "|")}
+    assert marks == {"X": 0.46, "|": 0.44}
+    # the frequency panel draws the oscillating states: source and three links, three arrows
+    assert len([a for a in freq.texts if getattr(a, "arrow_patch", None) is not None]) == 3
+    assert "no branch in this study" in axes[1].get_title()
+    assert seen["prov"]["links"] == [["FR-FR", "0.54", 1, p] for p in ("0.52", "0.50", "0.48", "0.46", "0.44")]
+    assert seen["prov"]["runs"] == [["FR-FR", "0.54", 1], ["FR-FR", "0.50", 1], ["BS-BS", "0.54", 1]]
+
+
+def test_caption_names_the_cold_release_runs_and_the_branch_links(tmp_path):
+    from test_captions import _cfg
+
+    regimes, links, summary = _tables(tmp_path)
+    prov = provenance.figure_provenance("fig11_bifurcation", "smoke", [regimes, links], [], "c", extra={"dpi": 40})
+    png = tmp_path / "fig11_bifurcation.png"
+    fig11.fig11_bifurcation(regimes, links, summary, D, str(png), str(tmp_path / "f.pdf"), prov)
+    assert json.loads(provenance.read_png_text(png)["Provenance"])["links"][0] == ["FR-FR", "0.54", 1, "0.52"]
+    caption = report._figure_entry(str(png), str(tmp_path / "f.pdf"), _cfg(), [])["caption"]
+    assert caption.startswith("Bifurcation diagram")
+    assert ("Branch links (5): FR-FR from φ̄ 0.54 seed 1 through φ̄ 0.52, 0.50, 0.48, 0.46, 0.44; protocol: continuation"
+            in caption), caption
+    assert "protocol: cold release" in caption
+
+
+def test_without_branches_the_diagram_shows_the_cold_release(tmp_path, monkeypatch):
+    regimes, _, _ = _tables(tmp_path)
+    seen = _capture(monkeypatch)
+    fig11.fig11_bifurcation(regimes, None, None, D, "x.png", "x.pdf", {"command": ""})
+    assert all("no branch in this study" in ax.get_title() for ax in seen["fig"].axes[:2])
+    assert seen["prov"]["links"] == []
+
+
+def test_report_shows_the_branch_tables_and_each_claims_protocol(in_tmp):
+    from test_workflow_units import _mini_study
+
+    s = _mini_study(in_tmp)
+    regimes, links, summary = _tables(in_tmp)
+    out = in_tmp / "index.html"
+    ctx = report.build_report(str(REPO / "reports/index.html.j2"), out, study_cfg=s["cfg"], configfiles=[],
+                              study_yaml="results/unit/study.yaml", analysis_yaml="results/unit/analysis.yaml",
+                              regimes_csv=s["tables"][0], frequencies_csv=s["tables"][1], figure_files=s["figures"],
+                              provenance_files=s["provenance"], chute="/bin/true", analyze="/bin/true",
+                              metrics_files=s["metrics"], branches_csv=links, branch_summary_csv=summary)
+    html = out.read_text()
+    assert 'id="branches"' in html and html.count('<td class="r-not-run">not run</td>') == 1
+    row = tables.read_csv(summary)[0]
+    assert row["phi_min"] == "0.5" and row["end"] == "unresolved" and row["phi_cr"] == ""
+    assert row["phi_min_note"] in html and row["phi_cr_note"] in html
+    assert [(c["id"], c["protocol"]) for c in ctx["claims"] if c["protocol"] == "branch"] == [
+        ("bs-wider", "branch"), ("frequency-decreases", "branch"), ("fr-faster", "branch")]
+    assert "<td>bs-wider</td><td>branch</td>" in html and "No BS-BS branch in this study" in html
