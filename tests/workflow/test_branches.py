@@ -51,7 +51,7 @@ def test_a_branch_run_section_reaches_its_links_only():
 
 
 @pytest.mark.parametrize("branch, message", [
-    ({"phis": [0.5]}, r"branches\[0\]\.phis: not a branch key \(valid: walls, seeds, from, phi, run\)"),
+    ({"phis": [0.5]}, r"branches\[0\]\.phis: not a branch key \(valid: walls, seeds, from, phi, run, perturb\)"),
     ({"run": {"time": {"t_ends": 2.0}}}, r"branches\[0\]\.run\.time\.t_ends: not a run setting \(valid here: dt, t_end\)"),
     ({"run": {}}, r"branches\[0\]\.run: must be a non-empty mapping of run settings"),
     ({"walls": "FR-BS"}, r"branches\[0\]\.walls: 'FR-BS' is not a walls label of the grid's runs \(valid: BS-BS, FR-FR\)"),
@@ -75,3 +75,22 @@ def test_missing_key_and_duplicate_branch():
     c["branches"].append({"walls": "FR-FR", "seeds": [2], "from": 0.54, "phi": [0.50]})
     with pytest.raises(cwflow.StudyError, match=r"branches\[1\]: FR-FR from 0.54 seed 2 is already a branch"):
         branches.check_branches(c)
+
+
+def test_perturb_kicks_each_link_or_the_links_listed():
+    every = cfg(perturb=0.05)
+    assert [branches.make_link_config(every, l)["particles"]["initial"].get("perturb") for l in branches.branch_links(every)] == [0.05] * 4
+    one = cfg(perturb=[0, 60.0])
+    assert [branches.make_link_config(one, l)["particles"]["initial"].get("perturb") for l in branches.branch_links(one)] == [None, 60.0] * 2
+    # without perturb a link's config has none (configs of existing branches do not change)
+    assert "perturb" not in branches.make_link_config(BASE, branches.branch_links(BASE)[0])["particles"]["initial"]
+    with pytest.raises(cwflow.StudyError, match=r"branches\[0\]\.perturb: a list needs one value per phi \(2\), not 1"):
+        branches.check_branches(cfg(perturb=[1.0]))
+    with pytest.raises(cwflow.StudyError, match=r"branches\[0\]\.perturb: -1 is not a speed >= 0"):
+        branches.check_branches(cfg(perturb=-1))
+
+
+def test_source_is_relative_to_the_study_directory():
+    assert branches.study_dir("results/b/branches/FR-FR/from0.54/seed1/phi0.52") == "results/b"
+    with pytest.raises(ValueError, match="not a branch link directory"):
+        branches.study_dir("results/b/runs/FR-FR/phi0.54/seed1")

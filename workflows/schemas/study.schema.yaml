@@ -158,6 +158,7 @@ properties:
         from: {type: number, description: "the grid phi whose runs (walls, from, seed) the branch starts from"}
         phi: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}, description: "the links' solid fractions, in the order followed, each below the one before"}
         run: {type: object, minProperties: 1, description: "run settings for this branch's links only (e.g. time: {t_end: 2}), merged over the study's run and its overrides"}
+        perturb: {description: "m/s: random velocities added to each link's initial state (particles.initial.perturb); a number for every link or a list with one per phi, 0 for none", oneOf: [{type: number, minimum: 0}, {type: array, items: {type: number, minimum: 0}}]}
   overrides:
     type: array
     default: []

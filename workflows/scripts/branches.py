@@ -21,7 +21,10 @@ import os
 import cwflow
 
 BRANCH_KEYS = ("walls", "seeds", "from", "phi")
-OPTIONAL_KEYS = ("run",)  # run settings for this branch's links, merged over the study's and its overrides
+# run: settings for this branch's links, merged over the study's and its overrides; perturb: random
+# velocities (m/s, particles.initial.perturb) added to each link's initial state, one value for every
+# link or a list with one per phi (0: none), e.g. to test whether the branch's wave survives a kick
+OPTIONAL_KEYS = ("run", "perturb")
 NOT_RUN = "not run"
 
 
@@ -50,6 +53,8 @@ def check_branches(config: dict) -> None:
         for k in BRANCH_KEYS:
             if k not in b:
                 raise cwflow.StudyError(f"{where}: {k} is required (keys: {', '.join(BRANCH_KEYS)})")
+        if "perturb" in b:
+            _perturbs(where, b)
         walls = b["walls"]
         if walls not in labels:
             raise cwflow.StudyError(f"{where}.walls: {walls!r} is not a walls label of the grid's runs (valid: {', '.join(labels)})")
@@ -80,20 +85,34 @@ def check_branches(config: dict) -> None:
             prev = float(p)
 
 
+def _perturbs(where: str, b: dict) -> list[float]:
+    """The branch's perturb as one value per link, checked: m/s >= 0, a number or a list as long as phi."""
+    p, phis = b.get("perturb", 0.0), b["phi"]
+    values = p if isinstance(p, list) else [p] * len(phis)
+    if isinstance(p, list) and len(p) != len(phis):
+        raise cwflow.StudyError(f"{where}.perturb: a list needs one value per phi ({len(phis)}), not {len(p)}")
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not v >= 0:
+            raise cwflow.StudyError(f"{where}.perturb: {v!r} is not a speed >= 0 (m/s; a number, or a list with one per phi)")
+    return [float(v) for v in values]
+
+
 def branch_links(config: dict) -> list[dict]:
     """Every link of every branch in config order: walls, src (from, 2 decimals), seed, phi (2
     decimals), index (0 = the first link), dir, and source_dir (the grid run or the link before)."""
     check_branches(config)
     study = config["study"]
     out = []
-    for b in config.get("branches", []):
+    for i, b in enumerate(config.get("branches", [])):
+        perturbs = _perturbs(f"branches[{i}]", b)
         for s in b["seeds"]:
             base = f"results/{study}/branches/{b['walls']}/from{_phi2(b['from'])}/seed{int(s)}"
             source = cwflow.run_dir(study, b["walls"], b["from"], s)
             for k, p in enumerate(b["phi"]):
                 d = f"{base}/phi{_phi2(p)}"
                 out.append({"walls": b["walls"], "src": _phi2(b["from"]), "seed": int(s), "phi": _phi2(p), "index": k,
-                            "dir": d, "source_dir": source, "run": b.get("run", {})})
+                            "dir": d, "source_dir": source, "run": b.get("run", {}),
+                            **({"perturb": perturbs[k]} if perturbs[k] else {})})
                 source = d
     return out
 
@@ -125,6 +144,8 @@ def make_link_config(config: dict, link: dict) -> dict:
     particles.pop("release_speed", None)
     particles["initial"] = {"file": os.path.relpath(f"{link['source_dir']}/run.h5", link["dir"]),
                             "phi": round(float(link["phi"]), 2)}
+    if link.get("perturb"):  # absent when 0, so that a branch without perturb keeps its configs
+        particles["initial"]["perturb"] = float(link["perturb"])
     run["particles"] = particles
     return run
 
@@ -150,6 +171,14 @@ def chain_record(links: list[dict], results: list[str]) -> dict:
     return {"format": "chutewave-branch/1", "links": out}
 
 
+def study_dir(link_dir: str) -> str:
+    """results/<study> of a link directory, results/<study>/branches/<walls>/from<f>/seed<s>/phi<p>."""
+    head, sep, _ = link_dir.rpartition("/branches/")
+    if not sep:
+        raise ValueError(f"{link_dir} is not a branch link directory (results/<study>/branches/...)")
+    return head
+
+
 def branch_rows(chain_files: list[str], d: float) -> list[dict]:
     rows = []
     for cf in chain_files:
@@ -160,8 +189,7 @@ def branch_rows(chain_files: list[str], d: float) -> list[dict]:
             amp = m.get("amplitude_m")
             rows.append({
                 "walls": link["walls"], "from": link["src"], "seed": link["seed"], "link": link["index"] + 1,
-                "phi": link["phi"], "source": os.path.relpath(link["source_dir"], os.path.dirname(os.path.dirname(
-                    os.path.dirname(os.path.dirname(os.path.dirname(link["dir"])))))),
+                "phi": link["phi"], "source": os.path.relpath(link["source_dir"], study_dir(link["dir"])),
                 "regime": link["regime"], "frequency_hz": m.get("frequency_hz"), "scaled_frequency": m.get("scaled_frequency"),
                 "amplitude_d": float(amp) / d if amp is not None else None, "mean_vy_final": m.get("mean_vy_final"),
                 "temperature_lo_final": m.get("temperature_lo_final"), "temperature_hi_final": m.get("temperature_hi_final"),
