@@ -27,6 +27,9 @@ run:
     sample_every: 1.0e-3
     profile_bins: 6
     profile_every: 0.05
+    # instantaneous profiles every 2 ms over the last 0.1 s: fig10's kymograph path end to end
+    profile_window: [0.15, 0.25]
+    profile_window_every: 0.002
     # fig4's paper times 0, 20, 35, 45, 50, 60 s scaled by t_end / 400 s, and the end
     snapshots: [0.0, 0.0125, 0.021875, 0.028125, 0.03125, 0.0375, 0.25]
     checkpoint_every: 60

@@ -100,6 +100,12 @@ struct OutputSpec {
   double profile_every = 0.1;                    // s
   std::vector<double> snapshots{0.0, 0.5, 1.0};  // s
   double checkpoint_every = 300.0;               // s of wall-clock time
+
+  // Instantaneous profiles every profile_window_every inside [t0, t1] (/profiles_window): fine
+  // enough in time for a wave's kymograph, which /profiles' long windows average away. None
+  // when absent, and then the run file is as without these keys.
+  std::optional<std::array<double, 2>> profile_window;  // s
+  double profile_window_every = 1.0e-3;                 // s
 };
 
 struct Config {

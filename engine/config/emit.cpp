@@ -118,8 +118,13 @@ std::string resolved_yaml(const Config& c) {
   const auto& o = c.output;
   y << "output:\n  sample_every: " << yaml_double(o.sample_every)
     << "\n  wall_layer: " << yaml_double(o.wall_layer) << "\n  profile_bins: " << o.profile_bins
-    << "\n  profile_every: " << yaml_double(o.profile_every)
-    << "\n  snapshots: " << flow_list(o.snapshots.data(), o.snapshots.size())
+    << "\n  profile_every: " << yaml_double(o.profile_every);
+  // only where set, so that a config without it resolves to the same text as before the key
+  if (o.profile_window) {
+    y << "\n  profile_window: " << flow_list(o.profile_window->data(), 2)
+      << "\n  profile_window_every: " << yaml_double(o.profile_window_every);
+  }
+  y << "\n  snapshots: " << flow_list(o.snapshots.data(), o.snapshots.size())
     << "\n  checkpoint_every: " << yaml_double(o.checkpoint_every) << "\n";
   return y.str();
 }
@@ -168,6 +173,8 @@ bool same_settings(const Config& a, const Config& b) {
          a.output.wall_layer == b.output.wall_layer &&
          a.output.profile_bins == b.output.profile_bins &&
          a.output.profile_every == b.output.profile_every &&
+         a.output.profile_window == b.output.profile_window &&
+         a.output.profile_window_every == b.output.profile_window_every &&
          a.output.snapshots == b.output.snapshots &&
          a.output.checkpoint_every == b.output.checkpoint_every;
 }

@@ -321,14 +321,23 @@ Config read_config(const YAML::Node& root, const Reader& r) {
       }
     } else if (key == "output") {
       auto& o = c.output;
-      for (const auto& [k, v] : r.mapping(node, "output",
-                                          {"sample_every", "wall_layer", "profile_bins",
-                                           "profile_every", "snapshots", "checkpoint_every"})) {
+      for (const auto& [k, v] :
+           r.mapping(node, "output",
+                     {"sample_every", "wall_layer", "profile_bins", "profile_every",
+                      "profile_window", "profile_window_every", "snapshots", "checkpoint_every"})) {
         const std::string full = "output." + k;
         if (k == "sample_every") o.sample_every = r.number(v, full, "s");
         if (k == "wall_layer") o.wall_layer = r.number(v, full, "m");
         if (k == "profile_bins") o.profile_bins = r.integer<int>(v, full);
         if (k == "profile_every") o.profile_every = r.number(v, full, "s");
+        if (k == "profile_window") {
+          const std::vector<double> w = r.numbers(v, full, "s");
+          if (w.size() != 2) {
+            r.fail(v, full, "expected [t0, t1] (s), got " + std::to_string(w.size()) + " values");
+          }
+          o.profile_window = std::array<double, 2>{w[0], w[1]};
+        }
+        if (k == "profile_window_every") o.profile_window_every = r.number(v, full, "s");
         if (k == "checkpoint_every") o.checkpoint_every = r.number(v, full, "s of wall-clock time");
         if (k == "snapshots") {
           o.snapshots = r.numbers(v, full, "s");

@@ -252,6 +252,18 @@ Schedule schedule(const Config& c) {
   s.n_steps = steps(c.time.t_end, "time.t_end");
   s.sample_every_steps = steps(c.output.sample_every, "output.sample_every");
   s.profile_every_steps = steps(c.output.profile_every, "output.profile_every");
+  if (const auto& w = c.output.profile_window) {
+    const std::string key = "output.profile_window";
+    if (!((*w)[0] >= 0.0 && (*w)[0] < (*w)[1] && (*w)[1] <= c.time.t_end)) {
+      throw InputError(
+          key + " = [" + num((*w)[0]) + ", " + num((*w)[1]) +
+          "] is not a window of the run; valid: 0 <= t0 < t1 <= time.t_end = " + num(c.time.t_end));
+    }
+    s.profile_window_every_steps =
+        steps(c.output.profile_window_every, "output.profile_window_every");
+    s.profile_window_steps = {static_cast<std::uint64_t>(std::round((*w)[0] / dt)),
+                              static_cast<std::uint64_t>(std::round((*w)[1] / dt))};
+  }
   if (s.profile_every_steps % s.sample_every_steps != 0) {
     throw InputError("output.profile_every = " + num(c.output.profile_every) +
                      " is not a whole number of samples; valid: a multiple of "
@@ -379,6 +391,7 @@ void validate(const Config& c) {
   const auto& o = c.output;
   positive("output.sample_every", o.sample_every, "s");
   positive("output.profile_every", o.profile_every, "s");
+  positive("output.profile_window_every", o.profile_window_every, "s");
   positive("output.checkpoint_every", o.checkpoint_every, "s");
   if (!(o.wall_layer > 0.0 && o.wall_layer <= 0.5 * b.lz)) {
     out_of_range("output.wall_layer", o.wall_layer,

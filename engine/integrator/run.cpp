@@ -164,6 +164,14 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
     }
     if (k > 0 && k % sch.profile_every_steps == 0)
       cp.record.profiles.push_back(cp.profiles.take_window(t));
+    const auto& win = sch.profile_window_steps;
+    if (sch.profile_window_every_steps > 0 && k >= win[0] && k <= win[1] &&
+        (k - win[0]) % sch.profile_window_every_steps == 0) {
+      // one sample, its own window: an accumulator of its own leaves /profiles' sums alone
+      ProfileAccumulator one(cfg.box, cfg.output);
+      one.add(s.particles());
+      cp.record.window_profiles.push_back(one.take_window(t));
+    }
     while (next_snap < sch.snapshot_steps.size() && sch.snapshot_steps[next_snap] == k) {
       cp.record.snapshots.push_back(take_snapshot(t, s.particles()));
       ++next_snap;
@@ -213,6 +221,10 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
     auto after_k = [k](std::uint64_t every) { return (k / every + 1) * every; };
     std::uint64_t next = std::min({sch.n_steps, after_k(64), after_k(sch.sample_every_steps),
                                    after_k(sch.profile_every_steps)});
+    if (sch.profile_window_every_steps > 0 && k < sch.profile_window_steps[1]) {
+      const std::uint64_t k0 = sch.profile_window_steps[0], every = sch.profile_window_every_steps;
+      next = std::min(next, k < k0 ? k0 : k0 + ((k - k0) / every + 1) * every);
+    }
     if (next_snap < sch.snapshot_steps.size()) next = std::min(next, sch.snapshot_steps[next_snap]);
     const std::uint64_t stop_at = g_stop_after.load();
     if (stop_at > k) next = std::min(next, stop_at);

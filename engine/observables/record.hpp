@@ -37,6 +37,8 @@ struct RunRecord {
   std::vector<SeriesRow> series;
   std::vector<double> z_edges;  // profile_bins + 1
   std::vector<ProfileWindow> profiles;
+  // output.profile_window: instantaneous profiles (one sample each; t = the sample's time)
+  std::vector<ProfileWindow> window_profiles;
   std::vector<Snapshot> snapshots;
 };
 

@@ -174,6 +174,67 @@ void read_info(hid_t root, const std::string& file, RunInfo& info) {
   info.wall_time_s = h5::read_attr_double(root, "wall_time_s", file);
 }
 
+namespace {
+
+// /<name>/: z_edges [B+1], t [P], phi, vy, temperature [P,B] (/profiles and /profiles_window).
+void write_profiles(hid_t root, const char* name, const std::vector<double>& z_edges,
+                    const std::vector<ProfileWindow>& windows) {
+  h5::Handle g = h5::create_group(root, name);
+  const std::size_t bins = z_edges.empty() ? 0 : z_edges.size() - 1;
+  h5::dataset_doubles(g, "z_edges", z_edges.data(), z_edges.size());
+  const std::size_t p = windows.size();
+  std::vector<double> t(p), phi(p * bins), vy(p * bins), temp(p * bins);
+  for (std::size_t w = 0; w < p; ++w) {
+    const ProfileWindow& win = windows[w];
+    if (win.phi.size() != bins || win.vy.size() != bins || win.temperature.size() != bins)
+      throw std::invalid_argument(std::string(name) + " window " + std::to_string(w) + " has " +
+                                  std::to_string(win.phi.size()) + " bins, z_edges implies " +
+                                  std::to_string(bins));
+    t[w] = win.t;
+    std::copy(win.phi.begin(), win.phi.end(), phi.begin() + static_cast<long>(w * bins));
+    std::copy(win.vy.begin(), win.vy.end(), vy.begin() + static_cast<long>(w * bins));
+    std::copy(win.temperature.begin(), win.temperature.end(),
+              temp.begin() + static_cast<long>(w * bins));
+  }
+  h5::dataset_doubles(g, "t", t.data(), p);
+  h5::dataset_doubles(g, "phi", phi.data(), p, bins);
+  h5::dataset_doubles(g, "vy", vy.data(), p, bins);
+  h5::dataset_doubles(g, "temperature", temp.data(), p, bins);
+}
+
+// The windows of /<name>/, and its z_edges into *z_edges.
+std::vector<ProfileWindow> read_profiles(hid_t root, const char* name, const std::string& file,
+                                         std::vector<double>& z_edges) {
+  h5::Handle g = h5::open_group(root, name, file);
+  z_edges = h5::read_doubles(g, "z_edges", file, 1, 0);
+  const std::size_t bins = z_edges.empty() ? 0 : z_edges.size() - 1;
+  std::size_t p = 0;
+  const auto t = h5::read_doubles(g, "t", file, 1, 0, &p);
+  const auto matrix = [&](const char* m) {
+    std::size_t rows = 0;
+    auto v = h5::read_doubles(g, m, file, 2, 0, &rows);
+    if (rows != p || v.size() != p * bins)
+      throw InputError("file " + file + ": /" + name + "/" + m + " should be [" +
+                       std::to_string(p) + ", " + std::to_string(bins) + "]");
+    return v;
+  };
+  const auto phi = matrix("phi"), vy = matrix("vy"), temp = matrix("temperature");
+  std::vector<ProfileWindow> out(p);
+  for (std::size_t w = 0; w < p; ++w) {
+    ProfileWindow& win = out[w];
+    win.t = t[w];
+    const auto b = phi.begin() + static_cast<long>(w * bins);
+    win.phi.assign(b, b + static_cast<long>(bins));
+    const auto bv = vy.begin() + static_cast<long>(w * bins);
+    win.vy.assign(bv, bv + static_cast<long>(bins));
+    const auto bt = temp.begin() + static_cast<long>(w * bins);
+    win.temperature.assign(bt, bt + static_cast<long>(bins));
+  }
+  return out;
+}
+
+}  // namespace
+
 void write_record(hid_t root, const RunRecord& rec) {
   const std::size_t s = rec.series.size();
   {
@@ -202,29 +263,10 @@ void write_record(hid_t root, const RunRecord& rec) {
     h5::dataset_int64(g, "contacts", contacts.data(), s);
     scalar("max_overlap", &SeriesRow::max_overlap);
   }
-  {
-    h5::Handle g = h5::create_group(root, "profiles");
-    const std::size_t bins = rec.z_edges.empty() ? 0 : rec.z_edges.size() - 1;
-    h5::dataset_doubles(g, "z_edges", rec.z_edges.data(), rec.z_edges.size());
-    const std::size_t p = rec.profiles.size();
-    std::vector<double> t(p), phi(p * bins), vy(p * bins), temp(p * bins);
-    for (std::size_t w = 0; w < p; ++w) {
-      const ProfileWindow& win = rec.profiles[w];
-      if (win.phi.size() != bins || win.vy.size() != bins || win.temperature.size() != bins)
-        throw std::invalid_argument("profile window " + std::to_string(w) + " has " +
-                                    std::to_string(win.phi.size()) + " bins, z_edges implies " +
-                                    std::to_string(bins));
-      t[w] = win.t;
-      std::copy(win.phi.begin(), win.phi.end(), phi.begin() + static_cast<long>(w * bins));
-      std::copy(win.vy.begin(), win.vy.end(), vy.begin() + static_cast<long>(w * bins));
-      std::copy(win.temperature.begin(), win.temperature.end(),
-                temp.begin() + static_cast<long>(w * bins));
-    }
-    h5::dataset_doubles(g, "t", t.data(), p);
-    h5::dataset_doubles(g, "phi", phi.data(), p, bins);
-    h5::dataset_doubles(g, "vy", vy.data(), p, bins);
-    h5::dataset_doubles(g, "temperature", temp.data(), p, bins);
-  }
+  write_profiles(root, "profiles", rec.z_edges, rec.profiles);
+  // only with output.profile_window, so that a run without it writes the file it always did
+  if (!rec.window_profiles.empty())
+    write_profiles(root, "profiles_window", rec.z_edges, rec.window_profiles);
   {
     h5::Handle g = h5::create_group(root, "snapshots");
     for (std::size_t k = 0; k < rec.snapshots.size(); ++k) {
@@ -282,32 +324,12 @@ void read_record(hid_t root, const std::string& file, RunRecord& rec) {
     for (std::size_t i = 0; i < s; ++i) rec.series[i].contacts = contacts[i];
     scalar("max_overlap", &SeriesRow::max_overlap);
   }
-  {
-    h5::Handle g = h5::open_group(root, "profiles", file);
-    rec.z_edges = h5::read_doubles(g, "z_edges", file, 1, 0);
-    const std::size_t bins = rec.z_edges.empty() ? 0 : rec.z_edges.size() - 1;
-    std::size_t p = 0;
-    const auto t = h5::read_doubles(g, "t", file, 1, 0, &p);
-    const auto matrix = [&](const char* name) {
-      std::size_t rows = 0;
-      auto v = h5::read_doubles(g, name, file, 2, 0, &rows);
-      if (rows != p || v.size() != p * bins)
-        throw InputError("file " + file + ": /profiles/" + name + " should be [" +
-                         std::to_string(p) + ", " + std::to_string(bins) + "]");
-      return v;
-    };
-    const auto phi = matrix("phi"), vy = matrix("vy"), temp = matrix("temperature");
-    rec.profiles.resize(p);
-    for (std::size_t w = 0; w < p; ++w) {
-      ProfileWindow& win = rec.profiles[w];
-      win.t = t[w];
-      const auto b = phi.begin() + static_cast<long>(w * bins);
-      win.phi.assign(b, b + static_cast<long>(bins));
-      const auto bv = vy.begin() + static_cast<long>(w * bins);
-      win.vy.assign(bv, bv + static_cast<long>(bins));
-      const auto bt = temp.begin() + static_cast<long>(w * bins);
-      win.temperature.assign(bt, bt + static_cast<long>(bins));
-    }
+  rec.profiles = read_profiles(root, "profiles", file, rec.z_edges);
+  if (H5Lexists(root, "profiles_window", H5P_DEFAULT) > 0) {
+    std::vector<double> edges;
+    rec.window_profiles = read_profiles(root, "profiles_window", file, edges);
+    if (edges != rec.z_edges)
+      throw InputError("file " + file + ": /profiles_window/z_edges differ from /profiles/z_edges");
   }
   {
     h5::Handle g = h5::open_group(root, "snapshots", file);

@@ -1,6 +1,7 @@
 // Config parsing, validation, derived constants and the resolved YAML round trip.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -385,6 +386,46 @@ TEST(ConfigSchedule, StepsOfTheRun) {
   EXPECT_EQ(s.sample_every_steps, 1000u);
   EXPECT_EQ(s.profile_every_steps, 100000u);
   EXPECT_EQ(s.snapshot_steps, (std::vector<std::uint64_t>{0, 500000, 1000000}));
+}
+
+TEST(ConfigProfileWindow, ParsesSchedulesAndRoundTripsOnlyWhereSet) {
+  const cw::Config c =
+      cw::parse_config(base +
+                           "time: {dt: 1.0e-6, t_end: 0.5}\n"
+                           "output: {profile_window: [0.1, 0.2], profile_window_every: 0.005}\n",
+                       "run.yaml");
+  ASSERT_TRUE(c.output.profile_window.has_value());
+  EXPECT_EQ(*c.output.profile_window, (std::array<double, 2>{0.1, 0.2}));
+  const cw::Schedule s = cw::schedule(c);
+  EXPECT_EQ(s.profile_window_steps, (std::array<std::uint64_t, 2>{100000, 200000}));
+  EXPECT_EQ(s.profile_window_every_steps, 5000u);
+  const std::string y = cw::resolved_yaml(c);
+  EXPECT_MENTIONS(y, "profile_window: [0.1, 0.2]");
+  EXPECT_TRUE(cw::same_settings(cw::parse_config(y, "resolved"), c));
+  EXPECT_FALSE(
+      cw::same_settings(cw::parse_config(base + "time: {dt: 1.0e-6, t_end: 0.5}\n", "run.yaml"), c))
+      << "the window is a setting: a run with it is not the run without it";
+  // without the key the resolved config is the text it always was: no profile_window line
+  const cw::Config plain = cw::parse_config(base, "run.yaml");
+  EXPECT_FALSE(plain.output.profile_window.has_value());
+  EXPECT_EQ(cw::resolved_yaml(plain).find("profile_window"), std::string::npos);
+  EXPECT_EQ(cw::schedule(plain).profile_window_every_steps, 0u);
+}
+
+TEST(ConfigProfileWindow, BadWindowsNameTheKeyAndTheValidRange) {
+  EXPECT_MENTIONS(error_of(base + "output: {profile_window: [0.5, 0.2]}\n"),
+                  "output.profile_window = [0.5, 0.2] is not a window of the run; valid: 0 <= t0 < "
+                  "t1 <= time.t_end = 1");
+  EXPECT_MENTIONS(error_of(base + "output: {profile_window: [0.5, 2.0]}\n"),
+                  "output.profile_window = [0.5, 2]");
+  EXPECT_MENTIONS(error_of(base + "output: {profile_window: [0.5]}\n"), "output.profile_window");
+  EXPECT_MENTIONS(
+      error_of(base + "output: {profile_window: [0.1, 0.2], profile_window_every: 0}\n"),
+      "output.profile_window_every");
+  EXPECT_MENTIONS(
+      error_of(base + "output: {profile_window: [0.1, 0.2], profile_window_every: 1.0e-9}\n"),
+      "output.profile_window_every = 1e-09 is shorter than one step");
+  EXPECT_MENTIONS(error_of(base + "output: {profile_windows: [0.1, 0.2]}\n"), "profile_windows");
 }
 
 TEST(ConfigLoad, FileErrorsNameThePathAndRelativeParticleFilesFollowTheConfig) {

@@ -118,6 +118,47 @@ TEST(Run, StoppedAndResumedEqualsUninterrupted) {
   expect_same(full, resumed);
 }
 
+TEST(Run, ProfileWindowRecordsInstantaneousProfilesAndLeavesTheRestAlone) {
+  TempDir d;
+  const cw::Config plain = cw::parse_config(yaml, "test");
+  // the same run, with instantaneous profiles every 0.5 ms from 1 to 3 ms
+  std::string text = yaml;
+  const std::string old_out = "snapshots: [0.0, 0.0021, 0.004]}";
+  text.replace(text.find(old_out), old_out.size(),
+               "snapshots: [0.0, 0.0021, 0.004], profile_window: [0.001, 0.003], "
+               "profile_window_every: 5.0e-4}");
+  const cw::Config windowed = cw::parse_config(text, "test");
+  const auto a = run(plain, d.path / "plain.h5");
+  const auto b = run(windowed, d.path / "window.h5");
+  expect_same(a, b);  // /series, /profiles and /snapshots bit-identical
+  EXPECT_TRUE(a.window_profiles.empty())
+      << "a run without profile_window writes no /profiles_window";
+  ASSERT_EQ(b.window_profiles.size(), 5u) << "steps 1000, 1500, ..., 3000";
+  const double bins = 6;
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_DOUBLE_EQ(b.window_profiles[k].t, static_cast<double>(1000 + 500 * k) * 1.0e-6);
+    // exact sphere-slab volumes: the bins' mean solid fraction is the box's (every particle lies
+    // between the walls), whatever the instant
+    double mean = 0.0;
+    for (const double p : b.window_profiles[k].phi) mean += p / bins;
+    EXPECT_NEAR(mean, 0.3, 0.02) << "profile " << k;
+  }
+  EXPECT_NE(b.window_profiles[0].vy, b.window_profiles[4].vy)
+      << "the flow accelerates: profiles differ";
+  // stopped inside the window and resumed, the window's profiles are those of one run
+  const fs::path out = d.path / "part.h5";
+  run(windowed, out, 1700);
+  ASSERT_TRUE(fs::exists(out.string() + ".checkpoint.h5"));
+  const auto resumed = run(windowed, out, 0, true);
+  ASSERT_EQ(resumed.window_profiles.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(resumed.window_profiles[k].t, b.window_profiles[k].t);
+    EXPECT_EQ(resumed.window_profiles[k].phi, b.window_profiles[k].phi) << "profile " << k;
+    EXPECT_EQ(resumed.window_profiles[k].vy, b.window_profiles[k].vy) << "profile " << k;
+    EXPECT_EQ(resumed.window_profiles[k].temperature, b.window_profiles[k].temperature);
+  }
+}
+
 TEST(Run, TwoThreadsEqualOneThread) {
   TempDir d;
   const cw::Config c = cw::parse_config(yaml, "test");
