@@ -83,14 +83,14 @@ def row(run, old, new):
 
 
 def table(rows):
-    out = ["| φ̄ | seed | old regime | new regime | old: −dv̄_y/dt over the final window (g) | "
+    out = ["| walls | φ̄ | seed | old regime | new regime | old: −dv̄_y/dt over the final window (g) | "
            "new: over the acceleration window (g) | 1 − ⟨W⟩ from the wall forces | v̄_y (m/s) | "
            "v̄_y range (m/s) | f·sqrt(d/g) | amplitude / d |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         change = "" if r["old"] == r["new"] else " **(changed)**"
         fs = f"{r['f_sqrt']:.3f}" if r["f_sqrt"] is not None else "—"
-        out.append(f"| {r['phi']:.2f} | {r['seed']} | {r['old']} | {r['new']}{change} | "
+        out.append(f"| {r['walls']} | {r['phi']:.2f} | {r['seed']} | {r['old']} | {r['new']}{change} | "
                    f"{r['old_value']:.3f} | {r['new_value']:.3f} | {r['one_minus_w']:.3f} | "
                    f"{r['vy_mean']:.2f} | {r['vy_range']:.2f} | {fs} | {r['amp_d']:.2f} |")
     return "\n".join(out)

@@ -35,3 +35,14 @@ def test_missing_files_exit_2_naming_them(tmp_path, capsys):
                           "--config", str(cfg), str(tmp_path / "run.h5")])
     assert rc == 2
     assert f"--old {tmp_path / 'old'}: file not found" in capsys.readouterr().err
+
+
+def test_table_marks_only_the_runs_whose_regime_changed():
+    base = {"walls": "FR-FR", "phi": 0.52, "old_value": 0.289, "new_value": 0.015,
+            "one_minus_w": -0.014, "vy_mean": -11.3, "vy_range": 1.2, "f_sqrt": 0.263, "amp_d": 0.38}
+    rows = [dict(base, seed=4, old="accelerated", new="decaying"),
+            dict(base, seed=2, old="oscillatory", new="oscillatory", f_sqrt=None)]
+    lines = reclassify.table(rows).splitlines()
+    assert len(lines) == 4
+    assert lines[2].startswith("| FR-FR | 0.52 | 4 | accelerated | decaying **(changed)** | 0.289 | 0.015 |")
+    assert "changed" not in lines[3] and "| — |" in lines[3], "no peak prints a dash"
