@@ -189,6 +189,15 @@ std::string wall_class(const std::string& kind, const nlohmann::json& params) {
   return std::string(flat ? "F" : "B") + (rough ? "R" : "S");
 }
 
+// The run.h5 initial_state attribute as an object; null for a random packing.
+nlohmann::json initial_state_json(const RunSeries& run) {
+  if (run.initial_state.empty()) return nullptr;
+  nlohmann::json j = nlohmann::json::parse(run.initial_state, nullptr, false);
+  if (j.is_discarded() || !j.is_object())
+    throw InputError(run.path + ": attribute initial_state is not a JSON object");
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const AnalysisConfig& c,
@@ -206,6 +215,8 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
   m["phi"] = run.phi_actual;
   m["phi_target"] = run.phi_target ? json(*run.phi_target) : json(nullptr);
   m["seed"] = run.seed;
+  // Where the initial state came from (issue 21), so that a chain of runs traces back.
+  m["initial_state"] = initial_state_json(run);
   m["regime"] = k.regime;
   m["d"] = run.d;
   m["g"] = run.g;

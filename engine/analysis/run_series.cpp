@@ -46,9 +46,14 @@ std::optional<double> phi_from_config(const std::string& yaml_text) {
   // The resolved config is informative here: if it cannot be read, phi_target is just unknown.
   try {
     const YAML::Node root = YAML::Load(yaml_text);
-    if (root && root.IsMap() && root["particles"] && root["particles"].IsMap() &&
-        root["particles"]["phi"] && root["particles"]["phi"].IsScalar())
-      return root["particles"]["phi"].as<double>();
+    if (root && root.IsMap() && root["particles"] && root["particles"].IsMap()) {
+      const YAML::Node p = root["particles"];
+      if (p["phi"] && p["phi"].IsScalar()) return p["phi"].as<double>();
+      // A state from a file thinned to a target (particles.initial.phi, issue 21).
+      if (p["initial"] && p["initial"].IsMap() && p["initial"]["phi"] &&
+          p["initial"]["phi"].IsScalar())
+        return p["initial"]["phi"].as<double>();
+    }
   } catch (const YAML::Exception&) {
   }
   return std::nullopt;
@@ -89,6 +94,9 @@ RunSeries read_run_series(const std::string& path) {
     r.wall_lo_params = h5::read_string_attribute(f, "wall_lo_params", path);
   if (h5::has_attribute(f, "wall_hi_params"))
     r.wall_hi_params = h5::read_string_attribute(f, "wall_hi_params", path);
+  // Only in runs whose initial state came from a file (issue 21).
+  if (h5::has_attribute(f, "initial_state"))
+    r.initial_state = h5::read_string_attribute(f, "initial_state", path);
   if (h5::has_attribute(f, "config_yaml")) {
     r.config_yaml = h5::read_string_attribute(f, "config_yaml", path);
     r.phi_target = phi_from_config(r.config_yaml);

@@ -19,7 +19,8 @@ struct RunSeries {
   std::string wall_lo, wall_hi;
   std::string wall_lo_params, wall_hi_params;  // JSON objects (run.h5 wall_*_params); may be empty
   std::string config_yaml;                     // resolved run config ("" if absent)
-  std::optional<double> phi_target;            // particles.phi of config_yaml, if it has one
+  std::optional<double> phi_target;  // particles.phi (or particles.initial.phi) of config_yaml
+  std::string initial_state;  // JSON object (run.h5 initial_state) of a state from a file, or ""
   // /series, one value per sample.
   std::vector<double> t;
   std::vector<double> com_z;  // z component of /series/com

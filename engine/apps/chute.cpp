@@ -96,6 +96,7 @@ int cmd_validate(const std::vector<std::string>& args) {
   for (double r : pk.particles.radius) dmax = std::max(dmax, 2.0 * r);
   cw::Simulation::check_geometry(cfg, dmax);
   std::cout << cw::describe(cfg, der, pk.particles.size(), pk.phi_actual);
+  if (pk.origin) std::cout << cw::describe_initial(*pk.origin);
   std::cout << cw::describe_walls(cfg);
   return cw::exit_code::ok;
 }

@@ -62,6 +62,11 @@ struct ParticleSpec {
   std::optional<double> phi;                // target solid fraction ...
   std::optional<std::string> initial_file;  // ... or given particles (CSV, or HDF5 run/checkpoint)
   double release_speed = 0.01;              // m/s, scale of random initial velocities
+  // Transforms of a state from initial_file (particles/initial_state.hpp), applied in this
+  // order: replicate, thin to initial_phi, perturb.
+  std::array<int, 2> initial_replicate{1, 1};  // copies across periodic x and y
+  std::optional<double> initial_phi;           // thin at random to this solid fraction
+  double initial_perturb = 0.0;                // m/s, scale of seeded random velocities added
 };
 
 // Table 1 of the paper; the same constants for every pair and for flat-rough walls.

@@ -104,7 +104,12 @@ std::string resolved_yaml(const Config& c) {
     << "\n  polydispersity: " << yaml_double(p.polydispersity)
     << "\n  density: " << yaml_double(p.density) << "\n";
   if (p.phi) y << "  phi: " << yaml_double(*p.phi) << "\n";
-  if (p.initial_file) y << "  initial:\n    file: " << yaml_string(*p.initial_file) << "\n";
+  if (p.initial_file) {
+    y << "  initial:\n    file: " << yaml_string(*p.initial_file) << "\n    replicate: ["
+      << p.initial_replicate[0] << ", " << p.initial_replicate[1] << "]\n";
+    if (p.initial_phi) y << "    phi: " << yaml_double(*p.initial_phi) << "\n";
+    y << "    perturb: " << yaml_double(p.initial_perturb) << "\n";
+  }
   y << "  release_speed: " << yaml_double(p.release_speed) << "\n";
   const auto& k = c.contact;
   y << "contact:\n  kappa_n: " << yaml_double(k.kappa_n)
@@ -165,11 +170,13 @@ bool same_settings(const Config& a, const Config& b) {
          same_wall(a, b, 0) && same_wall(a, b, 1) && pa.diameter == pb.diameter &&
          pa.polydispersity == pb.polydispersity && pa.density == pb.density && pa.phi == pb.phi &&
          pa.initial_file == pb.initial_file && pa.release_speed == pb.release_speed &&
-         a.contact.kappa_n == b.contact.kappa_n && a.contact.kappa_t == b.contact.kappa_t &&
-         a.contact.gamma_n == b.contact.gamma_n && a.contact.gamma_t == b.contact.gamma_t &&
-         a.contact.mu == b.contact.mu && a.bumpy.diameter == b.bumpy.diameter &&
-         a.bumpy.spacing == b.bumpy.spacing && a.gravity == b.gravity && a.time.dt == b.time.dt &&
-         a.time.t_end == b.time.t_end && a.output.sample_every == b.output.sample_every &&
+         pa.initial_replicate == pb.initial_replicate && pa.initial_phi == pb.initial_phi &&
+         pa.initial_perturb == pb.initial_perturb && a.contact.kappa_n == b.contact.kappa_n &&
+         a.contact.kappa_t == b.contact.kappa_t && a.contact.gamma_n == b.contact.gamma_n &&
+         a.contact.gamma_t == b.contact.gamma_t && a.contact.mu == b.contact.mu &&
+         a.bumpy.diameter == b.bumpy.diameter && a.bumpy.spacing == b.bumpy.spacing &&
+         a.gravity == b.gravity && a.time.dt == b.time.dt && a.time.t_end == b.time.t_end &&
+         a.output.sample_every == b.output.sample_every &&
          a.output.wall_layer == b.output.wall_layer &&
          a.output.profile_bins == b.output.profile_bins &&
          a.output.profile_every == b.output.profile_every &&

@@ -287,10 +287,25 @@ Config read_config(const YAML::Node& root, const Reader& r) {
         if (k == "phi") p.phi = r.number(v, full, "solid fraction");
         if (k == "release_speed") p.release_speed = r.number(v, full, "m/s");
         if (k == "initial") {
-          for (const auto& [ik, iv] : r.mapping(v, full, {"file"})) {
-            p.initial_file = r.string(iv, full + "." + ik);
+          for (const auto& [ik, iv] : r.mapping(v, full, {"file", "phi", "replicate", "perturb"})) {
+            const std::string ikey = full + "." + ik;
+            if (ik == "file") p.initial_file = r.string(iv, ikey);
+            if (ik == "phi") p.initial_phi = r.number(iv, ikey, "solid fraction");
+            if (ik == "perturb") p.initial_perturb = r.number(iv, ikey, "m/s");
+            if (ik == "replicate") {
+              const std::string valid = "expected two positive integers [nx, ny]";
+              if (!iv.IsSequence() || iv.size() != 2)
+                r.fail(iv, ikey, valid + ", got " + what_is(iv));
+              for (std::size_t i = 0; i < 2; ++i) {
+                p.initial_replicate[i] =
+                    r.integer<int>(iv[i], ikey + "[" + std::to_string(i) + "]");
+              }
+            }
           }
-          if (!p.initial_file) r.fail(v, full, "expected a mapping with the key file");
+          if (!p.initial_file)
+            r.fail(v, full + ".file",
+                   "missing; valid: {file: RUN.h5 | CHECKPOINT.h5 | particles.csv, phi: target, "
+                   "replicate: [nx, ny], perturb: m/s}");
         }
       }
     } else if (key == "contact") {

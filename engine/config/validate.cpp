@@ -362,6 +362,27 @@ void validate(const Config& c) {
                        "' is of no known kind; valid: a .csv particles file (header "
                        "x,y,z,vx,vy,vz,wx,wy,wz,radius) or an .h5 run or checkpoint");
     }
+    // What needs the source's state (phi at most the source's, the tiled box equal to box)
+    // is checked when it is read (initial_state()).
+    for (int k = 0; k < 2; ++k) {
+      const int n = p.initial_replicate[static_cast<std::size_t>(k)];
+      if (!(n >= 1 && n <= 1000)) {
+        throw InputError("particles.initial.replicate[" + std::to_string(k) +
+                         "] = " + std::to_string(n) +
+                         " is out of range; valid: two integers [nx, ny], each 1 to 1000");
+      }
+    }
+    if (p.initial_phi && !(*p.initial_phi > 0.0)) {
+      out_of_range("particles.initial.phi", *p.initial_phi,
+                   "0 < particles.initial.phi <= the source's solid fraction");
+    }
+    non_negative("particles.initial.perturb", p.initial_perturb, "m/s");
+  } else if (p.initial_phi || p.initial_perturb != 0.0 ||
+             p.initial_replicate != std::array<int, 2>{1, 1}) {
+    // Only reachable by building the struct directly: the parser requires initial.file.
+    throw InputError(
+        "particles.initial.phi, replicate and perturb transform a state from a file; valid: "
+        "only with particles.initial.file");
   }
 
   const auto& k = c.contact;

@@ -114,8 +114,14 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
       *opt.progress << "chute: --resume: no checkpoint " << cp_path
                     << " yet, starting from the initial state\n";
     Packing pk = initial_state(cfg);
-    sim = std::make_unique<Simulation>(cfg, std::move(pk.particles), true);
+    sim = std::make_unique<Simulation>(cfg, std::move(pk.particles), true, pk.history);
     RunInfo& info = cp.info;
+    if (pk.origin) {  // kept in every checkpoint, so a resumed run records it too
+      info.initial_file = pk.origin->file;
+      info.initial_sha256 = pk.origin->sha256;
+      info.initial_time = pk.origin->t;
+      info.initial_state = pk.origin->json;
+    }
     info.config_yaml = resolved;
     info.seed = cfg.seed;
     info.n_particles = static_cast<std::int64_t>(sim->particles().size());

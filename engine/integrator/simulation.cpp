@@ -58,7 +58,8 @@ std::string where(std::uint64_t step, double t, std::size_t i) {
 
 }  // namespace
 
-Simulation::Simulation(const Config& c, Particles particles, bool initial_forces)
+Simulation::Simulation(const Config& c, Particles particles, bool initial_forces,
+                       const std::vector<ContactHistoryEntry>& initial_springs)
     : cfg(c),
       p(std::move(particles)),
       nl(c.box,
@@ -102,6 +103,7 @@ Simulation::Simulation(const Config& c, Particles particles, bool initial_forces
   for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::int32_t>(i);
   refresh_inverses();
   rebuild();
+  if (!initial_springs.empty()) import_history(initial_springs);
   if (initial_forces) compute_forces(false);
 }
 

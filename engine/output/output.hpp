@@ -11,7 +11,11 @@
 //                    + gravity [3], + bumpy_spacing [2] (lo, hi; 0 for a flat wall),
 //                    + wall_lo_params, + wall_hi_params (JSON: each wall's parameters and
 //                    derived lattice numbers, walls/walls.hpp wall_params_json),
-//                    + compiler, + compiler_flags, + started, + finished, + wall_time_s
+//                    + compiler, + compiler_flags, + started, + finished, + wall_time_s,
+//                    + initial_file, + initial_sha256, + initial_time (absent for a CSV
+//                    source), + initial_state (JSON: source, operations, chain; see
+//                    particles/initial_state.hpp): only for a run whose initial state came from
+//                    a file
 //   /series/         t [S], com [S,3], vel [S,3], ke, temperature, temperature_lo,
 //                    temperature_hi [S], wall_force_lo, wall_force_hi [S,3], contacts [S] int64,
 //                    max_overlap [S]
@@ -31,6 +35,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -64,6 +69,10 @@ struct RunInfo {
   double wall_time_s = 0.0;
   // Filled by the writer when empty: from chutewave_version.hpp and gethostname().
   std::string engine_version, git_commit, host;
+  // Provenance of an initial state read from a file; all empty for a random packing.
+  std::string initial_file, initial_sha256;
+  std::optional<double> initial_time;  // the source's time, s (none for a CSV source)
+  std::string initial_state;           // JSON object
 };
 
 // Everything a resumed run needs to continue bit-for-bit.
@@ -109,6 +118,17 @@ void read_run_file(const std::string& path, RunInfo& info, RunRecord& record);
 // The last snapshot of a run file (the one with the largest t), or the state of a checkpoint,
 // as particles of the given density (mass = rho pi d^3/6, inertia = 2/5 m r^2; forces zero).
 Particles read_last_snapshot(const std::string& h5_path, double density);
+
+// A state to start a run from, with what it came from: read_last_snapshot's particles, the
+// file's root attributes, the time of that state and, for a checkpoint, its contact springs.
+struct StoredState {
+  bool checkpoint = false;
+  RunInfo info;
+  double t = 0.0;
+  Particles particles;
+  std::vector<ContactHistoryEntry> history;  // empty for a run file (snapshots hold no springs)
+};
+StoredState read_stored_state(const std::string& h5_path, double density);
 
 // Fault injection for the atomicity tests. The writers call the hook at named stages
 // ("run:datasets", "checkpoint:state", "checkpoint:record", "checkpoint:before-rename");

@@ -125,6 +125,12 @@ void write_info(hid_t root, const char* format, const RunInfo& info) {
   h5::attr_string(root, "started", info.started);
   h5::attr_string(root, "finished", info.finished);
   h5::attr_double(root, "wall_time_s", info.wall_time_s);
+  if (!info.initial_state.empty()) {
+    h5::attr_string(root, "initial_file", info.initial_file);
+    h5::attr_string(root, "initial_sha256", info.initial_sha256);
+    if (info.initial_time) h5::attr_double(root, "initial_time", *info.initial_time);
+    h5::attr_string(root, "initial_state", info.initial_state);
+  }
 }
 
 std::string check_format(hid_t root, const std::string& file) {
@@ -172,6 +178,14 @@ void read_info(hid_t root, const std::string& file, RunInfo& info) {
   info.started = h5::read_attr_string(root, "started", file);
   info.finished = h5::read_attr_string(root, "finished", file);
   info.wall_time_s = h5::read_attr_double(root, "wall_time_s", file);
+  // Only in runs started from a file (and in their checkpoints, so that a resumed run keeps it).
+  if (h5::has_attr(root, "initial_state")) {
+    info.initial_state = h5::read_attr_string(root, "initial_state", file);
+    info.initial_file = h5::read_attr_string(root, "initial_file", file);
+    info.initial_sha256 = h5::read_attr_string(root, "initial_sha256", file);
+    if (h5::has_attr(root, "initial_time"))
+      info.initial_time = h5::read_attr_double(root, "initial_time", file);
+  }
 }
 
 namespace {
@@ -453,11 +467,33 @@ void read_run_file(const std::string& path, RunInfo& info, RunRecord& record) {
 }
 
 Particles read_last_snapshot(const std::string& h5_path, double density) {
+  return read_stored_state(h5_path, density).particles;
+}
+
+StoredState read_stored_state(const std::string& h5_path, double density) {
   h5::Handle f = h5::open_file(h5_path);
   const std::string format = detail::check_format(f, h5_path);
+  StoredState out;
+  out.checkpoint = format == checkpoint_format;
+  detail::read_info(f, h5_path, out.info);
   std::vector<double> pos, vel, omega, radius;
   std::size_t n = 0;
   if (format == checkpoint_format) {
+    out.t = h5::read_attr_double(f, "t", h5_path);
+    {
+      h5::Handle g = h5::open_group(f, "history", h5_path);
+      const auto i = h5::read_int64(g, "i", h5_path), j = h5::read_int64(g, "j", h5_path);
+      std::size_t rows = 0;
+      const auto xi = h5::read_doubles(g, "xi", h5_path, 2, 3, &rows);
+      if (j.size() != i.size() || rows != i.size())
+        throw InputError("file " + h5_path + ": /history/i, j and xi differ in length");
+      out.history.resize(i.size());
+      for (std::size_t k = 0; k < i.size(); ++k) {
+        out.history[k].i = i[k];
+        out.history[k].j = j[k];
+        for (int c = 0; c < 3; ++c) out.history[k].xi[c] = xi[3 * k + c];
+      }
+    }
     h5::Handle g = h5::open_group(f, "state", h5_path);
     radius = h5::read_doubles(g, "radius", h5_path, 1, 0, &n);
     pos = h5::read_doubles(g, "position", h5_path, 2, 3);
@@ -474,6 +510,7 @@ Particles read_last_snapshot(const std::string& h5_path, double density) {
       const double t = h5::read_attr_double(sg, "t", h5_path);
       if (t >= t_last) t_last = t, last = name;
     }
+    out.t = t_last;
     h5::Handle sg = h5::open_group(g, last, h5_path);
     radius = h5::read_doubles(sg, "radius", h5_path, 1, 0, &n);
     pos = h5::read_doubles(sg, "position", h5_path, 2, 3);
@@ -500,7 +537,12 @@ Particles read_last_snapshot(const std::string& h5_path, double density) {
     p.mass[i] = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     p.inertia[i] = 0.4 * p.mass[i] * r * r;
   }
-  return p;
+  for (const ContactHistoryEntry& e : out.history)
+    if (e.i < 0 || static_cast<std::size_t>(e.i) >= n || e.j >= static_cast<std::int64_t>(n))
+      throw InputError("file " + h5_path + ": /history names particle " + std::to_string(e.i) +
+                       " or " + std::to_string(e.j) + " of " + std::to_string(n));
+  out.particles = std::move(p);
+  return out;
 }
 
 }  // namespace chutewave

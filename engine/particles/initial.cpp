@@ -3,16 +3,22 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "common/errors.hpp"
+#include "common/sha256.hpp"
+#include "config/load.hpp"
 #include "output/output.hpp"
+#include "particles/initial_state.hpp"
 #include "particles/packing.hpp"
+#include "walls/walls.hpp"
 
 namespace chutewave {
 
@@ -128,6 +134,56 @@ Particles read_particles_csv(const std::string& path, double density) {
   return p;
 }
 
+namespace {
+
+std::string g17(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string box_text(const Box& b) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.9g x %.9g x %.9g m", b.lx, b.ly, b.lz);
+  return buf;
+}
+
+bool close_to(double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(b); }
+
+// Where the source came from, for the chain of initial_state records: the source's own record
+// when it was itself started from a file, a random packing's target and seed otherwise.
+nlohmann::json source_origin(const RunInfo& info) {
+  if (!info.initial_state.empty()) {
+    nlohmann::json j = nlohmann::json::parse(info.initial_state, nullptr, false);
+    if (!j.is_discarded()) return j;
+  }
+  try {
+    const Config src = parse_config(info.config_yaml, "source config");
+    if (src.particles.phi)
+      return {{"kind", "packing"}, {"phi_target", *src.particles.phi}, {"seed", src.seed}};
+    if (src.particles.initial_file)  // started from a file before these records existed
+      return {{"kind", "file"}, {"file", *src.particles.initial_file}};
+  } catch (const InputError&) {
+    // A config this engine no longer reads: the chain ends here, unknown.
+  }
+  return nullptr;
+}
+
+// Springs with wall s survive into the run only where that wall can hold them (header).
+bool keeps_wall_spring(const ContactHistoryEntry& e, const Config& c, const RunInfo& src,
+                       bool replicated) {
+  if (e.j >= 0) return true;
+  const bool plane = e.j == ContactHistoryEntry::wall_lo || e.j == ContactHistoryEntry::wall_hi;
+  const int s =
+      plane ? (e.j == ContactHistoryEntry::wall_lo ? 0 : 1) : static_cast<int>((-3 - e.j) % 2);
+  const WallParams w = wall_params(c, s);
+  if (plane) return w.geometry == WallGeometry::flat && w.friction > 0.0;
+  const std::string& was = s == 0 ? src.wall_lo_params : src.wall_hi_params;
+  return !replicated && !was.empty() && was == wall_params_json(c, s);
+}
+
+}  // namespace
+
 Packing initial_state(const Config& c) {
   if (c.particles.phi) return make_packing(c);
   if (!c.particles.initial_file) {
@@ -138,28 +194,140 @@ Packing initial_state(const Config& c) {
   const auto ends = [&](std::string_view ext) {
     return f.size() > ext.size() && std::string_view(f).substr(f.size() - ext.size()) == ext;
   };
-  Packing out;
+  const int nx = c.particles.initial_replicate[0], ny = c.particles.initial_replicate[1];
+  StateWithSprings st;
+  InitialOrigin o;
+  o.file = f;
+  RunInfo src;
   if (ends(".csv")) {
-    out.particles = read_particles_csv(f, c.particles.density);
+    st.particles = read_particles_csv(f, c.particles.density);
+    o.kind = "csv";
+    // A CSV holds no box: the source is taken to be one tile of the run's box.
+    o.box = {c.box.lx / nx, c.box.ly / ny, c.box.lz};
   } else if (ends(".h5") || ends(".hdf5")) {
-    out.particles = read_last_snapshot(f, c.particles.density);
-    if (out.particles.size() == 0) throw InputError(f + ": holds no particles");
+    StoredState stored;
+    try {
+      stored = read_stored_state(f, c.particles.density);
+    } catch (const InputError& e) {
+      throw InputError(std::string("particles.initial.file: ") + e.what());
+    }
+    st.particles = std::move(stored.particles);
+    st.history = std::move(stored.history);
+    src = std::move(stored.info);
+    o.kind = stored.checkpoint ? "checkpoint" : "run";
+    o.t = stored.t;
+    o.box = {src.box[0], src.box[1], src.box[2]};
+    const Box tiled{nx * o.box.lx, ny * o.box.ly, o.box.lz};
+    if (!(close_to(c.box.lx, tiled.lx) && close_to(c.box.ly, tiled.ly) &&
+          close_to(c.box.lz, tiled.lz))) {
+      throw InputError("box = " + box_text(c.box) + " is not the tiled box of " + f + ": its box " +
+                       box_text(o.box) + " times particles.initial.replicate [" +
+                       std::to_string(nx) + ", " + std::to_string(ny) + "] = " + box_text(tiled) +
+                       "; valid: box equal to the tiled box (to a relative 1e-9)");
+    }
   } else {
     throw InputError(
         "particles.initial.file = '" + f +
         "' is of no known kind; valid: a .csv particles file or an .h5 run or checkpoint");
   }
-  Particles& p = out.particles;
-  double solid = 0.0;
+  o.sha256 = sha256_file(f);
+  Particles& p = st.particles;
+  // Periodic in x and y: any x is the same place as x mod lx (of the source's box, so that the
+  // copies of a replicated state do not overlap).
   for (std::size_t i = 0; i < p.size(); ++i) {
-    // Periodic in x and y: any x is the same place as x mod lx.
-    p.x[i] -= c.box.lx * std::floor(p.x[i] / c.box.lx);
-    if (p.x[i] >= c.box.lx) p.x[i] -= c.box.lx;
-    p.y[i] -= c.box.ly * std::floor(p.y[i] / c.box.ly);
-    if (p.y[i] >= c.box.ly) p.y[i] -= c.box.ly;
-    solid += 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
+    p.x[i] -= o.box.lx * std::floor(p.x[i] / o.box.lx);
+    if (p.x[i] >= o.box.lx) p.x[i] -= o.box.lx;
+    p.y[i] -= o.box.ly * std::floor(p.y[i] / o.box.ly);
+    if (p.y[i] >= o.box.ly) p.y[i] -= o.box.ly;
   }
-  out.phi_actual = solid / (c.box.lx * c.box.ly * c.box.lz);
+  o.springs_source = st.history.size();
+  o.steps.push_back({"source", p.size(), solid_fraction(p, o.box)});
+
+  nlohmann::json ops = nlohmann::json::array();
+  if (nx != 1 || ny != 1) {
+    const double n_all = static_cast<double>(p.size()) * nx * ny;
+    if (n_all > 5.0e6) {
+      throw InputError("particles.initial.replicate = [" + std::to_string(nx) + ", " +
+                       std::to_string(ny) + "] makes " + g17(n_all) + " particles from " +
+                       std::to_string(p.size()) + "; valid: at most 5e6 in all");
+    }
+    replicate(st, o.box, nx, ny);
+    o.steps.push_back({"replicate " + std::to_string(nx) + " x " + std::to_string(ny),
+                       st.particles.size(), solid_fraction(st.particles, c.box)});
+    ops.push_back({{"op", "replicate"},
+                   {"nx", nx},
+                   {"ny", ny},
+                   {"n", st.particles.size()},
+                   {"phi", o.steps.back().phi}});
+  }
+  if (c.particles.initial_phi) {
+    const double target = *c.particles.initial_phi;
+    thin(st, c.box, target, c.seed);
+    char what[64];
+    std::snprintf(what, sizeof what, "thin to %g", target);
+    o.steps.push_back({what, st.particles.size(), solid_fraction(st.particles, c.box)});
+    ops.push_back({{"op", "thin"},
+                   {"phi_target", target},
+                   {"seed", c.seed},
+                   {"n", st.particles.size()},
+                   {"phi", o.steps.back().phi}});
+  }
+  if (c.particles.initial_perturb > 0.0) {
+    perturb(st.particles, c.particles.initial_perturb, c.seed);
+    char what[64];
+    std::snprintf(what, sizeof what, "perturb %g m/s", c.particles.initial_perturb);
+    o.steps.push_back({what, st.particles.size(), solid_fraction(st.particles, c.box)});
+    ops.push_back({{"op", "perturb"},
+                   {"scale", c.particles.initial_perturb},
+                   {"distribution",
+                    "uniform in [-scale, scale] per component, mass-weighted mean "
+                    "removed; spins unchanged"},
+                   {"seed", c.seed},
+                   {"n", st.particles.size()},
+                   {"phi", o.steps.back().phi}});
+  }
+
+  const bool replicated = nx != 1 || ny != 1;
+  std::erase_if(st.history, [&](const ContactHistoryEntry& e) {
+    return !keeps_wall_spring(e, c, src, replicated);
+  });
+  o.springs_kept = st.history.size();
+
+  Packing out;
+  out.particles = std::move(st.particles);
+  out.history = std::move(st.history);
+  Particles& q = out.particles;
+  // The tiled box may differ from the run's by rounding: positions live in [0, L) of the run.
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    q.x[i] -= c.box.lx * std::floor(q.x[i] / c.box.lx);
+    if (q.x[i] >= c.box.lx) q.x[i] -= c.box.lx;
+    q.y[i] -= c.box.ly * std::floor(q.y[i] / c.box.ly);
+    if (q.y[i] >= c.box.ly) q.y[i] -= c.box.ly;
+  }
+  out.phi_actual = solid_fraction(q, c.box);
+
+  nlohmann::json j;
+  j["file"] = f;
+  j["kind"] = o.kind;
+  j["sha256"] = o.sha256;
+  j["t"] = o.t ? nlohmann::json(*o.t) : nlohmann::json(nullptr);
+  j["n"] = o.steps.front().n;
+  j["phi"] = o.steps.front().phi;
+  j["box"] = {o.box.lx, o.box.ly, o.box.lz};
+  if (o.kind == "csv") {
+    j["seed"] = nullptr;
+    j["config_sha256"] = nullptr;
+    j["source"] = nullptr;
+  } else {
+    j["seed"] = src.seed;
+    j["config_sha256"] = sha256_hex(src.config_yaml);
+    j["source"] = source_origin(src);
+  }
+  j["operations"] = ops;
+  j["order"] = "replicate, thin, perturb";
+  j["springs"] = {{"source", o.springs_source}, {"kept", o.springs_kept}};
+  o.json = j.dump();
+  out.origin = std::move(o);
   return out;
 }
 

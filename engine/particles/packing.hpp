@@ -9,10 +9,13 @@
 // 0 <= y < ly. phi is always (particle volume) / (lx ly lz), wall spheres not counted.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "config/config.hpp"
+#include "particles/initial_state.hpp"
 #include "particles/particles.hpp"
 
 namespace chutewave {
@@ -20,6 +23,9 @@ namespace chutewave {
 struct Packing {
   Particles particles;
   double phi_actual = 0.0;  // total particle volume / (lx ly lz)
+  // A state from a file (initial_state.hpp): its springs (from a checkpoint) and its origin.
+  std::vector<ContactHistoryEntry> history;
+  std::optional<InitialOrigin> origin;
 };
 
 // Uniform double in [0, 1) from the top 53 bits: the same numbers with any standard library.
@@ -63,9 +69,12 @@ Packing make_packing(const Config& config);
 Particles read_particles_csv(const std::string& path, double density);
 
 // The run's initial state: particles.phi -> make_packing; particles.initial.file ending in .csv
-// -> read_particles_csv; .h5/.hdf5 -> the last snapshot of a run or the state of a checkpoint.
+// -> read_particles_csv; .h5/.hdf5 -> the last snapshot of a run or the state of a checkpoint,
+// then replicate, phi and perturb (initial_state.hpp), with the origin recorded.
 // Particles from a file keep their positions (x and y are wrapped into the periodic box; a
-// particle outside the walls is left there for the run's guards to report).
+// particle outside the walls is left there for the run's guards to report). Throws InputError
+// naming particles.initial.* for a file that cannot be read, a box that is not the tiled
+// box, or a target it cannot reach.
 Packing initial_state(const Config& config);
 
 // Largest overlap between any two particles (periodic in x, y), and of any particle with a wall

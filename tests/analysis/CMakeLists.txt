@@ -6,7 +6,8 @@ add_executable(analysis_tests
   classify_test.cpp
   config_test.cpp
   run_file_test.cpp
-  cli_test.cpp)
+  cli_test.cpp
+  initial_state_test.cpp)
 target_link_libraries(analysis_tests PRIVATE chutewave_analysis GTest::gtest_main HDF5::HDF5)
 gtest_discover_tests(analysis_tests)
 

@@ -69,6 +69,7 @@ def check(path, rows=None, windows=None, bins=None, snapshots=None, particles=No
                        and params.get("ny", 0) >= 2 and 0 < params.get("coverage", 0) < 1,
                        f"wall_{side}_params lattice numbers {params!r}")
         expect(len(a["created"]) == 20 and a["created"].endswith("Z"), f"created {a['created']!r}")
+        errors += check_initial_state(a)
 
         s = f["series"]
         n_rows = s["t"].shape[0]
@@ -111,6 +112,45 @@ def check(path, rows=None, windows=None, bins=None, snapshots=None, particles=No
                 expect(g[name].shape == (n, 3) and g[name].dtype == np.float64, f"/snapshots/{k}/{name} not [{n},3]")
 
         errors += check_xdmf(path, f, keys)
+    return errors
+
+
+def check_initial_state(a):
+    """The record of a state from a file (issue 21): optional, and all or nothing."""
+    names = ["initial_file", "initial_sha256", "initial_state"]
+    present = [n for n in names + ["initial_time"] if n in a]
+    if not present:
+        return []
+    errors = [f"root attribute {n} missing beside {present}" for n in names if n not in a]
+    if errors:
+        return errors
+    for n in names:
+        if not isinstance(a[n], str):
+            errors.append(f"root attribute {n} is not str")
+    if errors:
+        return errors
+    try:
+        j = json.loads(a["initial_state"])
+    except ValueError as e:
+        return [f"initial_state is not JSON: {e}"]
+    if not isinstance(j, dict):
+        return ["initial_state is not a JSON object"]
+    sha = a["initial_sha256"]
+    if len(sha) != 64 or any(c not in "0123456789abcdef" for c in sha):
+        errors.append(f"initial_sha256 {sha!r} is not a SHA-256 in hex")
+    if j.get("sha256") != sha or j.get("file") != a["initial_file"]:
+        errors.append("initial_state's sha256/file differ from initial_sha256/initial_file")
+    if j.get("kind") not in ("run", "checkpoint", "csv"):
+        errors.append(f"initial_state kind {j.get('kind')!r}")
+    ops = j.get("operations")
+    if not isinstance(ops, list) or any(o.get("op") not in ("replicate", "thin", "perturb") for o in ops):
+        errors.append(f"initial_state operations {ops!r}")
+    if "initial_time" in a:
+        t = np.asarray(a["initial_time"])
+        if t.dtype != np.float64 or t.shape != () or float(t) != j.get("t"):
+            errors.append(f"initial_time {a['initial_time']!r} is not a float64 equal to initial_state t")
+    elif j.get("t") is not None:
+        errors.append("initial_time missing although initial_state has a time")
     return errors
 
 

@@ -327,6 +327,50 @@ TEST(RunFile, H5pyReadsEveryDatasetAndAttributeAndTheXdmfResolves) {
   EXPECT_EQ(rc, 0) << out;
 }
 
+TEST(RunFile, InitialStateRecordRoundTripsAndH5pyChecksIt) {
+  // A run started from a file (issue 21) carries initial_file, initial_sha256, initial_time and
+  // the JSON record initial_state; checkpoints carry them too, so a resumed run keeps them.
+  TempDir dir;
+  std::mt19937_64 rng(21);
+  RunInfo info = sample_info();
+  info.initial_file = "/runs/FR-FR/phi0.52/seed2/run.h5";
+  info.initial_sha256 = std::string(64, 'a');
+  info.initial_time = 4.0;
+  info.initial_state =
+      "{\"file\": \"/runs/FR-FR/phi0.52/seed2/run.h5\", \"kind\": \"run\", "
+      "\"sha256\": \"" +
+      info.initial_sha256 +
+      "\", \"t\": 4.0, "
+      "\"operations\": [{\"op\": \"thin\", \"phi_target\": 0.5}]}";
+  const std::string path = dir.file("run.h5");
+  write_run_file(path, info, sample_record(rng, 5, 7, 3, 4, 3));
+  RunInfo back;
+  RunRecord rec;
+  read_run_file(path, back, rec);
+  EXPECT_EQ(back.initial_file, info.initial_file);
+  EXPECT_EQ(back.initial_sha256, info.initial_sha256);
+  ASSERT_TRUE(back.initial_time);
+  EXPECT_EQ(*back.initial_time, 4.0);
+  EXPECT_EQ(back.initial_state, info.initial_state);
+  std::string out;
+  EXPECT_EQ(run(std::string("/usr/bin/python3 ") + CHUTEWAVE_CHECK_SCRIPT + " " + path, &out), 0)
+      << out;
+
+  Checkpoint cp = sample_checkpoint(rng, 3);
+  cp.info = info;
+  write_checkpoint(dir.file("c.h5"), cp);
+  EXPECT_EQ(read_checkpoint(dir.file("c.h5")).info.initial_state, info.initial_state);
+
+  // A record whose hash disagrees with its attribute is refused by the checker.
+  info.initial_sha256 = std::string(64, 'b');
+  write_run_file(dir.file("bad.h5"), info, sample_record(rng, 5, 7, 3, 4, 3));
+  EXPECT_NE(
+      run(std::string("/usr/bin/python3 ") + CHUTEWAVE_CHECK_SCRIPT + " " + dir.file("bad.h5"),
+          &out),
+      0);
+  EXPECT_NE(out.find("initial_sha256"), std::string::npos) << out;
+}
+
 TEST(RunFile, EmptyRecordStillWritesEveryDataset) {
   TempDir dir;
   RunRecord rec;
