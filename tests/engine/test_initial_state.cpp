@@ -224,3 +224,35 @@ TEST(InitialState, RunFromATransformedFileResumesBitForBitAndRecordsItsOrigin) {
   EXPECT_EQ(j["source"], nlohmann::json::parse(ia.initial_state));
   EXPECT_EQ(j["source"]["source"]["kind"], "packing");
 }
+
+TEST(InitialState, SpringsWithRoughWallSpheresAreKeptOnTheSameLatticeOnly) {
+  TempDir d;
+  std::string yaml = source_yaml;
+  const std::string flat = "walls: {lo: flat-rough, hi: flat-rough}";
+  const std::string rough_bumpy =
+      "walls: {lo: flat-rough, hi: {geometry: bumpy, friction: 0.5, spacing: 0.002}}";
+  yaml.replace(yaml.find(flat), flat.size(), rough_bumpy);
+  const fs::path out = d.path / "source.h5";
+  ASSERT_EQ(run(cw::parse_config(yaml, "source"), out, 1500), cw::RunStatus::signalled);
+  const std::string cp_path = cw::checkpoint_path(out.string());
+  const cw::Checkpoint cp = cw::read_checkpoint(cp_path);
+  const auto spheres = static_cast<std::size_t>(
+      std::count_if(cp.history.begin(), cp.history.end(), [](const auto& e) { return e.j <= -3; }));
+  ASSERT_GT(spheres, 0u) << "the source must hold springs with the wall's spheres";
+
+  const auto with_walls = [&](int nx) {
+    cw::Config c = from(cp_path, nx, 1);
+    c.walls.hi = cw::parse_config(rough_bumpy + "\nparticles: {phi: 0.3}\n", "walls").walls.hi;
+    return c;
+  };
+  const cw::Config same = with_walls(1);
+  const cw::Packing kept = cw::initial_state(same);
+  EXPECT_EQ(kept.history.size(), cp.history.size()) << "same wall, same lattice: all kept";
+  const cw::Simulation s(same, kept.particles, true, kept.history);  // imports without error
+  const cw::Packing tiled = cw::initial_state(with_walls(2));
+  EXPECT_EQ(tiled.history.size(), 2 * (cp.history.size() - spheres))
+      << "a tiled lattice may differ: the sphere springs start at zero, the others are copied";
+  cw::Config other = with_walls(1);
+  other.walls.hi.friction = 0.3;  // another wall: its spheres' springs are not the source's
+  EXPECT_EQ(cw::initial_state(other).history.size(), cp.history.size() - spheres);
+}

@@ -4,6 +4,7 @@ wrong.
 
 usage: check_run_h5.py RUN.h5 [--rows S] [--windows P] [--bins B] [--snapshots K]
                               [--particles N] [--sha256 HEX]
+The initial_* attributes of a run started from a file (issue 21) are optional, all or none.
 """
 import argparse
 import hashlib
