@@ -1,5 +1,5 @@
 # Quick study (the default): the paper's wall gap, its three wall configurations and its phi
-# range in a thin chute, by cold release (35 runs) and by continuation (4 branches, 20 links).
+# range in a thin chute, by cold release (33 runs) and by continuation (4 branches, 16 links).
 # docs/reductions.md gives the evidence for the thin chute (onset of wall contact, the wave
 # against lx, ly, dt and LIGGGHTS) and what it cannot show; README.md gives the measured cost
 # and the regimes found.
@@ -42,11 +42,13 @@ branches:
     from: 0.56
     phi: [0.54, 0.52, 0.50, 0.48, 0.46, 0.44]
     run: {time: {t_end: 3.0}}
-  # BS-BS never holds a cold-released flow at this wall gap: follow it down from jammed
+  # BS-BS never holds a cold-released flow at this wall gap: follow it down from jammed (two
+  # links: a branch that lets go into free fall needs no more; one that holds is extended by
+  # appending a phi, which runs one new simulation)
   - walls: BS-BS
     seeds: [1, 2]
     from: 0.60
-    phi: [0.58, 0.56, 0.54, 0.52]
+    phi: [0.58, 0.56]
     run: {time: {t_end: 3.0}}
 threads: 1
 run:

@@ -224,7 +224,9 @@ def test_plan_table_shows_the_seeds_of_each_cell():
         "BS-BS         1,2   1,2   1,2     6\n"
         "FR-BS         1,2   1,2   1,2     6\n"
         "FR-BR           .  1,2*     .     2\n"
-        "* overrides change the run settings of some runs of that cell\n")
+        "* overrides change the run settings of some runs of that cell\n"
+        "branches: 1 entries, 2 links; each link starts from the final state of the one before\n"
+        "  FR-FR from 0.45, seeds 1: 0.40 > 0.35\n")
     assert cwflow.seeds_text([5, 1, 2, 3, 7, 8]) == "1-3,5,7,8"
 
 
@@ -237,7 +239,7 @@ def test_plan_command_prints_the_table_and_refuses_a_bad_config(tmp_path):
     assert lines[0].startswith("study quick: 33 runs, the union of 4 sub-grids")
     assert lines[2].split() == ["FR-FR", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1,2", "1", "1", "1", "14"]
     assert lines[3].split() == ["BS-BS", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1,2", ".", "13"]
-    assert "branches: 2 entries, 20 links; each link starts from the final state of the one before" in lines
+    assert "branches: 2 entries, 16 links; each link starts from the final state of the one before" in lines
     assert "  FR-FR from 0.56, seeds 1,2: 0.54 > 0.52 > 0.50 > 0.48 > 0.46 > 0.44 (3 s a link)" in lines
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({"study": "b", "grid": [_sub(["FR-FR"], [0.35], [1]), _sub(["FR-YY"], [0.35], [1])]}))
