@@ -19,6 +19,10 @@ grid:
   - walls: [FR-BR, FR-FR]
     phi: [0.35]
     seeds: [1, 2]
+# a continuation branch (issue 21): FR-FR seed 1's final state at 0.45 thinned to 0.40, then that
+# link's to 0.35 (the workflow's branch rules end to end, not physics: the flow is still in free fall)
+branches:
+  - {walls: FR-FR, seeds: [1], from: 0.45, phi: [0.40, 0.35]}
 threads: 1
 run:
   box: {lx: 0.012, ly: 0.012, lz: 0.012}

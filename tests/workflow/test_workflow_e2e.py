@@ -25,7 +25,8 @@ SMOKE = "params/smoke.yaml"
 N_RUNS = 3 * 3 * 2 + 2  # smoke sub-grids: walls x phi x seeds, and FR-BR (a parametric hi wall) at one phi x seeds
 FIGURE_NAMES = ("fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature",
                 "fig7_wall_ratio", "fig8_hopf", "fig9_engagement",
-                "fig10_kymograph")
+                "fig10_kymograph", "fig11_bifurcation")
+BRANCH = "results/smoke/branches/FR-FR/from0.45/seed1"  # smoke's branch: FR-FR seed 1 from 0.45 down
 
 pytestmark = pytest.mark.e2e
 
@@ -221,6 +222,117 @@ def test_parametric_wall_reaches_the_engine_and_the_records(smoke):
     assert set(design) == {"FR-FR", "BS-BS", "FR-BS", "FR-BR"}
 
 
+# the branch tables alone: the reruns are the links' (the first test checks the report and archive)
+BRANCH_TARGETS = ("results/smoke/tables/branches.csv", "results/smoke/tables/branch_summary.csv")
+
+
+def _branch_rows(repo, study="smoke"):
+    return list(__import__("csv").DictReader(open(repo / f"results/{study}/tables/branches.csv")))
+
+
+def test_branch_runs_and_its_links_are_in_the_tables_the_report_and_the_archive(smoke):
+    """Issue 21, items 2 and 4: smoke's branch (FR-FR seed 1, from 0.45 to 0.40 and 0.35) ran in the
+    first run: two link simulations from their sources' final states, one row per link with its
+    regime in tables/branches.csv, phi_min and phi_cr in tables/branch_summary.csv, fig11, the
+    report's branch section and the archive."""
+    repo, jobs = smoke["repo"], job_counts(smoke["first"].text)
+    for rule in ("branch_simulate", "branch_config", "branch_classify", "branch_provenance"):
+        assert jobs.get(rule) == 2, f"{rule}: {jobs.get(rule)} jobs, expected 2 (the branch's links)"
+    assert jobs.get("branches_table") == jobs.get("branch_summary") == jobs.get("fig11_bifurcation") == 1, jobs
+    rows = _branch_rows(repo)
+    assert [(r["walls"], r["from"], r["seed"], r["link"], r["phi"]) for r in rows] == [
+        ("FR-FR", "0.45", "1", "1", "0.40"), ("FR-FR", "0.45", "1", "2", "0.35")]
+    assert [r["source"] for r in rows] == ["runs/FR-FR/phi0.45/seed1", "branches/FR-FR/from0.45/seed1/phi0.40"]
+    regimes = {"accelerated", "jammed", "oscillatory", "decaying", "steady"}
+    assert all(r["regime"] in regimes and r["mean_vy_final"] != "" for r in rows), rows
+    # each link started from its source's final state: the source's run.h5 by hash, thinned to fewer particles
+    n = []
+    for src, link in ((repo / "results/smoke/runs/FR-FR/phi0.45/seed1", repo / BRANCH / "phi0.40"),
+                      (repo / BRANCH / "phi0.40", repo / BRANCH / "phi0.35")):
+        assert json.load(open(link / "outcome.json"))["source"]["sha256"] == cwflow.sha256_file(src / "run.h5")
+        n.append((int(cwflow.h5_root_attrs(src / "run.h5")["n_particles"]), int(cwflow.h5_root_attrs(link / "run.h5")["n_particles"])))
+    assert all(after < before for before, after in n) and n[0][1] == n[1][0], n
+    summary = list(__import__("csv").DictReader(open(repo / "results/smoke/tables/branch_summary.csv")))
+    assert len(summary) == 1 and summary[0]["n_links"] == "2" and summary[0]["phi_min_note"], summary
+    assert summary[0]["phi_cr"] == "" and summary[0]["phi_cr_note"].startswith("not determined"), summary
+    html = (repo / "reports/smoke/index.html").read_text()
+    assert 'id="branches"' in html and summary[0]["phi_min_note"] in html and "<td>fr-faster</td><td>branch</td>" in html
+    assert "No BS-BS branch in this study (its branches: FR-FR from 0.45 seed 1)." in html
+    sums = (repo / "reports/smoke/SHA256SUMS").read_text()
+    assert "  tables/branches.csv\n" in sums and "  tables/branch_summary.csv\n" in sums
+
+
+def test_appending_a_phi_to_a_branch_runs_one_new_simulation(smoke):
+    repo = smoke["repo"]
+    edit_yaml(repo / SMOKE, lambda c: c["branches"][0]["phi"].append(0.30))
+    plan = snakemake(repo, "--configfile", SMOKE, "-n")
+    assert plan.returncode == 0, plan.text[-3000:]
+    assert planned_outputs(plan.text, "branch_simulate") == [f"{BRANCH}/phi0.30/outcome.json"], plan.text[-3000:]
+    res = snakemake(repo, "--configfile", SMOKE, *BRANCH_TARGETS)
+    assert res.returncode == 0, res.text[-3000:]
+    jobs = job_counts(res.text)
+    assert jobs.get("branch_simulate") == 1 and "simulate" not in jobs and jobs.get("branches_table") == 1, jobs
+    assert [(r["link"], r["phi"]) for r in _branch_rows(repo)] == [("1", "0.40"), ("2", "0.35"), ("3", "0.30")]
+
+
+def test_changing_the_first_link_reruns_the_links_after_it(smoke):
+    repo = smoke["repo"]
+    before = {p: cwflow.sha256_file(repo / BRANCH / f"phi{p}/run.h5") for p in ("0.35", "0.30")}
+    edit_yaml(repo / SMOKE, lambda c: c["branches"][0]["phi"].__setitem__(0, 0.42))
+    res = snakemake(repo, "--configfile", SMOKE, *BRANCH_TARGETS)
+    assert res.returncode == 0, res.text[-3000:]
+    jobs = job_counts(res.text)
+    assert jobs.get("branch_simulate") == 3 and "simulate" not in jobs, f"the new first link and the two after it: {jobs}"
+    assert [(r["phi"], r["source"]) for r in _branch_rows(repo)] == [
+        ("0.42", "runs/FR-FR/phi0.45/seed1"), ("0.35", "branches/FR-FR/from0.45/seed1/phi0.42"),
+        ("0.30", "branches/FR-FR/from0.45/seed1/phi0.35")]
+    assert yaml.safe_load(open(repo / BRANCH / "phi0.35/config.yaml"))["particles"]["initial"]["file"] == "../phi0.42/run.h5"
+    after = {p: cwflow.sha256_file(repo / BRANCH / f"phi{p}/run.h5") for p in before}
+    assert all(after[p] != before[p] for p in before), "a link after the changed one kept its old state"
+
+
+def test_an_unresolved_link_ends_its_branch_and_the_links_after_it_are_not_run(smoke):
+    """Issue 21, item 6 on a branch: the second link's initial state is kicked with random velocities
+    of 60 m/s (perturb), which trips the engine's overlap guard; the third link has no state to
+    start from. The study completes."""
+    repo = smoke["repo"]
+    cfg = yaml.safe_load(open(repo / SMOKE))
+    cfg["study"] = "smoke-branch-stop"
+    cfg["grid"] = {"walls": ["FR-FR"], "phi": [0.35], "seeds": [1]}
+    cfg.pop("wall_kinds", None)
+    cfg["run"]["time"]["t_end"] = 0.15  # the analysis needs 80 samples after its 0.05 s skip
+    cfg["run"]["output"]["snapshots"] = [0.0, 0.15]
+    for k in ("profile_window", "profile_window_every"):
+        cfg["run"]["output"].pop(k, None)
+    cfg["branches"] = [{"walls": "FR-FR", "seeds": [1], "from": 0.35, "phi": [0.30, 0.25, 0.20], "perturb": [0, 60.0, 0]}]
+    cfg["figures"] = {"fig4_walls": "FR-FR", "fig6_walls": "FR-FR"}
+    with open(repo / "params/smoke-branch-stop.yaml", "w") as f:
+        yaml.safe_dump(cfg, f)
+    res = snakemake(repo, "--configfile", "params/smoke-branch-stop.yaml")
+    assert res.returncode == 0, f"an unresolved link failed the study:\n{res.text[-4000:]}"
+    jobs = job_counts(res.text)
+    assert jobs.get("simulate") == 1 and jobs.get("branch_simulate") == 3 and jobs.get("branch_classify") == 1, jobs
+    assert jobs.get("branch_unresolved") == 1, jobs
+    link = repo / "results/smoke-branch-stop/branches/FR-FR/from0.35/seed1"
+    assert yaml.safe_load(open(link / "phi0.25/config.yaml"))["particles"]["initial"] == {"file": "../phi0.30/run.h5", "phi": 0.25, "perturb": 60.0}
+    assert json.load(open(link / "phi0.25/outcome.json"))["outcome"] == "unresolved"
+    assert not (link / "phi0.25/run.h5").exists() and not (link / "phi0.20/run.h5").exists()
+    stop = json.load(open(link / "phi0.20/outcome.json"))
+    assert stop["outcome"] == "not-run" and "phi0.25 is unresolved" in stop["reason"], stop
+    rows = _branch_rows(repo, "smoke-branch-stop")
+    assert [r["regime"] for r in rows][1:] == ["unresolved", "not run"] and rows[0]["regime"] not in ("unresolved", "not run")
+    u = json.load(open(link / "phi0.25/unresolved.json"))
+    assert float(rows[1]["t_stop_s"]) == u["t_stop_s"] and rows[1]["place"] == u["place"] and rows[2]["t_stop_s"] == ""
+    summary = list(__import__("csv").DictReader(open(repo / "results/smoke-branch-stop/tables/branch_summary.csv")))
+    # the smoke flow is still in free fall, so the branch has fallen at its first link unless that one holds
+    assert summary[0]["n_links"] == "3" and summary[0]["end"] == (
+        "free fall" if rows[0]["regime"] == "accelerated" else "unresolved"), summary
+    html = (repo / "reports/smoke-branch-stop/index.html").read_text()
+    assert html.count('<td class="r-not-run">not run</td>') == 1 and html.count('<td class="r-unresolved">unresolved</td>') == 1
+    res = snakemake(repo, "--configfile", "params/smoke-branch-stop.yaml")
+    assert res.returncode == 0 and "Nothing to be done" in res.text, f"a second run did work:\n{res.text[-3000:]}"
+
+
 def test_adding_a_wall_axis_value_runs_only_the_new_simulations(smoke):
     """A study with a wall axis (wall_hi.spacing): one value first, then a second one, which
     must add its own simulations only."""
@@ -228,6 +340,7 @@ def test_adding_a_wall_axis_value_runs_only_the_new_simulations(smoke):
     cfg = yaml.safe_load(open(repo / SMOKE))
     cfg["study"] = "smoke-walls"
     cfg["grid"] = {"walls": ["FR-BS"], "phi": [0.35], "seeds": [1], "wall_hi.spacing": [0.002]}
+    cfg.pop("branches", None)  # smoke's branch starts from an FR-FR run this grid does not have
     cfg["figures"] = {"fig5_walls": ["FR-BS"]}
     path = repo / "params/smoke-walls.yaml"
     with open(path, "w") as f:
@@ -261,6 +374,7 @@ def _one_run_study(repo, name, seeds, **particles):
     cfg["study"] = name
     cfg["grid"] = {"walls": ["FR-FR"], "phi": [0.25], "seeds": seeds}
     cfg.pop("wall_kinds", None)
+    cfg.pop("branches", None)
     cfg["overrides"] = [{"seed": 2, "run": {"particles": particles}}] if particles else []
     cfg["figures"] = {"fig4_walls": "FR-FR", "fig6_walls": "FR-FR"}
     with open(repo / f"params/{name}.yaml", "w") as f:
@@ -311,6 +425,7 @@ def test_failing_simulation_leaves_no_run_file_and_is_named(smoke):
     cfg["study"] = "smoke-fail"
     cfg["grid"] = {"walls": ["FR-FR"], "phi": [0.25], "seeds": [7]}
     cfg.pop("wall_kinds", None)
+    cfg.pop("branches", None)
     cfg["run"]["time"]["dt"] = 1.0e-4  # above t_c(1 m/s)/10: chute refuses it with exit code 2
     with open(repo / "params/smoke-fail.yaml", "w") as f:
         yaml.safe_dump(cfg, f)

@@ -31,6 +31,8 @@ COLUMNS = ["walls", "from", "seed", "n_links", "source_regime", "phi_last", "end
            "phi_cr", "phi_cr_se", "hopf_n", "hopf_r2", "phi_cr_note", "cold_phi_lo", "cold_phi_hi",
            "paper_phi_lo", "paper_phi_hi"]
 
+PHI_COLUMNS = ("phi_min", "phi_fall", "cold_phi_lo", "cold_phi_hi")
+
 
 def _f(x):
     return None if x in (None, "") else float(x)
@@ -136,7 +138,9 @@ def write(branches_csv: str, regimes_csv: str, out: str, d: float) -> list[dict]
     import tables
 
     rows = summary_rows(tables.read_csv(branches_csv), tables.read_csv(regimes_csv), d)
-    cwflow.write_text_atomic(out, tables.to_csv(rows, COLUMNS))
+    # grid and link solid fractions as the other tables write them, two decimals
+    text = [{**r, **{k: _p(r[k]) for k in PHI_COLUMNS if r[k] is not None}} for r in rows]
+    cwflow.write_text_atomic(out, tables.to_csv(text, COLUMNS))
     return rows
 
 

@@ -122,7 +122,8 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
         ax_f.set_xlabel(r"solid fraction $\bar\phi$")
         if not ax_f.lines:  # nothing oscillates: say so rather than leave the panel blank
             ax_f.text(0.5, 0.5, "no oscillating state", ha="center", va="center", transform=ax_f.transAxes, fontsize=8)
-        ax_a.set_ylim(bottom=0)
+        top = ax_a.get_ylim()[1]  # autoscaled with its margins; room above the highest point
+        ax_a.set_ylim(0, top * 1.08 if top > 0 else 1.0)
     handles = [Line2D([], [], ls="", marker="o", mec=REGIME_COLOURS["oscillatory"], mfc=REGIME_COLOURS["oscillatory"],
                       label="cold release, sustained wave"),
                Line2D([], [], ls="", marker="o", mec="0.3", mfc="none", label="cold release, other regime (colour)"),
@@ -133,11 +134,12 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
                Line2D([], [], ls="", marker="v", color="0.3", label="branch φ̄_cr ± 1 s.e."),
                plt.Rectangle((0, 0), 1, 1, color="0.85", label="paper: 0.47 < φ̄ < 0.53")]
     # the key below the panels, where it hides no point; each panel names its own branches
-    fig.legend(handles=handles, fontsize=6, loc="lower center", ncol=4, frameon=False)
+    per_row = 4 if ncol > 1 else 2
+    fig.legend(handles=handles, fontsize=6, loc="lower center", ncol=per_row, frameon=False)
     for ax in axes[0]:
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=6, loc="best")
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.tight_layout(rect=(0, 0.035 * len(handles) / per_row, 1, 1))
     save_figure(fig, png, pdf, prov)
 
 
