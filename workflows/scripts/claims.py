@@ -253,9 +253,9 @@ def _waving_links(branch_rows, walls, source_regimes) -> list[dict]:
     for (src, seed), links in _branches_of(branch_rows, walls).items():
         source_regime = source_regimes.get((walls, src, seed))
         if source_regime == "oscillatory":
-            out.append({"phi": src, "seed": seed, "source": True})
+            out.append({"phi": src, "seed": seed, "grid_run": True})
         e = branch_summary.edge(source_regime, links)
-        out += [{**l, "source": False} for l in e["on_branch"] if l["regime"] == "oscillatory"]
+        out += [{**l, "grid_run": False} for l in e["on_branch"] if l["regime"] == "oscillatory"]
     return out
 
 
@@ -293,7 +293,7 @@ def _branch_frequency_points(branch_rows, walls, runs) -> dict:
     their frequency belongs to the cold-release protocol)."""
     pts: dict[float, list] = {}
     for l in _waving_links(branch_rows, walls, _source_regimes(runs)):
-        if not l["source"] and _f(l.get("scaled_frequency")) is not None:
+        if not l["grid_run"] and _f(l.get("scaled_frequency")) is not None:
             pts.setdefault(float(l["phi"]), []).append(float(l["scaled_frequency"]))
     return pts
 
