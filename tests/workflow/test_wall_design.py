@@ -443,9 +443,10 @@ def test_snakemake_plans_the_wall_design_study(tmp_path):
                           "--snakefile", str(REPO / "Snakefile")], cwd=_workdir(tmp_path), capture_output=True, text=True, timeout=300)
     text = res.stdout + res.stderr
     assert res.returncode == 0, text[-3000:]
-    planned = set(re.findall(r"^rule simulate:\n(?:    .*\n)*?    output: (\S+?)(?:,|\n)", text, re.M))
+    # simulate is a checkpoint whose output is the run's outcome.json (completed or unresolved)
+    planned = set(re.findall(r"^checkpoint simulate:\n(?:    .*\n)*?    output: (\S+?)(?:,|\n)", text, re.M))
     cfg = validated(yaml.safe_load((REPO / "params/wall-design.yaml").read_text()))
-    assert planned == {f"results/wall-design/runs/{w}/phi{p}/seed{s}/run.h5" for w, p, s in cwflow.grid_runs(cfg)}
+    assert planned == {f"results/wall-design/runs/{w}/phi{p}/seed{s}/outcome.json" for w, p, s in cwflow.grid_runs(cfg)}
     assert len(planned) == 40
     assert "fig7_wall_ratio" in text and "results/wall-design/tables/wall_design.csv" in text
 
