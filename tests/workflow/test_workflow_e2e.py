@@ -25,7 +25,7 @@ SMOKE = "params/smoke.yaml"
 N_RUNS = 3 * 3 * 2 + 2  # smoke sub-grids: walls x phi x seeds, and FR-BR (a parametric hi wall) at one phi x seeds
 FIGURE_NAMES = ("fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature",
                 "fig7_wall_ratio", "fig8_hopf", "fig9_engagement",
-                "fig10_kymograph", "fig11_bifurcation")
+                "fig10_kymograph", "fig11_bifurcation", "fig12_animation")
 BRANCH = "results/smoke/branches/FR-FR/from0.45/seed1"  # smoke's branch: FR-FR seed 1 from 0.45 down
 
 pytestmark = pytest.mark.e2e
@@ -145,6 +145,51 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
     res = subprocess.run(["sha256sum", "-c", "--quiet", "SHA256SUMS"], cwd=repo / "reports/smoke", capture_output=True, text=True)
     assert res.returncode == 0, res.stdout + res.stderr
     assert (repo / "reports/smoke.tar.gz").stat().st_size > 10000
+
+
+def test_animation_is_built_by_the_dag_embedded_in_the_report_and_archived(smoke, tmp_path):
+    """Issue 23, item 3: fig12's GIF is the animation of the oscillating run fig3 and fig10 show, or,
+    where the study has none (the smoke flow is in free fall), a one-frame placeholder saying why;
+    either way with the still's provenance, embedded in the report and in the archive. Then the
+    real smoke run FR-FR 0.45 seed 1, taken as a 25 Hz wave, is animated from its snapshots every
+    5 ms over 0.15-0.25 s (params/smoke.yaml): 21 frames."""
+    from figs import common
+    from figs import fig12_animation as a12
+    from figs.fig3_zcom import fig3_choice
+
+    repo = smoke["repo"]
+    r = repo / "results/smoke"
+    gif = a12.read_gif(r / "figures/fig12_animation.gif")
+    still = json.loads(provenance.read_png_text(r / "figures/fig12_animation.png")["Provenance"])
+    assert gif["provenance"] == still, "the GIF carries the still's provenance record"
+    rows = list(__import__("csv").DictReader(open(r / "tables/regimes.csv")))
+    study = yaml.safe_load(open(r / "study.yaml"))
+    dirs = [(w, p, s, repo / cwflow.run_dir("smoke", w, p, s)) for w, p, s in cwflow.grid_runs(study)]
+    runs = [(w, p, s, str(d / "run.h5"), str(d / "metrics.json")) for w, p, s, d in dirs if (d / "metrics.json").exists()]
+    walls = list(dict.fromkeys(w for w, _, _ in cwflow.grid_runs(study)))
+    oscillating = [row for row in rows if row["regime"] in ("oscillatory", "decaying")]
+    if not oscillating:
+        assert gif["frames"] == 1 and still["runs"] == []
+        assert still["animation"]["placeholder"].startswith("no run of fig3's wall configurations oscillates in this study ("), still
+    else:  # the run fig10 shows: frames where its snapshots cover two periods, else the placeholder says so
+        from figs.fig10_kymograph import kymograph_choice
+
+        w, h5, mfile = kymograph_choice(fig3_choice(runs, walls, study["figures"]["fig3_phi"]))
+        m = json.load(open(mfile))
+        times = [snap["t"] for snap in common.read_snapshots(h5)]
+        idx, why = a12.animation_frames(times, 1.0 / m["frequency_hz"]) if m.get("frequency_hz") else ([], "no frequency")
+        assert gif["frames"] == max(1, len(idx)), (gif["frames"], idx, why)
+    html = (repo / "reports/smoke/index.html").read_text()
+    assert html.count('src="data:image/gif;base64,') == 1 and 'href="figures/fig12_animation.gif"' in html
+    assert any(line.endswith("  figures/fig12_animation.gif") for line in (repo / "reports/smoke/SHA256SUMS").read_text().splitlines())
+    # the engine's own snapshots, animated: the smoke run as if it waved at 25 Hz (period 40 ms)
+    run = repo / cwflow.run_dir("smoke", "FR-FR", 0.45, 1)
+    (tmp_path / "metrics.json").write_text(json.dumps({**json.load(open(run / "metrics.json")), "regime": "oscillatory", "frequency_hz": 25.0}))
+    out = [str(tmp_path / f"a.{e}") for e in ("png", "pdf", "gif")]
+    drawn = a12.fig12_animation(("FR-FR", str(run / "run.h5"), str(tmp_path / "metrics.json")), *out,
+                                {"command": "", "study": "smoke", "figure": "fig12_animation", "git": {"commit": "0"}})
+    assert drawn["frames"] == 21 and abs(drawn["t_first"] - 0.15) < 1e-9 and abs(drawn["t_last"] - 0.25) < 1e-9, drawn
+    assert a12.read_gif(out[2])["frames"] == 21
 
 
 def test_rerun_does_nothing(smoke):
@@ -268,7 +313,7 @@ def test_appending_a_phi_to_a_branch_runs_one_new_simulation(smoke):
     plan = snakemake(repo, "--configfile", SMOKE, "-n")
     assert plan.returncode == 0, plan.text[-3000:]
     assert planned_outputs(plan.text, "branch_simulate") == [f"{BRANCH}/phi0.30/outcome.json"], plan.text[-3000:]
-    res = snakemake(repo, "--configfile", SMOKE, *BRANCH_TARGETS)
+    res = snakemake(repo, *BRANCH_TARGETS, "--configfile", SMOKE)  # --configfile takes every word after it
     assert res.returncode == 0, res.text[-3000:]
     jobs = job_counts(res.text)
     assert jobs.get("branch_simulate") == 1 and "simulate" not in jobs and jobs.get("branches_table") == 1, jobs
@@ -279,7 +324,7 @@ def test_changing_the_first_link_reruns_the_links_after_it(smoke):
     repo = smoke["repo"]
     before = {p: cwflow.sha256_file(repo / BRANCH / f"phi{p}/run.h5") for p in ("0.35", "0.30")}
     edit_yaml(repo / SMOKE, lambda c: c["branches"][0]["phi"].__setitem__(0, 0.42))
-    res = snakemake(repo, "--configfile", SMOKE, *BRANCH_TARGETS)
+    res = snakemake(repo, *BRANCH_TARGETS, "--configfile", SMOKE)  # --configfile takes every word after it
     assert res.returncode == 0, res.text[-3000:]
     jobs = job_counts(res.text)
     assert jobs.get("branch_simulate") == 3 and "simulate" not in jobs, f"the new first link and the two after it: {jobs}"
