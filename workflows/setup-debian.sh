@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev
   # workflow (Debian's /usr/bin/python3)
   snakemake python3-matplotlib python3-h5py python3-numpy python3-jinja2 python3-pytest python3-yaml
+  python3-pil  # fig12's GIF animation (Pillow; ffmpeg for an MP4 would install 86 packages)
   python3-meshio  # independent XDMF reader for the run.xdmf check (tests/output/check_run_h5.py)
   # cluster test and benchmark comparison
   slurm-wlm munge liggghts

@@ -86,7 +86,7 @@ def test_report_captions_say_which_runs_each_figure_draws(tmp_path):
 
 @pytest.mark.parametrize("name", ["fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency",
                                   "fig6_wall_temperature", "fig7_wall_ratio", "fig8_hopf", "fig9_engagement",
-                                  "fig10_kymograph", "fig11_bifurcation"])
+                                  "fig10_kymograph", "fig11_bifurcation", "fig12_animation"])
 def test_every_figure_module_records_the_runs_it_draws(name):
     text = (REPO / "workflows/scripts/figs" / f"{name}.py").read_text()
     assert "note_runs(prov" in text, f"figs/{name}.py does not record the runs it draws (figs/drawn.py note_runs)"

@@ -55,8 +55,10 @@ ANALYZE_SOURCES = sorted(set(ANALYZE_SOURCES))
 FIG = R + "/figures"
 FIGURE_NAMES = ["fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature",
                 "fig7_wall_ratio", "fig8_hopf", "fig9_engagement",
-                "fig10_kymograph", "fig11_bifurcation"]
+                "fig10_kymograph", "fig11_bifurcation", "fig12_animation"]
 FIGURES = [f"{FIG}/{n}.{ext}" for n in FIGURE_NAMES for ext in ("png", "pdf")]
+# animations beside their figure's still (fig12): the report embeds them, the archive holds them
+ANIMATIONS = [f"{FIG}/fig12_animation.gif"]
 TABLES = [f"{R}/tables/regimes.csv", f"{R}/tables/frequencies.csv", f"{R}/tables/wall_design.csv"]
 REPORT = f"reports/{STUDY}/index.html"
 ARCHIVE = [f"reports/{STUDY}/ro-crate-metadata.json", f"reports/{STUDY}/SHA256SUMS", f"reports/{STUDY}.tar.gz"]

@@ -242,3 +242,28 @@ rule fig11_bifurcation:
         d=config["run"]["particles"]["diameter"],
     script:
         "../scripts/figures.py"
+
+
+# fig12: an animation (GIF) of a cross-section of the snapshots of fig10's run (the oscillating run
+# fig3 shows) over at least two periods of its wave, particles coloured by speed, and its still (one
+# period as a strip of frames); a placeholder, and a one-frame GIF, that say why where there is none.
+rule fig12_animation:
+    input:
+        code=fig_code("fig12_animation") + [os.path.join(workflow.basedir, "workflows", "scripts", "figs", f"{m}.py")
+                                            for m in ("fig3_zcom", "fig10_kymograph", "drawn")],
+        h5=lambda w: run_files("run.h5", completed_runs(FIG3_RUNS)),
+        metrics=lambda w: run_files("metrics.json", completed_runs(FIG3_RUNS)),
+        configs=FIG_CONFIGS,
+    output:
+        png=FIG + "/fig12_animation.png",
+        pdf=FIG + "/fig12_animation.pdf",
+        gif=FIG + "/fig12_animation.gif",
+    log:
+        R + "/logs/fig12_animation.log",
+    params:
+        **fig_params("fig12_animation"),
+        runs=lambda w: [list(r) for r in completed_runs_on_disk(FIG3_RUNS)],
+        walls=[w for w in DESIGN_LABELS if runs_of(w)],
+        target=FIGCFG["fig3_phi"],
+    script:
+        "../scripts/figures.py"

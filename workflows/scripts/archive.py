@@ -14,7 +14,7 @@ import cwflow
 
 CONTEXT = "https://w3id.org/ro/crate/1.1/context"
 PROFILE = "https://w3id.org/ro/crate/1.1"
-FORMATS = {".png": "image/png", ".pdf": "application/pdf", ".csv": "text/csv", ".json": "application/json",
+FORMATS = {".png": "image/png", ".gif": "image/gif", ".pdf": "application/pdf", ".csv": "text/csv", ".json": "application/json",
            ".yaml": "application/yaml", ".html": "text/html", ".h5": "application/x-hdf5", ".log": "text/plain",
            ".tsv": "text/tab-separated-values"}
 DATA_DIRS = ("figures", "tables", "configs", "runs")

@@ -34,12 +34,32 @@ CAPTIONS = {
                          "arrows in the order followed; squares filled where a link sustains a wave, hollow where it does not "
                          "(at its own amplitude); black X: link unresolved, grey bar: link not run; triangle: the branch's "
                          "φ̄_cr ± 1 s.e. (Hopf fit over its links); grey band: the paper's 0.47 < φ̄ < 0.53.",
+    "fig12_animation": "The wave as it moves: a cross-section of the snapshots of the oscillating run fig10 shows, over at "
+                       "least two periods of its wave, as an animation (below) and here one period as a strip of frames. "
+                       "The section is a slab across x (|x − L_x/2| < w/2, w = min(L_x/2, 4 d) as in fig4), drawn to size in "
+                       "the (y, z) plane with the gap z vertical: the cross-stream wave moves the dense plug up and down "
+                       "between the dilute wall layers, z running as in fig10's kymograph; y moves with the mean flow, which "
+                       "crosses the box several times between two snapshots. Particles coloured by their speed |v|, one "
+                       "scale for all frames; red: z_COM. Beside each frame of the animation, φ(z) of the whole snapshot "
+                       "(dashed: its mean over the frames) and z_COM(t) with the frame's time.",
     "fig8_hopf": "Ref. [7]'s Hopf bifurcation: squared z_COM amplitude of the oscillating FR-FR and BS-BS runs against solid "
                  "fraction, the line A² = b (φ̄_cr − φ̄) fitted over the band's upper branch, φ̄_cr with one standard error.",
 }
 
 
-def _figure_entry(png: str, pdf: str, study_cfg: dict | None = None, all_runs=()) -> dict:
+def _animation_entry(gif: str) -> dict:
+    """An animation beside its figure's still (fig12): embedded as a data URI (the report stays one
+    self-contained file) and linked as figures/<name>.gif, where the archive puts it."""
+    from figs.fig12_animation import read_gif
+
+    with open(gif, "rb") as f:
+        data = base64.b64encode(f.read()).decode()
+    meta = read_gif(gif)
+    return {"data": data, "file": cwflow.file_record(gif), "href": f"figures/{os.path.basename(gif)}",
+            "frames": meta["frames"], "duration_ms": meta["duration_ms"], "kib": os.path.getsize(gif) / 1024}
+
+
+def _figure_entry(png: str, pdf: str, study_cfg: dict | None = None, all_runs=(), animation: str | None = None) -> dict:
     name = os.path.splitext(os.path.basename(png))[0]
     with open(png, "rb") as f:
         data = base64.b64encode(f.read()).decode()
@@ -51,12 +71,13 @@ def _figure_entry(png: str, pdf: str, study_cfg: dict | None = None, all_runs=()
     if prov.get("links"):  # continuation-branch links: not grid runs, their own protocol
         caption += " " + drawn.links_text(prov["links"])
     return {"name": name, "caption": caption, "data": data, "png": cwflow.file_record(png),
-            "pdf": cwflow.file_record(pdf), "provenance": prov, "command": meta.get("Command", "")}
+            "pdf": cwflow.file_record(pdf), "provenance": prov, "command": meta.get("Command", ""),
+            "animation": _animation_entry(animation) if animation else None}
 
 
 def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regimes_csv, frequencies_csv,
                   figure_files, provenance_files, chute, analyze, metrics_files=(), wall_design_csv=None,
-                  branches_csv=None, branch_summary_csv=None) -> dict:
+                  branches_csv=None, branch_summary_csv=None, animation_files=()) -> dict:
     runs = aggregate.read_csv(regimes_csv)
     # continuation branches (issue 21): per link and per branch; None where the study has none
     branch_rows = aggregate.read_csv(branches_csv) if branches_csv else None
@@ -77,7 +98,9 @@ def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regim
         engines[(e.get("engine_version"), e.get("git_commit"), e.get("compiler"), e.get("flags"))] += 1
     pngs = [f for f in figure_files if f.endswith(".png")]
     all_runs = [(r["walls"], r["phi"], int(r["seed"])) for r in runs]
-    figs = [_figure_entry(png, png[:-4] + ".pdf", study_cfg, all_runs) for png in pngs]
+    gifs = {os.path.splitext(os.path.basename(g))[0]: str(g) for g in animation_files}  # by the figure they belong to
+    figs = [_figure_entry(png, png[:-4] + ".pdf", study_cfg, all_runs, gifs.get(os.path.splitext(os.path.basename(png))[0]))
+            for png in pngs]
     by_run = {(p["run"]["walls"], f"{float(p['run']['phi']):.2f}", int(p["run"]["seed"])): p for p in provs}
     for r in runs:  # the wall time of each run comes from its provenance record, not the table
         r["wall_time_s"] = by_run.get((r["walls"], r["phi"], int(r["seed"])), {}).get("wall_time_s")
@@ -141,4 +164,5 @@ if __name__ == "__main__":
                  frequencies_csv=sm.input.frequencies, figure_files=list(sm.input.figures),
                  provenance_files=list(sm.input.provenance), chute=sm.input.chute, analyze=sm.input.analyze,
                  metrics_files=list(sm.input.metrics), wall_design_csv=sm.input.wall_design,
-                 branches_csv=_one(sm.input.branches), branch_summary_csv=_one(sm.input.branch_summary))
+                 branches_csv=_one(sm.input.branches), branch_summary_csv=_one(sm.input.branch_summary),
+                 animation_files=list(sm.input.animations))
