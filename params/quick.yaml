@@ -41,7 +41,9 @@ branches:
     seeds: [1, 2]
     from: 0.56
     phi: [0.54, 0.52, 0.50, 0.48, 0.46, 0.44]
-    run: {time: {t_end: 3.0}}
+    # output: a link's own times, since the study's (up to 4 s) lie past its 3 s and chute refuses
+    # a snapshot or a profile window after t_end; the window is the link's analysis window, 2-3 s
+    run: {time: {t_end: 3.0}, output: {profile_window: [2.0, 3.0], snapshots: [0.0, 1.0, 2.0, 3.0]}}
   # BS-BS never holds a cold-released flow at this wall gap: follow it down from jammed (two
   # links: a branch that lets go into free fall needs no more; one that holds is extended by
   # appending a phi, which runs one new simulation)
@@ -49,7 +51,7 @@ branches:
     seeds: [1, 2]
     from: 0.60
     phi: [0.58, 0.56]
-    run: {time: {t_end: 3.0}}
+    run: {time: {t_end: 3.0}, output: {profile_window: [2.0, 3.0], snapshots: [0.0, 1.0, 2.0, 3.0]}}
 threads: 1
 run:
   box: {lx: 0.01, ly: 0.02, lz: 0.05}
@@ -58,8 +60,18 @@ run:
     sample_every: 1.0e-3
     profile_bins: 25
     profile_every: 0.2
-    # fig4's paper times 0, 20, 35, 45, 50, 60 s scaled by t_end / 400 s, and the end
-    snapshots: [0.0, 0.2, 0.35, 0.45, 0.5, 0.6, 2.0, 4.0]
+    # The wave is 17-21.5 Hz (period 47-59 ms): instantaneous profiles every 4 ms (12-15 a period;
+    # 5 ms would give 9.3 at 21.5 Hz) over the last second, 17-21 periods, for fig10's kymograph
+    profile_window: [3.0, 4.0]
+    profile_window_every: 0.004
+    # fig4's paper times 0, 20, 35, 45, 50, 60 s scaled by t_end / 400 s, then every 5 ms over the
+    # last 0.15 s for fig12's animation: 2.6-3.2 periods at 9-12 frames a period (31 snapshots,
+    # about 0.1 MB each at 1300 particles)
+    snapshots: [0.0, 0.2, 0.35, 0.45, 0.5, 0.6, 2.0,
+                3.85, 3.855, 3.86, 3.865, 3.87, 3.875, 3.88, 3.885, 3.89, 3.895,
+                3.9, 3.905, 3.91, 3.915, 3.92, 3.925, 3.93, 3.935, 3.94, 3.945,
+                3.95, 3.955, 3.96, 3.965, 3.97, 3.975, 3.98, 3.985, 3.99, 3.995,
+                4.0]
     checkpoint_every: 300
 overrides:
   # the paper's FR-BS decay takes about 50 s (its figs. 4 and 6): this run lasts past it, and
@@ -68,7 +80,9 @@ overrides:
     phi: 0.35
     run:
       time: {t_end: 60.0}
-      output: {profile_every: 1.0, snapshots: [0.0, 20.0, 35.0, 45.0, 50.0, 60.0]}
+      # its own profile window (the study's 3-4 s lies inside its 60 s, but says nothing of the
+      # decay): 45-50 s, the end of the paper's decay, about 100 periods of a 20 Hz wave
+      output: {profile_every: 1.0, snapshots: [0.0, 20.0, 35.0, 45.0, 50.0, 60.0], profile_window: [45.0, 50.0]}
 analysis:
   # the packing engages the walls after 0.5-1.8 s when it does (docs/reductions.md)
   skip: 2.0

@@ -34,8 +34,12 @@ run:
     # instantaneous profiles every 2 ms over the last 0.1 s: fig10's kymograph path end to end
     profile_window: [0.15, 0.25]
     profile_window_every: 0.002
-    # fig4's paper times 0, 20, 35, 45, 50, 60 s scaled by t_end / 400 s, and the end
-    snapshots: [0.0, 0.0125, 0.021875, 0.028125, 0.03125, 0.0375, 0.25]
+    # fig4's paper times 0, 20, 35, 45, 50, 60 s scaled by t_end / 400 s, then every 5 ms over the
+    # last 0.1 s: fig12's animation path (frames of a 20 Hz wave over 2 periods; the smoke flow is in
+    # free fall, so the study's fig12 is its placeholder and the e2e test animates these snapshots)
+    snapshots: [0.0, 0.0125, 0.021875, 0.028125, 0.03125, 0.0375,
+                0.15, 0.155, 0.16, 0.165, 0.17, 0.175, 0.18, 0.185, 0.19, 0.195,
+                0.2, 0.205, 0.21, 0.215, 0.22, 0.225, 0.23, 0.235, 0.24, 0.245, 0.25]
     checkpoint_every: 60
 analysis:
   skip: 0.05
