@@ -8,6 +8,7 @@
 - fig7_wall_ratio: the wall design's T_hi/T_lo against each wall parameter
 - fig8_hopf: A² against solid fraction and the Hopf fit (ref. [7])
 - fig11_bifurcation: the bifurcation diagram, cold-release runs and continuation branches against solid fraction
+- fig12_animation: a GIF of a cross-section of the snapshots of fig10's run over two periods of its wave, and its still
 
 common holds the regime colours, the empty-panel placeholder and the run.h5 readers;
 provenance writes each figure with its provenance in the files' metadata and reads it back.
