@@ -429,6 +429,7 @@ def test_snakemake_writes_a_wall_axis_run_config_through_the_walls_wildcard(tmp_
     cfg = yaml.safe_load((REPO / "params" / "smoke.yaml").read_text())
     cfg["study"] = "axes"
     cfg["grid"] = {"walls": ["FR-BS"], "phi": [0.35], "seeds": [1], "wall_hi.spacing": [0.002, 0.003]}
+    cfg.pop("branches", None)  # smoke's branch starts from an FR-FR run this grid does not have
     (tmp_path / "axes.yaml").write_text(yaml.safe_dump(cfg))
     target = "results/axes/runs/FR-BS_hi.spacing0.003/phi0.35/seed1/config.yaml"
     res = subprocess.run([SNAKEMAKE, "--cores", "1", "--configfile", "axes.yaml", "--snakefile", str(REPO / "Snakefile"), target],
