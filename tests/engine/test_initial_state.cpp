@@ -18,6 +18,7 @@
 #include "integrator/simulation.hpp"
 #include "output/output.hpp"
 #include "particles/packing.hpp"
+#include "run_helpers.hpp"
 
 namespace cw = chutewave;
 namespace fs = std::filesystem;
@@ -33,31 +34,15 @@ time: {dt: 1.0e-6, t_end: 0.003}
 output: {sample_every: 2.0e-4, profile_every: 1.0e-3, profile_bins: 6, snapshots: [0.0, 0.003]}
 )";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() /
-           ("chutewave-initial-test-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
+struct TempDir : cw::testing::TempDir {
+  TempDir() : cw::testing::TempDir("chutewave-initial-test-") {}
 };
 
 cw::RunStatus run(const cw::Config& c, const fs::path& out, std::uint64_t stop_after = 0,
                   bool resume = false) {
-  cw::RunOptions o;
-  o.out_path = out.string();
-  o.resume = resume;
-  cw::clear_stop_request();
-  cw::request_stop_after_step(stop_after);
-  const cw::RunStatus st = cw::run_simulation(c, o);
-  cw::clear_stop_request();
-  return st;
+  return cw::testing::run_until(c, out, stop_after, resume);
 }
 
-// A checkpoint of the source run after `steps` steps.
 std::string source_checkpoint(const TempDir& d, std::uint64_t steps = 1500) {
   const fs::path out = d.path / "source.h5";
   EXPECT_EQ(run(cw::parse_config(source_yaml, "source"), out, steps), cw::RunStatus::signalled);

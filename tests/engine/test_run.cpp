@@ -11,6 +11,7 @@
 #include "config/load.hpp"
 #include "integrator/simulation.hpp"
 #include "output/output.hpp"
+#include "run_helpers.hpp"
 
 namespace cw = chutewave;
 namespace fs = std::filesystem;
@@ -25,27 +26,13 @@ time: {dt: 1.0e-6, t_end: 0.004}
 output: {sample_every: 2.0e-4, profile_every: 1.0e-3, profile_bins: 6, snapshots: [0.0, 0.0021, 0.004]}
 )";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() /
-           ("chutewave-run-test-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
+struct TempDir : cw::testing::TempDir {
+  TempDir() : cw::testing::TempDir("chutewave-run-test-") {}
 };
 
 cw::RunRecord run(const cw::Config& c, const fs::path& out, std::uint64_t stop_after = 0,
                   bool resume = false) {
-  cw::RunOptions o;
-  o.out_path = out.string();
-  o.resume = resume;
-  cw::clear_stop_request();
-  cw::request_stop_after_step(stop_after);
-  const cw::RunStatus st = cw::run_simulation(c, o);
-  cw::clear_stop_request();
+  const cw::RunStatus st = cw::testing::run_until(c, out, stop_after, resume);
   cw::RunRecord rec;
   if (st == cw::RunStatus::done) {
     cw::RunInfo info;

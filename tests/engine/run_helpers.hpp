@@ -1,0 +1,41 @@
+#pragma once
+// Shared by the engine tests that run whole simulations: a scratch directory per test, and a
+// run that can be stopped after a given step (as a signal would) or resumed.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "config/config.hpp"
+#include "integrator/simulation.hpp"
+
+namespace chutewave::testing {
+
+struct TempDir {
+  std::filesystem::path path;
+  explicit TempDir(const std::string& prefix) {
+    path = std::filesystem::temp_directory_path() /
+           (prefix + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() { std::filesystem::remove_all(path); }
+};
+
+// stop_after > 0 stops the run after that step with a checkpoint, as SIGTERM would.
+inline RunStatus run_until(const Config& c, const std::filesystem::path& out,
+                           std::uint64_t stop_after = 0, bool resume = false) {
+  RunOptions o;
+  o.out_path = out.string();
+  o.resume = resume;
+  clear_stop_request();
+  request_stop_after_step(stop_after);
+  const RunStatus st = run_simulation(c, o);
+  clear_stop_request();
+  return st;
+}
+
+}  // namespace chutewave::testing
