@@ -136,15 +136,20 @@ def frequency_decreases(freq):
         parts.append(f"{w}: least-squares slope d(f·sqrt(d/g))/dphi = {slopes[w]:.3g} over phi = "
                      f"{pts[0][0]:.2f}..{pts[-1][0]:.2f} ({len(pts)} points, each the mean over its oscillating seeds: {seeds})")
     found = "; ".join(parts) + "."
-    if not slopes:
-        verdict = "not testable"
-    elif all(s < 0 for s in slopes.values()):
-        verdict = "supported" if len(slopes) == 2 else "partly supported"
-    elif all(s > 0 for s in slopes.values()):
-        verdict = "contradicted"
-    else:
-        verdict = "partly supported"
+    verdict = _slope_verdict(slopes)
     return _claim("frequency-decreases", paper, found, verdict, slopes=slopes)
+
+
+def _slope_verdict(slopes: dict) -> str:
+    """frequency-decreases from the per-wall-pair slopes of f sqrt(d/g) against phi: supported when
+    both symmetric pairs fall, contradicted when every one rises."""
+    if not slopes:
+        return "not testable"
+    if all(s < 0 for s in slopes.values()):
+        return "supported" if len(slopes) == 2 else "partly supported"
+    if all(s > 0 for s in slopes.values()):
+        return "contradicted"
+    return "partly supported"
 
 
 def flat_rough_faster(freq):
@@ -314,14 +319,7 @@ def frequency_decreases_branches(branch_rows, runs):
         parts.append(f"{w}: least-squares slope d(f·sqrt(d/g))/dphi = {slopes[w]:.3g} over the {len(ys)} waving links at "
                      f"phi = {min(pts):.2f}..{max(pts):.2f}")
     found = "; ".join(parts) + "."
-    if not slopes:
-        verdict = "not testable"
-    elif all(s < 0 for s in slopes.values()):
-        verdict = "supported" if len(slopes) == 2 else "partly supported"
-    elif all(s > 0 for s in slopes.values()):
-        verdict = "contradicted"
-    else:
-        verdict = "partly supported"
+    verdict = _slope_verdict(slopes)
     return _claim("frequency-decreases", PAPER_FREQ_DECREASES, found, verdict, protocol="branch", slopes=slopes)
 
 
