@@ -1,8 +1,8 @@
 # Bumpy-wall readings (issue 22, item 3): the paper's bumpy-smooth wall read five ways, each run
 # as BS-BS over phi 0.44-0.60 and as FR-BS at 0.35 for 60 s, with FR-FR as the reference, in the
 # default study's thin chute (10 x 20 mm, the paper's 50 mm wall gap, dt 2 us).
-# Estimated cost (not yet measured): 118 runs, about 2.5-4 h on 2 cores (docs/walls.md, "The
-# readings study").
+# 60 runs of 4 s (phi 0.44-0.60 in steps of 0.04), 10 of 60 s (FR-X at 0.35) and 10 branch
+# links of 3 s; cost: README.md ("The studies") and docs/walls.md ("The readings study").
 study: bumpy-readings
 description: >
   The paper's bumpy-smooth wall read five ways (docs/walls.md): BS, a hexagonal close packing
@@ -10,9 +10,10 @@ description: >
   with its close-packed rows along y (the flow), fitted by the nearest count; BC, rows along x
   compressed to fit (neighbours overlap by 3 %); BQ, a square lattice; BD, a disordered dense
   monolayer of spheres as polydisperse as the particles (82 % coverage, a new layer for each
-  seed). Each is run as BS-BS over phi 0.44 to 0.60 (4 s) and FR-BS at 0.35 (60 s), with
-  FR-FR over the same phi as the reference; seeds 1 and 2; the 10 x 20 mm thin chute with the
-  paper's 50 mm wall gap, dt = 2 us, released cold.
+  seed). Each is run as BS-BS over phi 0.44 to 0.60 in steps of 0.04 (4 s) and FR-BS at 0.35
+  (60 s), with FR-FR over the same phi as the reference; seeds 1 and 2; the 10 x 20 mm thin
+  chute with the paper's 50 mm wall gap, dt = 2 us, released cold. Each reading's symmetric pair
+  is also followed down from its jammed state at 0.60 (0.56, 0.52; seed 1, 3 s a link).
 wall_kinds:
   FR: flat-rough
   BS: bumpy-smooth
@@ -22,11 +23,21 @@ wall_kinds:
   BD: {geometry: bumpy, friction: 0, lattice: random}
 grid:
   - walls: [FR-FR, BS-BS, BY-BY, BC-BC, BQ-BQ, BD-BD]
-    phi: [0.44, 0.46, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60]
+    # steps of 0.04: the range at half the cost of 0.02 (the 0.02 grid, 118 runs, is about 2 h on
+    # the AMD EPYC VM; this one fits the 4 h budget on the 4x slower Intel VM)
+    phi: [0.44, 0.48, 0.52, 0.56, 0.60]
     seeds: [1, 2]
   - walls: [FR-BS, FR-BY, FR-BC, FR-BQ, FR-BD]
     phi: [0.35]
     seeds: [1, 2]
+# Continuation (docs/branches.md): each reading's symmetric pair thinned from its jammed state
+# at 0.60, where a bumpy wall holds the packing, to see whether any state of it holds a flow
+branches:
+  - {walls: BS-BS, seeds: [1], from: 0.60, phi: [0.56, 0.52], run: &link {time: {t_end: 3.0}, output: {snapshots: [0.0, 1.5, 3.0]}}}
+  - {walls: BY-BY, seeds: [1], from: 0.60, phi: [0.56, 0.52], run: *link}
+  - {walls: BC-BC, seeds: [1], from: 0.60, phi: [0.56, 0.52], run: *link}
+  - {walls: BQ-BQ, seeds: [1], from: 0.60, phi: [0.56, 0.52], run: *link}
+  - {walls: BD-BD, seeds: [1], from: 0.60, phi: [0.56, 0.52], run: *link}
 threads: 1
 run:
   box: {lx: 0.01, ly: 0.02, lz: 0.05}
@@ -47,3 +58,5 @@ analysis:
   skip: 2.0
 figures:
   fig3_phi: 0.50
+  # the FR-X pair of every reading at 0.35, one panel each
+  fig6_walls: [FR-BS, FR-BY, FR-BC, FR-BQ, FR-BD]

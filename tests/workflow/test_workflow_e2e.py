@@ -17,6 +17,7 @@ import pytest
 import yaml
 from conftest import REPO
 
+import aggregate
 import cwflow
 from figs import provenance
 
@@ -142,6 +143,8 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
     html = (repo / "reports/smoke/index.html").read_text()
     assert html.count('src="data:image/png;base64,') == len(FIGURE_NAMES) + 1, "report must embed the regime map and every figure"
     assert html.count('<td class="r-') >= N_RUNS
+    assert '<h2 id="readings">' in html and "<td><code>BR</code></td>" in html, "report must show the bumpy readings (BS, BR)"
+    assert "  tables/readings.csv" in (repo / "reports/smoke/SHA256SUMS").read_text()
     res = subprocess.run(["sha256sum", "-c", "--quiet", "SHA256SUMS"], cwd=repo / "reports/smoke", capture_output=True, text=True)
     assert res.returncode == 0, res.stdout + res.stderr
     assert (repo / "reports/smoke.tar.gz").stat().st_size > 10000
@@ -265,6 +268,14 @@ def test_parametric_wall_reaches_the_engine_and_the_records(smoke):
     assert float(rows[0]["hi_ax_m"]) >= 0.0025  # the engine stretches a to fit the periodic box, never shrinks it
     design = {r["walls"]: r for r in __import__("csv").DictReader(open(repo / "results/smoke/tables/wall_design.csv"))}
     assert set(design) == {"FR-FR", "BS-BS", "FR-BS", "FR-BR"}
+    # the bumpy-wall readings (issue 22): BS and the parametric BR, each with FR-X at 0.35 and its verdicts
+    readings = {r["reading"]: r for r in __import__("csv").DictReader(open(repo / "results/smoke/tables/readings.csv"))}
+    assert list(readings) == ["BS", "BR"], readings
+    assert readings["BR"]["wall"] == "geometry bumpy, friction 0.5, spacing 0.0025" and readings["BR"]["sym_runs"] == "0"
+    assert readings["BR"]["asym_phi"] == "0.35" and sum(int(v) for v in
+                                                        aggregate.parse_regime_counts(readings["BR"]["asym_regimes"]).values()) == 2
+    assert readings["BR"]["verdict_bs_wider"] == "not testable"  # no BR-BR in the grid
+    assert all(r[f"verdict_{c}"] for r in readings.values() for c in ("bs_wider", "fr_faster", "bs_hotter", "asymmetric_decays"))
 
 
 # the branch tables alone: the reruns are the links' (the first test checks the report and archive)

@@ -193,3 +193,24 @@ rule branch_summary:
         d=config["run"]["particles"]["diameter"],
     script:
         "../scripts/branch_summary.py"
+
+
+# tables/readings.csv: per bumpy wall code of the grid (BS, or each reading of
+# params/bumpy-readings.yaml), where its symmetric pair holds and waves (cold release, and its
+# branches where the study follows any), FR-X's temperatures at the phi nearest
+# figures.fig6_phi, and the four bumpy-wall claims' verdicts (workflows/scripts/readings.py).
+rule readings:
+    input:
+        code=os.path.join(workflow.basedir, "workflows", "scripts", "claims.py"),
+        regimes=R + "/tables/regimes.csv",
+        frequencies=R + "/tables/frequencies.csv",
+        branches=BRANCH_TABLES[:1],
+    output:
+        R + "/tables/readings.csv",
+    log:
+        R + "/logs/readings.log",
+    params:
+        wall_kinds=config["wall_kinds"],
+        phi_asym=config["figures"]["fig6_phi"],
+    script:
+        "../scripts/readings.py"

@@ -59,7 +59,7 @@ FIGURE_NAMES = ["fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_f
 FIGURES = [f"{FIG}/{n}.{ext}" for n in FIGURE_NAMES for ext in ("png", "pdf")]
 # animations beside their figure's still (fig12): the report embeds them, the archive holds them
 ANIMATIONS = [f"{FIG}/fig12_animation.gif"]
-TABLES = [f"{R}/tables/regimes.csv", f"{R}/tables/frequencies.csv", f"{R}/tables/wall_design.csv"]
+TABLES = [f"{R}/tables/regimes.csv", f"{R}/tables/frequencies.csv", f"{R}/tables/wall_design.csv", f"{R}/tables/readings.csv"]
 REPORT = f"reports/{STUDY}/index.html"
 ARCHIVE = [f"reports/{STUDY}/ro-crate-metadata.json", f"reports/{STUDY}/SHA256SUMS", f"reports/{STUDY}.tar.gz"]
 

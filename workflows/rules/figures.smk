@@ -27,11 +27,19 @@ def fig_params(name):
 DESIGN_LABELS = list(DESIGNS)
 FIG4_WALLS = design_of(FIGCFG["fig4_walls"]) or FIGCFG["fig4_walls"]
 FIG5_WALLS = [w for w in (design_of(x) for x in FIGCFG["fig5_walls"]) if w]
-FIG6_WALLS = design_of(FIGCFG["fig6_walls"]) or FIGCFG["fig6_walls"]
+# fig6 shows every seed of one wall configuration at the phi nearest figures.fig6_phi, or of each
+# of a list of them (one panel each: the FR-X pair of every bumpy reading).
+_FIG6_CHOICE = FIGCFG["fig6_walls"]
+FIG6_WALLS = (design_of(_FIG6_CHOICE) or _FIG6_CHOICE if isinstance(_FIG6_CHOICE, str)
+              else [design_of(w) or w for w in _FIG6_CHOICE])
 
-# fig6 shows every seed of one wall configuration at the phi nearest figures.fig6_phi.
-_fig6 = pick_run(FIG6_WALLS, FIGCFG["fig6_phi"])
-FIG6_RUNS = runs_of(FIG6_WALLS, _fig6[1]) if _fig6 else []
+
+def _fig6_runs(walls):
+    run = pick_run(walls, FIGCFG["fig6_phi"])
+    return runs_of(walls, run[1]) if run else []
+
+
+FIG6_RUNS = _fig6_runs(FIG6_WALLS) if isinstance(FIG6_WALLS, str) else [r for w in FIG6_WALLS for r in _fig6_runs(w)]
 
 
 # fig2: regime map, wall configuration x phi.
@@ -138,6 +146,7 @@ rule fig6_wall_temperature:
         **fig_params("fig6_wall_temperature"),
         walls=FIG6_WALLS,
         seeds=lambda w: [s for _, _, s in completed_runs_on_disk(FIG6_RUNS)],
+        run_walls=lambda w: [x for x, _, _ in completed_runs_on_disk(FIG6_RUNS)],
     script:
         "../scripts/figures.py"
 

@@ -15,6 +15,7 @@ rule report:
         regimes=R + "/tables/regimes.csv",
         frequencies=R + "/tables/frequencies.csv",
         wall_design=R + "/tables/wall_design.csv",
+        readings=R + "/tables/readings.csv",
         # the continuation branches (empty without branches): per link and per branch
         branches=BRANCH_TABLES[:1],
         branch_summary=BRANCH_TABLES[1:],

@@ -220,7 +220,12 @@ properties:
         items: {type: string}
         default: [FR-FR, BS-BS]
         description: "wall configurations of the scaled-frequency plot: walls labels, or pair codes (their first wall design)"
-      fig6_walls: {type: string, default: FR-BS, description: "wall configuration of the near-wall temperature plot: a walls label, or a pair code (its first wall design)"}
+      fig6_walls:
+        default: FR-BS
+        description: "wall configuration of the near-wall temperature plot: a walls label, or a pair code (its first wall design); or a list of them, one panel each"
+        oneOf:
+          - {type: string}
+          - {type: array, items: {type: string}, minItems: 1}
       fig6_phi: {type: number, default: 0.35, description: "solid fraction of fig6 (nearest grid phi)"}
 definitions:
   subgrid:

@@ -66,28 +66,31 @@ PAPER_FR_FASTER = ("Where both symmetric configurations oscillate (paper: 0.47 <
                    "a higher frequency than bumpy-smooth walls.")
 
 
-def bumpy_wider(freq):
+def bumpy_wider(freq, bumpy="BS"):
+    """bs-wider for the bumpy wall coded `bumpy` (the default study's BS, or a reading of
+    params/bumpy-readings.yaml such as BD): its symmetric pair against FR-FR."""
     paper = PAPER_BS_WIDER
+    bb = f"{bumpy}-{bumpy}"
     walls = {r["walls"] for r in freq}
-    if not {"FR-FR", "BS-BS"} <= walls:
-        return _claim("bs-wider", paper, "FR-FR and BS-BS are not both in this study's grid.", "not testable")
+    if not {"FR-FR", bb} <= walls:
+        return _claim("bs-wider", paper, f"FR-FR and {bb} are not both in this study's grid.", "not testable")
     # A solid fraction belongs to the band when any seed sustains an oscillation there: the onset
     # of wall contact is stochastic (docs/reductions.md), so a seed still in free fall at t_end
     # says the walls have not engaged yet, not that the regime is another.
     support = {w: sorted((float(r["phi"]), aggregate.parse_regime_counts(r["regime_counts"]).get("oscillatory", 0),
                           int(r["n_runs"])) for r in freq if r["walls"] == w
                          and "oscillatory" in aggregate.parse_regime_counts(r["regime_counts"]))
-               for w in ("FR-FR", "BS-BS")}
+               for w in ("FR-FR", bb)}
     osc = {w: [p for p, _, _ in support[w]] for w in support}
-    n_fr, n_bs = len(osc["FR-FR"]), len(osc["BS-BS"])
+    n_fr, n_bs = len(osc["FR-FR"]), len(osc[bb])
     where = {w: ", ".join(f"{p:.2f} ({_seeds(k, n)})" for p, k, n in support[w]) or "none" for w in support}
     found = (f"Grid solid fractions at which a seed sustains an oscillation: FR-FR {n_fr} "
-             f"({where['FR-FR']}), BS-BS {n_bs} ({where['BS-BS']}).")
+             f"({where['FR-FR']}), {bb} {n_bs} ({where[bb]}).")
     if n_fr == 0 and n_bs == 0:
         verdict = "not testable"
     else:
         verdict = "supported" if n_bs > n_fr else "contradicted"
-    return _claim("bs-wider", paper, found, verdict, fr=osc["FR-FR"], bs=osc["BS-BS"])
+    return _claim("bs-wider", paper, found, verdict, fr=osc["FR-FR"], bs=osc[bb])
 
 
 def symmetric_sustained(runs):
@@ -102,16 +105,19 @@ def symmetric_sustained(runs):
     return _claim("symmetric-sustained", paper, found, verdict, sustained=n_sus, decaying=n_dec)
 
 
-def asymmetric_decays(runs):
+def asymmetric_decays(runs, bumpy="BS"):
     paper = "With one wall flat-rough and the other bumpy-smooth (FR-BS) the waves are not sustained: the oscillations die away."
-    rs = [r for r in runs if r["walls"] == "FR-BS" and r["regime"] in OSC]
+    fb = f"FR-{bumpy}"
+    rs = [r for r in runs if r["walls"] == fb and r["regime"] in OSC]
     n_dec = sum(r["regime"] == "decaying" for r in rs)
     n_sus = len(rs) - n_dec
-    if not any(r["walls"] == "FR-BS" for r in runs):
-        return _claim("asymmetric-decays", paper, "FR-BS is not in this study's grid.", "not testable")
+    if not any(r["walls"] == fb for r in runs):
+        return _claim("asymmetric-decays", paper, f"{fb} is not in this study's grid.", "not testable")
     if not rs:
-        return _claim("asymmetric-decays", paper, "No FR-BS run oscillates at all.", "not testable")
-    found = f"Of the FR-BS runs that oscillate, {n_dec} decay and {n_sus} sustain the oscillation to the end."
+        n = sum(r["walls"] == fb for r in runs)
+        return _claim("asymmetric-decays", paper, f"No {fb} run oscillates at all ({n} run{'s' if n != 1 else ''}: "
+                      f"{aggregate.regime_counts_text([r['regime'] for r in runs if r['walls'] == fb])}).", "not testable")
+    found = f"Of the {fb} runs that oscillate, {n_dec} decay and {n_sus} sustain the oscillation to the end."
     verdict = "supported" if n_sus == 0 else ("contradicted" if n_dec == 0 else "partly supported")
     return _claim("asymmetric-decays", paper, found, verdict, decaying=n_dec, sustained=n_sus)
 
@@ -152,36 +158,39 @@ def _slope_verdict(slopes: dict) -> str:
     return "partly supported"
 
 
-def flat_rough_faster(freq):
+def flat_rough_faster(freq, bumpy="BS"):
     paper = PAPER_FR_FASTER
+    bb = f"{bumpy}-{bumpy}"
     fr = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == "FR-FR" and _f(r["scaled_frequency_mean"]) is not None}
-    bs = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == "BS-BS" and _f(r["scaled_frequency_mean"]) is not None}
+    bs = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == bb and _f(r["scaled_frequency_mean"]) is not None}
     n = {(r["walls"], r["phi"]): _seeds(int(r["n_oscillating"]), int(r["n_runs"])) for r in freq}
     common = sorted(set(fr) & set(bs), key=float)
     if not common:
-        return _claim("fr-faster", paper, "No solid fraction at which both FR-FR and BS-BS oscillate.", "not testable")
+        return _claim("fr-faster", paper, f"No solid fraction at which both FR-FR and {bb} oscillate.", "not testable")
     higher = [p for p in common if fr[p] > bs[p]]
-    found = "; ".join(f"phi {p}: FR-FR {fr[p]:.3g} ({n[('FR-FR', p)]}), BS-BS {bs[p]:.3g} ({n[('BS-BS', p)]})"
+    found = "; ".join(f"phi {p}: FR-FR {fr[p]:.3g} ({n[('FR-FR', p)]}), {bb} {bs[p]:.3g} ({n[(bb, p)]})"
                       for p in common) + "."
     verdict = "supported" if len(higher) == len(common) else ("contradicted" if not higher else "partly supported")
     return _claim("fr-faster", paper, found, verdict, common=common)
 
 
-def bumpy_hotter(runs, phi_target=0.35):
+def bumpy_hotter(runs, phi_target=0.35, bumpy="BS"):
     paper = ("With one flat-rough and one bumpy-smooth wall (phi = 0.35), the bumpy-smooth wall agitates the flow more: "
              "at the end the granular temperature near it settles at about 200 m²/s² while near the flat-rough wall it nearly vanishes.")
-    rs = [r for r in runs if r["walls"] == "FR-BS"]
+    fb = f"FR-{bumpy}"
+    name = "bumpy-smooth" if bumpy == "BS" else f"bumpy ({bumpy})"
+    rs = [r for r in runs if r["walls"] == fb]
     if not rs:
-        return _claim("bs-hotter", paper, "FR-BS is not in this study's grid.", "not testable")
+        return _claim("bs-hotter", paper, f"{fb} is not in this study's grid.", "not testable")
     phi = min({r["phi"] for r in rs}, key=lambda p: abs(float(p) - phi_target))
     at = [r for r in rs if r["phi"] == phi]
     pairs = [(int(r["seed"]), _f(r["temperature_lo_final"]), _f(r["temperature_hi_final"]), r["regime"]) for r in at]
     pairs = [(s, lo, hi, reg) for s, lo, hi, reg in pairs if lo is not None and hi is not None]
     if not pairs:
-        return _claim("bs-hotter", paper, f"FR-BS at phi {phi}: no near-wall temperatures recorded.", "not testable")
-    # FR-BS: lo is the flat-rough wall, hi the bumpy-smooth one.
-    found = f"FR-BS at phi {phi}, final near-wall temperature (m²/s²): " + "; ".join(
-        f"seed {s}: flat-rough {lo:.3g}, bumpy-smooth {hi:.3g} ({reg})" for s, lo, hi, reg in pairs) + "."
+        return _claim("bs-hotter", paper, f"{fb} at phi {phi}: no near-wall temperatures recorded.", "not testable")
+    # FR-BS: lo is the flat-rough wall, hi the bumpy one.
+    found = f"{fb} at phi {phi}, final near-wall temperature (m²/s²): " + "; ".join(
+        f"seed {s}: flat-rough {lo:.3g}, {name} {hi:.3g} ({reg})" for s, lo, hi, reg in pairs) + "."
     # The paper's statement is about the flow once it has settled; a run still in free fall says nothing about it.
     settled = [(s, lo, hi) for s, lo, hi, reg in pairs if reg != "accelerated"]
     if not settled:

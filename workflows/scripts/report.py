@@ -12,6 +12,7 @@ import aggregate
 import claims
 import cwflow
 from figs import drawn, provenance
+import readings
 import walldesign
 
 CAPTIONS = {
@@ -77,13 +78,15 @@ def _figure_entry(png: str, pdf: str, study_cfg: dict | None = None, all_runs=()
 
 def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regimes_csv, frequencies_csv,
                   figure_files, provenance_files, chute, analyze, metrics_files=(), wall_design_csv=None,
-                  branches_csv=None, branch_summary_csv=None, animation_files=()) -> dict:
+                  branches_csv=None, branch_summary_csv=None, animation_files=(), readings_csv=None) -> dict:
     runs = aggregate.read_csv(regimes_csv)
     # continuation branches (issue 21): per link and per branch; None where the study has none
     branch_rows = aggregate.read_csv(branches_csv) if branches_csv else None
     branch_summary = aggregate.read_csv(branch_summary_csv) if branch_summary_csv else []
     freq = aggregate.read_csv(frequencies_csv)
     design = aggregate.read_csv(wall_design_csv) if wall_design_csv else []
+    # bumpy-wall readings (issue 22): a section of their own where the grid has more than one
+    reading_rows = aggregate.read_csv(readings_csv) if readings_csv else []
     d = float(study_cfg["run"]["particles"]["diameter"])
     provs = []
     for k, p in enumerate(provenance_files):
@@ -123,9 +126,12 @@ def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regim
         "n_designs": len({r["walls"] for r in runs}),
         "wall_design": design,
         "wall_findings": walldesign.findings(design, d) if design else [],
+        "readings": reading_rows if len(reading_rows) > 1 else [],
+        "reading_claims": ([{"reading": r["reading"], "wall": r["wall"], "claims": readings.reading_claims(runs, freq, r["reading"])}
+                            for r in reading_rows] if len(reading_rows) > 1 else []),
         "figures": figs,
         "tables": [cwflow.file_record(t) for t in (regimes_csv, frequencies_csv, wall_design_csv, branches_csv,
-                                                   branch_summary_csv) if t],
+                                                   branch_summary_csv, readings_csv) if t],
         "configs": [cwflow.file_record(c) for c in [*configfiles, study_yaml, analysis_yaml]],
         "provenance": provs,
         "engines": [{"engine_version": k[0], "git_commit": k[1], "compiler": k[2], "flags": k[3], "runs": n} for k, n in engines.items()],
@@ -165,4 +171,4 @@ if __name__ == "__main__":
                  provenance_files=list(sm.input.provenance), chute=sm.input.chute, analyze=sm.input.analyze,
                  metrics_files=list(sm.input.metrics), wall_design_csv=sm.input.wall_design,
                  branches_csv=_one(sm.input.branches), branch_summary_csv=_one(sm.input.branch_summary),
-                 animation_files=list(sm.input.animations))
+                 animation_files=list(sm.input.animations), readings_csv=sm.input.readings)

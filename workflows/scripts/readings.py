@@ -1,0 +1,133 @@
+"""The bumpy-wall readings (issue 22): tables/readings.csv holds, for each bumpy wall code X of a
+study (BS in the default study; BS, BY, BC, BQ, BD in params/bumpy-readings.yaml), what its runs
+show beside FR-FR: where X-X holds its flow and where it waves, FR-X's regimes and near-wall
+temperatures at the solid fraction nearest 0.35, and the verdicts of the four claims about the
+bumpy wall (bs-wider, fr-faster, bs-hotter, asymmetric-decays) evaluated with X in the place of
+BS by claims.py's own rules.
+
+A wall code is a reading when the grid has X-X or FR-X (the walls labels of regimes.csv) and X is
+not FR; its description comes from the study's wall_kinds. "Holds its flow" means a seed ends
+steady, oscillatory or decaying (the walls carry the weight and the material moves); jammed
+runs are listed apart (held, but not flowing)."""
+
+
+import math
+
+import claims
+import cwflow
+from tables import OSCILLATING, read_csv, regime_counts_text, to_csv
+
+HELD = ("steady", "oscillatory", "decaying")
+CLAIM_IDS = ("bs-wider", "fr-faster", "bs-hotter", "asymmetric-decays")
+COLUMNS = ["reading", "wall", "sym_walls", "sym_runs", "sym_held", "sym_waves", "sym_jammed", "asym_walls", "asym_phi",
+           "asym_regimes", "asym_T_FR", "asym_T_bumpy", "asym_T_ratio", "sym_branches", *(f"verdict_{c.replace('-', '_')}" for c in CLAIM_IDS)]
+
+
+def _f(x):
+    if x in (None, ""):
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def describe(kind) -> str:
+    """A wall_kinds entry as text: a preset's name, or a mapping's keys in the order written."""
+    if isinstance(kind, dict):
+        return ", ".join(f"{k} {v}" for k, v in kind.items())
+    return str(kind)
+
+
+def codes(runs: list[dict]) -> list[str]:
+    """The bumpy wall codes of the grid, in the order their walls labels first appear."""
+    out = []
+    for r in runs:
+        lo, _, hi = r["walls"].partition("-")
+        for x in ((lo,) if lo == hi else (hi,) if lo == "FR" else ()):
+            if x != "FR" and x not in out:
+                out.append(x)
+    return out
+
+
+def _where(runs, walls, regimes) -> str:
+    """Solid fractions at which a seed of `walls` ends in one of `regimes`, each with its count,
+    e.g. '0.56 (1 of 2 seeds), 0.58 (2 of 2 seeds)'; 'none' where no seed does."""
+    cells: dict[float, list[str]] = {}
+    for r in runs:
+        if r["walls"] == walls:
+            cells.setdefault(round(float(r["phi"]), 4), []).append(r["regime"])
+    hits = [(p, sum(x in regimes for x in rs), len(rs)) for p, rs in sorted(cells.items())]
+    return ", ".join(f"{p:.2f} ({claims._seeds(k, n)})" for p, k, n in hits if k) or "none"
+
+
+def _temperatures(runs, walls, phi_target):
+    """FR-X at the phi nearest phi_target: (phi, regime counts, mean T at the flat-rough wall, mean T
+    at the bumpy one, geometric mean over seeds of T_bumpy / T_FR); lo is the flat-rough wall."""
+    rs = [r for r in runs if r["walls"] == walls]
+    if not rs:
+        return None
+    phi = min({r["phi"] for r in rs}, key=lambda p: abs(float(p) - phi_target))
+    at = [r for r in rs if r["phi"] == phi]
+    lo = [x for x in (_f(r.get("temperature_lo_final")) for r in at) if x is not None]
+    hi = [x for x in (_f(r.get("temperature_hi_final")) for r in at) if x is not None]
+    logs = [math.log10(h / l) for l, h in ((_f(r.get("temperature_lo_final")), _f(r.get("temperature_hi_final"))) for r in at)
+            if l is not None and h is not None and l > 0 and h > 0]
+    return {"phi": phi, "regimes": regime_counts_text([r["regime"] for r in at]),
+            "T_FR": sum(lo) / len(lo) if lo else None, "T_bumpy": sum(hi) / len(hi) if hi else None,
+            "ratio": 10 ** (sum(logs) / len(logs)) if logs else None}
+
+
+def _branches(branch_rows, walls) -> str:
+    """X-X's continuation links (tables/branches.csv) as 'from 0.60 seed 1: 0.56 accelerated,
+    0.52 accelerated'; '' where the study follows no X-X branch."""
+    chains: dict[tuple, list] = {}
+    for r in branch_rows or []:
+        if r["walls"] == walls:
+            chains.setdefault((f"{float(r['from']):.2f}", int(r["seed"])), []).append(r)
+    return "; ".join(f"from {src} seed {seed}: " + ", ".join(f"{float(l['phi']):.2f} {l['regime']}"
+                                                              for l in sorted(ls, key=lambda l: int(l["link"])))
+                     for (src, seed), ls in sorted(chains.items()))
+
+
+def reading_claims(runs, freq, x: str) -> list[dict]:
+    """The four bumpy-wall claims with X in the place of BS, by the same rules as the report's."""
+    return [claims.bumpy_wider(freq, bumpy=x), claims.flat_rough_faster(freq, bumpy=x),
+            claims.bumpy_hotter(runs, bumpy=x), claims.asymmetric_decays(runs, bumpy=x)]
+
+
+def reading_rows(runs: list[dict], freq: list[dict], wall_kinds: dict, phi_asym: float = 0.35,
+                 branch_rows: list[dict] | None = None) -> list[dict]:
+    """One row per bumpy reading (COLUMNS), from the rows of regimes.csv and frequencies.csv (and
+    branches.csv where the study has branches)."""
+    out = []
+    for x in codes(runs):
+        sym, asym = f"{x}-{x}", f"FR-{x}"
+        t = _temperatures(runs, asym, phi_asym)
+        verdicts = {c["id"]: c["verdict"] for c in reading_claims(runs, freq, x)}
+        out.append({
+            "reading": x, "wall": describe(wall_kinds.get(x, x)), "sym_walls": sym,
+            "sym_runs": sum(r["walls"] == sym for r in runs),
+            "sym_held": _where(runs, sym, HELD), "sym_waves": _where(runs, sym, OSCILLATING),
+            "sym_jammed": _where(runs, sym, ("jammed",)),
+            "asym_walls": asym, "asym_phi": t["phi"] if t else "", "asym_regimes": t["regimes"] if t else "",
+            "asym_T_FR": t["T_FR"] if t else "", "asym_T_bumpy": t["T_bumpy"] if t else "",
+            "asym_T_ratio": t["ratio"] if t and t["ratio"] is not None else "",
+            "sym_branches": _branches(branch_rows, sym),
+            **{f"verdict_{c.replace('-', '_')}": verdicts[c] for c in CLAIM_IDS}})
+    return out
+
+
+def write_readings(regimes_csv, frequencies_csv, out_csv, wall_kinds: dict, phi_asym: float = 0.35,
+                   branches_csv=None) -> list[dict]:
+    rows = reading_rows(read_csv(regimes_csv), read_csv(frequencies_csv), wall_kinds, phi_asym,
+                        read_csv(branches_csv) if branches_csv else None)
+    cwflow.write_text_atomic(out_csv, to_csv(rows, COLUMNS))
+    return rows
+
+
+if __name__ == "__main__":
+    sm = snakemake  # noqa: F821 - injected by Snakemake's script directive
+    with open(sm.log[0], "w") as log:
+        branches = list(sm.input.branches)
+        rows = write_readings(sm.input.regimes, sm.input.frequencies, sm.output[0], sm.params.wall_kinds,
+                              sm.params.phi_asym, branches[0] if branches else None)
+        print(f"wrote {sm.output[0]}: {len(rows)} reading(s): {', '.join(r['reading'] for r in rows) or 'none'}", file=log)
