@@ -1,6 +1,7 @@
 """Tests of the benchmark's own parts: /usr/bin/python3 -m pytest -q bench"""
 from __future__ import annotations
 
+import json
 import math
 import re
 import shutil
@@ -203,7 +204,7 @@ def test_wave_layer_temperature_is_chutes_mass_weighted_definition():
 
 
 @pytest.mark.skipif(shutil.which("liggghts") is None or _chute() is None, reason="needs LIGGGHTS and a chute build")
-@pytest.mark.parametrize("walls", ["FR-FR", "BS-BS"])
+@pytest.mark.parametrize("walls", ["FR-FR", "BS-BS", "BD-BD"])
 def test_wave_conversion_reproduces_chutes_first_series_row(tmp_path, walls):
     """LIGGGHTS's step 0, read from chute's initial packing and converted, gives chute's own
     first /series row: centre of mass, mean velocity and near-wall temperatures; with
@@ -218,7 +219,13 @@ def test_wave_conversion_reproduces_chutes_first_series_row(tmp_path, walls):
     subprocess.run([str(_chute()), "run", str(cfg), "--out", str(tmp_path / "c.h5")], check=True, capture_output=True)
     state, _ = benchlib.export_snapshot(tmp_path / "c.h5", 0.0)
     spheres, wtypes = wave_compare.liggghts_walls(tmp_path / "c.h5", (0.012, 0.012, 0.012))
-    assert (spheres is None) == (walls == "FR-FR") and wtypes == {"FR-FR": (1, 1), "BS-BS": (2, 2)}[walls]
+    assert (spheres is None) == (walls == "FR-FR") and wtypes == {"FR-FR": (1, 1), "BS-BS": (2, 2), "BD-BD": (2, 2)}[walls]
+    if walls == "BS-BS":  # the run file's spheres are the lattice's, as benchlib rebuilds them
+        with h5py.File(tmp_path / "c.h5", "r") as f:
+            hi = json.loads(f.attrs["wall_hi_params"])
+        np.testing.assert_allclose(spheres[len(spheres) // 2:], benchlib.bumpy_wall_spheres(hi, 0.012), rtol=0, atol=1e-15)
+    if walls == "BD-BD":  # a random layer, from the run file: polydisperse spheres in both wall planes
+        assert spheres[:, 3].min() < spheres[:, 3].max() and set(spheres[:, 2]) == {0.0, 0.012}
     benchlib.write_liggghts_data(tmp_path / "l.data", state, (0.012, 0.012, 0.012), benchlib.DENSITY, wall_spheres=spheres,
                                  wall_density=wave_compare.WALL_SPHERE_DENSITY, types=2)
     res = subprocess.run(["liggghts", "-in", str(BENCH / "liggghts" / "in.wave"), "-var", "data", str(tmp_path / "l.data"),

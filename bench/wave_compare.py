@@ -9,7 +9,7 @@ reads, so the two analyses are the same code.
 
 usage: wave_compare.py --out DIR [--chute build/bin/chute] [--analyze build/bin/chute-analyze]
                        [--box 0.01 0.05 0.05] [--phi 0.5] [--seed 1] [--t-end 3.5] [--dt 2e-6]
-                       [--skip 1.5] [--walls FR-FR|BS-BS|FR-BS] [--liggghts liggghts]
+                       [--skip 1.5] [--walls FR-FR|BS-BS|FR-BS|BD-BD|FR-BD|...] [--liggghts liggghts]
 
 Writes DIR/chute.h5, DIR/liggghts.h5 (converted), their spectra and metrics, DIR/compare.json,
 and prints a table: regime, f, f sqrt(d/g), amplitude, near-wall T of each engine."""
@@ -73,9 +73,15 @@ def layer_temperature(th: dict[str, np.ndarray], side: str) -> np.ndarray:
     return np.divide(fluct, 3.0 * m, out=np.zeros_like(m), where=m > 0)
 
 
-# Wall pairs this check runs: chute's named walls, lo then hi.
+# Wall pairs this check runs: chute's named walls, and the bumpy-wall readings of
+# params/bumpy-readings.yaml (docs/walls.md), lo then hi, as chute config values.
+READINGS = {"BY": "{geometry: bumpy, friction: 0, lattice: hex, rows: y, fit: nearest}",
+            "BC": "{geometry: bumpy, friction: 0, lattice: hex, fit: compress}",
+            "BQ": "{geometry: bumpy, friction: 0, lattice: square}",
+            "BD": "{geometry: bumpy, friction: 0, lattice: random}"}
 WALLS = {"FR-FR": ("flat-rough", "flat-rough"), "BS-BS": ("bumpy-smooth", "bumpy-smooth"),
-         "FR-BS": ("flat-rough", "bumpy-smooth")}
+         "FR-BS": ("flat-rough", "bumpy-smooth"),
+         **{f"{x}-{x}": (w, w) for x, w in READINGS.items()}, **{f"FR-{x}": ("flat-rough", w) for x, w in READINGS.items()}}
 # Fixed wall spheres are atoms here; a density 10^6 times the particles' makes their mass, and so
 # the effective mass of a contact with them, the particle's own, as for chute's immovable spheres.
 WALL_SPHERE_DENSITY = 2.5e9
@@ -84,17 +90,24 @@ WALL_SPHERE_DENSITY = 2.5e9
 def liggghts_walls(chute_h5, box) -> tuple[np.ndarray, tuple[int, int]]:
     """The wall spheres (x, y, z, d) of chute's run file and the in.wave plane type of each side:
     1 (frictional, flat-rough) or 2 (smooth, the plate behind a bumpy-smooth layer). Only the
-    walls LIGGGHTS's two atom types can express: flat with friction 0.5, bumpy without friction."""
+    walls LIGGGHTS's two atom types can express: flat with friction 0.5, bumpy without friction.
+    The spheres are the run file's own /walls/<side>_spheres where it has them (every lattice,
+    and the random layer, which only the engine can rebuild), else rebuilt from the lattice's
+    parameters."""
     import h5py
 
     with h5py.File(chute_h5, "r") as f:
         params = [json.loads(f.attrs[f"wall_{side}_params"]) for side in ("lo", "hi")]
+        stored = {side: np.array(f[f"walls/{side}_spheres"]) for side in ("lo", "hi") if f"walls/{side}_spheres" in f}
     spheres, types = [], []
     for side, p, z in zip(("lo", "hi"), params, (0.0, box[2])):
         if p["geometry"] == "flat" and p["friction"] == 0.5:
             types.append(1)
         elif p["geometry"] == "bumpy" and p["friction"] == 0:
-            spheres.append(benchlib.bumpy_wall_spheres(p, z))
+            if side not in stored and p.get("lattice") == "random":
+                raise benchlib.BenchError(f"{chute_h5}: wall_{side} is a random layer and the file has no "
+                                          f"/walls/{side}_spheres (written by chute since issue 22)")
+            spheres.append(stored[side] if side in stored else benchlib.bumpy_wall_spheres(p, z))
             types.append(2)
         else:
             raise benchlib.BenchError(f"{chute_h5}: wall_{side} {p} is neither flat with friction 0.5 nor bumpy and "

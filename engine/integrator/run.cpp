@@ -44,6 +44,20 @@ std::string hms(double s) {
   return o.str();
 }
 
+// Each bumpy wall's spheres as rows (x, y, z, d) in the order the engine numbers them.
+std::array<std::vector<double>, 2> wall_spheres(const Simulation& sim) {
+  std::array<std::vector<double>, 2> out;
+  for (std::size_t s = 0; s < 2; ++s) {
+    const WallSide& w = sim.walls().side[s];
+    if (w.geometry != WallGeometry::bumpy) continue;
+    for (int id = 0; id < w.lattice.spheres(); ++id) {
+      const auto [x, y, r] = w.lattice.sphere(id);
+      out[s].insert(out[s].end(), {x, y, w.z, 2.0 * r});
+    }
+  }
+  return out;
+}
+
 // Bumpy lattice spacing the run used per wall (0 for a flat wall): the nearest-neighbour spacing
 // of the stretched lattice that differs most from the configured a (in-row ax or across rows);
 // for a random layer, the mean nearest-neighbour distance.
@@ -146,6 +160,7 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
     cp.rng_state = rng.str();
   }
   cp.info.threads = opt.threads;
+  cp.info.wall_spheres = wall_spheres(*sim);  // new or resumed: from the walls the run uses
   Simulation& sim_ref = *sim;
   // Read-only: particles() of a const Simulation is the original-order view, without reordering.
   const Simulation& s = sim_ref;

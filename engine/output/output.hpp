@@ -64,6 +64,10 @@ struct RunInfo {
   double g = 0.0;                              // |gravity|, m/s^2
   std::array<double, 3> gravity{};
   std::array<double, 2> bumpy_spacing{};  // stretched lattice spacing used (lo, hi), 0 if flat
+  // Each bumpy wall's spheres as rows (x, y, z, d), the layer the run used (lo, hi; empty for a
+  // flat wall): a random layer cannot be rebuilt from its parameters outside the engine, and a
+  // second engine (bench/wave_compare.py) needs its spheres. Not read back: a run recomputes them.
+  std::array<std::vector<double>, 2> wall_spheres;
   int threads = 1;
   std::string created, started, finished;  // ISO 8601 UTC; created filled by the writer if empty
   double wall_time_s = 0.0;

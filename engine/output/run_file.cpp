@@ -120,6 +120,12 @@ void write_info(hid_t root, const char* format, const RunInfo& info) {
   h5::attr_double(root, "g", info.g);
   h5::attr_doubles(root, "gravity", info.gravity.data(), 3);
   h5::attr_doubles(root, "bumpy_spacing", info.bumpy_spacing.data(), 2);
+  if (!info.wall_spheres[0].empty() || !info.wall_spheres[1].empty()) {
+    h5::Handle g = h5::create_group(root, "walls");
+    for (std::size_t s = 0; s < 2; ++s)
+      if (const std::vector<double>& w = info.wall_spheres[s]; !w.empty())
+        h5::dataset_doubles(g, s == 0 ? "lo_spheres" : "hi_spheres", w.data(), w.size() / 4, 4);
+  }
   h5::attr_string(root, "compiler", build::compiler);
   h5::attr_string(root, "compiler_flags", build::flags);
   h5::attr_string(root, "started", info.started);

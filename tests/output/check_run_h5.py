@@ -69,6 +69,20 @@ def check(path, rows=None, windows=None, bins=None, snapshots=None, particles=No
                 expect(params.get("spacing", 0) >= params.get("diameter", 1) and params.get("nx", 0) >= 2
                        and params.get("ny", 0) >= 2 and 0 < params.get("coverage", 0) < 1,
                        f"wall_{side}_params lattice numbers {params!r}")
+            # the layer the run used, rows (x, y, z, d): optional (written by chute run since issue 22)
+            name = f"walls/{side}_spheres"
+            if params.get("geometry") == "bumpy" and name in f:
+                w = f[name]
+                z = 0.0 if side == "lo" else float(a["box"][2])
+                expect(w.ndim == 2 and w.shape[1] == 4 and w.dtype == np.float64 and w.shape[0] >= 2,
+                       f"/{name} has shape {w.shape} {w.dtype}, expected (n >= 2, 4) float64")
+                if w.ndim == 2 and w.shape[1] == 4:
+                    expect(bool(np.all(w[:, 2] == z)) and bool(np.all(w[:, 3] > 0)),
+                           f"/{name}: every sphere must lie in the wall plane z = {z} with a positive diameter")
+                    if "spheres" in params:
+                        expect(w.shape[0] == params["spheres"], f"/{name} has {w.shape[0]} rows, wall_{side}_params spheres {params['spheres']}")
+            elif params.get("geometry") == "flat":
+                expect(name not in f, f"/{name} written for a flat wall")
         expect(len(a["created"]) == 20 and a["created"].endswith("Z"), f"created {a['created']!r}")
         errors += check_initial_state(a)
 

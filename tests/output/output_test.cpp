@@ -87,6 +87,8 @@ RunInfo sample_info() {
   info.g = 9.81;
   info.gravity = {0.0, -9.81, 0.0};
   info.bumpy_spacing = {0.0, 0.0020408163265306};
+  info.wall_spheres[1] = {0.0, 0.0,  0.02, 0.002, 0.0020408163265306,
+                          0.0, 0.02, 0.002};  // (x, y, z, d)
   info.threads = 2;
   info.started = "2026-12-15T00:00:00Z";
   info.finished = "2026-12-15T00:01:40Z";

@@ -261,6 +261,10 @@ def test_parametric_wall_reaches_the_engine_and_the_records(smoke):
         "lo": "flat-rough", "hi": {"geometry": "bumpy", "friction": 0.5, "spacing": 0.0025}}
     hi = json.loads(cwflow.h5_root_attrs(run / "run.h5")["wall_hi_params"])
     assert (hi["geometry"], hi["friction"], hi["diameter"], hi["spacing"], hi["lattice"]) == ("bumpy", 0.5, 0.002, 0.0025, "hex")
+    import h5py
+
+    with h5py.File(run / "run.h5", "r") as f:  # the layer itself (issue 22): hi only, nx ny rows (x, y, z, d)
+        assert "walls/lo_spheres" not in f and f["walls/hi_spheres"].shape == (hi["nx"] * hi["ny"], 4)
     assert json.load(open(run / "metrics.json"))["walls"] == "FR-BR"
     rows = [r for r in __import__("csv").DictReader(open(repo / "results/smoke/tables/regimes.csv"))
             if r["walls"] == "FR-BR" and r["phi"] == "0.35"]  # the test before adds phi 0.30
