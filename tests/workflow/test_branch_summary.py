@@ -84,6 +84,13 @@ def test_links_past_the_fall_are_not_on_the_branch():
     s = one(rows)
     assert (s["phi_min"], s["phi_fall"]) == (0.50, 0.48)
     assert s["phi_cr"] is None and "2 solid fraction(s)" in s["phi_cr_note"]
+    # the waves past the fall are named: the accelerated link was no free fall
+    assert s["phi_min_note"].endswith("; but the branch waves again below it, at 0.46, 0.44: the link at 0.48 accelerated "
+                                      "over its analysis window without falling freely, so phi_min is an upper bound"), s["phi_min_note"]
+    rows[2]["accel_g"] = "0.52"
+    assert "the link at 0.48 accelerated at 0.52 g over" in one(rows)["phi_min_note"]
+    # a branch that never waves after its fall says nothing more
+    assert "waves again" not in one(rows[:3] + [link(4, 0.46, "accelerated")])["phi_min_note"]
 
 
 def test_amplitude_peaking_at_the_top_leaves_too_few_points_on_the_upper_branch():

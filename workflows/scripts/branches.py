@@ -152,7 +152,7 @@ def make_link_config(config: dict, link: dict) -> dict:
 
 # ---- records and tables ---------------------------------------------------------------------
 BRANCH_COLUMNS = ["walls", "from", "seed", "link", "phi", "source", "regime", "frequency_hz", "scaled_frequency",
-                  "amplitude_d", "mean_vy_final", "temperature_lo_final", "temperature_hi_final", "t_stop_s", "place"]
+                  "amplitude_d", "mean_vy_final", "accel_g", "temperature_lo_final", "temperature_hi_final", "t_stop_s", "place"]
 
 
 def chain_record(links: list[dict], results: list[str]) -> dict:
@@ -187,12 +187,16 @@ def branch_rows(chain_files: list[str], d: float) -> list[dict]:
         for link in chain["links"]:
             m = link.get("record", {})
             amp = m.get("amplitude_m")
+            # the mean acceleration the acceleration test judged (analysis.accel_window), in units
+            # of g: 1 is free fall, 0 a flow whose walls carry its weight
+            slope = m.get("slope_vy_accel")
+            accel_g = -float(slope) / float(m["g"]) if slope is not None and m.get("g") else None
             rows.append({
                 "walls": link["walls"], "from": link["src"], "seed": link["seed"], "link": link["index"] + 1,
                 "phi": link["phi"], "source": os.path.relpath(link["source_dir"], study_dir(link["dir"])),
                 "regime": link["regime"], "frequency_hz": m.get("frequency_hz"), "scaled_frequency": m.get("scaled_frequency"),
                 "amplitude_d": float(amp) / d if amp is not None else None, "mean_vy_final": m.get("mean_vy_final"),
-                "temperature_lo_final": m.get("temperature_lo_final"), "temperature_hi_final": m.get("temperature_hi_final"),
+                "accel_g": accel_g, "temperature_lo_final": m.get("temperature_lo_final"), "temperature_hi_final": m.get("temperature_hi_final"),
                 "t_stop_s": m.get("t_stop_s"), "place": m.get("place"),
             })
     return rows
