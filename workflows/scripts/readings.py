@@ -11,23 +11,15 @@ steady, oscillatory or decaying (the walls carry the weight and the material mov
 runs are listed apart (held, but not flowing)."""
 
 
-import math
-
 import claims
 import cwflow
-from tables import OSCILLATING, read_csv, regime_counts_text, to_csv
+import walldesign
+from tables import OSCILLATING, read_csv, to_csv
 
 HELD = ("steady", "oscillatory", "decaying")
 CLAIM_IDS = ("bs-wider", "fr-faster", "bs-hotter", "asymmetric-decays")
 COLUMNS = ["reading", "wall", "sym_walls", "sym_runs", "sym_held", "sym_waves", "sym_jammed", "asym_walls", "asym_phi",
            "asym_regimes", "asym_T_FR", "asym_T_bumpy", "asym_T_ratio", "sym_branches", *(f"verdict_{c.replace('-', '_')}" for c in CLAIM_IDS)]
-
-
-def _f(x):
-    if x in (None, ""):
-        return None
-    x = float(x)
-    return x if math.isfinite(x) else None
 
 
 def describe(kind) -> str:
@@ -60,20 +52,15 @@ def _where(runs, walls, regimes) -> str:
 
 
 def _temperatures(runs, walls, phi_target):
-    """FR-X at the phi nearest phi_target: (phi, regime counts, mean T at the flat-rough wall, mean T
-    at the bumpy one, geometric mean over seeds of T_bumpy / T_FR); lo is the flat-rough wall."""
-    rs = [r for r in runs if r["walls"] == walls]
-    if not rs:
+    """FR-X at the phi nearest phi_target, from walldesign's per-cell statistics (lo is the
+    flat-rough wall): phi, regime counts, mean T at each wall over seeds, and T_bumpy / T_FR as the
+    geometric mean over seeds (walldesign's `ratio`)."""
+    cells = [c for c in walldesign.design_rows(runs) if c["walls"] == walls]
+    if not cells:
         return None
-    phi = min({r["phi"] for r in rs}, key=lambda p: abs(float(p) - phi_target))
-    at = [r for r in rs if r["phi"] == phi]
-    lo = [x for x in (_f(r.get("temperature_lo_final")) for r in at) if x is not None]
-    hi = [x for x in (_f(r.get("temperature_hi_final")) for r in at) if x is not None]
-    logs = [math.log10(h / l) for l, h in ((_f(r.get("temperature_lo_final")), _f(r.get("temperature_hi_final"))) for r in at)
-            if l is not None and h is not None and l > 0 and h > 0]
-    return {"phi": phi, "regimes": regime_counts_text([r["regime"] for r in at]),
-            "T_FR": sum(lo) / len(lo) if lo else None, "T_bumpy": sum(hi) / len(hi) if hi else None,
-            "ratio": 10 ** (sum(logs) / len(logs)) if logs else None}
+    c = min(cells, key=lambda c: abs(float(c["phi"]) - phi_target))
+    return {"phi": c["phi"], "regimes": c["regime_counts"], "T_FR": c["T_lo_mean"], "T_bumpy": c["T_hi_mean"],
+            "ratio": c["ratio"]}
 
 
 def _branches(branch_rows, walls) -> str:
