@@ -199,9 +199,10 @@ rule branch_summary:
 # params/bumpy-readings.yaml), where its symmetric pair holds and waves (cold release, and its
 # branches where the study follows any), FR-X's temperatures at the phi nearest
 # figures.fig6_phi, and the four bumpy-wall claims' verdicts (workflows/scripts/readings.py).
+# Here rather than in analyse.smk because it reads BRANCH_TABLES, defined above.
 rule readings:
     input:
-        code=os.path.join(workflow.basedir, "workflows", "scripts", "claims.py"),
+        code=[os.path.join(workflow.basedir, "workflows", "scripts", m) for m in ("claims.py", "walldesign.py")],
         regimes=R + "/tables/regimes.csv",
         frequencies=R + "/tables/frequencies.csv",
         branches=BRANCH_TABLES[:1],
