@@ -74,11 +74,16 @@ def layer_temperature(th: dict[str, np.ndarray], side: str) -> np.ndarray:
 
 
 # Wall pairs this check runs: chute's named walls, and the bumpy-wall readings of
-# params/bumpy-readings.yaml (docs/walls.md), lo then hi, as chute config values.
-READINGS = {"BY": "{geometry: bumpy, friction: 0, lattice: hex, rows: y, fit: nearest}",
-            "BC": "{geometry: bumpy, friction: 0, lattice: hex, fit: compress}",
-            "BQ": "{geometry: bumpy, friction: 0, lattice: square}",
-            "BD": "{geometry: bumpy, friction: 0, lattice: random}"}
+# params/bumpy-readings.yaml (its wall_kinds mappings, docs/walls.md), lo then hi, as chute
+# config values (a JSON object is a YAML flow mapping).
+def _readings() -> dict[str, str]:
+    import yaml
+
+    kinds = yaml.safe_load((BENCH.parent / "params" / "bumpy-readings.yaml").read_text())["wall_kinds"]
+    return {code: json.dumps(kind) for code, kind in kinds.items() if isinstance(kind, dict)}
+
+
+READINGS = _readings()
 WALLS = {"FR-FR": ("flat-rough", "flat-rough"), "BS-BS": ("bumpy-smooth", "bumpy-smooth"),
          "FR-BS": ("flat-rough", "bumpy-smooth"),
          **{f"{x}-{x}": (w, w) for x, w in READINGS.items()}, **{f"FR-{x}": ("flat-rough", w) for x, w in READINGS.items()}}

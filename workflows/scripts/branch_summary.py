@@ -84,10 +84,10 @@ def edge(source_regime: str | None, links: list[dict]) -> dict:
     # The fall is the first accelerated link; where a later link waves again, that link was no
     # free fall: say so, with the acceleration the test judged (accel_g, where the table has it).
     if phi_fall is not None:
-        rest = links[links.index(next(l for l in links if l["regime"] == FREE_FALL)) + 1:]
-        again = [l for l in rest if l["regime"] == WAVING]
+        fall = next(l for l in links if l["regime"] == FREE_FALL)
+        again = [l for l in links[links.index(fall) + 1:] if l["regime"] == WAVING]
         if again:
-            a = _f(next(l for l in links if l["regime"] == FREE_FALL).get("accel_g"))
+            a = _f(fall.get("accel_g"))
             note += (f"; but the branch waves again below it, at {', '.join(_p(l['phi']) for l in again)}: "
                      f"the link at {_p(phi_fall)} accelerated" + (f" at {a:.2f} g" if a is not None else "") +
                      " over its analysis window without falling freely, so phi_min is an upper bound")
