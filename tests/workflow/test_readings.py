@@ -104,3 +104,14 @@ def test_a_readings_branch_column_lists_its_links_in_the_order_followed():
     assert bd["sym_branches"] == "from 0.60 seed 1: 0.56 steady, 0.52 accelerated"
     assert bs["sym_branches"] == "from 0.60 seed 1: 0.56 accelerated"
     assert readings.reading_rows(runs, aggregate.frequency_rows(runs), {})[0]["sym_branches"] == ""
+
+
+def test_the_claims_name_the_bs_wall_they_were_evaluated_on_with_its_fitted_lattice():
+    runs = rows()
+    assert readings.evaluated_wall(runs) == ""  # no wall columns: nothing to name
+    bs = next(r for r in runs if r["walls"] == "BS-BS")
+    bs.update({"wall_hi": "bumpy-smooth (bumpy a=1d d_w=1d μ=0 hex)", "hi_lattice": "hex",
+               "hi_ax_m": "0.002", "hi_ay_m": "0.002", "hi_coverage": "0.7853981633974483"})
+    assert readings.evaluated_wall(runs) == ("BS = bumpy-smooth (bumpy a=1d d_w=1d μ=0 hex); hex lattice as fitted to "
+                                             "the box, spacings a_x × a_y 2.00 × 2.00 mm, coverage 78.5 %")
+    assert readings.evaluated_wall(runs, "BD") == ""

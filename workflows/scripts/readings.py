@@ -29,6 +29,20 @@ def describe(kind) -> str:
     return str(kind)
 
 
+def evaluated_wall(runs: list[dict], code: str = "BS") -> str:
+    """The wall that the claims naming `code` were evaluated on, as the runs built it: its label and
+    the lattice fitted to the box (issue 22, item 4: a claim names its reading). '' without such a run."""
+    for r in runs:
+        if r["walls"] in (f"{code}-{code}", f"FR-{code}") and r.get("wall_hi"):
+            text = f"{code} = {r['wall_hi']}"
+            try:
+                ax, ay, cov = (float(r[k]) for k in ("hi_ax_m", "hi_ay_m", "hi_coverage"))
+            except (KeyError, TypeError, ValueError):
+                return text
+            return f"{text}; {r.get('hi_lattice', '')} lattice as fitted to the box, spacings a_x × a_y {ax * 1e3:.2f} × {ay * 1e3:.2f} mm, coverage {100 * cov:.1f} %"
+    return ""
+
+
 def codes(runs: list[dict]) -> list[str]:
     """The bumpy wall codes of the grid, in the order their walls labels first appear."""
     out = []

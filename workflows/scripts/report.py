@@ -121,6 +121,7 @@ def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regim
         "runs": runs,
         "freq": freq,
         "claims": claims.evaluate(runs, freq, branch_rows),
+        "claims_wall": readings.evaluated_wall(runs),
         "branch_links": branch_rows or [],
         "branch_summary": branch_summary,
         "n_designs": len({r["walls"] for r in runs}),
