@@ -23,8 +23,8 @@ wall_kinds:
   BD: {geometry: bumpy, friction: 0, lattice: random}
 grid:
   - walls: [FR-FR, BS-BS, BY-BY, BC-BC, BQ-BQ, BD-BD]
-    # steps of 0.04: the range at about half the cost of steps of 0.02 (118 runs); cost measured
-    # so far: README.md and docs/walls.md
+    # steps of 0.04: the range at about half the cost of steps of 0.02 (118 runs); the whole study
+    # measured 1 h 54 min on 2 cores, AMD EPYC (README.md, docs/walls.md)
     phi: [0.44, 0.48, 0.52, 0.56, 0.60]
     seeds: [1, 2]
   - walls: [FR-BS, FR-BY, FR-BC, FR-BQ, FR-BD]
