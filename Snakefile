@@ -11,6 +11,7 @@ from snakemake.utils import min_version, validate
 min_version("7.21")
 
 sys.path.insert(0, os.path.join(workflow.basedir, "workflows", "scripts"))
+import codedeps  # noqa: E402
 import cwflow  # noqa: E402
 
 # The default study. A --configfile replaces it whole, so that no key of quick.yaml leaks into

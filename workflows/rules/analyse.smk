@@ -69,6 +69,7 @@ rule classify:
 # tables/wall_design.csv (near-wall temperatures and their ratio per wall design x phi over seeds).
 rule aggregate:
     input:
+        code=codedeps.code_closure("aggregate.py"),
         metrics=lambda w: [result_file(d) for d in grid_dirs()],
         provenance=run_files("provenance.json"),
     output:
@@ -82,3 +83,24 @@ rule aggregate:
         designs={w: cwflow.design_record(d) for w, d in DESIGNS.items()},
     script:
         "../scripts/aggregate.py"
+
+
+# tables/readings.csv: per bumpy wall code of the grid (BS, or each reading of
+# params/bumpy-readings.yaml), where its symmetric pair holds and waves (cold release, and its
+# branches where the study follows any), FR-X's temperatures at the phi nearest
+# figures.fig6_phi, and the four bumpy-wall claims' verdicts (workflows/scripts/readings.py).
+rule readings:
+    input:
+        code=codedeps.code_closure("readings.py"),
+        regimes=R + "/tables/regimes.csv",
+        frequencies=R + "/tables/frequencies.csv",
+        branches=BRANCH_TABLES[:1],
+    output:
+        R + "/tables/readings.csv",
+    log:
+        R + "/logs/readings.log",
+    params:
+        wall_kinds=config["wall_kinds"],
+        phi_asym=config["figures"]["fig6_phi"],
+    script:
+        "../scripts/readings.py"

@@ -2,16 +2,10 @@
 # ordinary run whose initial state is the final state of its source (the grid run it starts
 # from, or the link before it), thinned to the link's phi. Same analysis and provenance as a
 # grid run, in results/<study>/branches/<walls>/from<from>/seed<seed>/phi<phi>/.
-import branches as branch_chain  # workflows/scripts/branches.py
-
+# The branches themselves (CHAINS) and their tables (BRANCH_TABLES) are named in common.smk, so that
+# every rule file may read them.
 LINK = R + "/branches/{walls}/from{src}/seed{seed}/phi{phi}"
 CHAIN = R + "/branches/{walls}/from{src}/seed{seed}"
-try:
-    CHAINS = branch_chain.chains(config)
-except cwflow.StudyError as e:
-    raise WorkflowError(f"study config: {e}")
-# tables/branches.csv (per link) and tables/branch_summary.csv (per branch: phi_min, phi_cr)
-BRANCH_TABLES = [R + "/tables/branches.csv", R + "/tables/branch_summary.csv"] if CHAINS else []
 
 
 wildcard_constraints:
@@ -37,12 +31,9 @@ rule branch_config:
         LINK + "/run_config.log",
     params:
         run=lambda w: json.dumps(branch_chain.make_link_config(config, link_of(w)), sort_keys=True),
-    run:
-        import yaml
-
-        cwflow.write_text_atomic(output[0], yaml.safe_dump(json.loads(params.run), sort_keys=False))
-        with open(log[0], "w") as f:
-            print(f"wrote {output[0]} for branch link {wildcards.walls} from {wildcards.src} seed {wildcards.seed} phi {wildcards.phi}", file=f)
+        what=lambda w: f"branch link {w.walls} from {w.src} seed {w.seed} phi {w.phi}",
+    script:
+        "../scripts/write_config.py"
 
 
 # One link's simulation, as simulate (SIMULATE_SHELL); its source's outcome and run.h5 are inputs,
@@ -135,10 +126,8 @@ rule branch_plan:
         CHAIN + "/plan.log",
     params:
         links=lambda w: json.dumps(chain_links(w.walls, w.src, w.seed), sort_keys=True),
-    run:
-        cwflow.write_text_atomic(output[0], params.links + "\n")
-        with open(log[0], "w") as f:
-            print(f"wrote {output[0]}", file=f)
+    script:
+        "../scripts/branch_jobs.py"
 
 
 # chain.json of one branch: each link's record (metrics.json, unresolved.json, or outcome.json of
@@ -155,10 +144,8 @@ rule branch_chain:
         CHAIN + "/chain.log",
     params:
         links=lambda w: chain_links(w.walls, w.src, w.seed),
-    run:
-        cwflow.write_json_atomic(output[0], branch_chain.chain_record(params.links, list(input.results)))
-        with open(log[0], "w") as f:
-            print(f"wrote {output[0]}", file=f)
+    script:
+        "../scripts/branch_jobs.py"
 
 
 # tables/branches.csv: one row per link of every branch (workflows/scripts/branches.py).
@@ -171,10 +158,8 @@ rule branches_table:
         R + "/logs/branches_table.log",
     params:
         d=config["run"]["particles"]["diameter"],
-    run:
-        branch_chain.branches_table(list(input.chains), output[0], params.d)
-        with open(log[0], "w") as f:
-            print(f"wrote {output[0]} from {len(input.chains)} branches", file=f)
+    script:
+        "../scripts/branch_jobs.py"
 
 
 # tables/branch_summary.csv: per branch phi_min (the lowest phi with a sustained wave before the
@@ -184,7 +169,7 @@ rule branch_summary:
     input:
         branches=R + "/tables/branches.csv",
         regimes=R + "/tables/regimes.csv",
-        code=os.path.join(workflow.basedir, "workflows", "scripts", "hopf.py"),
+        code=codedeps.code_closure("branch_summary.py"),
     output:
         R + "/tables/branch_summary.csv",
     log:
@@ -193,25 +178,3 @@ rule branch_summary:
         d=config["run"]["particles"]["diameter"],
     script:
         "../scripts/branch_summary.py"
-
-
-# tables/readings.csv: per bumpy wall code of the grid (BS, or each reading of
-# params/bumpy-readings.yaml), where its symmetric pair holds and waves (cold release, and its
-# branches where the study follows any), FR-X's temperatures at the phi nearest
-# figures.fig6_phi, and the four bumpy-wall claims' verdicts (workflows/scripts/readings.py).
-# Here rather than in analyse.smk because it reads BRANCH_TABLES, defined above.
-rule readings:
-    input:
-        code=[os.path.join(workflow.basedir, "workflows", "scripts", m) for m in ("claims.py", "walldesign.py")],
-        regimes=R + "/tables/regimes.csv",
-        frequencies=R + "/tables/frequencies.csv",
-        branches=BRANCH_TABLES[:1],
-    output:
-        R + "/tables/readings.csv",
-    log:
-        R + "/logs/readings.log",
-    params:
-        wall_kinds=config["wall_kinds"],
-        phi_asym=config["figures"]["fig6_phi"],
-    script:
-        "../scripts/readings.py"

@@ -2,6 +2,7 @@
 import os
 import re
 
+import branches as branch_chain  # workflows/scripts/branches.py
 import outcome as outcomes  # workflows/scripts/outcome.py
 
 try:
@@ -22,6 +23,13 @@ RUN = R + "/runs/{walls}/phi{phi}/seed{seed}"
 CHUTE = "build/bin/chute"
 ANALYZE = "build/bin/chute-analyze"
 CONFIGFILES = cwflow.study_configfiles(workflow)
+# Continuation branches (workflows/rules/branches.smk) and their tables: tables/branches.csv (per
+# link) and tables/branch_summary.csv (per branch: phi_min, phi_cr); none without branches.
+try:
+    CHAINS = branch_chain.chains(config)
+except cwflow.StudyError as e:
+    raise WorkflowError(f"study config: {e}")
+BRANCH_TABLES = [R + "/tables/branches.csv", R + "/tables/branch_summary.csv"] if CHAINS else []
 
 
 wildcard_constraints:

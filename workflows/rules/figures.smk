@@ -1,15 +1,15 @@
 # Figures fig2-fig6 of design §5, fig7 (wall design) and fig8 (Hopf fit), PNG and PDF, each with its provenance in
 # its own metadata. Every rule runs workflows/scripts/figures.py, which hands it to the module of the
-# rule's name, workflows/scripts/figs/<rule>.py; that module and the shared ones are inputs, so that
-# editing a figure's code rebuilds that figure.
+# rule's name, workflows/scripts/figs/<rule>.py; those and every module they import are inputs, so
+# that editing any code a figure runs rebuilds that figure.
 FIGCFG = config["figures"]
 FIG_CONFIGS = [R + "/study.yaml", R + "/analysis.yaml"]
 
 
 def fig_code(name):
-    """The code a figure rule runs besides its script: its module and the modules all figures share
-    (beside the Snakefile, as the script is, wherever Snakemake runs)."""
-    return [os.path.join(workflow.basedir, "workflows", "scripts", "figs", f"{m}.py") for m in ("__init__", "common", "provenance", name)]
+    """The code a figure rule runs: figures.py, the figure's module workflows/scripts/figs/<name>.py
+    and every workflow module either imports, directly or not (codedeps.py)."""
+    return codedeps.code_closure("figures.py", f"figs/{name}.py")
 
 
 def fig_params(name):
@@ -212,7 +212,7 @@ rule fig9_engagement:
 # fig3 shows (/profiles_window where the run records it: output.profile_window).
 rule fig10_kymograph:
     input:
-        code=fig_code("fig10_kymograph") + fig_code("fig3_zcom")[-1:],
+        code=fig_code("fig10_kymograph"),
         h5=lambda w: run_files("run.h5", completed_runs(FIG3_RUNS)),
         metrics=lambda w: run_files("metrics.json", completed_runs(FIG3_RUNS)),
         configs=FIG_CONFIGS,
@@ -235,8 +235,7 @@ rule fig10_kymograph:
 # (tables/branches.csv) and its phi_cr (tables/branch_summary.csv); cold release only without branches.
 rule fig11_bifurcation:
     input:
-        code=fig_code("fig11_bifurcation") + [os.path.join(workflow.basedir, "workflows", "scripts", m)
-                                              for m in ("branch_summary.py", "figs/drawn.py")],
+        code=fig_code("fig11_bifurcation"),
         regimes=R + "/tables/regimes.csv",
         branches=BRANCH_TABLES[:1],
         summary=BRANCH_TABLES[1:],
@@ -258,8 +257,7 @@ rule fig11_bifurcation:
 # period as a strip of frames); a placeholder, and a one-frame GIF, that say why where there is none.
 rule fig12_animation:
     input:
-        code=fig_code("fig12_animation") + [os.path.join(workflow.basedir, "workflows", "scripts", "figs", f"{m}.py")
-                                            for m in ("fig3_zcom", "fig10_kymograph", "drawn")],
+        code=fig_code("fig12_animation"),
         h5=lambda w: run_files("run.h5", completed_runs(FIG3_RUNS)),
         metrics=lambda w: run_files("metrics.json", completed_runs(FIG3_RUNS)),
         configs=FIG_CONFIGS,

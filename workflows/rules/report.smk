@@ -9,6 +9,7 @@ RUN_CONFIGS = run_files("config.yaml")
 # from the data, the wall designs' temperature ratio, provenance of everything.
 rule report:
     input:
+        code=codedeps.code_closure("report.py"),
         template="reports/index.html.j2",
         study=R + "/study.yaml",
         analysis=R + "/analysis.yaml",

@@ -21,6 +21,8 @@ one row per branch (walls, from, seed), beside the paper's band and the cold-rel
 import math
 
 import hopf
+from tables import OSCILLATING
+from tables import optional_float as _f
 
 WAVING = "oscillatory"  # a sustained wave (see above)
 FREE_FALL = "accelerated"
@@ -32,10 +34,6 @@ COLUMNS = ["walls", "from", "seed", "n_links", "source_regime", "phi_last", "end
            "paper_phi_lo", "paper_phi_hi"]
 
 PHI_COLUMNS = ("phi_min", "phi_fall", "cold_phi_lo", "cold_phi_hi")
-
-
-def _f(x):
-    return None if x in (None, "") else float(x)
 
 
 def _p(x) -> str:
@@ -99,7 +97,7 @@ def critical(on_branch: list[dict], d: float) -> dict:
     """hopf.fit over the branch's links on the wave branch (rows with phi, regime, amplitude_d,
     scaled_frequency), with the reason when it gives no phi_cr."""
     rows = [{"phi": l["phi"], "amplitude_m": float(l["amplitude_d"]) * d, "scaled_frequency": l.get("scaled_frequency")}
-            for l in on_branch if l["regime"] in hopf.OSC and _f(l.get("amplitude_d")) is not None and float(l["amplitude_d"]) > 0]
+            for l in on_branch if l["regime"] in OSCILLATING and _f(l.get("amplitude_d")) is not None and float(l["amplitude_d"]) > 0]
     phis = sorted({float(r["phi"]) for r in rows})
     none = {"phi_cr": None, "phi_cr_se": None, "hopf_n": len(rows), "hopf_r2": None}
     if len(phis) < 3:

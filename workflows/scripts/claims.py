@@ -15,14 +15,10 @@ lies on the wave branch, before the branch falls into free fall or stops (branch
 import aggregate
 import branch_summary
 import hopf
-
-OSC = ("oscillatory", "decaying")
+from tables import OSCILLATING as OSC
+from tables import optional_float as _f
 # Paper §3: decreasing phi goes from jammed through steady and oscillatory to accelerated.
 ORDER_RANK = {"accelerated": 0, "oscillatory": 1, "decaying": 1, "steady": 2, "jammed": 3}
-
-
-def _f(x):
-    return None if x in (None, "") else float(x)
 
 
 def _majority_by_phi(freq, walls):

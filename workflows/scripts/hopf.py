@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-OSC = ("oscillatory", "decaying")
+from tables import OSCILLATING as OSC
 
 
 def upper_branch(points):

@@ -14,9 +14,9 @@ runs are listed apart (held, but not flowing)."""
 import claims
 import cwflow
 import walldesign
+from tables import ENGAGED as HELD
 from tables import OSCILLATING, read_csv, to_csv
 
-HELD = ("steady", "oscillatory", "decaying")
 CLAIM_IDS = ("bs-wider", "fr-faster", "bs-hotter", "asymmetric-decays")
 COLUMNS = ["reading", "wall", "sym_walls", "sym_runs", "sym_held", "sym_waves", "sym_jammed", "asym_walls", "asym_phi",
            "asym_regimes", "asym_T_FR", "asym_T_bumpy", "asym_T_ratio", "sym_branches", *(f"verdict_{c.replace('-', '_')}" for c in CLAIM_IDS)]

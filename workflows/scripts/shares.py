@@ -11,8 +11,7 @@ unresolved) is no trial: it is left out of the share's seeds and counted in n_un
 
 import math
 
-REGIMES = ["accelerated", "jammed", "oscillatory", "decaying", "steady"]  # design §4 test order
-ENGAGED = ("oscillatory", "decaying", "steady")  # the flow is held by the walls
+from tables import ENGAGED, REGIMES
 Z95 = 1.959964  # two-sided 95 % quantile of the standard normal
 
 # Per-cell columns (tables/regimes.csv repeats them on each run of the cell; frequencies.csv has them once).

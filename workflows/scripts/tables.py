@@ -10,7 +10,8 @@ import math
 from collections import Counter
 
 REGIMES = ["accelerated", "jammed", "oscillatory", "decaying", "steady"]  # design §4 test order
-OSCILLATING = ("oscillatory", "decaying")
+OSCILLATING = ("oscillatory", "decaying")  # a wave, sustained or dying out
+ENGAGED = ("oscillatory", "decaying", "steady")  # the walls hold the flow and the material moves
 # A run the engine's numerical guard stopped (exit code 4; workflows/scripts/outcome.py): not a
 # regime of the classifier, a run's outcome, listed after the regimes wherever they are counted.
 UNRESOLVED = "unresolved"
@@ -35,6 +36,11 @@ def majority(regimes: list[str]) -> str:
     """Most frequent regime among seeds; a tie goes to the regime tested first (design §4 order)."""
     counts = Counter(regimes)
     return max(counts, key=lambda r: (counts[r], -OUTCOMES.index(r) if r in OUTCOMES else -len(OUTCOMES)))
+
+
+def optional_float(x) -> float | None:
+    """A table cell as a float; None where the cell is empty."""
+    return None if x in (None, "") else float(x)
 
 
 def _num(x):

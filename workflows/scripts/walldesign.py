@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 import cwflow
-from tables import WALL_PARAM_COLUMNS, regime_counts_text
+from tables import WALL_PARAM_COLUMNS, optional_float, regime_counts_text
 PARAM_COLUMNS = [f"{side}_{c}" for side in cwflow.SIDES for c in WALL_PARAM_COLUMNS.values()]
 NUMERIC = {"friction", "diameter_m", "spacing_m"}
 LENGTHS = {"diameter_m", "spacing_m"}
@@ -31,10 +31,8 @@ COLUMNS = ["walls", "phi", "pair", "wall_class", "wall_lo", "wall_hi", *PARAM_CO
 
 def _f(x):
     """A table value as a float, None where empty or not finite."""
-    if x in (None, ""):
-        return None
-    x = float(x)
-    return x if math.isfinite(x) else None
+    x = optional_float(x)
+    return x if x is not None and math.isfinite(x) else None
 
 
 def _mean_std(xs):

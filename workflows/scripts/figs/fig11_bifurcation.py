@@ -12,6 +12,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 
 import branch_summary  # noqa: E402
 import tables  # noqa: E402
+from tables import optional_float as _f  # noqa: E402
 from figs.common import REGIME_COLOURS, placeholder  # noqa: E402
 from figs.drawn import note_links, note_runs  # noqa: E402
 from figs.provenance import save_figure  # noqa: E402
@@ -19,10 +20,6 @@ from figs.provenance import save_figure  # noqa: E402
 # one colour per branch, apart from the regime colours of the cold-release points
 BRANCH_COLOURS = ["#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#393b79", "#637939", "#843c39"]
 STOP_MARKS = {"unresolved": ("X", "#000000"), "not run": ("|", "#888888")}
-
-
-def _f(x):
-    return None if x in (None, "") else float(x)
 
 
 def _arrows(ax, pts, colour):

@@ -9,6 +9,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import tables  # noqa: E402
+from tables import OSCILLATING  # noqa: E402
 import hopf  # noqa: E402
 from figs.common import placeholder  # noqa: E402
 from figs.drawn import note_runs  # noqa: E402
@@ -21,11 +22,11 @@ def fig8_hopf(regimes_csv, png, pdf, prov):
     upper branch and phi_cr with one standard error."""
     runs = tables.read_csv(regimes_csv)
     note_runs(prov, [(r["walls"], r["phi"], r["seed"]) for r in runs if r["walls"] in ("FR-FR", "BS-BS")
-                     and r["regime"] in hopf.OSC and r["amplitude_m"] != ""])
+                     and r["regime"] in OSCILLATING and r["amplitude_m"] != ""])
     fig, ax = plt.subplots(figsize=(5.5, 4))
     notes = []
     for k, w in enumerate(("FR-FR", "BS-BS")):
-        osc = [r for r in runs if r["walls"] == w and r["regime"] in hopf.OSC and r["amplitude_m"] != ""]
+        osc = [r for r in runs if r["walls"] == w and r["regime"] in OSCILLATING and r["amplitude_m"] != ""]
         if not osc:
             notes.append(f"{w}: no oscillating run")
             continue

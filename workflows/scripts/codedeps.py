@@ -1,0 +1,51 @@
+"""The workflow's own Python modules a script imports, directly or through other modules, so that a
+rule can list them as inputs: editing any module a job runs then reruns that job, and nothing else."""
+
+
+import ast
+import os
+
+SCRIPTS = os.path.dirname(os.path.abspath(__file__))
+
+
+def _module_file(name: str) -> str | None:
+    """The file of a workflow module by its import name ("tables", "figs.common"); None for a module
+    that is not the workflow's own (numpy, matplotlib, the standard library)."""
+    base = os.path.join(SCRIPTS, *name.split("."))
+    for path in (base + ".py", os.path.join(base, "__init__.py")):
+        if os.path.isfile(path):
+            return path
+    return None
+
+
+def _imported(path: str) -> set[str]:
+    tree = ast.parse(open(path).read(), filename=path)
+    names = set()
+    for node in ast.walk(tree):  # imports inside functions count too: they run as well
+        if isinstance(node, ast.Import):
+            names.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names.add(node.module)
+            names.update(f"{node.module}.{a.name}" for a in node.names)  # from figs import common
+    found = set()
+    for name in names:
+        parts = name.split(".")
+        for k in range(1, len(parts) + 1):  # a package's __init__ runs before its modules
+            f = _module_file(".".join(parts[:k]))
+            if f:
+                found.add(f)
+    return found
+
+
+def code_closure(*scripts: str) -> list[str]:
+    """Every workflow module the given scripts (paths, or names relative to workflows/scripts/) run,
+    the scripts included, sorted."""
+    todo = [s if os.path.isabs(s) else os.path.join(SCRIPTS, s) for s in scripts]
+    seen: set[str] = set()
+    while todo:
+        f = todo.pop()
+        if f in seen:
+            continue
+        seen.add(f)
+        todo.extend(_imported(f) - seen)
+    return sorted(seen)
