@@ -1,6 +1,7 @@
 // chute: the simulation executable (design §3). Thin: argument parsing and exit codes only.
 //   chute run CONFIG.yaml --out RUN.h5 [--threads N] [--resume]
 //   chute validate CONFIG.yaml
+//   chute walls --json [WALL] [--config CONFIG.yaml]
 //   chute --version
 // Exit codes: 0 done, 2 bad input, 3 stopped by a signal (checkpoint written), 4 numerical
 // failure, 1 anything else (e.g. a file system error while writing).
@@ -28,6 +29,7 @@ namespace {
 const char* usage =
     "usage: chute run CONFIG.yaml --out RUN.h5 [--threads N] [--resume]\n"
     "       chute validate CONFIG.yaml\n"
+    "       chute walls --json [WALL] [--config CONFIG.yaml]\n"
     "       chute --version\n";
 
 int parse_threads(const std::string& s) {
@@ -101,6 +103,36 @@ int cmd_validate(const std::vector<std::string>& args) {
   return cw::exit_code::ok;
 }
 
+// The wall grammar (config/wall_grammar.hpp) as JSON; given a wall (a name or a YAML/JSON
+// mapping), its parameters resolved against CONFIG.yaml's (or the defaults), label and class.
+int cmd_walls(const std::vector<std::string>& args) {
+  bool json = false;
+  std::string wall, config;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    if (args[k] == "--json") {
+      json = true;
+    } else if (args[k] == "--config") {
+      if (k + 1 >= args.size())
+        throw cw::InputError("--config needs a value\n" + std::string(usage));
+      config = args[++k];
+    } else if (wall.empty() && !(args[k].size() > 1 && args[k][0] == '-')) {
+      wall = args[k];
+    } else {
+      throw cw::InputError("walls: unexpected argument " + args[k] + "\n" + usage);
+    }
+  }
+  if (!json) throw cw::InputError(std::string("walls: --json missing (the only format)\n") + usage);
+  if (wall.empty()) {
+    std::cout << cw::wall_grammar_json();
+    return cw::exit_code::ok;
+  }
+  cw::Config cfg = config.empty() ? cw::Config{} : cw::load_config(config);
+  cfg.walls.lo = cw::parse_wall(wall, "wall", "wall");
+  cw::validate_wall(cfg, 0, "wall");
+  std::cout << cw::wall_json(cfg, 0);
+  return cw::exit_code::ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -119,6 +151,7 @@ int main(int argc, char** argv) {
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     if (args[0] == "run") return cmd_run(rest);
     if (args[0] == "validate") return cmd_validate(rest);
+    if (args[0] == "walls") return cmd_walls(rest);
     throw cw::InputError("unknown command " + args[0] + "\n" + usage);
   } catch (const cw::InputError& e) {
     std::cerr << "chute: error: " << e.what() << '\n';

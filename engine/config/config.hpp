@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "config/wall_grammar.hpp"
+
 namespace chutewave {
 
 // How a wall was given: by one of the paper's names, or as a mapping of its parameters.
@@ -41,7 +43,7 @@ struct WallSpec {
   // random only: polydispersity (default particles.polydispersity), target area fraction and
   // seed (default the run's seed)
   std::optional<double> polydispersity;
-  double target_coverage = 0.82;
+  double target_coverage = default_target_coverage;
   std::optional<unsigned long long> seed;
 
   WallSpec() = default;
@@ -86,8 +88,9 @@ struct BumpySpec {
   // One wall's own (wall_params() fills them; the `bumpy:` block keeps these defaults).
   LatticeRows rows = LatticeRows::x;
   LatticeFit fit = LatticeFit::stretch;
-  double polydispersity = 0.0;    // random: diameters uniform in [d_w(1-p), d_w(1+p)]
-  double target_coverage = 0.82;  // random: target fraction of the wall plane under the equators
+  double polydispersity = 0.0;  // random: diameters uniform in [d_w(1-p), d_w(1+p)]
+  double target_coverage =
+      default_target_coverage;  // random: target fraction of the wall plane under the equators
   // random: the layer's random stream, the wall's seed (or the run's) mixed with its side by
   // wall_params(), so that lo and hi differ
   unsigned long long seed = 1;
@@ -142,5 +145,10 @@ WallParams wall_params(const Config& config, int side);
 // "flat-rough" / "bumpy-smooth" for a named wall; otherwise its parameters in words, e.g.
 // "bumpy hex d_w=0.003 a=0.003 mu=0" or "flat mu=0.3".
 std::string wall_label(const Config& config, int side);
+// FR, FS, BR or BS (wall_classes()).
+std::string wall_class(const WallParams& params);
+// `chute walls --json WALL`: the wall's name (null for a mapping), its parameters with every
+// default filled (the keys its geometry and lattice take), its label and class.
+std::string wall_json(const Config& config, int side);
 
 }  // namespace chutewave

@@ -25,6 +25,13 @@ Config load_config(const std::string& path);
 // including time.dt above t_c(1 m/s)/10 (design §2).
 void validate(const Config& config);
 
+// One wall given alone (`chute walls`): a name or a YAML/JSON mapping, parsed as walls.lo/hi
+// would be, messages naming `key` (e.g. "wall.friction"); checked by validate_wall().
+WallSpec parse_wall(const std::string& yaml_text, const std::string& origin,
+                    const std::string& key);
+// The checks of one wall of `config` that validate() makes (side 0 = lo), naming `key`.
+void validate_wall(const Config& config, int side, const std::string& key);
+
 // Constants of the contact law for two nominal spheres (diameter d, density rho), computed
 // once from the config: the head-on contact ODE is integrated numerically.
 struct Derived {

@@ -137,106 +137,86 @@ class Reader {
     return node.Scalar();
   }
 
-  // A wall: one of the paper's names, or the mapping of its parameters (config.hpp, WallSpec).
+  // A wall: one of the paper's names, or the mapping of its parameters (the wall grammar,
+  // config/wall_grammar.hpp).
   WallSpec wall(const YAML::Node& node, const std::string& key) const {
+    std::string names, keys;
+    for (const auto& n : named_walls()) names += std::string(n.name) + ", ";
+    for (const auto& r : wall_keys()) {
+      keys += (keys.empty() ? "" : ", ") + std::string(r.key);
+      if (r.type == WallValue::word) keys += " (" + words_text(r) + ")";
+    }
     const std::string valid =
-        "valid: flat-rough, bumpy-smooth, or a mapping {geometry: flat | bumpy, friction: mu_w "
-        ">= 0, diameter: m, spacing: m, lattice: hex | square | random, rows: x | y, fit: "
-        "stretch | compress | nearest, polydispersity, target_coverage, seed}";
+        "valid: " + names + "or a mapping of " + keys + " (`chute walls --json` lists them)";
     if (node.IsMap()) return custom_wall(node, key);
     if (!node.IsScalar())
       fail(node, key, "expected a wall kind, got " + what_is(node) + "; " + valid);
-    if (node.Scalar() == "flat-rough") return WallKind::flat_rough;
-    if (node.Scalar() == "bumpy-smooth") return WallKind::bumpy_smooth;
+    for (std::size_t i = 0; i < named_walls().size(); ++i) {
+      if (node.Scalar() == named_walls()[i].name) return static_cast<WallKind>(i);
+    }
     fail(node, key, "unknown wall kind " + what_is(node) + "; " + valid);
   }
 
   WallSpec custom_wall(const YAML::Node& node, const std::string& key) const {
     WallSpec w(WallKind::custom);
-    bool has_geometry = false, has_friction = false;
-    std::vector<std::string> bumpy_only;
-    // Keys that belong to some lattices only, with the first node that gave one.
-    std::vector<std::pair<std::string, YAML::Node>> lattice_keys;
-    for (const auto& [k, v] :
-         mapping(node, key,
-                 {"geometry", "friction", "diameter", "spacing", "lattice", "rows", "fit",
-                  "polydispersity", "target_coverage", "seed"})) {
+    std::vector<std::string> valid;
+    for (const auto& r : wall_keys()) valid.emplace_back(r.key);
+    std::vector<std::pair<const WallKeyRule*, YAML::Node>> given;
+    for (const auto& [k, v] : mapping(node, key, valid)) {
       const std::string full = key + "." + k;
-      if (k == "geometry") {
-        const std::string g = string(v, full);
-        if (g != "flat" && g != "bumpy")
-          fail(v, full, "unknown geometry " + what_is(v) + "; valid: flat, bumpy");
-        w.geometry = g == "flat" ? WallGeometry::flat : WallGeometry::bumpy;
-        has_geometry = true;
-      } else if (k == "friction") {
-        w.friction = number(v, full, "Coulomb coefficient, 0 = smooth");
-        has_friction = true;
-      } else if (k == "lattice") {
-        const std::string l = string(v, full);
-        if (l != "hex" && l != "square" && l != "random")
-          fail(v, full, "unknown lattice " + what_is(v) + "; valid: hex, square, random");
-        w.lattice = l == "hex"      ? WallLattice::hex
-                    : l == "square" ? WallLattice::square
-                                    : WallLattice::random;
-        bumpy_only.push_back(k);
-      } else if (k == "rows") {
-        const std::string s = string(v, full);
-        if (s != "x" && s != "y")
+      const WallKeyRule& rule = wall_key(k);
+      given.emplace_back(&rule, v);
+      if (rule.type == WallValue::word) {
+        const int i = word_index(rule, string(v, full));
+        if (i < 0) {
           fail(v, full,
-               "unknown rows " + what_is(v) +
-                   "; valid: x (close-packed rows across the flow), y (along the flow)");
-        w.rows = s == "x" ? LatticeRows::x : LatticeRows::y;
-        bumpy_only.push_back(k);
-        lattice_keys.emplace_back(k, v);
-      } else if (k == "fit") {
-        const std::string s = string(v, full);
-        if (s != "stretch" && s != "compress" && s != "nearest")
-          fail(v, full, "unknown fit " + what_is(v) + "; valid: stretch, compress, nearest");
-        w.fit = s == "stretch"    ? LatticeFit::stretch
-                : s == "compress" ? LatticeFit::compress
-                                  : LatticeFit::nearest;
-        bumpy_only.push_back(k);
-        lattice_keys.emplace_back(k, v);
-      } else if (k == "polydispersity" || k == "target_coverage") {
-        (k == "target_coverage" ? w.target_coverage : w.polydispersity.emplace()) =
-            number(v, full, k == "target_coverage" ? "fraction of the wall plane" : "");
-        bumpy_only.push_back(k);
-        lattice_keys.emplace_back(k, v);
-      } else if (k == "seed") {
-        w.seed = integer<unsigned long long>(v, full);
-        bumpy_only.push_back(k);
-        lattice_keys.emplace_back(k, v);
-      } else {
-        (k == "diameter" ? w.diameter : w.spacing) = number(v, full, "m");
-        bumpy_only.push_back(k);
-      }
-    }
-    if (!has_geometry) fail(node, key + ".geometry", "missing; valid: flat, bumpy");
-    if (!has_friction)
-      fail(node, key + ".friction", "missing; valid: a number >= 0 (0 = smooth, 0.5 = table 1)");
-    if (w.geometry == WallGeometry::flat && !bumpy_only.empty()) {
-      fail(node, key + "." + bumpy_only.front(),
-           "belongs to bumpy walls only; valid keys of a flat wall: geometry, friction");
-    }
-    // Which keys each lattice takes: rows for hex; fit and spacing for hex and square;
-    // polydispersity, target_coverage and seed for random.
-    if (w.geometry == WallGeometry::bumpy) {
-      const bool random = w.lattice == WallLattice::random;
-      for (const auto& [k, v] : lattice_keys) {
-        const bool ok = k == "rows" ? w.lattice == WallLattice::hex : k == "fit" ? !random : random;
-        if (!ok) {
-          fail(v, key + "." + k,
-               std::string("does not apply to a ") + to_string(w.lattice) +
-                   " lattice; valid: rows with lattice: hex; fit with hex or square; "
-                   "polydispersity, target_coverage and seed with lattice: random");
+               "unknown " + k + " " + what_is(v) + "; valid: " + words_text(rule) + " (" +
+                   std::string(rule.meaning) + ")");
         }
+        if (k == "geometry") w.geometry = static_cast<WallGeometry>(i);
+        if (k == "lattice") w.lattice = static_cast<WallLattice>(i);
+        if (k == "rows") w.rows = static_cast<LatticeRows>(i);
+        if (k == "fit") w.fit = static_cast<LatticeFit>(i);
+      } else if (rule.type == WallValue::integer) {
+        w.seed = integer<unsigned long long>(v, full);  // the one integer key
+      } else {
+        const double x = number(v, full, std::string(rule.unit).c_str());
+        if (k == "friction") w.friction = x;
+        if (k == "diameter") w.diameter = x;
+        if (k == "spacing") w.spacing = x;
+        if (k == "polydispersity") w.polydispersity = x;
+        if (k == "target_coverage") w.target_coverage = x;
       }
-      if (random && w.spacing) {
-        fail(node, key + ".spacing",
-             "does not apply to a random lattice (its spheres pack as densely as the "
-             "target_coverage "
-             "says); valid keys of a random wall: geometry, friction, diameter, lattice, "
-             "polydispersity, target_coverage, seed");
+    }
+    const auto has = [&](std::string_view k) {
+      return std::any_of(given.begin(), given.end(),
+                         [&](const auto& g) { return g.first->key == k; });
+    };
+    for (const auto& r : wall_keys()) {
+      if (r.required && !has(r.key)) {
+        fail(node, key + "." + std::string(r.key),
+             "missing; valid: " + (r.type == WallValue::word
+                                       ? words_text(r)
+                                       : "a number, " + range_text(r, std::string(r.key))));
+      }
+    }
+    std::string flat_keys;
+    for (const auto& r : wall_keys())
+      if (r.geometry.empty()) flat_keys += (flat_keys.empty() ? "" : ", ") + std::string(r.key);
+    for (const auto& [rule, v] : given) {
+      if (w.geometry != WallGeometry::bumpy && rule->geometry == "bumpy") {
+        fail(v, key + "." + std::string(rule->key),
+             "belongs to bumpy walls only; valid keys of a flat wall: " + flat_keys);
+      }
+      if (w.geometry != WallGeometry::bumpy || rule->lattices.empty()) continue;
+      const std::string_view lattice = to_string(w.lattice);
+      if (std::find(rule->lattices.begin(), rule->lattices.end(), lattice) ==
+          rule->lattices.end()) {
+        std::string takes;
+        for (const auto l : rule->lattices) takes += (takes.empty() ? "" : " or ") + std::string(l);
+        fail(v, key + "." + std::string(rule->key),
+             "does not apply to a " + std::string(lattice) +
+                 " lattice; valid: " + std::string(rule->key) + " with lattice: " + takes);
       }
     }
     return w;
@@ -405,6 +385,23 @@ Config parse_config(const std::string& yaml_text, const std::string& origin) {
     throw InputError(origin + ": " + e.what());
   }
   return c;
+}
+
+WallSpec parse_wall(const std::string& yaml_text, const std::string& origin,
+                    const std::string& key) {
+  if (yaml_text.size() > max_config_bytes)
+    throw InputError(origin + ": " + std::to_string(yaml_text.size()) +
+                     " bytes is too large for a wall");
+  YAML::Node node;
+  try {
+    node = YAML::Load(yaml_text);
+    return Reader(origin).wall(node, key);
+  } catch (const YAML::Exception& e) {
+    const std::string at = e.mark.is_null() ? origin
+                                            : origin + ":" + std::to_string(e.mark.line + 1) + ":" +
+                                                  std::to_string(e.mark.column + 1);
+    throw InputError(at + ": malformed YAML: " + e.msg);
+  }
 }
 
 Config load_config(const std::string& path) {

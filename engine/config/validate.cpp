@@ -12,84 +12,6 @@
 
 namespace chutewave {
 
-const char* to_string(WallKind kind) {
-  return kind == WallKind::flat_rough     ? "flat-rough"
-         : kind == WallKind::bumpy_smooth ? "bumpy-smooth"
-                                          : "custom";
-}
-const char* to_string(WallGeometry g) { return g == WallGeometry::flat ? "flat" : "bumpy"; }
-const char* to_string(WallLattice l) {
-  return l == WallLattice::hex ? "hex" : l == WallLattice::square ? "square" : "random";
-}
-const char* to_string(LatticeRows r) { return r == LatticeRows::x ? "x" : "y"; }
-const char* to_string(LatticeFit f) {
-  return f == LatticeFit::stretch ? "stretch" : f == LatticeFit::compress ? "compress" : "nearest";
-}
-
-namespace {
-// splitmix64 (Steele et al. 2014) of the seed and side: a stream of its own for each wall,
-// unrelated to the particles' (std::mt19937_64 seeded with the run's seed itself).
-unsigned long long layer_seed(unsigned long long seed, int side) {
-  unsigned long long z = seed + 0x9e3779b97f4a7c15ULL * (2ULL + static_cast<unsigned>(side));
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-}  // namespace
-
-WallParams wall_params(const Config& c, int side) {
-  const WallSpec& w = side == 0 ? c.walls.lo : c.walls.hi;
-  WallParams out;
-  switch (w.kind) {
-    case WallKind::flat_rough:  // table 2: the particles' own law, mu included
-      out.geometry = WallGeometry::flat;
-      out.friction = c.contact.mu;
-      break;
-    case WallKind::bumpy_smooth:  // table 2: normal force only
-      out.geometry = WallGeometry::bumpy;
-      out.friction = 0.0;
-      out.bumpy = c.bumpy;
-      out.bumpy.lattice = WallLattice::hex;
-      break;
-    case WallKind::custom:
-      out.geometry = w.geometry;
-      out.friction = w.friction;
-      out.bumpy.diameter = w.diameter.value_or(c.bumpy.diameter);
-      out.bumpy.spacing = w.spacing.value_or(c.bumpy.spacing);
-      out.bumpy.lattice = w.lattice;
-      out.bumpy.rows = w.rows;
-      out.bumpy.fit = w.fit;
-      out.bumpy.polydispersity = w.polydispersity.value_or(c.particles.polydispersity);
-      out.bumpy.target_coverage = w.target_coverage;
-      out.bumpy.seed = layer_seed(w.seed.value_or(c.seed), side);
-      break;
-  }
-  return out;
-}
-
-std::string wall_label(const Config& c, int side) {
-  const WallSpec& w = side == 0 ? c.walls.lo : c.walls.hi;
-  if (w.kind != WallKind::custom) return to_string(w.kind);
-  const WallParams p = wall_params(c, side);
-  char buf[160];
-  if (p.geometry == WallGeometry::flat) {
-    std::snprintf(buf, sizeof buf, "flat mu=%g", p.friction);
-  } else if (p.bumpy.lattice == WallLattice::random) {
-    std::snprintf(buf, sizeof buf, "bumpy random d_w=%g p=%g target_coverage=%g mu=%g%s",
-                  p.bumpy.diameter, p.bumpy.polydispersity, p.bumpy.target_coverage, p.friction,
-                  w.seed ? (" seed=" + std::to_string(*w.seed)).c_str() : "");
-  } else {
-    // rows and fit only where they differ from the defaults, so older labels stay as they were
-    std::snprintf(buf, sizeof buf, "bumpy %s d_w=%g a=%g mu=%g%s%s", to_string(p.bumpy.lattice),
-                  p.bumpy.diameter, p.bumpy.spacing, p.friction,
-                  p.bumpy.rows == LatticeRows::y ? " rows=y" : "",
-                  p.bumpy.fit != LatticeFit::stretch
-                      ? (std::string(" fit=") + to_string(p.bumpy.fit)).c_str()
-                      : "");
-  }
-  return buf;
-}
-
 double wall_clearance(const WallParams& w) {
   if (w.geometry != WallGeometry::bumpy) return 0.0;
   // A random layer's largest spheres reach furthest.
@@ -106,8 +28,6 @@ namespace {
 constexpr double phi_max = 0.74048;
 // A run of more particles than this is a typo in box or phi, not a study (paper: 18541).
 constexpr double max_particles = 5.0e6;
-// Densest target_coverage asked of a random wall layer.
-constexpr double max_random_coverage = 0.85;
 
 std::string num(double v) {
   char buf[32];
@@ -127,28 +47,27 @@ void non_negative(const std::string& key, double v, const char* unit) {
   if (!(v >= 0.0)) out_of_range(key, v, key + " >= 0 " + unit);
 }
 
+// One number against its rule in the wall grammar (config/wall_grammar.hpp).
+void check_rule(const std::string& rule_key, const std::string& key, double v) {
+  const WallKeyRule& rule = wall_key(rule_key);
+  if (!in_range(rule, v)) out_of_range(key, v, range_text(rule, key));
+}
+
+}  // namespace
+
 // A custom wall's values (a named wall's are the contact and bumpy blocks', checked there).
 // Whether its lattice fits the periodic box is the lattice's own check (walls/bumpy_wall.hpp),
 // made when the walls are built.
-void validate_wall(const Config& c, int side) {
+void validate_wall(const Config& c, int side, const std::string& key) {
   const WallSpec& w = side == 0 ? c.walls.lo : c.walls.hi;
   if (w.kind != WallKind::custom) return;
-  const std::string key = side == 0 ? "walls.lo" : "walls.hi";
-  non_negative(key + ".friction", w.friction, "(0 = smooth: normal force only)");
+  check_rule("friction", key + ".friction", w.friction);
   if (w.geometry != WallGeometry::bumpy) return;
   const WallParams p = wall_params(c, side);
-  positive(key + ".diameter", p.bumpy.diameter, "m");
+  check_rule("diameter", key + ".diameter", p.bumpy.diameter);
   if (p.bumpy.lattice == WallLattice::random) {
-    if (!(p.bumpy.polydispersity >= 0.0 && p.bumpy.polydispersity < 1.0)) {
-      out_of_range(key + ".polydispersity", p.bumpy.polydispersity,
-                   "0 <= " + key + ".polydispersity < 1 (diameters in [d_w(1-p), d_w(1+p)])");
-    }
-    // Above 2D random close packing (about 0.84) only an ordered layer fits.
-    if (!(p.bumpy.target_coverage > 0.0 && p.bumpy.target_coverage <= max_random_coverage)) {
-      out_of_range(key + ".target_coverage", p.bumpy.target_coverage,
-                   "0 < " + key + ".target_coverage <= " + num(max_random_coverage) +
-                       " (a disordered monolayer jams near 0.84)");
-    }
+    check_rule("polydispersity", key + ".polydispersity", p.bumpy.polydispersity);
+    check_rule("target_coverage", key + ".target_coverage", p.bumpy.target_coverage);
     const double d_big = p.bumpy.diameter * (1.0 + p.bumpy.polydispersity);
     for (const auto& [bk, len] : {std::pair{"box.lx", c.box.lx}, std::pair{"box.ly", c.box.ly}}) {
       if (!(d_big <= 0.4 * len)) {
@@ -159,7 +78,7 @@ void validate_wall(const Config& c, int side) {
     }
     return;
   }
-  positive(key + ".spacing", p.bumpy.spacing, "m");
+  check_rule("spacing", key + ".spacing", p.bumpy.spacing);
   if (!(p.bumpy.spacing >= p.bumpy.diameter)) {
     out_of_range(key + ".spacing", p.bumpy.spacing,
                  key + ".spacing >= " + key + ".diameter = " + num(p.bumpy.diameter) +
@@ -173,8 +92,6 @@ void validate_wall(const Config& c, int side) {
     }
   }
 }
-
-}  // namespace
 
 HeadOnCollision head_on_collision(double m_eff, double kappa_n, double gamma_n, double v0) {
   // Relative motion of a head-on pair: m_eff delta'' = -f_n,
@@ -291,16 +208,13 @@ void validate(const Config& c) {
   const auto& b = c.box;
   const auto& p = c.particles;
   positive("particles.diameter", p.diameter, "m");
-  if (!(p.polydispersity >= 0.0 && p.polydispersity < 1.0)) {
-    out_of_range("particles.polydispersity", p.polydispersity,
-                 "0 <= particles.polydispersity < 1 (diameters in [d(1-p), d(1+p)])");
-  }
+  check_rule("particles.polydispersity", "particles.polydispersity", p.polydispersity);
   positive("particles.density", p.density, "kg/m^3");
   non_negative("particles.release_speed", p.release_speed, "m/s");
   const double d_max = p.diameter * (1.0 + p.polydispersity);
 
-  positive("bumpy.diameter", c.bumpy.diameter, "m");
-  positive("bumpy.spacing", c.bumpy.spacing, "m");
+  check_rule("bumpy.diameter", "bumpy.diameter", c.bumpy.diameter);
+  check_rule("bumpy.spacing", "bumpy.spacing", c.bumpy.spacing);
 
   // The periodic directions hold at least four of the largest particles, so cell lists with
   // the minimum-image convention (three cells of one interaction range) fit.
@@ -311,7 +225,7 @@ void validate(const Config& c) {
                        " m (four of the largest particles across the periodic box)");
     }
   }
-  for (int s = 0; s < 2; ++s) validate_wall(c, s);
+  for (int s = 0; s < 2; ++s) validate_wall(c, s, s == 0 ? "walls.lo" : "walls.hi");
   const double clear = wall_clearance(wall_params(c, 0)) + wall_clearance(wall_params(c, 1));
   if (!(b.lz > d_max + clear)) {
     out_of_range("box.lz", b.lz,
@@ -390,7 +304,7 @@ void validate(const Config& c) {
   non_negative("contact.kappa_t", k.kappa_t, "N/m^1.5");
   non_negative("contact.gamma_n", k.gamma_n, "N s/m^1.25");
   non_negative("contact.gamma_t", k.gamma_t, "N s/m^1.25");
-  non_negative("contact.mu", k.mu, "");
+  check_rule("contact.mu", "contact.mu", k.mu);
 
   positive("time.dt", c.time.dt, "s");
   positive("time.t_end", c.time.t_end, "s");

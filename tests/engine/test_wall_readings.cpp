@@ -283,7 +283,8 @@ TEST(WallReadingsConfig, KeysParseRoundTripAndMisplacedKeysAreNamed) {
   EXPECT_MENTIONS(error_of(base + bumpy + "lattice: random, spacing: 0.002}}\n"),
                   "walls.hi.spacing");
   EXPECT_MENTIONS(error_of(base + bumpy + "target_coverage: 0.8}}\n"), "walls.hi.target_coverage");
-  EXPECT_MENTIONS(error_of(base + bumpy + "rows: z}}\n"), "valid: x (close-packed rows");
+  EXPECT_MENTIONS(error_of(base + bumpy + "rows: z}}\n"),
+                  "valid: x, y (which way the close-packed rows run: x (across the flow)");
   EXPECT_MENTIONS(error_of(base + bumpy + "fit: squeeze}}\n"), "valid: stretch, compress, nearest");
   EXPECT_MENTIONS(error_of(base + bumpy + "lattice: random, target_coverage: 0.9}}\n"),
                   "walls.hi.target_coverage = 0.9 is out of range");
