@@ -37,7 +37,11 @@ properties:
         - type: string
           description: "a named wall of the engine: flat-rough (= {geometry: flat, friction: run.contact.mu}) or bumpy-smooth (= {geometry: bumpy, friction: 0, diameter: run.bumpy.diameter, spacing: run.bumpy.spacing, lattice: hex})"
         - type: object
-          description: a parametric wall; diameter, spacing and lattice are for bumpy walls only
+          description: >
+            a parametric wall; diameter, spacing and lattice are for bumpy walls only. The keys,
+            values, ranges and defaults are the engine's wall grammar (`chute walls --json`,
+            workflows/schemas/wall_grammar.json); tests/workflow/test_wall_grammar.py fails when
+            this mapping disagrees with it
           additionalProperties: false
           required: [geometry, friction]
           properties:
@@ -49,7 +53,7 @@ properties:
             rows: {enum: [x, y], description: "hex: close-packed rows along x (across the flow, default) or y (along it)"}
             fit: {enum: [stretch, compress, nearest], description: "hex, square: how the lattice is made periodic in the box: spacing stretched (default), compressed (neighbours may overlap), or whichever changes it less"}
             polydispersity: {type: number, minimum: 0, exclusiveMaximum: 1, description: "random: wall sphere diameters uniform in [d_w(1-p), d_w(1+p)] (default run.particles.polydispersity)"}
-            target_coverage: {type: number, exclusiveMinimum: 0, maximum: 0.85, description: "random: fraction of the wall plane under the spheres' equators (default 0.82)"}
+            target_coverage: {type: number, exclusiveMinimum: 0, maximum: 0.85, description: "random: fraction of the wall plane under the spheres' equators (default: the engine's, `chute walls --json`)"}
             seed: {type: integer, minimum: 0, description: "random: the layer's seed (default the run's seed, so each seed is another layer)"}
     default: {FR: flat-rough, BS: bumpy-smooth}
     description: >
@@ -80,7 +84,7 @@ properties:
         default: {}
         properties:
           diameter: {type: number, exclusiveMinimum: 0, default: 0.002, description: "nominal diameter d, m"}
-          polydispersity: {type: number, minimum: 0, maximum: 0.5, default: 0.10, description: "diameters uniform in [d(1-p), d(1+p)]"}
+          polydispersity: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.10, description: "diameters uniform in [d(1-p), d(1+p)], all positive (the engine's range, workflows/schemas/wall_grammar.json: inherited)"}
           density: {type: number, exclusiveMinimum: 0, default: 2500, description: "kg/m^3"}
           release_speed: {type: number, minimum: 0, default: 0.01, description: "scale of the random initial velocities, m/s"}
       contact:

@@ -18,6 +18,8 @@ import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
+import wallgrammar
+
 RUN_FORMAT = "chutewave-run/1"
 
 
@@ -43,21 +45,13 @@ def run_label(walls: str, phi, seed) -> str:
 
 # ---- walls: named kinds, mappings, grid axes --------------------------------------------------
 #
-# A wall (walls.lo / walls.hi of a run, a value of wall_kinds) is an engine name or a mapping
-# {geometry: flat|bumpy, friction: mu_w, diameter, spacing, lattice: hex|square} (issue 17);
-# the last three are for bumpy walls only and default to the run's bumpy block and hex.
+# A wall (walls.lo / walls.hi of a run, a value of wall_kinds) is an engine name or a mapping of
+# the engine's wall keys; their names, values, defaults and ranges are the engine's wall grammar
+# (wallgrammar.py reads it).
 
 SIDES = ("lo", "hi")
-WALL_KEYS = ("geometry", "friction", "diameter", "spacing", "lattice", "rows", "fit", "polydispersity",
-             "target_coverage", "seed")  # the label's order too
-BUMPY_ONLY = ("diameter", "spacing", "lattice", "rows", "fit", "polydispersity", "target_coverage", "seed")
-# Keys that only some layers take (issue 22; the engine names a misplaced one too).
-LATTICE_ONLY = {"rows": ("hex",), "fit": ("hex", "square"), "spacing": ("hex", "square"),
-                "polydispersity": ("random",), "target_coverage": ("random",), "seed": ("random",)}
-GEOMETRIES = ("flat", "bumpy")
-LATTICES = ("hex", "square", "random")
-ROWS = ("x", "y")
-FITS = ("stretch", "compress", "nearest")
+WALL_KEYS = wallgrammar.KEYS  # the label's order too
+BUMPY_ONLY = wallgrammar.BUMPY_ONLY
 GRID_KEYS = ("walls", "phi", "seeds", "exclude")
 # A run's walls label: the pair code of grid.walls, then one segment per wall axis of the grid,
 # _<side>.<key><value> with numbers as %g, sides lo before hi and keys in WALL_KEYS order
@@ -162,30 +156,9 @@ def excluded(rule: dict, walls: str, phi, seed, axes: dict | None = None) -> boo
 
 
 def _check_value(where: str, key: str, v) -> None:
-    if key == "geometry" and v not in GEOMETRIES:
-        raise StudyError(f"{where}: geometry {v!r} is not one of {', '.join(GEOMETRIES)}")
-    if key == "lattice" and v not in LATTICES:
-        raise StudyError(f"{where}: lattice {v!r} is not one of {', '.join(LATTICES)}")
-    if key == "rows" and v not in ROWS:
-        raise StudyError(f"{where}: rows {v!r} is not one of {', '.join(ROWS)}")
-    if key == "fit" and v not in FITS:
-        raise StudyError(f"{where}: fit {v!r} is not one of {', '.join(FITS)}")
-    if key == "seed" and (isinstance(v, bool) or not isinstance(v, int) or v < 0):
-        raise StudyError(f"{where}: seed {v!r} is not an integer >= 0")
-    if key in ("polydispersity", "target_coverage"):
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise StudyError(f"{where}: {key} {v!r} is not a number")
-        if key == "polydispersity" and not 0 <= v < 1:
-            raise StudyError(f"{where}: polydispersity {v} must be in [0, 1)")
-        if key == "target_coverage" and not 0 < v <= 0.85:
-            raise StudyError(f"{where}: target_coverage {v} must be in (0, 0.85]")
-    if key in ("friction", "diameter", "spacing"):
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise StudyError(f"{where}: {key} {v!r} is not a number")
-        if key == "friction" and not v >= 0:
-            raise StudyError(f"{where}: friction {v} must be >= 0 (0 = smooth)")
-        if key != "friction" and not v > 0:
-            raise StudyError(f"{where}: {key} {v} must be > 0 (m)")
+    error = wallgrammar.value_error(key, v)
+    if error:
+        raise StudyError(f"{where}: {error}")
 
 
 def check_axes(grid: dict, where: str = "grid") -> None:
@@ -268,7 +241,7 @@ def _check_sub_grid(where: str, grid: dict, kinds: dict) -> None:
 
 
 def _check_mapping(where: str, spec: dict) -> None:
-    for key in ("geometry", "friction"):
+    for key in wallgrammar.REQUIRED:
         if key not in spec:
             raise StudyError(f"{where}: {key} is required in a wall mapping")
     for key, v in spec.items():
@@ -285,8 +258,8 @@ def _check_lattice_keys(where: str, spec: dict) -> None:
     """rows for hex; fit and spacing for hex and square; polydispersity, target_coverage, seed for random."""
     if spec.get("geometry") != "bumpy":
         return
-    lattice = spec.get("lattice", "hex")
-    for key, lattices in LATTICE_ONLY.items():
+    lattice = spec.get("lattice", wallgrammar.default("lattice"))
+    for key, lattices in wallgrammar.LATTICE_ONLY.items():
         if key in spec and lattice not in lattices:
             raise StudyError(f"{where}: {key} does not apply to a {lattice} lattice (it is for {', '.join(lattices)})")
 
@@ -299,45 +272,51 @@ def _run_setting(config: dict, section: str, key: str):
                          "workflows/schemas/study.schema.yaml, which holds the defaults") from None
 
 
+def _inherited(config: dict, dotted: str):
+    """The run setting a wall key defaults to (wallgrammar: default_from), e.g. bumpy.diameter."""
+    section, key = dotted.split(".")
+    return _run_setting(config, section, key)
+
+
 def named_wall(config: dict, name: str) -> dict | None:
-    """The mapping a named wall kind stands for (issue 17), or None for a name without one."""
-    if name == "flat-rough":
-        return {"geometry": "flat", "friction": _run_setting(config, "contact", "mu")}
-    if name == "bumpy-smooth":
-        return {"geometry": "bumpy", "friction": 0.0, "diameter": _run_setting(config, "bumpy", "diameter"),
-                "spacing": _run_setting(config, "bumpy", "spacing"), "lattice": "hex"}
-    return None
+    """The mapping a named wall kind stands for (the engine's named walls), or None for a name
+    without one."""
+    return wallgrammar.named_mapping(name, lambda dotted: _inherited(config, dotted))
 
 
 def wall_params(config: dict, spec) -> dict:
-    """Every parameter a wall acts with (defaults filled), for records and labels."""
+    """Every parameter a wall acts with, for records and labels: the numbers with their defaults
+    filled, the lattice; rows, fit and seed only where given (records of walls without them
+    stay as they were)."""
     if isinstance(spec, str):
         m = named_wall(config, spec)
         if m is None:
             raise StudyError(f"wall kind {spec!r}: no parametric equivalent known to the workflow "
-                             "(known: flat-rough, bumpy-smooth; or give a mapping)")
+                             f"(known: {', '.join(wallgrammar.NAMED)}; or give a mapping)")
         spec = m
     out = {"geometry": spec["geometry"], "friction": float(spec["friction"])}
     if spec["geometry"] == "bumpy":
-        out["diameter"] = float(spec.get("diameter", _run_setting(config, "bumpy", "diameter")))
-        out["lattice"] = spec.get("lattice", "hex")
-        if out["lattice"] == "random":  # no spacing: the layer packs to its coverage
-            out["polydispersity"] = float(spec.get("polydispersity", _run_setting(config, "particles", "polydispersity")))
-            out["target_coverage"] = float(spec.get("target_coverage", 0.82))
-            if "seed" in spec:
-                out["seed"] = int(spec["seed"])
-        else:
-            out["spacing"] = float(spec.get("spacing", _run_setting(config, "bumpy", "spacing")))
-            for key in ("rows", "fit"):
-                if key in spec:
-                    out[key] = spec[key]
+        lattice = spec.get("lattice", wallgrammar.default("lattice"))
+        # diameter and lattice first, the rest in grammar order: the order records have had
+        for key in sorted(wallgrammar.BUMPY_ONLY, key=lambda k: k not in ("diameter", "lattice")):
+            rule = wallgrammar.RULES[key]
+            if not wallgrammar.takes(key, "bumpy", lattice):
+                continue
+            if key == "lattice":
+                out[key] = lattice
+            elif key in wallgrammar.NUMBERS:
+                given = spec.get(key)
+                out[key] = float(given if given is not None else
+                                 rule["default"] if "default" in rule else _inherited(config, rule["default_from"]))
+            elif key in spec:
+                out[key] = int(spec[key]) if rule["type"] == "integer" else spec[key]
     return out
 
 
 def wall_class(params: dict) -> str:
-    """FR, FS, BS or BR: geometry flat/bumpy, friction > 0 rough, = 0 smooth (as chute-analyze's
-    metrics.json `walls`)."""
-    return ("F" if params["geometry"] == "flat" else "B") + ("R" if params["friction"] > 0 else "S")
+    """FR, FS, BS or BR: geometry flat/bumpy, friction > 0 rough, = 0 smooth (the engine's wall
+    classes, as chute-analyze's metrics.json `walls`)."""
+    return wallgrammar.wall_class(params)
 
 
 def _g(x: float) -> str:
@@ -392,7 +371,8 @@ def _design(config: dict, pair: str, axes: dict) -> dict:
             if over.get("geometry") == "flat":
                 base = {k: v for k, v in base.items() if k not in BUMPY_ONLY}
             spec = {**base, **over}
-            if spec.get("lattice") == "random" and "spacing" in spec and "spacing" not in over:
+            lattice = spec.get("lattice", wallgrammar.default("lattice"))
+            if "spacing" in spec and "spacing" not in over and not wallgrammar.takes("spacing", spec["geometry"], lattice):
                 del spec["spacing"]  # a named wall's spacing, which a random layer does not take
             spec = {k: spec[k] for k in WALL_KEYS if k in spec}
             _check_lattice_keys(where, spec)

@@ -18,10 +18,12 @@ import math
 import numpy as np
 
 import cwflow
+import wallgrammar
 from tables import WALL_PARAM_COLUMNS, regime_counts_text
 PARAM_COLUMNS = [f"{side}_{c}" for side in cwflow.SIDES for c in WALL_PARAM_COLUMNS.values()]
-NUMERIC = {"friction", "diameter_m", "spacing_m"}
-LENGTHS = {"diameter_m", "spacing_m"}
+# The parameter columns that hold numbers, and lengths (m), as the engine's wall grammar types them.
+NUMERIC = {c for k, c in WALL_PARAM_COLUMNS.items() if k in wallgrammar.NUMBERS}
+LENGTHS = {c for k, c in WALL_PARAM_COLUMNS.items() if k in wallgrammar.LENGTHS}
 NAMES = {"geometry": "geometry", "friction": "friction μ", "diameter_m": "sphere diameter d_w", "spacing_m": "spacing a",
          "lattice": "lattice"}
 COLUMNS = ["walls", "phi", "pair", "wall_class", "wall_lo", "wall_hi", *PARAM_COLUMNS, "n_seeds", "regime_counts",
