@@ -1,4 +1,5 @@
-# The chute executable (thin: arguments and exit codes).
+# The chute executable (thin: arguments and exit codes; diagnostic.cpp formats its JSON line).
 add_library(chutewave_apps INTERFACE)
-add_executable(chute chute.cpp)
-target_link_libraries(chute PRIVATE chutewave_integrator chutewave_config chutewave_particles)
+add_executable(chute chute.cpp diagnostic.cpp)
+target_link_libraries(chute PRIVATE chutewave_integrator chutewave_config chutewave_particles
+                                    nlohmann_json::nlohmann_json)

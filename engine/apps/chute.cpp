@@ -3,7 +3,8 @@
 //   chute validate CONFIG.yaml
 //   chute --version
 // Exit codes: 0 done, 2 bad input, 3 stopped by a signal (checkpoint written), 4 numerical
-// failure, 1 anything else (e.g. a file system error while writing).
+// failure, 1 anything else (e.g. a file system error while writing). After 2, 3 and 4 the last
+// line of stderr is a JSON diagnostic (apps/diagnostic.hpp) below the English one.
 #include <omp.h>
 #include <unistd.h>
 
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/diagnostic.hpp"
 #include "chutewave_version.hpp"
 #include "common/errors.hpp"
 #include "config/load.hpp"
@@ -82,8 +84,11 @@ int cmd_run(const std::vector<std::string>& args) {
   opt.resume = resume;
   opt.progress = &std::cerr;
   opt.progress_tty = isatty(STDERR_FILENO) != 0;
-  const cw::RunStatus st = cw::run_simulation(cfg, opt);
-  return st == cw::RunStatus::signalled ? cw::exit_code::signalled : cw::exit_code::ok;
+  if (cw::run_simulation(cfg, opt) == cw::RunStatus::done) return cw::exit_code::ok;
+  std::cerr << cw::signal_diagnostic_line("stopped by a signal; checkpoint written to " + out +
+                                          ".checkpoint.h5 (continue with --resume)")
+            << '\n';
+  return cw::exit_code::signalled;
 }
 
 int cmd_validate(const std::vector<std::string>& args) {
@@ -121,10 +126,10 @@ int main(int argc, char** argv) {
     if (args[0] == "validate") return cmd_validate(rest);
     throw cw::InputError("unknown command " + args[0] + "\n" + usage);
   } catch (const cw::InputError& e) {
-    std::cerr << "chute: error: " << e.what() << '\n';
+    std::cerr << "chute: error: " << e.what() << '\n' << cw::diagnostic_line(e) << '\n';
     return cw::exit_code::bad_input;
   } catch (const cw::NumericalError& e) {
-    std::cerr << "chute: numerical failure: " << e.what() << '\n';
+    std::cerr << "chute: numerical failure: " << e.what() << '\n' << cw::diagnostic_line(e) << '\n';
     return cw::exit_code::numerical;
   } catch (const std::exception& e) {
     std::cerr << "chute: failure: " << e.what() << '\n';

@@ -69,7 +69,7 @@ class Reader {
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
                          const std::string& msg) const {
-    throw InputError(where(origin_, node) + ": " + key + ": " + msg);
+    throw InputError(where(origin_, node) + ": " + key + ": " + msg, key);
   }
 
   // Checks that `node` is a mapping whose keys are plain names from `valid`, each once.
@@ -89,8 +89,9 @@ class Reader {
       const std::string full = path.empty() ? name : path + "." + name;
       if (std::find(valid.begin(), valid.end(), name) == valid.end()) {
         throw InputError(where(origin_, key) + ": unknown key '" + printable(full) +
-                         "'; valid keys " + (path.empty() ? "at the top level" : "in " + path) +
-                         ": " + list);
+                             "'; valid keys " + (path.empty() ? "at the top level" : "in " + path) +
+                             ": " + list,
+                         full);
       }
       for (const auto& e : entries) {
         if (e.first == name) fail(key, full, "duplicate key");
@@ -402,7 +403,7 @@ Config parse_config(const std::string& yaml_text, const std::string& origin) {
   try {
     validate(c);
   } catch (const InputError& e) {
-    throw InputError(origin + ": " + e.what());
+    throw InputError(origin + ": " + e.what(), e.key());
   }
   return c;
 }

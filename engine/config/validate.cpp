@@ -116,7 +116,7 @@ std::string num(double v) {
 }
 
 [[noreturn]] void out_of_range(const std::string& key, double value, const std::string& valid) {
-  throw InputError(key + " = " + num(value) + " is out of range; valid: " + valid);
+  throw InputError(key + " = " + num(value) + " is out of range; valid: " + valid, key);
 }
 
 void positive(const std::string& key, double v, const char* unit) {
@@ -192,9 +192,10 @@ HeadOnCollision head_on_collision(double m_eff, double kappa_n, double gamma_n, 
   const double h = t_hertz / 2.0e4;
   if (!(std::isfinite(t_hertz) && h > 0.0 && t_hertz < 1.0e6)) {
     throw InputError("contact.kappa_n = " + num(kappa_n) + " with a particle mass of " +
-                     num(2.0 * m_eff) +
-                     " kg gives no computable contact time; valid: "
-                     "positive values of ordinary size (table 1: kappa_n = 1.57e6)");
+                         num(2.0 * m_eff) +
+                         " kg gives no computable contact time; valid: "
+                         "positive values of ordinary size (table 1: kappa_n = 1.57e6)",
+                     "contact.kappa_n");
   }
   double t = 0.0, d = 0.0, v = v0, peak = 0.0;
   while (true) {
@@ -215,9 +216,10 @@ HeadOnCollision head_on_collision(double m_eff, double kappa_n, double gamma_n, 
     peak = std::max(peak, d);
     if (t > 50.0 * t_hertz) {
       throw InputError("contact.gamma_n = " + num(gamma_n) + " damps a head-on contact at " +
-                       num(v0) +
-                       " m/s so strongly that it does not end within 50 Hertz contact times; "
-                       "valid: a smaller contact.gamma_n (table 1: 0.285)");
+                           num(v0) +
+                           " m/s so strongly that it does not end within 50 Hertz contact times; "
+                           "valid: a smaller contact.gamma_n (table 1: 0.285)",
+                       "contact.gamma_n");
     }
   }
 }
@@ -244,7 +246,8 @@ Schedule schedule(const Config& c) {
     const double n = std::round(interval / dt);
     if (n < 1.0) {
       throw InputError(key + " = " + num(interval) + " is shorter than one step; valid: " + key +
-                       " >= time.dt = " + num(dt));
+                           " >= time.dt = " + num(dt),
+                       key);
     }
     if (n > 9.0e18) out_of_range(key, interval, key + " / time.dt < 9e18 steps");
     return static_cast<std::uint64_t>(n);
@@ -255,9 +258,10 @@ Schedule schedule(const Config& c) {
   if (const auto& w = c.output.profile_window) {
     const std::string key = "output.profile_window";
     if (!((*w)[0] >= 0.0 && (*w)[0] < (*w)[1] && (*w)[1] <= c.time.t_end)) {
-      throw InputError(
-          key + " = [" + num((*w)[0]) + ", " + num((*w)[1]) +
-          "] is not a window of the run; valid: 0 <= t0 < t1 <= time.t_end = " + num(c.time.t_end));
+      throw InputError(key + " = [" + num((*w)[0]) + ", " + num((*w)[1]) +
+                           "] is not a window of the run; valid: 0 <= t0 < t1 <= time.t_end = " +
+                           num(c.time.t_end),
+                       key);
     }
     s.profile_window_every_steps =
         steps(c.output.profile_window_every, "output.profile_window_every");
@@ -266,9 +270,10 @@ Schedule schedule(const Config& c) {
   }
   if (s.profile_every_steps % s.sample_every_steps != 0) {
     throw InputError("output.profile_every = " + num(c.output.profile_every) +
-                     " is not a whole number of samples; valid: a multiple of "
-                     "output.sample_every = " +
-                     num(c.output.sample_every));
+                         " is not a whole number of samples; valid: a multiple of "
+                         "output.sample_every = " +
+                         num(c.output.sample_every),
+                     "output.profile_every");
   }
   for (std::size_t i = 0; i < c.output.snapshots.size(); ++i) {
     const std::string key = "output.snapshots[" + std::to_string(i) + "]";
@@ -279,8 +284,9 @@ Schedule schedule(const Config& c) {
     const auto n = static_cast<std::uint64_t>(std::round(t / dt));
     if (!s.snapshot_steps.empty() && n <= s.snapshot_steps.back()) {
       throw InputError(key + " = " + num(t) +
-                       " is not after the previous snapshot (at step resolution); valid: "
-                       "strictly increasing times at least time.dt apart");
+                           " is not after the previous snapshot (at step resolution); valid: "
+                           "strictly increasing times at least time.dt apart",
+                       key);
     }
     s.snapshot_steps.push_back(n);
   }
@@ -328,12 +334,14 @@ void validate(const Config& c) {
   if (p.phi && p.initial_file) {
     throw InputError(
         "particles.phi and particles.initial.file are both given; valid: exactly one of them "
-        "(a target solid fraction, or the particles themselves)");
+        "(a target solid fraction, or the particles themselves)",
+        "particles.initial");
   }
   if (!p.phi && !p.initial_file) {
     throw InputError(
         "particles.phi is missing; valid: a target solid fraction 0 < particles.phi < 0.74048, "
-        "or particles.initial: {file: particles.csv | run.h5}");
+        "or particles.initial: {file: particles.csv | run.h5}",
+        "particles.phi");
   }
   if (p.phi) {
     const double phi = *p.phi;
@@ -347,8 +355,9 @@ void validate(const Config& c) {
     const double n = phi * b.lx * b.ly * b.lz / v_mean;
     if (n > max_particles) {
       throw InputError("particles.phi = " + num(phi) + " in box " + num(b.lx) + " x " + num(b.ly) +
-                       " x " + num(b.lz) + " m means about " + num(std::round(n)) +
-                       " particles; valid: at most 5e6 (check box and particles.diameter)");
+                           " x " + num(b.lz) + " m means about " + num(std::round(n)) +
+                           " particles; valid: at most 5e6 (check box and particles.diameter)",
+                       "particles.phi");
     }
   }
   if (p.initial_file) {
@@ -359,8 +368,9 @@ void validate(const Config& c) {
     };
     if (!(ends(".csv") || ends(".h5") || ends(".hdf5"))) {
       throw InputError("particles.initial.file = '" + f +
-                       "' is of no known kind; valid: a .csv particles file (header "
-                       "x,y,z,vx,vy,vz,wx,wy,wz,radius) or an .h5 run or checkpoint");
+                           "' is of no known kind; valid: a .csv particles file (header "
+                           "x,y,z,vx,vy,vz,wx,wy,wz,radius) or an .h5 run or checkpoint",
+                       "particles.initial.file");
     }
     // What needs the source's state (phi at most the source's, the tiled box equal to box)
     // is checked when it is read (initial_state()).
@@ -368,8 +378,9 @@ void validate(const Config& c) {
       const int n = p.initial_replicate[static_cast<std::size_t>(k)];
       if (!(n >= 1 && n <= 1000)) {
         throw InputError("particles.initial.replicate[" + std::to_string(k) +
-                         "] = " + std::to_string(n) +
-                         " is out of range; valid: two integers [nx, ny], each 1 to 1000");
+                             "] = " + std::to_string(n) +
+                             " is out of range; valid: two integers [nx, ny], each 1 to 1000",
+                         "particles.initial.replicate");
       }
     }
     if (p.initial_phi && !(*p.initial_phi > 0.0)) {
@@ -382,7 +393,8 @@ void validate(const Config& c) {
     // Only reachable by building the struct directly: the parser requires initial.file.
     throw InputError(
         "particles.initial.phi, replicate and perturb transform a state from a file; valid: "
-        "only with particles.initial.file");
+        "only with particles.initial.file",
+        "particles.initial");
   }
 
   const auto& k = c.contact;
@@ -404,9 +416,10 @@ void validate(const Config& c) {
     char tc[32], lim[32];
     std::snprintf(tc, sizeof tc, "%.4g", dv.t_contact_1ms);
     std::snprintf(lim, sizeof lim, "%.4g", shown);
-    throw InputError("time.dt = " + num(c.time.dt) + " s is above t_c(1 m/s)/10 (t_c = " + tc +
-                     " s, head-on contact of two nominal spheres); valid: 0 < time.dt <= " + lim +
-                     " s");
+    throw InputError(
+        "time.dt = " + num(c.time.dt) + " s is above t_c(1 m/s)/10 (t_c = " + tc +
+            " s, head-on contact of two nominal spheres); valid: 0 < time.dt <= " + lim + " s",
+        "time.dt");
   }
 
   const auto& o = c.output;
@@ -420,7 +433,8 @@ void validate(const Config& c) {
   }
   if (!(o.profile_bins >= 1 && o.profile_bins <= 100000)) {
     throw InputError("output.profile_bins = " + std::to_string(o.profile_bins) +
-                     " is out of range; valid: 1 <= output.profile_bins <= 100000");
+                         " is out of range; valid: 1 <= output.profile_bins <= 100000",
+                     "output.profile_bins");
   }
   schedule(c);  // intervals in whole steps, snapshot times inside the run
 }

@@ -3,7 +3,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -56,6 +58,19 @@ std::string where(std::uint64_t step, double t, std::size_t i) {
   return m.str();
 }
 
+// A value as the English diagnostic prints it (`precision` significant digits): the fields of
+// the machine-readable diagnostic then agree with the message digit for digit.
+double as_printed(double v, int precision) {
+  std::ostringstream m;
+  m.precision(precision);
+  m << v;
+  return std::strtod(m.str().c_str(), nullptr);
+}
+
+std::array<double, 3> as_printed(double x, double y, double z, int precision) {
+  return {as_printed(x, precision), as_printed(y, precision), as_printed(z, precision)};
+}
+
 }  // namespace
 
 Simulation::Simulation(const Config& c, Particles particles, bool initial_forces,
@@ -91,7 +106,17 @@ Simulation::Simulation(const Config& c, Particles particles, bool initial_forces
       m.precision(9);
       m << where(0, 0.0, i) << ": initial position (" << p.x[i] << ", " << p.y[i] << ", " << p.z[i]
         << ") m is outside the walls z = 0 and " << cfg.box.lz << " m or the state is not finite";
-      throw NumericalError(m.str());
+      GuardFailure f;
+      f.kind = std::isfinite(p.x[i] + p.y[i] + p.z[i] + p.vx[i] + p.vy[i] + p.vz[i] + p.wx[i] +
+                             p.wy[i] + p.wz[i])
+                   ? "outside-walls"
+                   : "not-finite";
+      f.step = 0;
+      f.time = 0.0;
+      f.particle = i;
+      f.position = as_printed(p.x[i], p.y[i], p.z[i], 9);
+      f.velocity = as_printed(p.vx[i], p.vy[i], p.vz[i], 9);
+      throw NumericalError(m.str(), f);
     }
     // Periodic directions: positions live in [0, L).
     p.x[i] -= cfg.box.lx * std::floor(p.x[i] / cfg.box.lx);
@@ -336,7 +361,14 @@ void Simulation::throw_if_bad() const {
                 : "left the box between the walls")
     << "; position (" << p.x[i] << ", " << p.y[i] << ", " << p.z[i] << ") m, velocity (" << p.vx[i]
     << ", " << p.vy[i] << ", " << p.vz[i] << ") m/s, walls at z = 0 and " << cfg.box.lz << " m";
-  throw NumericalError(m.str());
+  GuardFailure f;
+  f.kind = finite ? "left-box" : "not-finite";
+  f.step = steps;
+  f.time = as_printed(time(), 9);
+  f.particle = who;
+  f.position = as_printed(p.x[i], p.y[i], p.z[i], 9);
+  f.velocity = as_printed(p.vx[i], p.vy[i], p.vz[i], 9);
+  throw NumericalError(m.str(), f);
 }
 
 bool Simulation::overlap_stops(double worst) const {
@@ -622,6 +654,8 @@ void Simulation::check_overlap() const {
     // slot of the particle named, so that the diagnostic can say where in the chute it is
     std::size_t who = 0, slot = p.size();
     std::string what = "a wall";
+    GuardFailure f;
+    f.kind = "overlap";
     for (std::size_t i = 0; i < p.size(); ++i) {
       for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
         const auto j = static_cast<std::size_t>(nl.partner[q]);
@@ -631,6 +665,8 @@ void Simulation::check_overlap() const {
           who = static_cast<std::size_t>(id[i]);
           slot = i;
           what = "particle " + std::to_string(id[j]);
+          f.partner_particle = static_cast<std::uint64_t>(id[j]);
+          f.partner_wall.clear();
         }
       }
       const bool lo = p.radius[i] - p.z[i] >= max_delta;
@@ -638,6 +674,8 @@ void Simulation::check_overlap() const {
         who = static_cast<std::size_t>(id[i]);
         slot = i;
         what = lo ? "the lo wall" : "the hi wall";
+        f.partner_particle.reset();
+        f.partner_wall = lo ? "lo" : "hi";
       }
     }
     std::ostringstream m;
@@ -648,7 +686,18 @@ void Simulation::check_overlap() const {
     if (slot < p.size())
       m << "; position (" << p.x[slot] << ", " << p.y[slot] << ", " << p.z[slot]
         << ") m, velocity (" << p.vx[slot] << ", " << p.vy[slot] << ", " << p.vz[slot] << ") m/s";
-    throw NumericalError(m.str());
+    f.step = steps;
+    f.time = as_printed(time(), 9);
+    f.overlap_d = as_printed(max_delta / d, 4);
+    f.bound_d = as_printed(overlap_fail_fraction, 4);
+    // who stays 0 when no pair or flat wall holds the overlap (a bumpy wall's sphere): the
+    // message says particle 0 then, and so does the diagnostic.
+    f.particle = who;
+    if (slot < p.size()) {
+      f.position = as_printed(p.x[slot], p.y[slot], p.z[slot], 4);
+      f.velocity = as_printed(p.vx[slot], p.vy[slot], p.vz[slot], 4);
+    }
+    throw NumericalError(m.str(), f);
   }
   if (!warned_overlap) {
     warned_overlap = true;

@@ -57,7 +57,8 @@ void fill_mass(Particles& p, double density) {
 Particles read_particles_csv(const std::string& path, double density) {
   if (!(density > 0.0 && std::isfinite(density))) {
     throw InputError(path + ": particles.density = " + std::to_string(density) +
-                     " is out of range; valid: particles.density > 0 kg/m^3");
+                         " is out of range; valid: particles.density > 0 kg/m^3",
+                     "particles.density");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -188,7 +189,8 @@ Packing initial_state(const Config& c) {
   if (c.particles.phi) return make_packing(c);
   if (!c.particles.initial_file) {
     throw InputError(
-        "particles.phi is missing; valid: a target solid fraction or particles.initial.file");
+        "particles.phi is missing; valid: a target solid fraction or particles.initial.file",
+        "particles.phi");
   }
   const std::string& f = *c.particles.initial_file;
   const auto ends = [&](std::string_view ext) {
@@ -221,14 +223,17 @@ Packing initial_state(const Config& c) {
     if (!(close_to(c.box.lx, tiled.lx) && close_to(c.box.ly, tiled.ly) &&
           close_to(c.box.lz, tiled.lz))) {
       throw InputError("box = " + box_text(c.box) + " is not the tiled box of " + f + ": its box " +
-                       box_text(o.box) + " times particles.initial.replicate [" +
-                       std::to_string(nx) + ", " + std::to_string(ny) + "] = " + box_text(tiled) +
-                       "; valid: box equal to the tiled box (to a relative 1e-9)");
+                           box_text(o.box) + " times particles.initial.replicate [" +
+                           std::to_string(nx) + ", " + std::to_string(ny) +
+                           "] = " + box_text(tiled) +
+                           "; valid: box equal to the tiled box (to a relative 1e-9)",
+                       "box");
     }
   } else {
     throw InputError(
         "particles.initial.file = '" + f +
-        "' is of no known kind; valid: a .csv particles file or an .h5 run or checkpoint");
+            "' is of no known kind; valid: a .csv particles file or an .h5 run or checkpoint",
+        "particles.initial.file");
   }
   o.sha256 = sha256_file(f);
   Particles& p = st.particles;
@@ -248,8 +253,9 @@ Packing initial_state(const Config& c) {
     const double n_all = static_cast<double>(p.size()) * nx * ny;
     if (n_all > 5.0e6) {
       throw InputError("particles.initial.replicate = [" + std::to_string(nx) + ", " +
-                       std::to_string(ny) + "] makes " + g17(n_all) + " particles from " +
-                       std::to_string(p.size()) + "; valid: at most 5e6 in all");
+                           std::to_string(ny) + "] makes " + g17(n_all) + " particles from " +
+                           std::to_string(p.size()) + "; valid: at most 5e6 in all",
+                       "particles.initial.replicate");
     }
     replicate(st, o.box, nx, ny);
     o.steps.push_back({"replicate " + std::to_string(nx) + " x " + std::to_string(ny),

@@ -466,7 +466,8 @@ void place_rsa(std::vector<double>& x, std::vector<double>& y, std::vector<doubl
 Packing make_packing(const Config& c) {
   validate(c);
   if (!c.particles.phi) {
-    throw InputError("particles.phi is missing; a random packing needs a target solid fraction");
+    throw InputError("particles.phi is missing; a random packing needs a target solid fraction",
+                     "particles.phi");
   }
   const double phi = *c.particles.phi;
   const double d = c.particles.diameter, p = c.particles.polydispersity;
@@ -544,12 +545,13 @@ Packing make_packing(const Config& c) {
     if (bumpy > 0) bumpy_note += ", " + num(100.0 * fill_all / lz, 2) + " % of the box in all";
     throw InputError(
         "particles.phi = " + num(phi) + " cannot be reached: the random packing of " +
-        std::to_string(n) + " particles jammed at phi = " + num(jammed, 4) +
-        " with overlaps up to " + num(100.0 * res.overlap / d, 2) +
-        " % of d left (walls lo = " + wall_label(c, 0) + ", hi = " + wall_label(c, 1) + ", box " +
-        num(lx) + " x " + num(ly) + " x " + num(lz) + " m" + bumpy_note +
-        "); valid: a lower particles.phi (without any overlap this packing held phi = " +
-        num(safe, 3) + ")");
+            std::to_string(n) + " particles jammed at phi = " + num(jammed, 4) +
+            " with overlaps up to " + num(100.0 * res.overlap / d, 2) +
+            " % of d left (walls lo = " + wall_label(c, 0) + ", hi = " + wall_label(c, 1) +
+            ", box " + num(lx) + " x " + num(ly) + " x " + num(lz) + " m" + bumpy_note +
+            "); valid: a lower particles.phi (without any overlap this packing held phi = " +
+            num(safe, 3) + ")",
+        "particles.phi");
   }
   for (std::size_t i = 0; i < n; ++i) {
     x[i] = wrap(x[i], lx);

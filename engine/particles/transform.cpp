@@ -146,9 +146,10 @@ std::size_t thin(StateWithSprings& s, const Box& box, double target, std::uint64
   const double phi0 = solid_fraction(p, box);
   if (!(target <= phi0)) {
     throw InputError("particles.initial.phi = " + num(target) +
-                     " is above the solid fraction of the state it thins, " + num(phi0) +
-                     "; valid: 0 < particles.initial.phi <= " + num(phi0) +
-                     " (thinning only removes particles)");
+                         " is above the solid fraction of the state it thins, " + num(phi0) +
+                         "; valid: 0 < particles.initial.phi <= " + num(phi0) +
+                         " (thinning only removes particles)",
+                     "particles.initial.phi");
   }
   const std::vector<std::size_t> order = thinning_order(n, seed);
   // phi after removing the first m of the order decreases with m: stop at the first m whose
@@ -164,9 +165,10 @@ std::size_t thin(StateWithSprings& s, const Box& box, double target, std::uint64
   }
   if (m == n) {
     throw InputError("particles.initial.phi = " + num(target) +
-                     " would remove every particle; valid: a target of at least about one "
-                     "particle's share, " +
-                     num(volume(p.radius[order[n - 1]]) / v_box));
+                         " would remove every particle; valid: a target of at least about one "
+                         "particle's share, " +
+                         num(volume(p.radius[order[n - 1]]) / v_box),
+                     "particles.initial.phi");
   }
   std::vector<char> removed(n, 0);
   for (std::size_t k = 0; k < m; ++k) removed[order[k]] = 1;

@@ -55,7 +55,7 @@ BumpyLattice make_bumpy_lattice(const Box& box, const BumpySpec& spec, const std
       << " wall lattice needs at least 2 spheres per row and 2 rows in the box (" << box.lx << " x "
       << box.ly << " m), so the spacing must be in (0, "
       << std::min(lu / 2.0, hex ? lv / std::sqrt(3.0) : lv / 2.0) << "]";
-    throw InputError(m.str());
+    throw InputError(m.str(), key);
   }
   lat.ax = lu / lat.nx;
   lat.ay = lv / lat.ny;

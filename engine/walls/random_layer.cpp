@@ -242,7 +242,7 @@ RandomLayer make_random_layer(double lx, double ly, double d_w, double p, double
       << std::round(1000.0 * coverage * jam_scale * jam_scale) / 1000.0
       << " of the plane in each of " << attempts
       << " attempts; valid: a lower target_coverage, e.g. 0.80";
-    throw InputError(m.str());
+    throw InputError(m.str(), key);
   }
 
   // Sort the spheres by lookup cell (fixed order: cell, then index), so that a sphere's id is
@@ -275,8 +275,12 @@ RandomLayer make_random_layer(double lx, double ly, double d_w, double p, double
   for (std::size_t c = 1; c < L.cell_start.size(); ++c) L.cell_start[c] += L.cell_start[c - 1];
   L.min_gap = smallest_gap(L);
   if (!(L.min_gap > 0.0)) {
+    // No step and no particle: the layer is built before the run.
+    GuardFailure f;
+    f.kind = "overlap";
     throw NumericalError("random wall layer (" + key + "): two wall spheres overlap by " +
-                         std::to_string(-L.min_gap) + " m after relaxation");
+                             std::to_string(-L.min_gap) + " m after relaxation",
+                         f);
   }
   return L;
 }

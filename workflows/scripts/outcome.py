@@ -2,8 +2,8 @@
 4 is a run the engine's numerical guard stopped (a NaN, an overlap beyond its bound, a particle
 through a wall): it met an impact faster than the contact law resolves at the run's dt. That is a
 result of the study, not a broken one, so the simulate job records it as the outcome `unresolved`
-with the time, overlap and place parsed from the engine's diagnostic, and succeeds; any other
-exit code still fails the job.
+with the time, overlap and place read from the engine's JSON diagnostic (the last line of its
+stderr, never its English), and succeeds; any other exit code still fails the job.
 
 simulate writes outcome.json for both (completed: the hash of run.h5; unresolved: the diagnostic),
 and never a run.h5 for an unresolved run (chute writes run.h5 only at the end of a run). The
@@ -18,7 +18,6 @@ exits with RC unless RC is 0 or 4 (a completed run without its run.h5 exits 1)."
 import argparse
 import json
 import os
-import re
 import sys
 
 import cwflow
@@ -28,57 +27,59 @@ COMPLETED, UNRESOLVED = "completed", "unresolved"
 # a branch link whose source is unresolved or not run has no initial state: it is not simulated
 NOT_RUN = "not-run"
 UNRESOLVED_EXIT = 4  # design §3: numerical failure with a diagnostic
-_NUM = r"[-+0-9.eE]+|nan|-?inf"
-_WHERE = re.compile(r"at step (\d+) \(t = (" + _NUM + r") s\), particle (\d+): (.*)")
-_OVERLAP = re.compile(r"overlap with (particle (\d+)|the lo wall|the hi wall|a wall) is (" + _NUM +
-                      r") d, beyond the bound (" + _NUM + r") d")
-_VEC = r"\((" + _NUM + r"), (" + _NUM + r"), (" + _NUM + r")\)"
-_POSITION = re.compile(r"position " + _VEC + " m")
-_VELOCITY = re.compile(r"velocity " + _VEC + " m/s")
+GUARD_KINDS = ("overlap", "not-finite", "left-box", "outside-walls")
+# the diagnostic's partner in the words of place_text and of the tables
+_WALL_PARTNER = {"lo": "the lo wall", "hi": "the hi wall", None: "a wall"}
 
 
-def _float(x: str) -> float:
-    return float(x)
+def _number(x):
+    """A number of chute's JSON diagnostic: JSON has no NaN or infinity, so the engine writes
+    those as the strings "nan", "inf", "-inf"."""
+    return float(x) if isinstance(x, str) else x
+
+
+def engine_diagnostic(text: str) -> dict:
+    """The JSON object that ends chute's stderr after exit 2, 3 or 4 (docs/engine.md,
+    "Diagnostics"): the last non-empty line of the log. Raises ValueError if that line is not
+    one."""
+    lines = [ln for ln in text.splitlines() if ln.strip()]
+    if not lines:
+        raise ValueError("the log is empty: no JSON diagnostic from chute")
+    try:
+        diag = json.loads(lines[-1])
+    except json.JSONDecodeError as e:
+        raise ValueError(f"the log's last line is not chute's JSON diagnostic ({e}): {lines[-1][:200]!r}")
+    if not isinstance(diag, dict) or not {"exit_code", "kind", "message"} <= diag.keys():
+        raise ValueError(f"the log's last line is not chute's JSON diagnostic: {lines[-1][:200]!r}")
+    return diag
 
 
 def parse_diagnostic(text: str) -> dict:
-    """The engine's numerical-failure diagnostic (the line after `chute: numerical failure: `,
-    engine/integrator/simulation.cpp) as fields: kind (overlap, not-finite, left-box,
-    outside-walls), step, t_s, particle, partner ('particle J', 'the lo wall', ...), overlap_d and
-    bound_d (overlaps, in units of d), position_m and velocity_m_s where the engine gives them
-    (z_m: the height between the walls), and the message itself. Raises ValueError if the text
-    holds no diagnostic."""
-    line = next((ln.split("chute: numerical failure: ", 1)[1] for ln in text.splitlines()
-                 if "chute: numerical failure: " in ln), None)
-    if line is None:
-        raise ValueError("no 'chute: numerical failure:' line in the log")
-    out = {"message": line.strip()}
-    m = _WHERE.search(line)
-    if not m:
-        out["kind"] = "unknown"
-        return out
-    out.update(step=int(m.group(1)), t_s=_float(m.group(2)), particle=int(m.group(3)))
-    rest = m.group(4)
-    ov = _OVERLAP.search(rest)
-    if ov:
-        out.update(kind="overlap", partner=ov.group(1), overlap_d=_float(ov.group(3)), bound_d=_float(ov.group(4)))
-        if ov.group(2) is not None:
-            out["partner_particle"] = int(ov.group(2))
-    elif "not finite" in rest and "initial position" not in rest:
-        out["kind"] = "not-finite"
-    elif "left the box" in rest:
-        out["kind"] = "left-box"
-    elif "outside the walls" in rest:
-        out["kind"] = "outside-walls"
-    else:
-        out["kind"] = "unknown"
-    pos = _POSITION.search(rest)
-    if pos:
-        out["position_m"] = [_float(x) for x in pos.groups()]
+    """The engine's numerical-failure diagnostic (exit code 4) as outcome.json records it: kind
+    (overlap, not-finite, left-box, outside-walls), step, t_s, particle, partner ('particle J',
+    'the lo wall', 'the hi wall', 'a wall'), partner_particle, overlap_d and bound_d (overlaps,
+    in units of d), position_m, z_m (the height between the walls) and velocity_m_s where the
+    engine gives them, and the message itself. Raises ValueError if the log does not end in a
+    numerical-failure diagnostic."""
+    diag = engine_diagnostic(text)
+    if diag["exit_code"] != UNRESOLVED_EXIT or diag["kind"] not in GUARD_KINDS:
+        raise ValueError(f"chute's diagnostic is exit code {diag['exit_code']} ({diag['kind']}), "
+                         f"not a numerical failure: {diag['message'][:200]}")
+    out = {"message": diag["message"]}
+    if diag.get("step") is not None:
+        out.update(step=diag["step"], t_s=_number(diag["time"]), particle=diag["particle"])
+    out["kind"] = diag["kind"]
+    if diag["kind"] == "overlap" and diag.get("step") is not None:
+        partner = diag.get("partner")
+        out["partner"] = f"particle {partner}" if isinstance(partner, int) else _WALL_PARTNER[partner]
+        out.update(overlap_d=_number(diag["overlap_d"]), bound_d=_number(diag["bound_d"]))
+        if isinstance(partner, int):
+            out["partner_particle"] = partner
+    if diag.get("position") is not None:
+        out["position_m"] = [_number(x) for x in diag["position"]]
         out["z_m"] = out["position_m"][2]
-    vel = _VELOCITY.search(rest)
-    if vel:
-        out["velocity_m_s"] = [_float(x) for x in vel.groups()]
+    if diag.get("velocity") is not None:
+        out["velocity_m_s"] = [_number(x) for x in diag["velocity"]]
     return out
 
 
