@@ -101,6 +101,56 @@ def test_animation_of_the_oscillating_run_is_a_gif_of_its_frames_with_provenance
     assert json.loads(provenance.read_pdf_info(pdf)["Provenance"])["figure"] == "fig12_animation"
 
 
+def test_animation_colours_follow_the_known_speeds(tmp_path, monkeypatch):
+    """Every GIF frame and the still colour each section particle by its |v| = sqrt(2^2 + v_z^2)
+    (_snapshots: v_y = -2 m/s, v_z = 0 to 1 m/s by index), on one viridis scale from the 2nd to
+    the 98th percentile of the section's speeds."""
+    from matplotlib import cm
+    from matplotlib.collections import EllipseCollection
+
+    choice = _run(tmp_path)
+    drawn = []
+
+    def sections(fig):
+        for ax in fig.axes:
+            for c in ax.collections:
+                if isinstance(c, EllipseCollection):  # drawn: its face colours are mapped from its array
+                    drawn.append({"speed": np.ma.getdata(c.get_array()).copy(), "colours": c.get_facecolors().copy(),
+                                  "y_z": c.get_offsets().copy()})
+
+    real_image, real_save = a12._image, a12.save_figure
+
+    def image(fig):
+        frame = real_image(fig)
+        sections(fig)
+        return frame
+
+    def save(fig, png, pdf, prov):
+        real_save(fig, png, pdf, prov)
+        sections(fig)
+
+    monkeypatch.setattr(a12, "_image", image)
+    monkeypatch.setattr(a12, "save_figure", save)
+    png, pdf, gif = (str(tmp_path / f"fig12_animation.{e}") for e in ("png", "pdf", "gif"))
+    a12.fig12_animation(choice, png, pdf, gif, {"command": "", "study": "u", "figure": "fig12_animation",
+                                               "git": {"commit": "0"}})
+    n = 60
+    in_section = np.arange(n // 3, n)  # x = Lx/2 +- 1.5 mm; the third at x = 0.5 mm is outside the slab
+    speed = np.hypot(2.0, np.linspace(0.0, 1.0, n))[in_section]
+    lo, hi = np.percentile(np.tile(speed, 19), [2, 98])
+    expected = cm.viridis(np.clip((speed - lo) / (hi - lo), 0.0, 1.0))
+    # 19 GIF frames, then the still's strip: the frames of the first period (8, 25 ms apart over 200 ms)
+    assert len(drawn) == 19 + 8, len(drawn)
+    with h5py.File(choice[1], "r") as f:
+        z = [f[f"snapshots/{k}/position"][()][in_section, 2] for k in range(3, 3 + 19)]
+    for k, frame in enumerate(drawn):
+        np.testing.assert_allclose(frame["speed"], speed, rtol=1e-12, err_msg=f"frame {k}: |v| drawn")
+        np.testing.assert_allclose(frame["colours"], expected, atol=1e-12, err_msg=f"frame {k}: colours")
+        np.testing.assert_allclose(frame["y_z"][:, 1], z[k if k < 19 else k - 19] / D, rtol=1e-12)
+    # the slowest particle of the section at the bottom of the scale, the fastest (v_z = 1 m/s) at its top
+    assert tuple(drawn[0]["colours"][0]) == cm.viridis(0.0) and tuple(drawn[0]["colours"][-1]) == cm.viridis(1.0)
+
+
 @pytest.mark.parametrize("regime, f_hz, times, says", [
     ("accelerated", 5.0, TIMES, "no run of fig3's wall configurations oscillates in this study (FR-FR φ̄ 0.501, the "
                                 "run fig3 shows first, is accelerated): no wave to animate"),

@@ -19,7 +19,7 @@ def _with_profiles(h5, group, t, bins=6, lz=0.012, freq=3.0):
         # a plug that moves across the gap at freq: phi peaks where z_COM is
         centre = lz / 2 + 2e-3 * np.sin(2 * np.pi * freq * t)
         g["phi"] = 0.5 * np.exp(-((z[None, :] - centre[:, None]) / 2e-3) ** 2)
-        g["vy"] = -np.ones((len(t), bins))
+        g["vy"] = -1.0 - 0.1 * np.arange(bins)[None, :] - 0.01 * t[:, None]  # a value per cell
         g["temperature"] = np.zeros((len(t), bins))
 
 
@@ -29,8 +29,18 @@ def _capture(monkeypatch):
     def fake_save(fig, png, pdf, prov):
         import matplotlib.pyplot as plt
 
+        from matplotlib.collections import QuadMesh
+
+        # each panel's cells: the values drawn, shaped (z cells, t cells), and their edges
+        meshes = []
+        for ax in fig.axes:
+            for c in ax.collections if ax.get_ylabel() == "z / d" else ():  # not the colour bars
+                if isinstance(c, QuadMesh):
+                    corners = c.get_coordinates()  # (z edges, t edges, 2): (t, z) of each corner
+                    values = np.ma.getdata(c.get_array()).reshape(corners.shape[0] - 1, corners.shape[1] - 1)
+                    meshes.append({"values": values, "t_edges": corners[0, :, 0], "z_edges": corners[:, 0, 1]})
         seen.update(title=fig.axes[0].get_title(), texts=[t.get_text() for ax in fig.axes for t in ax.texts],
-                    n_axes=len(fig.axes), prov=prov)
+                    n_axes=len(fig.axes), prov=prov, meshes=meshes)
         plt.close(fig)
 
     monkeypatch.setattr(k10, "save_figure", fake_save)
@@ -55,6 +65,20 @@ def test_kymograph_of_the_oscillating_run_from_its_window_profiles(tmp_path, mon
     assert "/profiles_window, 33.3 profiles per period of 0.333 s" in seen["title"], seen["title"]
     assert "too coarse" not in seen["title"] and seen["prov"]["runs"] == [["FR-FR", "0.50", 1]]
     assert seen["n_axes"] == 4, "two panels, each with its colour bar"
+    # the cells are the run's window profiles, read back from the file itself: cell (z bin k,
+    # time j) holds profile j's value in bin k; z in units of d (2 mm), t edges halfway between
+    # the profiles' times (0.01 s apart)
+    with h5py.File(runs[1][1], "r") as f:
+        g = f["profiles_window"]
+        t, phi, vy, z_edges = g["t"][()], g["phi"][()], g["vy"][()], g["z_edges"][()]
+    assert len(seen["meshes"]) == 2, seen["meshes"]
+    for mesh, stored in zip(seen["meshes"], (phi, vy)):
+        assert mesh["values"].shape == (6, 100)
+        np.testing.assert_array_equal(mesh["values"], stored.T)
+        np.testing.assert_allclose(mesh["z_edges"], z_edges / 0.002, rtol=1e-12)
+        np.testing.assert_allclose(mesh["t_edges"], np.append(t - 0.005, t[-1] + 0.005), rtol=1e-9)
+    # the phi panel's plug: at t = 1.0 s (sin(6 pi) = 0) phi peaks in the middle bins at 0.5 e^-0.25
+    np.testing.assert_allclose(seen["meshes"][0]["values"][2:4, 0], 0.5 * np.exp(-0.25), rtol=1e-9)
 
 
 def test_kymograph_says_when_profiles_are_too_coarse_and_when_there_is_nothing(tmp_path, monkeypatch):

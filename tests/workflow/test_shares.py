@@ -3,7 +3,6 @@ the walls with its 95 % Wilson interval, in the tables, fig9, fig2's counts and 
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest
@@ -14,7 +13,8 @@ import claims
 import shares
 from figs import provenance
 from figs.fig2_regime_map import fig2_regime_map
-from figs.fig9_engagement import fig9_engagement
+import figs.fig9_engagement as fig9_module
+from figs.fig9_engagement import fig9_engagement, save_figure
 
 Z = 1.959964
 
@@ -106,16 +106,35 @@ def test_claims_say_how_many_seeds_support_a_wave(tmp_path):
     assert "0.50 1 of 5 seeds, 0.54 3 of 5 seeds" in c["frequency-decreases"]["finding"], c["frequency-decreases"]["finding"]
 
 
-def test_fig9_and_fig2_draw_the_shares_and_counts(tmp_path):
+def test_fig9_and_fig2_draw_the_shares_and_counts(tmp_path, monkeypatch):
     runs, mf, pf = _files(tmp_path / "runs", BAND)
     aggregate.aggregate(runs, mf, pf, tmp_path / "r.csv", tmp_path / "f.csv")
     fc = str(tmp_path / "f.csv")
+    drawn = []
+
+    def keep_axes(fig, png, pdf, prov):  # what each fig9 draws, then the real save
+        ax = fig.axes[0]
+        drawn.append({"texts": [t.get_text() for t in ax.texts],
+                      "series": {c.get_label(): (list(c.lines[0].get_xdata()), list(c.lines[0].get_ydata()))
+                                 for c in ax.containers}})
+        save_figure(fig, png, pdf, prov)
+
+    monkeypatch.setattr(fig9_module, "save_figure", keep_axes)
     prov = provenance.figure_provenance("fig9", "unit", [fc], [], "snakemake --force fig9.png", extra={"dpi": 60})
     fig9_engagement(fc, ["FR-FR", "BS-BS"], tmp_path / "fig9.png", tmp_path / "fig9.pdf", prov)
     assert provenance.read_png_text(tmp_path / "fig9.png")["Provenance"]
+    # BAND's shares: FR-FR 1/5 at 0.50, 4/5 at 0.54, 0/1 at 0.60; BS-BS 0/2 at 0.50; the two
+    # configurations drawn 0.0015 apart in phi
+    series = drawn[0]["series"]
+    assert sorted(series) == ["BS-BS", "FR-FR"], series
+    fr_x, fr_y = series["FR-FR"]
+    assert fr_x == pytest.approx([0.49925, 0.53925, 0.59925]) and fr_y == pytest.approx([0.2, 0.8, 0.0])
+    assert series["BS-BS"][0] == pytest.approx([0.50075]) and series["BS-BS"][1] == pytest.approx([0.0])
+    assert sorted(drawn[0]["texts"]) == ["0/1", "0/2", "1/5", "4/5"], drawn[0]["texts"]
     fig2_regime_map(fc, ["FR-FR", "BS-BS"], ["0.50", "0.54", "0.60"], tmp_path / "fig2.png", tmp_path / "fig2.pdf", prov)
-    # an empty table draws a placeholder that says why
+    # an empty table draws a placeholder that says why, and no share
     empty = tmp_path / "empty.csv"
     empty.write_text(",".join(aggregate.FREQ_COLUMNS) + "\n")
     fig9_engagement(str(empty), ["FR-FR"], tmp_path / "e.png", tmp_path / "e.pdf", prov)
-    assert (tmp_path / "e.png").stat().st_size > 0 and not math.isnan(0.0)
+    assert (tmp_path / "e.png").stat().st_size > 0
+    assert drawn[1] == {"texts": ["no cell with a classified run: no share to draw"], "series": {}}, drawn[1]
