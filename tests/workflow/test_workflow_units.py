@@ -133,21 +133,53 @@ def test_smoke_sub_grids_plan_the_one_grid_they_replace():
     assert cwflow.grid_runs(smoke()) == cwflow.grid_runs(smoke_one_grid()), "same runs, same order"
 
 
-def test_quick_sub_grids_plan_exactly_the_runs_of_the_old_quick_yaml():
-    """quick.yaml as rewritten in sub-grids (commit 29dbe28, kept as tests/workflow/quick_subgrids_v1.yaml;
-    the study has since changed its design on purpose) against its expansion before (one grid less
-    48 exclude entries, tests/workflow/quick_plan_before_subgrids.json): the same runs with the same
-    run configs, so that no completed run reruns, and in the same order, so the tables stay the same."""
-    before = json.loads((REPO / "tests/workflow/quick_plan_before_subgrids.json").read_text())["runs"]
-    cfg = validated(yaml.safe_load((REPO / "tests/workflow/quick_subgrids_v1.yaml").read_text()))
-    assert isinstance(cfg["grid"], list) and len(cfg["grid"]) >= 2, "quick.yaml is written in sub-grids"
-    now = [[w, p, s, hashlib.sha256(json.dumps(cwflow.make_run_config(cfg, w, p, s), sort_keys=True).encode()).hexdigest()]
-           for w, p, s in cwflow.grid_runs(cfg)]
-    assert {tuple(r[:3]) for r in now} - {tuple(r[:3]) for r in before} == set(), "runs the old file did not plan"
-    assert {tuple(r[:3]) for r in before} - {tuple(r[:3]) for r in now} == set(), "runs of the old file left out"
-    changed = [r[:3] for r, b in zip(now, before) if r != b]
-    assert not changed, f"run configs (or order) differ from the old file's: {changed[:5]}"
-    assert len(now) == 57
+# params/quick.yaml's plan, written out: its sub-grids' union in order (by wall design in order of
+# appearance, then phi, then seed) and the run config every run gets
+QUICK_RUNS = [
+    ("FR-FR", "0.20", 1), ("FR-FR", "0.30", 1), ("FR-FR", "0.35", 1), ("FR-FR", "0.40", 1), ("FR-FR", "0.45", 1),
+    ("FR-FR", "0.48", 1), ("FR-FR", "0.50", 1), ("FR-FR", "0.52", 1), ("FR-FR", "0.54", 1), ("FR-FR", "0.56", 1),
+    ("FR-FR", "0.56", 2), ("FR-FR", "0.58", 1), ("FR-FR", "0.60", 1), ("FR-FR", "0.62", 1),
+    ("BS-BS", "0.20", 1), ("BS-BS", "0.30", 1), ("BS-BS", "0.35", 1), ("BS-BS", "0.40", 1), ("BS-BS", "0.45", 1),
+    ("BS-BS", "0.48", 1), ("BS-BS", "0.50", 1), ("BS-BS", "0.52", 1), ("BS-BS", "0.54", 1), ("BS-BS", "0.56", 1),
+    ("BS-BS", "0.58", 1), ("BS-BS", "0.60", 1), ("BS-BS", "0.60", 2),
+    ("FR-BS", "0.20", 1), ("FR-BS", "0.35", 1), ("FR-BS", "0.45", 1), ("FR-BS", "0.50", 1), ("FR-BS", "0.54", 1),
+    ("FR-BS", "0.60", 1),
+]
+QUICK_SNAPSHOTS = [0.0, 0.2, 0.35, 0.45, 0.5, 0.6, 2.0] + [round(3.85 + 0.005 * k, 3) for k in range(31)]
+QUICK_KINDS = {"FR": "flat-rough", "BS": "bumpy-smooth"}
+
+
+def _quick_run_config(walls, phi, seed):
+    lo, hi = walls.split("-")
+    return {
+        "seed": seed, "walls": {"lo": QUICK_KINDS[lo], "hi": QUICK_KINDS[hi]},
+        "box": {"lx": 0.01, "ly": 0.02, "lz": 0.05},
+        "particles": {"diameter": 0.002, "polydispersity": 0.1, "density": 2500, "release_speed": 0.01, "phi": float(phi)},
+        "contact": {"kappa_n": 1.57e6, "kappa_t": 2.06e6, "gamma_n": 0.285, "gamma_t": 0.326, "mu": 0.5},
+        "bumpy": {"diameter": 0.002, "spacing": 0.002}, "gravity": [0.0, -9.81, 0.0],
+        "time": {"dt": 2.0e-6, "t_end": 4.0},
+        "output": {"sample_every": 0.001, "profile_bins": 25, "profile_every": 0.2, "profile_window": [3.0, 4.0],
+                   "profile_window_every": 0.004, "snapshots": QUICK_SNAPSHOTS, "checkpoint_every": 300,
+                   "wall_layer": 0.004},
+    }
+
+
+def test_quick_yaml_plans_the_33_runs_written_out_here():
+    """Today's params/quick.yaml against its plan written out above: the same runs in the same
+    order (the tables' order), each with its run config; FR-BS at 0.35 is its one override (60 s,
+    the paper's decay time, with its own profiles and snapshots)."""
+    cfg = validated(yaml.safe_load((REPO / "params" / "quick.yaml").read_text()))
+    assert isinstance(cfg["grid"], list) and len(cfg["grid"]) == 4, "quick.yaml is written in four sub-grids"
+    assert len(QUICK_SNAPSHOTS) == 38 and QUICK_SNAPSHOTS[-1] == 4.0
+    runs = cwflow.grid_runs(cfg)
+    assert runs == QUICK_RUNS, f"planned {len(runs)} runs; differ: {sorted(set(runs) ^ set(QUICK_RUNS))}"
+    for walls, phi, seed in runs:
+        expected = _quick_run_config(walls, phi, seed)
+        if (walls, phi) == ("FR-BS", "0.35"):
+            expected["time"]["t_end"] = 60.0
+            expected["output"].update(profile_every=1.0, snapshots=[0.0, 20.0, 35.0, 45.0, 50.0, 60.0],
+                                      profile_window=[45.0, 50.0])
+        assert cwflow.make_run_config(cfg, walls, phi, seed) == expected, (walls, phi, seed)
 
 
 def _sub(walls, phi, seeds, **more):
