@@ -91,7 +91,7 @@ class Reader {
         throw InputError(where(origin_, key) + ": unknown key '" + printable(full) +
                              "'; valid keys " + (path.empty() ? "at the top level" : "in " + path) +
                              ": " + list,
-                         full);
+                         printable(full));
       }
       for (const auto& e : entries) {
         if (e.first == name) fail(key, full, "duplicate key");

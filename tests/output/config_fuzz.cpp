@@ -1,8 +1,9 @@
 // chute-config-fuzz: loads each config named on the command line (or one path a line in
 // --list FILE) exactly as `chute validate` does before packing: load_config -> validate ->
-// derive -> schedule. Prints one line per file, "<path>\t<ok|input_error|other>\t<message>",
-// flushed, so a crash or hang is pinned to the file after the last line printed.
-// Test-only: the fuzz test of tests/robustness drives it with 1000+ mutated configs.
+// derive -> schedule. Prints one line per file,
+// "<path>\t<ok|input_error|other>\t<message>\t<the InputError's config key, or nothing>", flushed,
+// so a crash or hang is pinned to the file after the last line printed. Test-only: the fuzz test of
+// tests/robustness drives it with 1000+ mutated configs.
 #include <exception>
 #include <fstream>
 #include <iostream>
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
     }
   }
   for (const std::string& path : paths) {
-    std::string status = "ok", message;
+    std::string status = "ok", message, key;
     try {
       const chutewave::Config config = chutewave::load_config(path);
       chutewave::derive(config);
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     } catch (const chutewave::InputError& e) {
       status = "input_error";
       message = e.what();
+      key = e.key();
     } catch (const std::exception& e) {
       status = "other";
       message = e.what();
@@ -50,7 +52,8 @@ int main(int argc, char** argv) {
       status = "other";
       message = "unknown exception";
     }
-    std::cout << path << '\t' << status << '\t' << one_line(message) << std::endl;
+    std::cout << path << '\t' << status << '\t' << one_line(message) << '\t' << one_line(key)
+              << std::endl;
   }
   return 0;
 }

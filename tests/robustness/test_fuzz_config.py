@@ -4,7 +4,9 @@ or hang; every invalid one is a bad-input error whose message names the key that
 the file. All configs go through chute-config-fuzz (the loader of `chute validate`, many files
 in one process), and a sample of them through real `chute validate` processes (exit code 2)."""
 import copy
+import json
 import random
+import re
 import subprocess
 
 import pytest
@@ -246,6 +248,33 @@ def judge(expect, status, message, path):
     return None if names_file else f"message does not name the file: {message}"
 
 
+def judge_json(expect, stderr):
+    """None if the last line of stderr is the bad-input JSON diagnostic with the right key (issue
+    30, item 4; docs/engine.md): a key with the broken one's name as a part (time.dt for dt, box.lx
+    for box) for a key error, null for a file error (either for file_or_key), else what is wrong."""
+    try:
+        diag = json.loads(stderr.rstrip("\n").rsplit("\n", 1)[-1])
+    except json.JSONDecodeError:
+        return f"the last line of stderr is not JSON: {stderr[-300:]!r}"
+    if (diag.get("exit_code"), diag.get("kind")) != (2, "bad-input"):
+        return f"diagnostic {diag}"
+    return judge_key(expect, diag.get("key"), diag.get("message", ""))
+
+
+def judge_key(expect, key, message):
+    """None if an InputError's config key (None: no key) fits the broken part, else what is
+    wrong. Random bytes may parse as a mapping: then the key is its unknown key, as the message
+    quotes it."""
+    if expect[0] == "key":
+        leaves = expect[1].split("|")
+        ok = key is not None and any(re.search(r"(^|\.)" + re.escape(k) + r"($|\.|\[)", key) for k in leaves)
+        return None if ok else f"diagnostic key {key!r}, expected one with a part {expect[1]!r}"
+    if expect[0] == "file":
+        ok = key is None or f"unknown key '{key}'" in message
+        return None if ok else f"diagnostic key {key!r} for a file error, expected null"
+    return None
+
+
 @pytest.fixture(scope="module")
 def corpus(tmp_path_factory):
     d = tmp_path_factory.mktemp("fuzz")
@@ -275,9 +304,10 @@ def test_at_least_1000_mutated_configs_are_refused_cleanly(corpus, config_fuzz):
                     f"{len(cases)} configs; first unanswered: {culprit}\n{proc.stderr[-2000:]!r}")
     problems = []
     for (path, expect), line in zip(cases, lines):
-        got_path, status, message = (line.split("\t") + ["", ""])[:3]
+        got_path, status, message, key = (line.split("\t") + ["", "", ""])[:4]
         assert got_path == path
-        why = judge(expect, status, message, path)
+        why = judge(expect, status, message, path) or (
+            judge_key(expect, key or None, message) if status == "input_error" else None)
         if why:
             problems.append(f"{path.rsplit('/', 1)[-1]}: {why}")
     assert not problems, f"{len(problems)} of {len(cases)} configs mishandled:\n" + "\n".join(problems[:40])
@@ -306,7 +336,7 @@ def test_sample_through_real_chute_validate_exits_2_naming_key_or_file(corpus, c
         if proc.returncode != 2:
             problems.append(f"{path}: exit {proc.returncode}, expected 2; stderr: {proc.stderr[-300:]}")
             continue
-        why = judge(expect, "input_error", proc.stderr, path)
+        why = judge(expect, "input_error", proc.stderr, path) or judge_json(expect, proc.stderr)
         if why:
             problems.append(f"{path}: {why}")
     assert len(sample) >= 40
