@@ -2,6 +2,7 @@
 diagnostic naming step, time, particle and what happened, and leaves no run.h5 that looks
 complete (the last good checkpoint is kept)."""
 import hashlib
+import json
 import os
 import re
 
@@ -99,6 +100,9 @@ def test_nan_in_a_checkpoint_stops_the_resumed_run_and_keeps_the_checkpoint(chut
     assert_guard(rc, err, out)
     assert "nan" in err.lower() or "finite" in err.lower(), f"diagnostic should say NaN:\n{err}"
     assert "particle 3" in err.lower(), f"diagnostic should name particle 3:\n{err}"
+    # the JSON diagnostic (docs/engine.md) tells the NaN from a particle outside the walls
+    diag = json.loads(err.rstrip("\n").rsplit("\n", 1)[-1])
+    assert (diag["kind"], diag["step"], diag["particle"], diag["velocity"][1]) == ("not-finite", 0, 3, "nan"), diag
     with open(ckpt, "rb") as f:
         assert hashlib.sha256(f.read()).hexdigest() == before, "the last checkpoint was changed"
 
