@@ -35,18 +35,21 @@ rule study_config:
 
 
 # Spectrum of z_COM(t) over the analysis window: dominant frequency, amplitude, prominence.
+# The analysis jobs depend on chute-analyze's fingerprint and call the binary by path (issue 29).
 rule spectrum:
     input:
         h5=lambda w: completed_file(run_path(w), "run.h5"),
         outcome=RUN + "/outcome.json",
         analysis=R + "/analysis.yaml",
-        tool=ANALYZE,
+        fingerprint=lambda w: fingerprint_file("analyze"),
     output:
         RUN + "/spectrum.h5",
     log:
         RUN + "/spectrum.log",
+    params:
+        tool=ANALYZE,
     shell:
-        "{input.tool} spectrum {input.h5} --out {output} --config {input.analysis} > {log} 2>&1"
+        "{params.tool} spectrum {input.h5} --out {output} --config {input.analysis} > {log} 2>&1"
 
 
 # Regime of the run (accelerated, jammed, oscillatory, decaying, steady) and its metrics.
@@ -55,13 +58,15 @@ rule classify:
         h5=lambda w: completed_file(run_path(w), "run.h5"),
         spectrum=RUN + "/spectrum.h5",
         analysis=R + "/analysis.yaml",
-        tool=ANALYZE,
+        fingerprint=lambda w: fingerprint_file("analyze"),
     output:
         RUN + "/metrics.json",
     log:
         RUN + "/classify.log",
+    params:
+        tool=ANALYZE,
     shell:
-        "{input.tool} classify {input.h5} {input.spectrum} --out {output} --config {input.analysis} > {log} 2>&1"
+        "{params.tool} classify {input.h5} {input.spectrum} --out {output} --config {input.analysis} > {log} 2>&1"
 
 
 # tables/regimes.csv (one row per run, with its walls' parameters; an unresolved run's row comes

@@ -51,7 +51,7 @@ rule branch_config:
 checkpoint branch_simulate:
     input:
         config=LINK + "/config.yaml",
-        chute=CHUTE,
+        fingerprint=lambda w: fingerprint_file("chute"),
         source_outcome=lambda w: link_of(w)["source_dir"] + "/outcome.json",
         source=link_source_h5,
     output:
@@ -63,6 +63,7 @@ checkpoint branch_simulate:
     params:
         h5=LINK + "/run.h5",
         tool=OUTCOME_TOOL,
+        chute=CHUTE,
         source=lambda w, input: f"--source {input.source}",
     threads: config["threads"]
     retries: 2
@@ -81,7 +82,7 @@ use rule spectrum as branch_spectrum with:
         h5=lambda w: completed_file(run_path(w), "run.h5"),
         outcome=LINK + "/outcome.json",
         analysis=R + "/analysis.yaml",
-        tool=ANALYZE,
+        fingerprint=lambda w: fingerprint_file("analyze"),
     output:
         LINK + "/spectrum.h5",
     log:
@@ -93,7 +94,7 @@ use rule classify as branch_classify with:
         h5=lambda w: completed_file(run_path(w), "run.h5"),
         spectrum=LINK + "/spectrum.h5",
         analysis=R + "/analysis.yaml",
-        tool=ANALYZE,
+        fingerprint=lambda w: fingerprint_file("analyze"),
     output:
         LINK + "/metrics.json",
     log:
@@ -115,7 +116,7 @@ use rule provenance as branch_provenance with:
         outcome=LINK + "/outcome.json",
         h5=lambda w: completed_file(run_path(w), "run.h5", allow_unresolved=True),
         config=LINK + "/config.yaml",
-        chute=CHUTE,
+        fingerprint=lambda w: fingerprint_file("chute"),
     output:
         LINK + "/provenance.json",
     log:

@@ -1,5 +1,8 @@
+import glob
+
 # Builds the two binaries with CMake into build/. Each has only its own sources as inputs, so
-# touching analysis code rebuilds chute-analyze alone and reruns no simulation.
+# touching analysis code rebuilds chute-analyze alone and reruns no simulation. After each build
+# its fingerprint is checked (issue 29): the jobs downstream depend on what the binary computes.
 
 
 # The DEM engine `chute`.
@@ -26,3 +29,38 @@ rule build_chute_analyze:
     threads: workflow.cores
     shell:
         "bash workflows/scripts/cmake-build.sh chute-analyze {output} {threads} > {log} 2>&1"
+
+
+# chute's fingerprint: the SHA-256 of its numbers on the engine's reference set (seconds). It
+# rewrites results/fingerprints/chute.json only when that changes (common.smk, fingerprint_file).
+checkpoint fingerprint_chute:
+    input:
+        binary=CHUTE,
+        set=sorted(glob.glob(os.path.join(FINGERPRINT_SETS["chute"], "*.yaml"))),
+        tool=FINGERPRINT_TOOL,
+    output:
+        FINGERPRINT_CHECK["chute"],
+    log:
+        "build/logs/fingerprint_chute.log",
+    params:
+        fingerprint=FINGERPRINT["chute"],
+        set=FINGERPRINT_SETS["chute"],
+    shell:
+        "/usr/bin/python3 {input.tool} chute {input.binary} --set {params.set} --out {params.fingerprint} --check {output} > {log} 2>&1"
+
+
+# chute-analyze's fingerprint: its spectra and metrics of reference series with known answers.
+checkpoint fingerprint_analyze:
+    input:
+        binary=ANALYZE,
+        set=os.path.join(FINGERPRINT_SETS["analyze"], "series.yaml"),
+        tool=FINGERPRINT_TOOL,
+    output:
+        FINGERPRINT_CHECK["analyze"],
+    log:
+        "build/logs/fingerprint_analyze.log",
+    params:
+        fingerprint=FINGERPRINT["analyze"],
+        set=FINGERPRINT_SETS["analyze"],
+    shell:
+        "/usr/bin/python3 {input.tool} analyze {input.binary} --set {params.set} --out {params.fingerprint} --check {output} > {log} 2>&1"

@@ -22,6 +22,13 @@ RUN = R + "/runs/{walls}/phi{phi}/seed{seed}"
 CHUTE = "build/bin/chute"
 ANALYZE = "build/bin/chute-analyze"
 CONFIGFILES = cwflow.study_configfiles(workflow)
+# What each binary computes on its reference set (issue 29, workflows/scripts/fingerprint.py): the
+# simulations depend on FINGERPRINT["chute"], the analysis jobs on FINGERPRINT["analyze"], never
+# on the binaries. Shared by every study, and outside build/, so that a fresh build keeps them.
+FINGERPRINT_TOOL = os.path.join(workflow.basedir, "workflows", "scripts", "fingerprint.py")
+FINGERPRINT_SETS = {"chute": "configs/fingerprint/chute", "analyze": "configs/fingerprint/analyze"}
+FINGERPRINT = {"chute": "results/fingerprints/chute.json", "analyze": "results/fingerprints/chute-analyze.json"}
+FINGERPRINT_CHECK = {t: f"build/fingerprint/{t}.check.json" for t in FINGERPRINT}
 
 
 wildcard_constraints:
@@ -62,6 +69,21 @@ ANIMATIONS = [f"{FIG}/fig12_animation.gif"]
 TABLES = [f"{R}/tables/regimes.csv", f"{R}/tables/frequencies.csv", f"{R}/tables/wall_design.csv", f"{R}/tables/readings.csv"]
 REPORT = f"reports/{STUDY}/index.html"
 ARCHIVE = [f"reports/{STUDY}/ro-crate-metadata.json", f"reports/{STUDY}/SHA256SUMS", f"reports/{STUDY}.tar.gz"]
+
+
+def fingerprint_file(tool):
+    """The fingerprint file of a binary ("chute" or "analyze"), once its check has run. The check
+    is a checkpoint whose output is its record, not the fingerprint: a job asking for the
+    fingerprint waits for the check, and is then evaluated again against the fingerprint file,
+    which no rule outputs and which keeps its time stamp while the numbers stay the same. So a
+    rebuilt binary that computes the same numbers reruns nothing after the check (in Snakemake
+    7.21 a job whose input another job writes would run whatever that job wrote)."""
+    (checkpoints.fingerprint_chute if tool == "chute" else checkpoints.fingerprint_analyze).get()
+    path = FINGERPRINT[tool]
+    if not os.path.exists(path):
+        raise WorkflowError(f"{path} is missing although {FINGERPRINT_CHECK[tool]} says the fingerprint was "
+                            f"checked; delete {FINGERPRINT_CHECK[tool]} to compute it again")
+    return path
 
 
 def grid_phis():

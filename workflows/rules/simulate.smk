@@ -21,8 +21,9 @@ rule run_config:
 
 # One DEM run's command, shared by the grid's simulate and the branches' branch_simulate. chute
 # writes run.h5 atomically (and run.xdmf beside it); a checkpoint newer than the config and the
-# binary means an interrupted attempt of this very run, which is resumed (retries cover
-# preempted jobs); an older one is stale and removed. Exit code 4 (the numerical guard) is the
+# engine fingerprint (whose file changes only with the numbers, issue 29) means an interrupted
+# attempt of this very run under the same engine, which is resumed (retries cover preempted
+# jobs), also after a rebuild that computes the same numbers; an older one is stale and removed. Exit code 4 (the numerical guard) is the
 # outcome `unresolved`, a result: outcome.json records it and the job succeeds (issue 21, item 6);
 # any other failing exit code fails the job. run.h5 is not a declared output, because an
 # unresolved run has none: the rules that read it ask for it through run_outcome().
@@ -32,10 +33,10 @@ SIMULATE_SHELL = r"""
         ckpt=$h5.checkpoint.h5
         resume=""
         if [ -f "$ckpt" ]; then
-          if [ "$ckpt" -nt {input.config} ] && [ "$ckpt" -nt {input.chute} ]; then resume="--resume"; else rm -f "$ckpt"; fi
+          if [ "$ckpt" -nt {input.config} ] && [ "$ckpt" -nt {input.fingerprint} ]; then resume="--resume"; else rm -f "$ckpt"; fi
         fi
         rc=0
-        {input.chute} run {input.config} --out "$h5" --threads {threads} $resume > {log} 2>&1 || rc=$?
+        {params.chute} run {input.config} --out "$h5" --threads {threads} $resume > {log} 2>&1 || rc=$?
         if [ $rc -ne 0 ] && [ $rc -ne 4 ]; then
           echo "simulate FAILED for run walls={wildcards.walls} phi={wildcards.phi} seed={wildcards.seed}: chute exit code $rc (2 bad input, 3 stopped by a signal); log {log}:" >&2
           tail -n 8 {log} >&2
@@ -53,7 +54,7 @@ SIMULATE_SHELL = r"""
 checkpoint simulate:
     input:
         config=RUN + "/config.yaml",
-        chute=CHUTE,
+        fingerprint=lambda w: fingerprint_file("chute"),
     output:
         outcome=RUN + "/outcome.json",
     log:
@@ -63,6 +64,7 @@ checkpoint simulate:
     params:
         h5=RUN + "/run.h5",
         tool=OUTCOME_TOOL,
+        chute=CHUTE,
         source="",
     threads: config["threads"]
     retries: 2
@@ -84,7 +86,7 @@ rule unresolved:
         "../scripts/outcome.py"
 
 
-# What made the run: engine version, commit, compiler and flags, config and its hash, host,
+# What made the run: engine fingerprint, version, commit, compiler and flags, config and its hash, host,
 # threads, times and the sha256 of every input and output (of an unresolved run: of the attempt,
 # with its outcome).
 rule provenance:
@@ -92,10 +94,12 @@ rule provenance:
         outcome=RUN + "/outcome.json",
         h5=lambda w: completed_file(run_path(w), "run.h5", allow_unresolved=True),
         config=RUN + "/config.yaml",
-        chute=CHUTE,
+        fingerprint=lambda w: fingerprint_file("chute"),
     output:
         RUN + "/provenance.json",
     log:
         RUN + "/provenance.log",
+    params:
+        chute=CHUTE,
     script:
         "../scripts/run_provenance.py"

@@ -4,13 +4,16 @@
 import os
 
 import cwflow
+import fingerprint as engine_fingerprint
 import outcome
 
 
 def run_provenance(h5: str | None, config: str, chute: str, out: str, walls: str, phi: str, seed: str,
-                   benchmark: str | None = None, outcome_json: str | None = None) -> dict:
+                   benchmark: str | None = None, outcome_json: str | None = None,
+                   fingerprint: str | None = None) -> dict:
     """The record of a completed run (h5: its run.h5) or of an unresolved one (h5 None: what made
-    the attempt, its outcome.json as the output, the engine's values from the binary)."""
+    the attempt, its outcome.json as the output, the engine's values from the binary). fingerprint:
+    the engine fingerprint file the run was made under (issue 29)."""
     rec_outcome = outcome.read(outcome_json) if outcome_json else None
     if h5 is None and (rec_outcome is None or rec_outcome["outcome"] == outcome.COMPLETED):
         raise ValueError(f"{out}: no run.h5 given and {outcome_json} does not say the run is unresolved or not run")
@@ -30,6 +33,9 @@ def run_provenance(h5: str | None, config: str, chute: str, out: str, walls: str
             "version_text": engine.get("text", ""),
             "engine_version": attrs.get("engine_version"),
             "git_commit": attrs.get("git_commit"),
+            # what the engine computes (issue 29): runs of another commit with the same fingerprint stay
+            "fingerprint": engine_fingerprint.read(fingerprint)["sha256"] if fingerprint else None,
+            "fingerprint_file": cwflow.file_record(fingerprint) if fingerprint else None,
             "compiler": attrs.get("compiler", engine.get("compiler")),
             "flags": attrs.get("compiler_flags", engine.get("flags")),
         },
@@ -67,6 +73,6 @@ if __name__ == "__main__":
     sm = snakemake  # noqa: F821 - injected by Snakemake's script directive
     w = sm.wildcards
     h5 = [str(x) for x in ([sm.input.h5] if isinstance(sm.input.h5, str) else sm.input.h5)]
-    run_provenance(h5[0] if h5 else None, sm.input.config, sm.input.chute, sm.output[0], w.walls, w.phi, w.seed,
+    run_provenance(h5[0] if h5 else None, sm.input.config, sm.params.chute, sm.output[0], w.walls, w.phi, w.seed,
                    benchmark=os.path.join(os.path.dirname(sm.input.config), "benchmark.tsv"),
-                   outcome_json=sm.input.outcome)
+                   outcome_json=sm.input.outcome, fingerprint=sm.input.fingerprint)
