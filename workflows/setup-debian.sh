@@ -18,6 +18,7 @@ packages=(
   slurmdbd mariadb-server   # sacct in the cluster test: slurmdbd keeps accounting in MariaDB
   # misc used by tests
   git procps time
+  gcovr  # bench/coverage.sh: line coverage of the engine by its reference set (docs/engine.md)
 )
 
 missing=()

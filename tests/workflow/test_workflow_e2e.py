@@ -103,7 +103,8 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
     jobs = job_counts(res.text)
     for rule in ("simulate", "spectrum", "classify", "provenance", "run_config"):
         assert jobs.get(rule) == N_RUNS, f"{rule}: {jobs.get(rule)} jobs, expected {N_RUNS}"
-    for rule in ("build_chute", "build_chute_analyze", "aggregate", "report", "archive", *FIGURE_NAMES):
+    for rule in ("build_chute", "build_chute_analyze", "fingerprint_chute", "fingerprint_analyze", "aggregate",
+                 "report", "archive", *FIGURE_NAMES):
         assert jobs.get(rule) == 1, f"{rule}: {jobs.get(rule)} jobs, expected 1"
     r = repo / "results/smoke"
     rows = list(__import__("csv").DictReader(open(r / "tables/regimes.csv")))
@@ -140,6 +141,8 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
         assert prov["outputs"][0]["sha256"] == cwflow.sha256_file(d / "run.h5")
         assert prov["config"]["file"]["sha256"] == cwflow.sha256_file(d / "config.yaml")
         assert prov["engine"]["compiler"] and prov["engine"]["git_commit"] and prov["wall_time_s"] > 0
+        # issue 29: the engine fingerprint the run was made under, beside the commit
+        assert prov["engine"]["fingerprint"] == json.load(open(repo / "results/fingerprints/chute.json"))["sha256"]
     html = (repo / "reports/smoke/index.html").read_text()
     assert html.count('src="data:image/png;base64,') == len(FIGURE_NAMES) + 1, "report must embed the regime map and every figure"
     assert html.count('<td class="r-') >= N_RUNS
@@ -201,6 +204,108 @@ def test_rerun_does_nothing(smoke):
     assert "Nothing to be done" in res.text, f"a second run did work:\n{res.text[-3000:]}"
 
 
+def _run_files(repo):
+    """Every run.h5 of the smoke tree (grid runs and branch links): path -> (mtime_ns, sha256)."""
+    files = sorted((repo / "results/smoke").glob("**/run.h5"))
+    assert len(files) == N_RUNS + 2, f"{len(files)} run.h5 files, expected {N_RUNS} grid runs and 2 branch links"
+    return {str(f.relative_to(repo)): (f.stat().st_mtime_ns, cwflow.sha256_file(f)) for f in files}
+
+
+def _edit(path, old, new):
+    text = path.read_text()
+    assert text.count(old) == 1, f"{path}: {old!r} occurs {text.count(old)} times, expected once"
+    path.write_text(text.replace(old, new))
+
+
+# Issue 29: reruns follow what the engine computes. The Coulomb limit and the square lattice's
+# row spacing, as written in the engine; a change to either must change the fingerprint.
+COULOMB = ("const double fmax = p.mu * fn;", "const double fmax = 0.999 * p.mu * fn;")
+SQUARE_ROW = ("const double row = hex ? spec.spacing * std::sqrt(3.0) / 2.0 : spec.spacing;",
+              "const double row = hex ? spec.spacing * std::sqrt(3.0) / 2.0 : 0.999 * spec.spacing;")
+HANN = ("out[i] = 0.5 - 0.5 * std::cos(x);", "out[i] = 0.5 - 0.4995 * std::cos(x);")
+
+
+def test_comment_in_engine_source_rebuilds_chute_and_reruns_no_simulation(smoke):
+    """A comment added to an engine source rebuilds chute, whose fingerprint is unchanged: no
+    simulation, provenance or analysis job runs, and every run.h5 keeps its bytes and time stamp."""
+    repo = smoke["repo"]
+    before, fp = _run_files(repo), repo / "results/fingerprints/chute.json"
+    fp_mtime = fp.stat().st_mtime_ns
+    with open(repo / "engine/walls/flat_wall.cpp", "a") as f:
+        f.write("// a comment added by tests/workflow/test_workflow_e2e.py\n")
+    res = snakemake(repo, "--configfile", SMOKE)
+    assert res.returncode == 0, res.text[-3000:]
+    jobs = job_counts(res.text)
+    assert jobs.get("build_chute") == 1 and jobs.get("fingerprint_chute") == 1, jobs
+    for rule in ("simulate", "branch_simulate", "provenance", "branch_provenance", "spectrum", "classify", "aggregate"):
+        assert rule not in jobs, f"{rule} ran after a comment change: {jobs}"
+    assert _run_files(repo) == before, "a run.h5 was rewritten after a comment change"
+    assert fp.stat().st_mtime_ns == fp_mtime, "the fingerprint file was rewritten although the numbers are the same"
+    check = json.load(open(repo / "build/fingerprint/chute.check.json"))
+    assert check["changed"] is False and check["fingerprint"] == json.load(open(fp))["sha256"], check
+    print(f"\ncomment change: {res.wall:.1f} s wall (rebuild, fingerprint {check['seconds']} s, report)")
+    again = snakemake(repo, "--configfile", SMOKE)
+    assert again.returncode == 0 and "Nothing to be done" in again.text, again.text[-3000:]
+
+
+def _fingerprint_and_plan(repo):
+    """Rebuilds chute and checks its fingerprint (--until), then the plan of the whole study."""
+    res = snakemake(repo, "--configfile", SMOKE, "--until", "fingerprint_chute")
+    assert res.returncode == 0, res.text[-3000:]
+    plan = snakemake(repo, "--configfile", SMOKE, "-n")
+    assert plan.returncode == 0, plan.text[-3000:]
+    return json.load(open(repo / "results/fingerprints/chute.json"))["sha256"], plan
+
+
+def test_physics_changes_rerun_every_simulation(smoke, tmp_path):
+    """The Coulomb limit scaled by 0.999 (every contact law call), then instead a change that only
+    the square lattice reaches (no smoke run has one; the reference set does): each changes the
+    fingerprint, and Snakemake then plans every simulation and branch link again. Undone at the
+    end, the fingerprint is the original one again."""
+    repo = smoke["repo"]
+    fp = repo / "results/fingerprints/chute.json"
+    original = json.load(open(fp))["sha256"]
+    shutil.copy2(fp, tmp_path / "chute.json")  # bytes and time stamp, to restore the tree after
+    law, wall = repo / "engine/contact/contact_law.hpp", repo / "engine/walls/bumpy_wall.cpp"
+    seen = {original}
+    for change in ("coulomb", "square lattice"):
+        if change == "coulomb":
+            _edit(law, *COULOMB)
+        else:
+            _edit(law, *reversed(COULOMB))
+            _edit(wall, *SQUARE_ROW)
+        sha, plan = _fingerprint_and_plan(repo)
+        assert sha not in seen, f"{change}: the fingerprint did not change"
+        seen.add(sha)
+        planned = job_counts(plan.text)
+        assert planned.get("simulate") == N_RUNS and planned.get("branch_simulate") == 2, f"{change}: {planned}"
+    _edit(wall, *reversed(SQUARE_ROW))
+    sha, _ = _fingerprint_and_plan(repo)
+    assert sha == original, "undoing both changes did not give the original fingerprint back"
+    # no simulation ran under the changed engines: put back the fingerprint file as it was
+    shutil.copy2(tmp_path / "chute.json", fp)
+    plan = snakemake(repo, "--configfile", SMOKE, "-n")
+    assert plan.returncode == 0 and "simulate" not in job_counts(plan.text), plan.text[-3000:]
+
+
+def test_analysis_change_reruns_every_analysis_job_and_no_simulation(smoke):
+    """The Hann window's cosine weight scaled by 0.9990: chute-analyze's fingerprint changes and
+    every spectrum and classify job runs again, no simulation; undone, they run once more."""
+    repo = smoke["repo"]
+    before = _run_files(repo)
+    src = repo / "engine/analysis/spectrum.cpp"
+    for step in ("change", "undo"):
+        _edit(src, *(HANN if step == "change" else reversed(HANN)))
+        res = snakemake(repo, "--configfile", SMOKE)
+        assert res.returncode == 0, res.text[-3000:]
+        jobs = job_counts(res.text)
+        assert jobs.get("build_chute_analyze") == 1 and jobs.get("fingerprint_analyze") == 1, jobs
+        assert jobs.get("spectrum") == N_RUNS and jobs.get("branch_spectrum") == 2, f"{step}: {jobs}"
+        assert jobs.get("classify") == N_RUNS and jobs.get("branch_classify") == 2, f"{step}: {jobs}"
+        assert "simulate" not in jobs and "build_chute" not in jobs, f"{step}: {jobs}"
+    assert _run_files(repo) == before
+
+
 def test_threshold_change_reruns_analysis_and_no_simulation(smoke):
     repo = smoke["repo"]
     edit_yaml(repo / SMOKE, lambda c: c["analysis"].update(min_prominence=25.0))
@@ -219,7 +324,8 @@ def test_threshold_change_reruns_analysis_and_no_simulation(smoke):
 
 def test_changing_analysis_source_rebuilds_only_chute_analyze(smoke):
     """A change to analysis code (here a comment appended to a source file: Snakemake 7.21
-    compares the checksum of inputs under 100 kB, so a bare `touch` is not a change)."""
+    compares the checksum of inputs under 100 kB, so a bare `touch` is not a change) rebuilds
+    chute-analyze alone; its fingerprint is unchanged, so no analysis job runs (issue 29)."""
     repo = smoke["repo"]
     chute_mtime = os.path.getmtime(repo / "build/bin/chute")
     src = sorted((repo / "engine/analysis").glob("*.cpp"))[0]
@@ -228,8 +334,9 @@ def test_changing_analysis_source_rebuilds_only_chute_analyze(smoke):
     res = snakemake(repo, "--configfile", SMOKE)
     assert res.returncode == 0, res.text[-3000:]
     jobs = job_counts(res.text)
-    assert jobs.get("build_chute_analyze") == 1 and jobs.get("spectrum") == N_RUNS and jobs.get("classify") == N_RUNS, jobs
-    assert "build_chute" not in jobs and "simulate" not in jobs, f"changing {src.name} reran {jobs}"
+    assert jobs.get("build_chute_analyze") == 1 and jobs.get("fingerprint_analyze") == 1, jobs
+    for rule in ("build_chute", "simulate", "spectrum", "classify", "branch_spectrum", "branch_classify"):
+        assert rule not in jobs, f"changing {src.name} reran {rule}: {jobs}"
     assert os.path.getmtime(repo / "build/bin/chute") == chute_mtime, "chute was relinked"
 
 

@@ -25,6 +25,7 @@ rule report:
         metrics=METRICS,
         chute=CHUTE,
         analyze=ANALYZE,
+        fingerprint=lambda w: fingerprint_file("chute"),
     output:
         REPORT,
     log:

@@ -11,6 +11,7 @@ import jinja2
 import aggregate
 import claims
 import cwflow
+import fingerprint as engine_fingerprint
 from figs import drawn, provenance
 import readings
 import walldesign
@@ -78,7 +79,8 @@ def _figure_entry(png: str, pdf: str, study_cfg: dict | None = None, all_runs=()
 
 def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regimes_csv, frequencies_csv,
                   figure_files, provenance_files, chute, analyze, metrics_files=(), wall_design_csv=None,
-                  branches_csv=None, branch_summary_csv=None, animation_files=(), readings_csv=None) -> dict:
+                  branches_csv=None, branch_summary_csv=None, animation_files=(), readings_csv=None,
+                  fingerprint_file=None) -> dict:
     runs = aggregate.read_csv(regimes_csv)
     # continuation branches (issue 21): per link and per branch; None where the study has none
     branch_rows = aggregate.read_csv(branches_csv) if branches_csv else None
@@ -138,12 +140,23 @@ def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regim
         "engines": [{"engine_version": k[0], "git_commit": k[1], "compiler": k[2], "flags": k[3], "runs": n} for k, n in engines.items()],
         "chute": {**cwflow.file_record(chute), "version": cwflow.binary_version(chute).get("text", "")},
         "analyze": {**cwflow.file_record(analyze), "version": cwflow.binary_version(analyze).get("text", "")},
+        "fingerprint": fingerprint_note(provs, fingerprint_file, cwflow.git_info().get("commit")) if fingerprint_file else None,
         "git": cwflow.git_info(),
         "env": cwflow.environment(),
         "created": cwflow.now_iso(),
         "total_wall_time_s": sum(wall_times),
         "analysis_yaml": open(analysis_yaml).read(),
     }
+
+
+def fingerprint_note(provs: list[dict], fingerprint_file: str, commit: str | None) -> dict:
+    """The engine fingerprint and the commits other than this one (commit) that made runs with
+    that very fingerprint (issue 29: a rebuild that computes the same numbers reruns nothing)."""
+    sha = engine_fingerprint.read(fingerprint_file)["sha256"]
+    same = [p for p in provs if p["engine"].get("fingerprint") == sha]
+    earlier = [p["engine"].get("git_commit") for p in same if (p["engine"].get("git_commit") or "").removesuffix("-dirty") != commit]
+    return {"sha256": sha, "earlier": sorted(set(filter(None, earlier))), "earlier_runs": len(earlier),
+            "other_runs": len(provs) - len(same)}
 
 
 def _one(x):
@@ -172,4 +185,5 @@ if __name__ == "__main__":
                  provenance_files=list(sm.input.provenance), chute=sm.input.chute, analyze=sm.input.analyze,
                  metrics_files=list(sm.input.metrics), wall_design_csv=sm.input.wall_design,
                  branches_csv=_one(sm.input.branches), branch_summary_csv=_one(sm.input.branch_summary),
-                 animation_files=list(sm.input.animations), readings_csv=sm.input.readings)
+                 animation_files=list(sm.input.animations), readings_csv=sm.input.readings,
+                 fingerprint_file=sm.input.fingerprint)
