@@ -3,6 +3,8 @@ import os
 import re
 
 import outcome as outcomes  # workflows/scripts/outcome.py
+from snakemake.exceptions import IncompleteCheckpointException
+from snakemake.io import checkpoint_target
 
 try:
     cwflow.check_grid(config)
@@ -73,12 +75,20 @@ ARCHIVE = [f"reports/{STUDY}/ro-crate-metadata.json", f"reports/{STUDY}/SHA256SU
 
 def fingerprint_file(tool):
     """The fingerprint file of a binary ("chute" or "analyze"), once its check has run. The check
-    is a checkpoint whose output is its record, not the fingerprint: a job asking for the
-    fingerprint waits for the check, and is then evaluated again against the fingerprint file,
-    which no rule outputs and which keeps its time stamp while the numbers stay the same. So a
-    rebuilt binary that computes the same numbers reruns nothing after the check (in Snakemake
-    7.21 a job whose input another job writes would run whatever that job wrote)."""
-    (checkpoints.fingerprint_chute if tool == "chute" else checkpoints.fingerprint_analyze).get()
+    is a checkpoint whose output is its record, not the fingerprint. While the check is pending,
+    a job asking for the fingerprint waits for the record, marked ancient (and as a checkpoint
+    target, as Snakemake marks its own placeholders, so the input-set trigger skips it; without
+    both marks Snakemake 7.21 would
+    otherwise plan the job, and all after it, because the check runs (and a job planned behind a
+    checkpoint keeps its placeholder inputs and can run with them). Once the check has run, the
+    job is evaluated again against the fingerprint file, which no rule outputs and which keeps
+    its time stamp while the numbers stay the same: a rebuilt binary that computes the same
+    numbers reruns nothing, one that computes other numbers reruns every job that asks."""
+    try:
+        (checkpoints.fingerprint_chute if tool == "chute" else checkpoints.fingerprint_analyze).get()
+    except IncompleteCheckpointException:
+        # checkpoint_target: as Snakemake's own placeholder, exempt from the input-set trigger
+        return ancient(checkpoint_target(FINGERPRINT_CHECK[tool]))
     path = FINGERPRINT[tool]
     if not os.path.exists(path):
         raise WorkflowError(f"{path} is missing although {FINGERPRINT_CHECK[tool]} says the fingerprint was "

@@ -11,4 +11,5 @@ runs:
   - {config: random-flat.yaml, threads: 2}
   - {config: hex-nearest.yaml, threads: 1}
   - {config: from-file.yaml, threads: 2}
-  - {config: fr-fr.yaml, threads: 2, resume: true}
+  - {config: dense-threads.yaml, threads: 2}
+  - {config: square-hex.yaml, threads: 2, resume: true}
