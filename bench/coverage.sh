@@ -11,9 +11,11 @@ jobs=${JOBS:-2}
 command -v gcovr > /dev/null || { echo "coverage.sh: gcovr not found; run bash workflows/setup-debian.sh" >&2; exit 2; }
 # -O0 so that every line maps to code; the reference set's numbers are not the Release build's,
 # which does not matter here: only which lines run is measured.
+mkdir -p "$dir"
+log=$dir/coverage-build.log
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="--coverage -O0" \
-  -DCMAKE_EXE_LINKER_FLAGS=--coverage > "$dir.log" 2>&1 || { cat "$dir.log" >&2; exit 1; }
-cmake --build "$dir" --target chute -j "$jobs" >> "$dir.log" 2>&1 || { tail -40 "$dir.log" >&2; exit 1; }
+  -DCMAKE_EXE_LINKER_FLAGS=--coverage > "$log" 2>&1 || { cat "$log" >&2; exit 1; }
+cmake --build "$dir" --target chute -j "$jobs" >> "$log" 2>&1 || { tail -40 "$log" >&2; exit 1; }
 find "$dir" -name '*.gcda' -delete
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
@@ -21,12 +23,11 @@ trap 'rm -rf "$scratch"' EXIT
   --out "$scratch/fingerprint.json" --check "$scratch/check.json"
 printf '%-20s %8s %8s %8s\n' folder lines covered percent
 for f in contact walls integrator particles neighbor; do
-  gcovr -r . --object-directory "$dir" --filter "engine/$f/" --json-summary "$scratch/$f.json" > /dev/null
+  gcovr -r . --object-directory "$dir" --exclude-directories "$dir/CMakeFiles" --filter "engine/$f/" --json-summary "$scratch/$f.json" > /dev/null
   /usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"{'engine/'+sys.argv[2]:<20} {s['line_total']:8d} {s['line_covered']:8d} {s['line_percent']:7.1f}%\")" \
     "$scratch/$f.json" "$f"
 done
 if [ "${1:-}" = "--uncovered" ]; then
-  gcovr -r . --object-directory "$dir" --filter 'engine/(contact|walls|integrator|particles|neighbor)/' \
-    --txt-metric line --show-missing 2>/dev/null || gcovr -r . --object-directory "$dir" \
+  gcovr -r . --object-directory "$dir" --exclude-directories "$dir/CMakeFiles" \
     --filter 'engine/(contact|walls|integrator|particles|neighbor)/'
 fi

@@ -23,14 +23,17 @@ rule report:
         animations=ANIMATIONS,
         provenance=PROVENANCE,
         metrics=METRICS,
-        chute=CHUTE,
-        analyze=ANALYZE,
+        # the binaries through their fingerprint checks (checkpoints): after a rebuild the report
+        # waits for them and for whatever they rerun, then records the binaries (issue 29)
+        checks=list(FINGERPRINT_CHECK.values()),
         fingerprint=lambda w: fingerprint_file("chute"),
     output:
         REPORT,
     log:
         R + "/logs/report.log",
     params:
+        chute=CHUTE,
+        analyze=ANALYZE,
         config=config,
         configfiles=CONFIGFILES,
     script:
@@ -49,8 +52,7 @@ rule archive:
         provenance=PROVENANCE,
         metrics=METRICS,
         run_configs=RUN_CONFIGS,
-        chute=CHUTE,
-        analyze=ANALYZE,
+        checks=list(FINGERPRINT_CHECK.values()),
     output:
         crate=f"reports/{STUDY}/ro-crate-metadata.json",
         sums=f"reports/{STUDY}/SHA256SUMS",
@@ -61,5 +63,7 @@ rule archive:
         config=config,
         configfiles=CONFIGFILES,
         runs=[list(r) for r in RUNS],
+        chute=CHUTE,
+        analyze=ANALYZE,
     script:
         "../scripts/archive.py"

@@ -156,4 +156,4 @@ if __name__ == "__main__":
     archive(sm.output.crate, sm.output.sums, sm.output.tar, study_cfg=sm.params.config, report_html=i.report,
             study_yaml=i.study, analysis_yaml=i.analysis, configfiles=sm.params.configfiles, tables=list(i.tables),
             figures=list(i.figures), runs=sm.params.runs, run_configs=list(i.run_configs),
-            provenance=list(i.provenance), metrics=list(i.metrics), chute=i.chute, analyze=i.analyze)
+            provenance=list(i.provenance), metrics=list(i.metrics), chute=sm.params.chute, analyze=sm.params.analyze)

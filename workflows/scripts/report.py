@@ -182,7 +182,7 @@ if __name__ == "__main__":
     build_report(sm.input.template, sm.output[0], study_cfg=sm.params.config, configfiles=sm.params.configfiles,
                  study_yaml=sm.input.study, analysis_yaml=sm.input.analysis, regimes_csv=sm.input.regimes,
                  frequencies_csv=sm.input.frequencies, figure_files=list(sm.input.figures),
-                 provenance_files=list(sm.input.provenance), chute=sm.input.chute, analyze=sm.input.analyze,
+                 provenance_files=list(sm.input.provenance), chute=sm.params.chute, analyze=sm.params.analyze,
                  metrics_files=list(sm.input.metrics), wall_design_csv=sm.input.wall_design,
                  branches_csv=_one(sm.input.branches), branch_summary_csv=_one(sm.input.branch_summary),
                  animation_files=list(sm.input.animations), readings_csv=sm.input.readings,
