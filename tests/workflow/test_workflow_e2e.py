@@ -218,10 +218,10 @@ def _edit(path, old, new):
 
 
 # Issue 29: reruns follow what the engine computes. The Coulomb limit and the square lattice's
-# row spacing, as written in the engine; a change to either must change the fingerprint.
+# sphere radius, as written in the engine; a change to either must change the fingerprint.
 COULOMB = ("const double fmax = p.mu * fn;", "const double fmax = 0.999 * p.mu * fn;")
-SQUARE_ROW = ("const double row = hex ? spec.spacing * std::sqrt(3.0) / 2.0 : spec.spacing;",
-              "const double row = hex ? spec.spacing * std::sqrt(3.0) / 2.0 : 0.999 * spec.spacing;")
+SQUARE_SPHERE = ("  lat.radius = 0.5 * spec.diameter;",
+                 "  lat.radius = (spec.lattice == WallLattice::square ? 0.4995 : 0.5) * spec.diameter;")
 HANN = ("out[i] = 0.5 - 0.5 * std::cos(x);", "out[i] = 0.5 - 0.4995 * std::cos(x);")
 
 
@@ -259,7 +259,8 @@ def _fingerprint_and_plan(repo):
 
 def test_physics_changes_rerun_every_simulation(smoke, tmp_path):
     """The Coulomb limit scaled by 0.999 (every contact law call), then instead a change that only
-    the square lattice reaches (no smoke run has one; the reference set does): each changes the
+    the square lattice reaches (its spheres 0.1 % smaller; no smoke run has a square lattice, the
+    reference set does): each changes the
     fingerprint, and Snakemake then plans every simulation and branch link again. Undone at the
     end, the fingerprint is the original one again."""
     repo = smoke["repo"]
@@ -273,13 +274,13 @@ def test_physics_changes_rerun_every_simulation(smoke, tmp_path):
             _edit(law, *COULOMB)
         else:
             _edit(law, *reversed(COULOMB))
-            _edit(wall, *SQUARE_ROW)
+            _edit(wall, *SQUARE_SPHERE)
         sha, plan = _fingerprint_and_plan(repo)
         assert sha not in seen, f"{change}: the fingerprint did not change"
         seen.add(sha)
         planned = job_counts(plan.text)
         assert planned.get("simulate") == N_RUNS and planned.get("branch_simulate") == 2, f"{change}: {planned}"
-    _edit(wall, *reversed(SQUARE_ROW))
+    _edit(wall, *reversed(SQUARE_SPHERE))
     sha, _ = _fingerprint_and_plan(repo)
     assert sha == original, "undoing both changes did not give the original fingerprint back"
     # no simulation ran under the changed engines: put back the fingerprint file as it was
