@@ -45,6 +45,7 @@ checkpoint fingerprint_chute:
     params:
         fingerprint=FINGERPRINT["chute"],
         set=FINGERPRINT_SETS["chute"],
+    threads: 2  # some reference runs use 2 threads (fewer cores only make them slower)
     shell:
         "/usr/bin/python3 {input.tool} chute {input.binary} --set {params.set} --out {params.fingerprint} --check {output} > {log} 2>&1"
 
