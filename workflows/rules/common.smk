@@ -4,6 +4,8 @@ import re
 
 import branches as branch_chain  # workflows/scripts/branches.py
 import outcome as outcomes  # workflows/scripts/outcome.py
+from snakemake.exceptions import IncompleteCheckpointException
+from snakemake.io import checkpoint_target
 
 try:
     cwflow.check_grid(config)
@@ -30,6 +32,13 @@ try:
 except cwflow.StudyError as e:
     raise WorkflowError(f"study config: {e}")
 BRANCH_TABLES = [R + "/tables/branches.csv", R + "/tables/branch_summary.csv"] if CHAINS else []
+# What each binary computes on its reference set (issue 29, workflows/scripts/fingerprint.py): the
+# simulations depend on FINGERPRINT["chute"], the analysis jobs on FINGERPRINT["analyze"], never
+# on the binaries. Shared by every study, and outside build/, so that a fresh build keeps them.
+FINGERPRINT_TOOL = os.path.join(workflow.basedir, "workflows", "scripts", "fingerprint.py")
+FINGERPRINT_SETS = {"chute": "workflows/fingerprint/chute", "analyze": "workflows/fingerprint/analyze"}
+FINGERPRINT = {"chute": "results/fingerprints/chute.json", "analyze": "results/fingerprints/chute-analyze.json"}
+FINGERPRINT_CHECK = {t: f"build/fingerprint/{t}.check.json" for t in FINGERPRINT}
 
 
 wildcard_constraints:
@@ -70,6 +79,29 @@ ANIMATIONS = [f"{FIG}/fig12_animation.gif"]
 TABLES = [f"{R}/tables/regimes.csv", f"{R}/tables/frequencies.csv", f"{R}/tables/wall_design.csv", f"{R}/tables/readings.csv"]
 REPORT = f"reports/{STUDY}/index.html"
 ARCHIVE = [f"reports/{STUDY}/ro-crate-metadata.json", f"reports/{STUDY}/SHA256SUMS", f"reports/{STUDY}.tar.gz"]
+
+
+def fingerprint_file(tool):
+    """The fingerprint file of a binary ("chute" or "analyze"), once its check has run. The check
+    is a checkpoint whose output is its record, not the fingerprint. While the check is pending,
+    a job asking for the fingerprint waits for the record, marked ancient (and as a checkpoint
+    target, as Snakemake marks its own placeholders, so the input-set trigger skips it; without
+    both marks Snakemake 7.21 would
+    otherwise plan the job, and all after it, because the check runs (and a job planned behind a
+    checkpoint keeps its placeholder inputs and can run with them). Once the check has run, the
+    job is evaluated again against the fingerprint file, which no rule outputs and which keeps
+    its time stamp while the numbers stay the same: a rebuilt binary that computes the same
+    numbers reruns nothing, one that computes other numbers reruns every job that asks."""
+    try:
+        (checkpoints.fingerprint_chute if tool == "chute" else checkpoints.fingerprint_analyze).get()
+    except IncompleteCheckpointException:
+        # checkpoint_target: as Snakemake's own placeholder, exempt from the input-set trigger
+        return ancient(checkpoint_target(FINGERPRINT_CHECK[tool]))
+    path = FINGERPRINT[tool]
+    if not os.path.exists(path):
+        raise WorkflowError(f"{path} is missing although {FINGERPRINT_CHECK[tool]} says the fingerprint was "
+                            f"checked; delete {FINGERPRINT_CHECK[tool]} to compute it again")
+    return path
 
 
 def grid_phis():
