@@ -10,8 +10,17 @@ target_link_libraries(chutewave_hash PUBLIC chutewave_common)
 # Analysis links none of the simulation libraries (design §4): it is built on its own.
 add_subdirectory(analysis)
 
+# The simulation's layers, lowest first: a library includes from its own layer and those below
+# it, never from one above (checked by the ctest engine_layers, engine/check_layers.cmake).
+# common is the ground under all of them; analysis stands apart on common alone.
+set(CHUTEWAVE_LAYERS common contact config particles neighbor walls observables output setup
+                     integrator apps)
+set(CHUTEWAVE_LAYERS ${CHUTEWAVE_LAYERS} PARENT_SCOPE)
+
 if(CHUTEWAVE_BUILD_SIM)
-  foreach(lib config particles contact neighbor walls observables output integrator apps)
-    add_subdirectory(${lib})
+  foreach(lib ${CHUTEWAVE_LAYERS})
+    if(NOT lib STREQUAL "common")
+      add_subdirectory(${lib})
+    endif()
   endforeach()
 endif()

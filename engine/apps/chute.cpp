@@ -19,7 +19,7 @@
 #include "common/errors.hpp"
 #include "config/load.hpp"
 #include "integrator/simulation.hpp"
-#include "particles/packing.hpp"
+#include "setup/packing.hpp"
 
 namespace cw = chutewave;
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "contact/contact_params.hpp"
+
 namespace chutewave {
 
 // How a wall was given: by one of the paper's names, or as a mapping of its parameters.
@@ -62,20 +64,11 @@ struct ParticleSpec {
   std::optional<double> phi;                // target solid fraction ...
   std::optional<std::string> initial_file;  // ... or given particles (CSV, or HDF5 run/checkpoint)
   double release_speed = 0.01;              // m/s, scale of random initial velocities
-  // Transforms of a state from initial_file (particles/initial_state.hpp), applied in this
+  // Transforms of a state from initial_file (setup/initial_state.hpp), applied in this
   // order: replicate, thin to initial_phi, perturb.
   std::array<int, 2> initial_replicate{1, 1};  // copies across periodic x and y
   std::optional<double> initial_phi;           // thin at random to this solid fraction
   double initial_perturb = 0.0;                // m/s, scale of seeded random velocities added
-};
-
-// Table 1 of the paper; the same constants for every pair and for flat-rough walls.
-struct ContactParams {
-  double kappa_n = 1.57e6;  // N/m^{3/2}
-  double kappa_t = 2.06e6;  // N/m^{3/2}
-  double gamma_n = 0.285;   // N s/m^{5/4}
-  double gamma_t = 0.326;   // N s/m^{5/4}
-  double mu = 0.5;
 };
 
 // Wall spheres: the `bumpy:` block (defaults of every bumpy wall) or one bumpy wall's own.

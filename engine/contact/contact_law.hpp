@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "config/config.hpp"
+#include "contact/contact_params.hpp"
 #include "contact/vec3.hpp"
 
 namespace chutewave {

@@ -18,7 +18,7 @@
 #include "config/load.hpp"
 #include "integrator/simulation.hpp"
 #include "output/output.hpp"
-#include "particles/packing.hpp"
+#include "setup/packing.hpp"
 
 namespace chutewave {
 

@@ -60,7 +60,7 @@ class Simulation {
   // Takes the particles (positions inside the box, masses and inertia filled). Forces of the
   // initial state are computed unless initial_forces is false (resume: they are in the
   // checkpoint, and recomputing would advance the springs a second time). initial_springs
-  // (a state from a checkpoint, particles/initial_state.hpp) are imported before those forces.
+  // (a state from a checkpoint, setup/initial_state.hpp) are imported before those forces.
   Simulation(const Config& cfg, Particles particles, bool initial_forces = true,
              const std::vector<ContactHistoryEntry>& initial_springs = {});
   // The geometry checks of the constructor without particles (for `chute validate`): the

@@ -14,7 +14,7 @@
 //                    + compiler, + compiler_flags, + started, + finished, + wall_time_s,
 //                    + initial_file, + initial_sha256, + initial_time (absent for a CSV
 //                    source), + initial_state (JSON: source, operations, chain; see
-//                    particles/initial_state.hpp): only for a run whose initial state came from
+//                    setup/initial_state.hpp): only for a run whose initial state came from
 //                    a file
 //   /series/         t [S], com [S,3], vel [S,3], ke, temperature, temperature_lo,
 //                    temperature_hi [S], wall_force_lo, wall_force_hi [S,3], contacts [S] int64,

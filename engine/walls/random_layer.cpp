@@ -14,7 +14,7 @@ namespace chutewave {
 
 namespace {
 
-// Top 53 bits: the same numbers with any standard library (as particles/packing.hpp).
+// Top 53 bits: the same numbers with any standard library (as setup/packing.hpp).
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 // Radii start at this fraction of full size (area fraction 0.36 of the target) and grow by

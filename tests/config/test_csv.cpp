@@ -11,7 +11,7 @@
 #include "config/load.hpp"
 #include "observables/observables.hpp"
 #include "output/output.hpp"
-#include "particles/packing.hpp"
+#include "setup/packing.hpp"
 
 namespace cw = chutewave;
 

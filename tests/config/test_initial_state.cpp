@@ -19,8 +19,8 @@
 #include "config_errors.hpp"
 #include "observables/observables.hpp"
 #include "output/output.hpp"
-#include "particles/initial_state.hpp"
-#include "particles/packing.hpp"
+#include "setup/initial_state.hpp"
+#include "setup/packing.hpp"
 
 namespace cw = chutewave;
 using cw::testing::error_of;

@@ -10,7 +10,7 @@
 
 #include "common/errors.hpp"
 #include "config/load.hpp"
-#include "particles/packing.hpp"
+#include "setup/packing.hpp"
 #include "walls/walls.hpp"
 
 namespace cw = chutewave;

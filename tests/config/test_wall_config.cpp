@@ -7,7 +7,7 @@
 #include "common/errors.hpp"
 #include "config/load.hpp"
 #include "config_errors.hpp"
-#include "particles/packing.hpp"
+#include "setup/packing.hpp"
 #include "walls/walls.hpp"
 
 namespace cw = chutewave;

@@ -17,8 +17,8 @@
 #include "config/load.hpp"
 #include "integrator/simulation.hpp"
 #include "output/output.hpp"
-#include "particles/packing.hpp"
 #include "run_helpers.hpp"
+#include "setup/packing.hpp"
 
 namespace cw = chutewave;
 namespace fs = std::filesystem;

@@ -1,7 +1,7 @@
 // Random packing (design §2): draw diameters, place by random sequential addition at a loose
 // size, then grow the radii to full size while FIRE removes the overlaps. All on one thread in
 // a fixed order, so a seed gives the same packing bit for bit.
-#include "particles/packing.hpp"
+#include "setup/packing.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -18,13 +18,6 @@
 #include "walls/walls.hpp"
 
 namespace chutewave {
-
-void Particles::resize(std::size_t n) {
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
-                  &mass, &inertia}) {
-    v->resize(n, 0.0);
-  }
-}
 
 namespace {
 

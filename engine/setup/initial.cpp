@@ -16,8 +16,8 @@
 #include "common/sha256.hpp"
 #include "config/load.hpp"
 #include "output/output.hpp"
-#include "particles/initial_state.hpp"
-#include "particles/packing.hpp"
+#include "setup/initial_state.hpp"
+#include "setup/packing.hpp"
 #include "walls/walls.hpp"
 
 namespace chutewave {

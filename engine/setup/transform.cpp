@@ -9,8 +9,8 @@
 #include <utility>
 
 #include "common/errors.hpp"
-#include "particles/initial_state.hpp"
-#include "particles/packing.hpp"
+#include "setup/initial_state.hpp"
+#include "setup/packing.hpp"
 
 namespace chutewave {
 

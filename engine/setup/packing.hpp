@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "config/config.hpp"
-#include "particles/initial_state.hpp"
 #include "particles/particles.hpp"
+#include "setup/initial_state.hpp"
 
 namespace chutewave {
 
