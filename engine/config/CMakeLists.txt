@@ -1,3 +1,3 @@
 # Run config: YAML parsing, validation, derived constants, resolved YAML (design §2).
-add_library(chutewave_config STATIC parse.cpp validate.cpp emit.cpp)
-target_link_libraries(chutewave_config PUBLIC chutewave_common PRIVATE yaml-cpp)
+add_library(chutewave_config STATIC parse.cpp validate.cpp derive.cpp schedule.cpp emit.cpp)
+target_link_libraries(chutewave_config PUBLIC chutewave_common chutewave_contact PRIVATE yaml-cpp)

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "config/load.hpp"
+#include "config/schedule.hpp"
 
 namespace chutewave {
 

@@ -37,32 +37,6 @@ struct Derived {
 };
 Derived derive(const Config& config);
 
-// One head-on collision of the design's normal law, f_n = max(0, kn d^{3/2} + gn d^{1/4} d'),
-// between two spheres of reduced mass m_eff at impact speed v0 (RK4, ~2e4 steps).
-struct HeadOnCollision {
-  double duration = 0.0;     // time from first touch until the overlap is zero again, s
-  double restitution = 0.0;  // rebound speed / impact speed
-  double max_overlap = 0.0;  // m
-};
-// Throws InputError naming contact.gamma_n when the contact is so damped that it never ends.
-HeadOnCollision head_on_collision(double m_eff, double kappa_n, double gamma_n, double v0);
-
-// Step counts of a run: every schedule in the config converted once, the same way for the
-// engine, checkpoints and tests (n = round(interval / dt)).
-struct Schedule {
-  std::uint64_t n_steps = 0;              // round(t_end / dt)
-  std::uint64_t sample_every_steps = 0;   // /series rows
-  std::uint64_t profile_every_steps = 0;  // /profiles windows (a multiple of sample_every_steps)
-  // /profiles_window: the steps k0 <= k <= k1 with (k - k0) a multiple of every; none when
-  // output.profile_window is absent (profile_window_every_steps = 0)
-  std::array<std::uint64_t, 2> profile_window_steps{0, 0};
-  std::uint64_t profile_window_every_steps = 0;
-  std::vector<std::uint64_t> snapshot_steps;  // strictly increasing, each <= n_steps
-};
-// Throws InputError naming the key when an interval rounds to zero steps, profile_every is
-// not a whole number of samples, or two snapshot times fall on the same step.
-Schedule schedule(const Config& config);
-
 // Room a wall takes beyond its plane: 0 for a flat wall, d_w/2 for a bumpy wall
 // (its spheres' centres lie in the plane). A centre at least r + wall_clearance from the plane
 // touches no wall sphere wherever the lattice sits (used for the minimum box.lz and for the

@@ -1,5 +1,5 @@
-// validate(): one place where every value's valid range is written down; derive(): the
-// constants of the contact law, computed once.
+// validate(): one place where every value's valid range is written down (derive.cpp computes
+// the contact law's constants it checks time.dt against, schedule.cpp the step counts).
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -9,6 +9,7 @@
 
 #include "common/errors.hpp"
 #include "config/load.hpp"
+#include "config/schedule.hpp"
 
 namespace chutewave {
 
@@ -175,117 +176,6 @@ void validate_wall(const Config& c, int side) {
 }
 
 }  // namespace
-
-HeadOnCollision head_on_collision(double m_eff, double kappa_n, double gamma_n, double v0) {
-  // Relative motion of a head-on pair: m_eff delta'' = -f_n,
-  // f_n = max(0, kn delta^{3/2} + gn delta^{1/4} delta') (design §2). The max() cuts the
-  // tensile part near separation; without it the constants give e = 0.8695 instead of 0.8730.
-  const auto accel = [&](double d, double v) {
-    if (d <= 0.0) return 0.0;
-    const double f = kappa_n * d * std::sqrt(d) + gamma_n * std::sqrt(std::sqrt(d)) * v;
-    return -std::max(0.0, f) / m_eff;
-  };
-  // Undamped Hertz: delta_max = (5 m v^2 / 4 kn)^{2/5}, t_c = 2.9432 delta_max / v
-  // (Johnson 1985 §11.4); it sets the step, 2e4 steps per contact.
-  const double d_max = std::pow(1.25 * m_eff * v0 * v0 / kappa_n, 0.4);
-  const double t_hertz = 2.94325 * d_max / v0;
-  const double h = t_hertz / 2.0e4;
-  if (!(std::isfinite(t_hertz) && h > 0.0 && t_hertz < 1.0e6)) {
-    throw InputError("contact.kappa_n = " + num(kappa_n) + " with a particle mass of " +
-                     num(2.0 * m_eff) +
-                     " kg gives no computable contact time; valid: "
-                     "positive values of ordinary size (table 1: kappa_n = 1.57e6)");
-  }
-  double t = 0.0, d = 0.0, v = v0, peak = 0.0;
-  while (true) {
-    const double k1d = v, k1v = accel(d, v);
-    const double k2d = v + 0.5 * h * k1v, k2v = accel(d + 0.5 * h * k1d, v + 0.5 * h * k1v);
-    const double k3d = v + 0.5 * h * k2v, k3v = accel(d + 0.5 * h * k2d, v + 0.5 * h * k2v);
-    const double k4d = v + h * k3v, k4v = accel(d + h * k3d, v + h * k3v);
-    const double dn = d + h / 6.0 * (k1d + 2.0 * k2d + 2.0 * k3d + k4d);
-    const double vn = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-    if (dn <= 0.0 && t > 0.0) {
-      // Near separation the force is (nearly) zero, so the motion is linear in the step.
-      const double frac = d / (d - dn);
-      return {t + frac * h, -(v + frac * (vn - v)) / v0, peak};
-    }
-    d = dn;
-    v = vn;
-    t += h;
-    peak = std::max(peak, d);
-    if (t > 50.0 * t_hertz) {
-      throw InputError("contact.gamma_n = " + num(gamma_n) + " damps a head-on contact at " +
-                       num(v0) +
-                       " m/s so strongly that it does not end within 50 Hertz contact times; "
-                       "valid: a smaller contact.gamma_n (table 1: 0.285)");
-    }
-  }
-}
-
-Derived derive(const Config& c) {
-  Derived out;
-  const double d = c.particles.diameter;
-  out.particle_mass = c.particles.density * std::numbers::pi * d * d * d / 6.0;
-  const double m_eff = 0.5 * out.particle_mass;  // two equal spheres
-  out.t_contact_1ms = head_on_collision(m_eff, c.contact.kappa_n, c.contact.gamma_n, 1.0).duration;
-  const HeadOnCollision fast = head_on_collision(m_eff, c.contact.kappa_n, c.contact.gamma_n, 10.0);
-  out.t_contact_10ms = fast.duration;
-  // This damping (gn delta^{1/4}) makes e independent of the impact speed (Tsuji et al. 1992).
-  out.restitution = fast.restitution;
-  out.steps_per_contact_1ms = out.t_contact_1ms / c.time.dt;
-  out.steps_per_contact_10ms = out.t_contact_10ms / c.time.dt;
-  return out;
-}
-
-Schedule schedule(const Config& c) {
-  Schedule s;
-  const double dt = c.time.dt;
-  const auto steps = [&](double interval, const std::string& key) -> std::uint64_t {
-    const double n = std::round(interval / dt);
-    if (n < 1.0) {
-      throw InputError(key + " = " + num(interval) + " is shorter than one step; valid: " + key +
-                       " >= time.dt = " + num(dt));
-    }
-    if (n > 9.0e18) out_of_range(key, interval, key + " / time.dt < 9e18 steps");
-    return static_cast<std::uint64_t>(n);
-  };
-  s.n_steps = steps(c.time.t_end, "time.t_end");
-  s.sample_every_steps = steps(c.output.sample_every, "output.sample_every");
-  s.profile_every_steps = steps(c.output.profile_every, "output.profile_every");
-  if (const auto& w = c.output.profile_window) {
-    const std::string key = "output.profile_window";
-    if (!((*w)[0] >= 0.0 && (*w)[0] < (*w)[1] && (*w)[1] <= c.time.t_end)) {
-      throw InputError(
-          key + " = [" + num((*w)[0]) + ", " + num((*w)[1]) +
-          "] is not a window of the run; valid: 0 <= t0 < t1 <= time.t_end = " + num(c.time.t_end));
-    }
-    s.profile_window_every_steps =
-        steps(c.output.profile_window_every, "output.profile_window_every");
-    s.profile_window_steps = {static_cast<std::uint64_t>(std::round((*w)[0] / dt)),
-                              static_cast<std::uint64_t>(std::round((*w)[1] / dt))};
-  }
-  if (s.profile_every_steps % s.sample_every_steps != 0) {
-    throw InputError("output.profile_every = " + num(c.output.profile_every) +
-                     " is not a whole number of samples; valid: a multiple of "
-                     "output.sample_every = " +
-                     num(c.output.sample_every));
-  }
-  for (std::size_t i = 0; i < c.output.snapshots.size(); ++i) {
-    const std::string key = "output.snapshots[" + std::to_string(i) + "]";
-    const double t = c.output.snapshots[i];
-    if (!(t >= 0.0 && t <= c.time.t_end)) {
-      out_of_range(key, t, "0 <= " + key + " <= time.t_end = " + num(c.time.t_end));
-    }
-    const auto n = static_cast<std::uint64_t>(std::round(t / dt));
-    if (!s.snapshot_steps.empty() && n <= s.snapshot_steps.back()) {
-      throw InputError(key + " = " + num(t) +
-                       " is not after the previous snapshot (at step resolution); valid: "
-                       "strictly increasing times at least time.dt apart");
-    }
-    s.snapshot_steps.push_back(n);
-  }
-  return s;
-}
 
 void validate(const Config& c) {
   const auto& b = c.box;

@@ -16,6 +16,7 @@
 
 #include "common/errors.hpp"
 #include "config/load.hpp"
+#include "config/schedule.hpp"
 #include "integrator/simulation.hpp"
 #include "output/output.hpp"
 #include "setup/packing.hpp"

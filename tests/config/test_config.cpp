@@ -12,7 +12,9 @@
 
 #include "common/errors.hpp"
 #include "config/load.hpp"
+#include "config/schedule.hpp"
 #include "config_errors.hpp"
+#include "contact/head_on_collision.hpp"
 
 namespace cw = chutewave;
 

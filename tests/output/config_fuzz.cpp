@@ -11,6 +11,7 @@
 
 #include "common/errors.hpp"
 #include "config/load.hpp"
+#include "config/schedule.hpp"
 
 namespace {
 
