@@ -49,13 +49,6 @@ void for_each_flagged(std::uint8_t* flag, std::size_t n, Visit&& visit) {
 // Particles a chunk of flags covers (wall_forces, gather_forces).
 constexpr std::size_t flag_chunk = 256;
 
-std::string where(std::uint64_t step, double t, std::size_t i) {
-  std::ostringstream m;
-  m.precision(9);
-  m << "at step " << step << " (t = " << t << " s), particle " << i;
-  return m.str();
-}
-
 }  // namespace
 
 Simulation::Simulation(const Config& c, Particles particles, bool initial_forces,
@@ -76,23 +69,7 @@ Simulation::Simulation(const Config& c, Particles particles, bool initial_forces
   for (auto& side : wall_push)
     for (auto& a : side) a.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0) || !(p.inertia[i] > 0.0)) {
-      std::ostringstream m;
-      m << "initial state: particle " << i << " has radius " << p.radius[i] << " m, mass "
-        << p.mass[i] << " kg, inertia " << p.inertia[i] << " kg m^2; valid: all positive";
-      throw InputError(m.str());
-    }
-    // A particle given outside the walls (or not finite) is a numerical guard failure at step 0
-    // (design §3: a particle through a wall), not silently moved.
-    if (!(p.z[i] >= 0.0 && p.z[i] <= cfg.box.lz) ||
-        !std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.vz[i] + p.wx[i] + p.wy[i] +
-                       p.wz[i])) {
-      std::ostringstream m;
-      m.precision(9);
-      m << where(0, 0.0, i) << ": initial position (" << p.x[i] << ", " << p.y[i] << ", " << p.z[i]
-        << ") m is outside the walls z = 0 and " << cfg.box.lz << " m or the state is not finite";
-      throw NumericalError(m.str());
-    }
+    check_initial_particle(i);
     // Periodic directions: positions live in [0, L).
     p.x[i] -= cfg.box.lx * std::floor(p.x[i] / cfg.box.lx);
     p.y[i] -= cfg.box.ly * std::floor(p.y[i] / cfg.box.ly);
@@ -321,64 +298,12 @@ void Simulation::drift_block(int t, std::size_t b, std::size_t e, Pending pendin
         mine.bad = std::min(mine.bad, static_cast<std::size_t>(id[i]));
 }
 
-void Simulation::throw_if_bad() const {
-  const std::size_t n = p.size();
-  std::size_t who = n;
-  for (const DriftResult& r : drift_results) who = std::min(who, r.bad);
-  if (who == n) return;
-  const auto i = static_cast<std::size_t>(nl.slot_of[who]);
-  std::ostringstream m;
-  m.precision(9);
-  const bool finite = std::isfinite(p.x[i] + p.y[i] + p.z[i] + p.vx[i] + p.vy[i] + p.vz[i] +
-                                    p.wx[i] + p.wy[i] + p.wz[i]);
-  m << where(steps, time(), who) << ": "
-    << (!finite ? "position, velocity or spin is not finite (NaN/Inf)"
-                : "left the box between the walls")
-    << "; position (" << p.x[i] << ", " << p.y[i] << ", " << p.z[i] << ") m, velocity (" << p.vx[i]
-    << ", " << p.vy[i] << ", " << p.vz[i] << ") m/s, walls at z = 0 and " << cfg.box.lz << " m";
-  throw NumericalError(m.str());
-}
-
-bool Simulation::overlap_stops(double worst) const {
-  const double d = cfg.particles.diameter;
-  return worst > overlap_fail_fraction * d ||
-         (!warned_overlap && worst > overlap_warn_fraction * d);
-}
-
 int Simulation::prepare_team() {
   const std::size_t n = p.size();
   const int nt = threads_for(n);
   if (!blocks.fits(n, nt)) blocks.reset(n, nt);
   pair_scratch.resize(static_cast<std::size_t>(nt));
   return nt;
-}
-
-bool Simulation::list_holds(std::size_t n, std::uint64_t age) const {
-  double dev = 0.0;
-  for (const DriftResult& r : drift_results) {
-    if (r.bad < n) return false;
-    dev = std::max(dev, r.max_dev2);
-  }
-  if (nl.skin_exceeded(dev)) return false;
-  // A list that has outlived twice its target with many pairs apart (a jammed packing barely
-  // moves): rebuild with a smaller skin when the next would be markedly smaller.
-  if (!tuning::adaptive_skin || age < 2 * target_list_steps) return true;
-  const auto apart = static_cast<std::int64_t>(nl.size()) - n_contacts;
-  return 4 * apart < static_cast<std::int64_t>(n) || next_skin(age, dev) > 0.7 * nl.skin;
-}
-
-double Simulation::next_skin(std::uint64_t age, double max_dev2) const {
-  const double s = nl.skin;
-  if (age == 0) return s;
-  // The list would have lasted age / used steps had its displacements kept growing linearly;
-  // the square root of the ratio to the target converges whether they grow linearly or
-  // diffusively (skin ~ sqrt(steps)). At most a factor 2 a build.
-  const double used = std::max(2.0 * std::sqrt(max_dev2) / s, 1.0e-3);
-  const double lasted = static_cast<double>(age) / used;
-  const double f = std::clamp(std::sqrt(static_cast<double>(target_list_steps) / lasted), 0.5, 2.0);
-  const double d = cfg.particles.diameter;
-  return std::clamp(s * f, std::min(smallest_skin_fraction * d, nl.largest_skin()),
-                    nl.largest_skin());
 }
 
 void Simulation::compute_forces(bool kick) {
@@ -614,52 +539,6 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
     drift_block(drift_thread, b, e, sparse ? Pending::free_particles : Pending::kick);
 }
 
-void Simulation::check_overlap() const {
-  const double d = cfg.particles.diameter;
-  if (max_delta <= overlap_warn_fraction * d) return;
-  if (max_delta > overlap_fail_fraction * d) {
-    // Find the contact (rare path: only when the run is about to stop).
-    // slot of the particle named, so that the diagnostic can say where in the chute it is
-    std::size_t who = 0, slot = p.size();
-    std::string what = "a wall";
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
-        const auto j = static_cast<std::size_t>(nl.partner[q]);
-        const double dx = nl.wrap_dx(p.x[j] - p.x[i]), dy = nl.wrap_dy(p.y[j] - p.y[i]),
-                     dz = p.z[j] - p.z[i];
-        if (p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz) >= max_delta) {
-          who = static_cast<std::size_t>(id[i]);
-          slot = i;
-          what = "particle " + std::to_string(id[j]);
-        }
-      }
-      const bool lo = p.radius[i] - p.z[i] >= max_delta;
-      if (lo || p.radius[i] - (cfg.box.lz - p.z[i]) >= max_delta) {
-        who = static_cast<std::size_t>(id[i]);
-        slot = i;
-        what = lo ? "the lo wall" : "the hi wall";
-      }
-    }
-    std::ostringstream m;
-    m.precision(4);
-    m << where(steps, time(), who) << ": overlap with " << what << " is " << max_delta / d
-      << " d, beyond the bound " << overlap_fail_fraction
-      << " d (time step too large for the impact speeds, or particles placed overlapping)";
-    if (slot < p.size())
-      m << "; position (" << p.x[slot] << ", " << p.y[slot] << ", " << p.z[slot]
-        << ") m, velocity (" << p.vx[slot] << ", " << p.vy[slot] << ", " << p.vz[slot] << ") m/s";
-    throw NumericalError(m.str());
-  }
-  if (!warned_overlap) {
-    warned_overlap = true;
-    std::ostringstream m;
-    m.precision(4);
-    m << "warning: at step " << steps << " (t = " << time() << " s) the largest overlap is "
-      << max_delta / d << " d, above " << overlap_warn_fraction << " d: consider a smaller time.dt";
-    warnings.push_back(m.str());
-  }
-}
-
 WallLoads Simulation::wall_loads() const {
   WallLoads w;
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -681,34 +560,6 @@ void Simulation::import_history(const std::vector<ContactHistoryEntry>& h) {
   nl.import_history(h);
   ws.import_history(h);
   for (auto& f : near_wall) std::fill(f.begin(), f.end(), std::uint8_t{1});
-}
-
-double Simulation::kinetic_energy() const {
-  double e = 0.0;
-  for (std::size_t u = 0; u < p.size(); ++u) {
-    const auto i = static_cast<std::size_t>(nl.slot_of[u]);
-    e += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]) +
-         0.5 * p.inertia[i] * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
-  }
-  return e;
-}
-
-double Simulation::elastic_energy() const {
-  const ContactParams& law = cfg.contact;
-  double e = 0.0;
-  for (std::size_t u = 0; u < p.size(); ++u) {
-    const auto i = static_cast<std::size_t>(nl.slot_of[u]);
-    for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
-      const auto j = static_cast<std::size_t>(nl.partner[q]);
-      const double dx = nl.wrap_dx(p.x[j] - p.x[i]), dy = nl.wrap_dy(p.y[j] - p.y[i]),
-                   dz = p.z[j] - p.z[i];
-      const double delta = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-      e += normal_elastic_energy(delta, law) +
-           tangential_elastic_energy(Vec3{nl.xi_x[q], nl.xi_y[q], nl.xi_z[q]}, delta, law);
-    }
-    for (int s = 0; s < 2; ++s) e += ws.elastic_energy(s, i, u, p);
-  }
-  return e;
 }
 
 }  // namespace chutewave

@@ -132,6 +132,9 @@ class Simulation {
   // kick (Pending).
   void gather_forces(std::size_t b, std::size_t e, bool kick, std::int64_t contacts,
                      int drift_thread);
+  // InputError for particle i of the initial state without positive radius, mass and inertia;
+  // NumericalError when it lies outside the walls or is not finite (guards.cpp).
+  void check_initial_particle(std::size_t i) const;
   // NumericalError naming the first particle that a drift found bad, if any.
   void throw_if_bad() const;
   // A step with this largest overlap ends a run of steps: check_overlap() fails or warns.
