@@ -15,25 +15,6 @@ namespace chutewave {
 
 namespace {
 
-// Distinct cell indices of c-1, c, c+1 along a direction with nc cells (periodic or not):
-// with fewer than three cells the stencil would otherwise visit a cell twice.
-int stencil(int c, int nc, bool periodic, int out[3]) {
-  int n = 0;
-  for (int o = -1; o <= 1; ++o) {
-    int k = c + o;
-    if (periodic) {
-      k += k < 0 ? nc : 0;  // no division: this runs for every particle of every build
-      k -= k >= nc ? nc : 0;
-    } else if (k < 0 || k >= nc) {
-      continue;
-    }
-    bool seen = false;
-    for (int q = 0; q < n; ++q) seen = seen || out[q] == k;
-    if (!seen) out[n++] = k;
-  }
-  return n;
-}
-
 // Pair arrays change length at every build: a few per cent of room above the length keeps the
 // next builds from reallocating (fresh pages fault in one by one, slowly in a virtual machine).
 template <class T>
@@ -66,39 +47,13 @@ void NeighborList::set_skin(double s) {
     throw std::invalid_argument(m.str());
   }
   skin = s;
-  cell = d_max + skin;
-  ncx = std::max(1, static_cast<int>(std::floor(lx / cell)));
-  ncy = std::max(1, static_cast<int>(std::floor(ly / cell)));
-  ncz = std::max(1, static_cast<int>(std::floor(lz / cell)));
-}
-
-void NeighborList::cell_coords(const Particles& p, std::size_t i, int c[3]) const {
-  const double sx = ncx / lx, sy = ncy / ly, sz = ncz / lz;
-  c[0] = std::clamp(static_cast<int>(p.x[i] * sx), 0, ncx - 1);
-  c[1] = std::clamp(static_cast<int>(p.y[i] * sy), 0, ncy - 1);
-  c[2] = std::clamp(static_cast<int>(p.z[i] * sz), 0, ncz - 1);
-}
-
-int NeighborList::cell_index(const Particles& p, std::size_t i) const {
-  int c[3];
-  cell_coords(p, i, c);
-  return (c[2] * ncy + c[1]) * ncx + c[0];
+  grid.reshape(lx, ly, 0.0, lz, d_max + skin);
 }
 
 std::vector<std::int32_t> NeighborList::spatial_order(const Particles& p) const {
-  const std::size_t n = p.size();
-  const auto ncells = static_cast<std::size_t>(ncx * ncy * ncz);
-  std::vector<int> cell_of(n);
-  std::vector<std::size_t> start(ncells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell_of[i] = cell_index(p, i);
-    ++start[static_cast<std::size_t>(cell_of[i]) + 1];
-  }
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::int32_t> order(n);
-  for (std::size_t i = 0; i < n; ++i)
-    order[start[static_cast<std::size_t>(cell_of[i])]++] = static_cast<std::int32_t>(i);
-  return order;
+  CellGrid g = grid.geometry();
+  g.fill(p.x.data(), p.y.data(), p.z.data(), p.size());
+  return std::move(g.items);
 }
 
 void NeighborList::build(const Particles& p) {
@@ -109,20 +64,8 @@ void NeighborList::build(const Particles& p) {
 
 void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id) {
   const std::size_t n = p.size();
-  const int ncells = ncx * ncy * ncz;
   // Bin particles (counting sort; items of a cell in ascending slot).
-  std::vector<int>& cell_of = scratch.cell_of;
-  cell_of.resize(n);
-  for (std::size_t i = 0; i < n; ++i) cell_of[i] = cell_index(p, i);
-  cell_start.assign(static_cast<std::size_t>(ncells) + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start[static_cast<std::size_t>(cell_of[i]) + 1];
-  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
-  cell_items.resize(n);
-  {
-    std::vector<std::size_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      cell_items[fill[static_cast<std::size_t>(cell_of[i])]++] = static_cast<std::int32_t>(i);
-  }
+  grid.fill(p.x.data(), p.y.data(), p.z.data(), n);
 
   // Rows, in contiguous chunks of particles joined in chunk order. Chunks handed out as threads
   // come free: the cost of a row follows the local density, and equal halves of the particles
@@ -140,18 +83,20 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
     const std::size_t b = block_begin(n, ch, chunks), e = block_begin(n, ch + 1, chunks);
     const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *pr = p.radius.data();
     const std::int32_t* pid_of = id.data();
-    const std::int32_t* items = cell_items.data();
-    const std::size_t* cstart = cell_start.data();
+    const std::int32_t* items = grid.items.data();
+    const std::size_t* cstart = grid.start.data();
+    const int ncx = grid.nx, ncy = grid.ny, ncz = grid.nz;
     const MinimumImage image = minimum_image();
     const double sk = skin;
     for (std::size_t i = b; i < e; ++i) {
-      // The cell's coordinates recomputed (the same as cell_of[i]): cheaper than dividing.
-      int ci[3];
-      cell_coords(p, i, ci);
+      // The cell's coordinates recomputed (the same as the grid's cell_of[i]): cheaper than
+      // dividing its index.
+      const int ci[3] = {grid.cx(px[i]), grid.cy(py[i]), grid.cz(pz[i])};
       int sxs[3], sys[3], szs[3];
-      const int nx = stencil(ci[0], ncx, true, sxs), ny = stencil(ci[1], ncy, true, sys),
-                nz = stencil(ci[2], ncz, false, szs);
-      // The stencil's items as runs of cell_items: cells adjacent in x are adjacent there.
+      const int nx = CellGrid::stencil(ci[0], ncx, true, sxs),
+                ny = CellGrid::stencil(ci[1], ncy, true, sys),
+                nz = CellGrid::stencil(ci[2], ncz, false, szs);
+      // The stencil's items as runs of grid.items: cells adjacent in x are adjacent there.
       std::size_t run_b[27], run_e[27];
       int runs = 0;
       std::size_t total = 0;

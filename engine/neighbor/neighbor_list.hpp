@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "neighbor/cell_grid.hpp"
 #include "particles/particles.hpp"
 
 namespace chutewave {
@@ -140,18 +141,12 @@ class NeighborList {
   double max_deviation2(std::size_t b, std::size_t e, const double mean[3]) const;
   double lx = 0.0, ly = 0.0, lz = 0.0, half_lx = 0.0, half_ly = 0.0;
   double d_max = 0.0, skin_limit = 0.0;
-  double cell = 0.0;
-  int ncx = 1, ncy = 1, ncz = 1;
-  int cell_index(const Particles& p, std::size_t i) const;
-  void cell_coords(const Particles& p, std::size_t i, int c[3]) const;  // x, y, z
   std::uint64_t n_builds = 0;
   void touch_from_springs();  // touch = 1 where a spring is stored; contacts_of
-  std::vector<std::size_t> cell_start;
-  std::vector<std::int32_t> cell_items;
+  CellGrid grid;              // cells d_max + skin wide, filled by each build
   // build()'s working arrays, kept between builds (with the list's previous arrays, swapped in)
   // so that a build allocates nothing once the sizes have settled.
   struct BuildScratch {
-    std::vector<int> cell_of;
     std::vector<std::vector<std::int32_t>> rows;  // per thread
     std::vector<std::size_t> start;
     std::vector<std::int32_t> partner, pid, owner, slot_of;

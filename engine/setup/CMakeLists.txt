@@ -5,4 +5,5 @@
 add_library(chutewave_setup STATIC packing.cpp initial.cpp transform.cpp)
 target_link_libraries(chutewave_setup PUBLIC chutewave_common chutewave_particles chutewave_config
                       chutewave_output
-                      PRIVATE chutewave_walls chutewave_hash nlohmann_json::nlohmann_json)
+                      PRIVATE chutewave_walls chutewave_neighbor chutewave_hash
+                              nlohmann_json::nlohmann_json)

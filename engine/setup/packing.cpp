@@ -15,6 +15,7 @@
 
 #include "common/errors.hpp"
 #include "config/load.hpp"
+#include "neighbor/cell_grid.hpp"
 #include "walls/walls.hpp"
 
 namespace chutewave {
@@ -59,64 +60,8 @@ inline double wrap(double x, double len) {
   return x >= len ? x - len : x;  // floor() can leave x == len after rounding
 }
 
-// Cell grid with at least three cells across x and y (so the 27 neighbours of a cell are
-// distinct and the minimum image is the only image within one cell width).
-struct Grid {
-  int nx = 1, ny = 1, nz = 1;
-  double wx = 0, wy = 0, wz = 0, z0 = 0;
-  std::vector<int> start, items;
-
-  Grid(double lx, double ly, double z_lo, double z_hi, double cell) {
-    nx = std::max(3, static_cast<int>(lx / cell));
-    ny = std::max(3, static_cast<int>(ly / cell));
-    nz = std::max(1, static_cast<int>((z_hi - z_lo) / cell));
-    wx = lx / nx;
-    wy = ly / ny;
-    wz = (z_hi - z_lo) / nz;
-    z0 = z_lo;
-  }
-  int cx(double x) const { return std::clamp(static_cast<int>(x / wx), 0, nx - 1); }
-  int cy(double y) const { return std::clamp(static_cast<int>(y / wy), 0, ny - 1); }
-  int cz(double z) const { return std::clamp(static_cast<int>((z - z0) / wz), 0, nz - 1); }
-  int index(int ix, int iy, int iz) const { return (iz * ny + iy) * nx + ix; }
-  int cells() const { return nx * ny * nz; }
-
-  // Counting sort of particles 0..n-1 into cells.
-  void fill(const std::vector<double>& x, const std::vector<double>& y,
-            const std::vector<double>& z, std::size_t n) {
-    start.assign(static_cast<std::size_t>(cells()) + 1, 0);
-    std::vector<int> cell_of(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      cell_of[i] = index(cx(x[i]), cy(y[i]), cz(z[i]));
-      ++start[static_cast<std::size_t>(cell_of[i]) + 1];
-    }
-    for (std::size_t c = 0; c + 1 < start.size(); ++c) start[c + 1] += start[c];
-    items.assign(n, 0);
-    std::vector<int> next(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      items[static_cast<std::size_t>(next[cell_of[i]]++)] = static_cast<int>(i);
-  }
-
-  // Calls f(j) for every particle j in the cells around (ix, iy, iz).
-  template <class F>
-  void around(int ix, int iy, int iz, F&& f) const {
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int kz = iz + dz;
-      if (kz < 0 || kz >= nz) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int ky = (iy + dy + ny) % ny;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int kx = (ix + dx + nx) % nx;
-          const int c = index(kx, ky, kz);
-          for (int k = start[static_cast<std::size_t>(c)];
-               k < start[static_cast<std::size_t>(c) + 1]; ++k) {
-            f(items[static_cast<std::size_t>(k)]);
-          }
-        }
-      }
-    }
-  }
-};
+// Every cell grid here has at least three cells across x and y (min_xy = 3), so the 27
+// neighbours of a cell are distinct and the minimum image is the only image within one cell.
 
 // Fixed spheres the particles must not overlap: the wall spheres of bumpy walls.
 struct Obstacles {
@@ -301,13 +246,13 @@ class Relaxer {
     const double reach = s_ * r_max_ + std::max(s_ * r_max_, ob_.r_max);
     skin_ = std::min({0.2 * d_, lx_ / 3.0 - reach, ly_ / 3.0 - reach});
     skin_ = std::max(skin_, 1e-3 * d_);
-    Grid g(lx_, ly_, zlo_, zhi_, reach + skin_);
+    CellGrid g(lx_, ly_, zlo_, zhi_, reach + skin_, 3);
     // Particles first, then the wall spheres (indices n_ and up).
     std::vector<double> ax(x_), ay(y_), az(z_);
     ax.insert(ax.end(), ob_.x.begin(), ob_.x.end());
     ay.insert(ay.end(), ob_.y.begin(), ob_.y.end());
     az.insert(az.end(), ob_.z.begin(), ob_.z.end());
-    g.fill(ax, ay, az, ax.size());
+    g.fill(ax.data(), ay.data(), az.data(), ax.size());
     first_.assign(n_ + 1, 0);
     first_ob_.assign(n_ + 1, 0);
     list_.clear();
@@ -413,7 +358,7 @@ void place_rsa(std::vector<double>& x, std::vector<double>& y, std::vector<doubl
                double z_hi, std::mt19937_64& rng) {
   const std::size_t n = r.size();
   const double r_max = *std::max_element(r.begin(), r.end());
-  Grid g(lx, ly, z_lo, z_hi, std::min({2.0 * scale * r_max, lx / 3.0, ly / 3.0}));
+  CellGrid g(lx, ly, z_lo, z_hi, std::min({2.0 * scale * r_max, lx / 3.0, ly / 3.0}), 3);
   // Incremental cell lists: a vector per cell, filled as particles are placed.
   std::vector<std::vector<int>> cell(static_cast<std::size_t>(g.cells()));
   const int reach_x = static_cast<int>(std::ceil(2.0 * scale * r_max / g.wx));
@@ -489,8 +434,8 @@ Packing make_packing(const Config& c) {
   // Number the particles cell by cell (neighbours close in memory: the relaxation's pair loop
   // runs several times faster); the order is a function of the positions, so still of the seed.
   {
-    Grid g(lx, ly, 0.0, lz, 2.0 * d);
-    g.fill(x, y, z, n);
+    CellGrid g(lx, ly, 0.0, lz, 2.0 * d, 3);
+    g.fill(x.data(), y.data(), z.data(), n);
     std::vector<double> xs(n), ys(n), zs(n), rs(n);
     for (std::size_t k = 0; k < n; ++k) {
       const auto i = static_cast<std::size_t>(g.items[k]);
@@ -599,12 +544,12 @@ OverlapReport measure_overlaps(const Particles& pt, const Config& c) {
     r.push_back(ob.r[k]);
   }
   const double r_max = *std::max_element(r.begin(), r.end());
-  Grid g(lx, ly, 0.0, lz, std::min({2.0 * r_max, lx / 3.0, ly / 3.0}));
+  CellGrid g(lx, ly, 0.0, lz, std::min({2.0 * r_max, lx / 3.0, ly / 3.0}), 3);
   // A cell narrower than 2 r_max (tiny boxes, or file particles larger than expected) would
   // miss pairs; those cases fall back to all pairs.
   const bool grid_ok =
       g.wx >= 2.0 * r_max && g.wy >= 2.0 * r_max && (g.nz == 1 || g.wz >= 2.0 * r_max);
-  g.fill(x, y, z, x.size());
+  g.fill(x.data(), y.data(), z.data(), x.size());
   const auto pair = [&](std::size_t i, std::size_t j) {
     const double dx = min_image(x[j] - x[i], lx), dy = min_image(y[j] - y[i], ly);
     const double dz = z[j] - z[i];

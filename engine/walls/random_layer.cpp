@@ -32,11 +32,6 @@ constexpr double relax_tolerance = 1.0e-3;
 constexpr int stage_iterations = 20000;  // FIRE iterations per growth stage at most
 constexpr int attempts = 8;              // fresh random positions after a jam
 
-// Cells at least `width` wide (at least one per direction).
-int cells(double len, double width) {
-  return std::max(1, static_cast<int>(std::floor(len / width)));
-}
-
 double wrap(double v, double len) {
   v = std::fmod(v, len);
   if (v < 0.0) v += len;
@@ -147,29 +142,21 @@ class Relaxer {
     x_built_ = x_;
     y_built_ = y_;
     const double reach = 2.0 * s * r_max_ + skin_;
-    const int ncx = cells(lx_, reach), ncy = cells(ly_, reach);
-    const double cwx = lx_ / ncx, cwy = ly_ / ncy;
-    std::vector<int> head(static_cast<std::size_t>(ncx * ncy), -1), next(n_, -1), cell(n_, 0);
-    for (std::size_t i = 0; i < n_; ++i) {
-      const int cx = std::min(ncx - 1, static_cast<int>(x_[i] / cwx));
-      const int cy = std::min(ncy - 1, static_cast<int>(y_[i] / cwy));
-      cell[i] = cy * ncx + cx;
-      next[i] = head[static_cast<std::size_t>(cell[i])];
-      head[static_cast<std::size_t>(cell[i])] = static_cast<int>(i);
-    }
+    CellGrid g(lx_, ly_, 0.0, 0.0, reach);
+    g.fill(x_.data(), y_.data(), nullptr, n_);
     pairs_.clear();
     for (std::size_t i = 0; i < n_; ++i) {
-      const int cx = cell[i] % ncx, cy = cell[i] / ncx;
-      // The 3 x 3 neighbourhood, each distinct cell once (a box 1 or 2 cells wide repeats them).
-      int seen[9], n_seen = 0;
-      for (int oy = -1; oy <= 1; ++oy) {
-        for (int ox = -1; ox <= 1; ++ox) {
-          const int c = ((cy + oy + ncy) % ncy) * ncx + (cx + ox + ncx) % ncx;
-          if (std::find(seen, seen + n_seen, c) != seen + n_seen) continue;
-          seen[n_seen++] = c;
-          for (int j = head[static_cast<std::size_t>(c)]; j >= 0;
-               j = next[static_cast<std::size_t>(j)]) {
-            const auto u = static_cast<std::size_t>(j);
+      // The 3 x 3 neighbourhood, each distinct cell once (a box 1 or 2 cells wide repeats them),
+      // and a cell's disks from the highest index down.
+      const int cell = g.cell_of[i], cx = cell % g.nx, cy = cell / g.nx;
+      int sx[3], sy[3];
+      const int mx = CellGrid::stencil(cx, g.nx, true, sx),
+                my = CellGrid::stencil(cy, g.ny, true, sy);
+      for (int a = 0; a < my; ++a) {
+        for (int b = 0; b < mx; ++b) {
+          const auto c = static_cast<std::size_t>(g.index(sx[b], sy[a], 0));
+          for (std::size_t k = g.start[c + 1]; k > g.start[c]; --k) {
+            const auto u = static_cast<std::size_t>(g.items[k - 1]);
             if (u <= i) continue;
             double dx = x_[u] - x_[i], dy = y_[u] - y_[i];
             dx -= lx_ * std::round(dx / lx_);
@@ -251,28 +238,17 @@ RandomLayer make_random_layer(double lx, double ly, double d_w, double p, double
   L.lx = lx;
   L.ly = ly;
   L.r_max = *std::max_element(r.begin(), r.end());
-  L.ncx = cells(lx, 2.0 * L.r_max);
-  L.ncy = cells(ly, 2.0 * L.r_max);
-  L.cell_x = lx / L.ncx;
-  L.cell_y = ly / L.ncy;
-  std::vector<int> cell(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int cx = std::min(L.ncx - 1, static_cast<int>(x[i] / L.cell_x));
-    const int cy = std::min(L.ncy - 1, static_cast<int>(y[i] / L.cell_y));
-    cell[i] = cy * L.ncx + cx;
+  CellGrid g(lx, ly, 0.0, 0.0, 2.0 * L.r_max);
+  g.fill(x.data(), y.data(), nullptr, n);
+  for (const std::int32_t i : g.items) {
+    const auto u = static_cast<std::size_t>(i);
+    L.x.push_back(x[u]);
+    L.y.push_back(y[u]);
+    L.r.push_back(r[u]);
   }
-  std::vector<std::size_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return cell[a] < cell[b]; });
-  L.cell_start.assign(static_cast<std::size_t>(L.ncx * L.ncy + 1), 0);
-  for (const std::size_t i : order) {
-    L.x.push_back(x[i]);
-    L.y.push_back(y[i]);
-    L.r.push_back(r[i]);
-    ++L.cell_start[static_cast<std::size_t>(cell[i] + 1)];
-  }
-  for (std::size_t c = 1; c < L.cell_start.size(); ++c) L.cell_start[c] += L.cell_start[c - 1];
+  // Binned again in their new order: the same cells, the items now 0..n-1.
+  L.grid = g.geometry();
+  L.grid.fill(L.x.data(), L.y.data(), nullptr, n);
   L.min_gap = smallest_gap(L);
   if (!(L.min_gap > 0.0)) {
     throw NumericalError("random wall layer (" + key + "): two wall spheres overlap by " +

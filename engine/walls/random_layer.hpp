@@ -9,16 +9,18 @@
 #include <string>
 #include <vector>
 
+#include "neighbor/cell_grid.hpp"
+
 namespace chutewave {
 
 struct RandomLayer {
   double lx = 0.0, ly = 0.0;    // periodic box, m
   std::vector<double> x, y, r;  // sphere centres (in [0, lx) x [0, ly)) and radii, by cell
-  int ncx = 1, ncy = 1;         // lookup cells over the box (each at least 2 r_max wide)
-  double cell_x = 0.0, cell_y = 0.0;
-  std::vector<int> cell_start;  // spheres of cell (ix, iy): cell_start[iy ncx + ix] .. next
-  double r_max = 0.0;           // largest sphere radius
-  double min_gap = 0.0;         // smallest surface gap between two spheres, m (> 0)
+  // Lookup cells over the box (each at least 2 r_max wide, one layer in z): the spheres of
+  // cell (ix, iy) are grid.start[iy nx + ix] .. next, and a sphere's id is its grid position.
+  CellGrid grid;
+  double r_max = 0.0;    // largest sphere radius
+  double min_gap = 0.0;  // smallest surface gap between two spheres, m (> 0)
   int spheres() const { return static_cast<int>(x.size()); }
 };
 
@@ -41,21 +43,22 @@ std::vector<double> nearest_neighbour_distances(const RandomLayer& layer);
 template <class F>
 void for_each_layer_sphere(const RandomLayer& L, double cx, double cy, double reach, F&& f) {
   const auto floor_div = [](long a, long n) { return a >= 0 ? a / n : -((-a + n - 1) / n); };
-  const long iy0 = static_cast<long>(std::floor((cy - reach) / L.cell_y));
-  const long iy1 = static_cast<long>(std::floor((cy + reach) / L.cell_y));
-  const long ix0 = static_cast<long>(std::floor((cx - reach) / L.cell_x));
-  const long ix1 = static_cast<long>(std::floor((cx + reach) / L.cell_x));
+  const CellGrid& g = L.grid;
+  const long iy0 = static_cast<long>(std::floor((cy - reach) / g.wy));
+  const long iy1 = static_cast<long>(std::floor((cy + reach) / g.wy));
+  const long ix0 = static_cast<long>(std::floor((cx - reach) / g.wx));
+  const long ix1 = static_cast<long>(std::floor((cx + reach) / g.wx));
   for (long iy = iy0; iy <= iy1; ++iy) {
-    const long qy = floor_div(iy, L.ncy);
-    const long cyi = iy - qy * L.ncy;
+    const long qy = floor_div(iy, g.ny);
+    const long cyi = iy - qy * g.ny;
     const double sy = static_cast<double>(qy) * L.ly;
     for (long ix = ix0; ix <= ix1; ++ix) {
-      const long qx = floor_div(ix, L.ncx);
-      const long cxi = ix - qx * L.ncx;
+      const long qx = floor_div(ix, g.nx);
+      const long cxi = ix - qx * g.nx;
       const double sx = static_cast<double>(qx) * L.lx;
-      const auto cell = static_cast<std::size_t>(cyi * L.ncx + cxi);
-      for (int j = L.cell_start[cell]; j < L.cell_start[cell + 1]; ++j) {
-        const auto u = static_cast<std::size_t>(j);
+      const auto cell = static_cast<std::size_t>(cyi * g.nx + cxi);
+      for (std::size_t u = g.start[cell]; u < g.start[cell + 1]; ++u) {
+        const int j = static_cast<int>(u);
         const double dx = L.x[u] + sx - cx, dy = L.y[u] + sy - cy;
         if (std::abs(dx) < reach && std::abs(dy) < reach) f(j, dx, dy);
       }
