@@ -2,6 +2,7 @@
 # search, determinism, guards). Each runs in seconds.
 add_executable(test_engine
   test_contact_law.cpp test_collision.cpp test_walls.cpp test_periodic.cpp test_neighbor.cpp
+  test_cell_grid.cpp
   test_determinism.cpp test_thread_blocks.cpp test_team_barrier.cpp test_run.cpp
   test_wall_designs.cpp test_wall_readings.cpp test_initial_state.cpp)
 target_link_libraries(test_engine PRIVATE chutewave_integrator chutewave_hash
