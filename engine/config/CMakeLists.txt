@@ -1,3 +1,5 @@
 # Run config: YAML parsing, validation, derived constants, resolved YAML (design §2).
-add_library(chutewave_config STATIC parse.cpp validate.cpp emit.cpp wall_grammar.cpp)
-target_link_libraries(chutewave_config PUBLIC chutewave_common PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+add_library(chutewave_config STATIC parse.cpp validate.cpp derive.cpp schedule.cpp emit.cpp
+                                     wall_grammar.cpp)
+target_link_libraries(chutewave_config PUBLIC chutewave_common chutewave_contact
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json)

@@ -16,9 +16,10 @@
 
 #include "common/errors.hpp"
 #include "config/load.hpp"
+#include "config/schedule.hpp"
 #include "integrator/simulation.hpp"
 #include "output/output.hpp"
-#include "particles/packing.hpp"
+#include "setup/packing.hpp"
 
 namespace chutewave {
 
