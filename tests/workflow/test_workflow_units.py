@@ -263,7 +263,7 @@ def test_plan_table_shows_the_seeds_of_each_cell():
 
 
 def test_plan_command_prints_the_table_and_refuses_a_bad_config(tmp_path):
-    script = str(REPO / "workflows/scripts/cwflow.py")
+    script = str(REPO / "workflows/scripts/cwflow")  # the package runs as a script: cwflow/__main__.py
     res = subprocess.run(["/usr/bin/python3", script, "plan", "--configfile", str(REPO / "params/quick.yaml")],
                          capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr

@@ -13,7 +13,7 @@ wildcard_constraints:
 
 
 def link_of(w):
-    return branch_chain.find_link(config, w.walls, w.src, w.seed, w.phi)
+    return branch_chain.find_link(CHECKED_STUDY, w.walls, w.src, w.seed, w.phi)
 
 
 def link_source_h5(w):
@@ -30,7 +30,7 @@ rule branch_config:
     log:
         LINK + "/run_config.log",
     params:
-        run=lambda w: json.dumps(branch_chain.make_link_config(config, link_of(w)), sort_keys=True),
+        run=lambda w: json.dumps(branch_chain.make_link_config(CHECKED_STUDY, link_of(w)), sort_keys=True),
         what=lambda w: f"branch link {w.walls} from {w.src} seed {w.seed} phi {w.phi}",
     script:
         "../scripts/write_config.py"

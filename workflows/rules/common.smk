@@ -5,20 +5,21 @@ import re
 import branches as branch_chain  # workflows/scripts/branches.py
 import outcome as outcomes  # workflows/scripts/outcome.py
 
+# The study checked once (cwflow.Study); the rules read its runs, designs and run configs.
 try:
-    cwflow.check_grid(config)
+    CHECKED_STUDY = cwflow.Study(config)
 except cwflow.StudyError as e:
     raise WorkflowError(f"study config: {e}")
 
 STUDY = config["study"]
 R = f"results/{STUDY}"
-RUNS = cwflow.grid_runs(config)
+RUNS = CHECKED_STUDY.runs
 # A dry run (snakemake -n) shows the design before the job list: walls x phi, the seeds of each cell.
 # Snakemake 7.21 tells the Snakefile nothing of -n, so its command line is read.
 if {"-n", "--dry-run", "--dryrun"} & set(sys.argv) or any(a.startswith("-") and not a.startswith("--") and "n" in a[1:] and a[1:].isalpha() for a in sys.argv[1:]):
-    print(cwflow.plan_table(config), file=sys.stderr)
+    print(cwflow.plan_table(CHECKED_STUDY), file=sys.stderr)
 # Wall designs of the grid (walls label -> lo/hi wall, parameters, readable labels), in grid order.
-DESIGNS = cwflow.wall_designs(config)
+DESIGNS = CHECKED_STUDY.designs
 RUN = R + "/runs/{walls}/phi{phi}/seed{seed}"
 CHUTE = "build/bin/chute"
 ANALYZE = "build/bin/chute-analyze"
@@ -26,7 +27,7 @@ CONFIGFILES = cwflow.study_configfiles(workflow)
 # Continuation branches (workflows/rules/branches.smk) and their tables: tables/branches.csv (per
 # link) and tables/branch_summary.csv (per branch: phi_min, phi_cr); none without branches.
 try:
-    CHAINS = branch_chain.chains(config)
+    CHAINS = branch_chain.chains(CHECKED_STUDY)
 except cwflow.StudyError as e:
     raise WorkflowError(f"study config: {e}")
 BRANCH_TABLES = [R + "/tables/branches.csv", R + "/tables/branch_summary.csv"] if CHAINS else []

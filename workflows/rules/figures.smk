@@ -92,7 +92,7 @@ rule fig3_zcom:
 # fig4: snapshots of figures.fig4_walls at the phi nearest figures.fig4_phi, at the paper's
 # times, scaled to the run's t_end when the run is shorter than them (overrides may lengthen it).
 _fig4 = pick_run(FIG4_WALLS, FIGCFG["fig4_phi"])
-FIG4_T_END = (cwflow.run_settings(config, *_fig4) if _fig4 else config["run"])["time"]["t_end"]
+FIG4_T_END = (CHECKED_STUDY.run_settings(*_fig4) if _fig4 else config["run"])["time"]["t_end"]
 rule fig4_snapshots:
     input:
         code=fig_code("fig4_snapshots"),

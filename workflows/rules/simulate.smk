@@ -10,7 +10,7 @@ rule run_config:
     log:
         RUN + "/run_config.log",
     params:
-        run=lambda w: json.dumps(cwflow.make_run_config(config, w.walls, float(w.phi), int(w.seed)), sort_keys=True),
+        run=lambda w: json.dumps(CHECKED_STUDY.run_config(w.walls, float(w.phi), int(w.seed)), sort_keys=True),
     run:
         import yaml
 

@@ -27,7 +27,7 @@ properties:
       the study's runs: one grid (a mapping, see definitions.subgrid), or a list of sub-grids,
       each a mapping of its own walls, phi, seeds, wall axes and exclude; the study is their
       union, and a run listed by two sub-grids runs once. A sub-grid's exclude leaves out runs
-      of that sub-grid only; overrides match runs of the union. `cwflow.py plan` prints the
+      of that sub-grid only; overrides match runs of the union. `cwflow plan` prints the
       union as a table walls x phi with the seeds of each cell
   wall_kinds:
     type: object

@@ -32,11 +32,14 @@ def _phi2(x) -> str:
     return f"{float(x):.2f}"
 
 
-def check_branches(config: dict) -> None:
-    """Every branches entry names its four keys with valid values; `from` must be a grid run of
-    that walls label for every seed; the links' phi must fall below `from` and below each other
-    (thinning can only remove particles). cwflow.StudyError names the entry, the key and what is valid."""
-    runs = set(cwflow.grid_runs(config))
+def check_branches(study) -> None:
+    """Every branches entry of a study (a cwflow.Study, or a config checked into one) names its
+    four keys with valid values; `from` must be a grid run of that walls label for every seed; the
+    links' phi must fall below `from` and below each other (thinning can only remove particles).
+    cwflow.StudyError names the entry, the key and what is valid."""
+    study = cwflow.as_study(study)
+    config = study.config
+    runs = set(study.runs)
     labels = sorted({w for w, _, _ in runs})
     seen = set()
     for i, b in enumerate(config.get("branches", [])):
@@ -49,7 +52,7 @@ def check_branches(config: dict) -> None:
         if "run" in b:
             if not isinstance(b["run"], dict) or not b["run"]:
                 raise cwflow.StudyError(f"{where}.run: must be a non-empty mapping of run settings, not {b['run']!r}")
-            cwflow._check_override_keys(f"{where}.run", b["run"], config["run"])
+            cwflow.check_run_keys(f"{where}.run", b["run"], config["run"])
         for k in BRANCH_KEYS:
             if k not in b:
                 raise cwflow.StudyError(f"{where}: {k} is required (keys: {', '.join(BRANCH_KEYS)})")
@@ -97,17 +100,18 @@ def _perturbs(where: str, b: dict) -> list[float]:
     return [float(v) for v in values]
 
 
-def branch_links(config: dict) -> list[dict]:
+def branch_links(study) -> list[dict]:
     """Every link of every branch in config order: walls, src (from, 2 decimals), seed, phi (2
     decimals), index (0 = the first link), dir, and source_dir (the grid run or the link before)."""
-    check_branches(config)
-    study = config["study"]
+    study = cwflow.as_study(study)
+    check_branches(study)
+    config, name = study.config, study.name
     out = []
     for i, b in enumerate(config.get("branches", [])):
         perturbs = _perturbs(f"branches[{i}]", b)
         for s in b["seeds"]:
-            base = f"results/{study}/branches/{b['walls']}/from{_phi2(b['from'])}/seed{int(s)}"
-            source = cwflow.run_dir(study, b["walls"], b["from"], s)
+            base = f"results/{name}/branches/{b['walls']}/from{_phi2(b['from'])}/seed{int(s)}"
+            source = cwflow.run_dir(name, b["walls"], b["from"], s)
             for k, p in enumerate(b["phi"]):
                 d = f"{base}/phi{_phi2(p)}"
                 out.append({"walls": b["walls"], "src": _phi2(b["from"]), "seed": int(s), "phi": _phi2(p), "index": k,
@@ -117,27 +121,27 @@ def branch_links(config: dict) -> list[dict]:
     return out
 
 
-def chains(config: dict) -> list[list[dict]]:
+def chains(study) -> list[list[dict]]:
     """The links grouped by branch (walls, from, seed), each in the order it is followed."""
     out: dict[tuple, list] = {}
-    for link in branch_links(config):
+    for link in branch_links(study):
         out.setdefault((link["walls"], link["src"], link["seed"]), []).append(link)
     return list(out.values())
 
 
-def find_link(config: dict, walls: str, src: str, seed, phi: str) -> dict:
-    for link in branch_links(config):
+def find_link(study, walls: str, src: str, seed, phi: str) -> dict:
+    for link in branch_links(study):
         if (link["walls"], link["src"], link["seed"], link["phi"]) == (walls, _phi2(src), int(seed), _phi2(phi)):
             return link
     raise cwflow.StudyError(f"branch link walls={walls} from={src} seed={seed} phi={phi} is not in the study's branches")
 
 
-def make_link_config(config: dict, link: dict) -> dict:
+def make_link_config(study, link: dict) -> dict:
     """The config.yaml of one link: the run config of a grid run at the link's walls, phi and seed
     (so overrides that match it apply), with particles.phi replaced by particles.initial."""
-    run = cwflow.make_run_config(config, link["walls"], float(link["phi"]), link["seed"])
+    run = cwflow.as_study(study).run_config(link["walls"], float(link["phi"]), link["seed"])
     if link.get("run"):
-        run = cwflow._merge(run, link["run"])
+        run = cwflow.merge(run, link["run"])
     particles = copy.deepcopy(run["particles"])
     particles.pop("phi", None)
     # release_speed sets the velocities of a fresh packing; a link keeps its source's velocities

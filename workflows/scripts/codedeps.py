@@ -18,15 +18,32 @@ def _module_file(name: str) -> str | None:
     return None
 
 
+def _package(path: str, level: int) -> str | None:
+    """The import name of the package a relative import of `level` dots in `path` starts from
+    ("cwflow" for `from .grid import` in cwflow/study.py); None outside workflows/scripts/."""
+    parts = os.path.relpath(os.path.dirname(path), SCRIPTS).split(os.sep)
+    parts = [] if parts == ["."] else parts
+    if parts[:1] == [".."] or level - 1 > len(parts):
+        return None
+    return ".".join(parts[:len(parts) - (level - 1)])
+
+
 def _imported(path: str) -> set[str]:
     tree = ast.parse(open(path).read(), filename=path)
     names = set()
     for node in ast.walk(tree):  # imports inside functions count too: they run as well
         if isinstance(node, ast.Import):
             names.update(a.name for a in node.names)
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names.add(node.module)
-            names.update(f"{node.module}.{a.name}" for a in node.names)  # from figs import common
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:  # from .grid import x, from . import grid: relative to the file's package
+                pkg = _package(path, node.level)
+                if pkg is None:
+                    continue
+                base = ".".join(p for p in (pkg, base) if p)
+            if base:
+                names.add(base)
+            names.update(f"{base}.{a.name}" if base else a.name for a in node.names)  # from figs import common
     found = set()
     for name in names:
         parts = name.split(".")
