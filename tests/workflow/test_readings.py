@@ -64,8 +64,8 @@ def test_the_reading_claims_are_the_report_claims_with_the_code_in_place_of_bs()
     # relabelled BD as BS, the default claims give the BD verdicts
     relabel = [{**r, "walls": r["walls"].replace("BD", "XX")} for r in runs if "BS" not in r["walls"]]
     relabel = [{**r, "walls": r["walls"].replace("XX", "BS")} for r in relabel]
-    as_bs = claims.bumpy_wider(aggregate.frequency_rows(relabel))
-    as_bd = claims.bumpy_wider(freq, bumpy="BD")
+    as_bs = claims.bumpy_wider(aggregate.frequency_rows(relabel), claims.Walls(relabel))
+    as_bd = claims.bumpy_wider(freq, claims.Walls(runs, bumpy="BD"))
     assert as_bs["verdict"] == as_bd["verdict"] == "supported"
     assert as_bd["finding"] == as_bs["finding"].replace("BS-BS", "BD-BD")
     hot = claims.bumpy_hotter(runs, bumpy="BD")

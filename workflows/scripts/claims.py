@@ -9,12 +9,17 @@ each released from a random packing (the paper's protocol), or "branch" for the 
 study's continuation branches (branches.py), each started from the developed state of its
 neighbour in phi. bs-wider, frequency-decreases and fr-faster are evaluated on both where the
 study has branches; on a branch a link waves when its wave is sustained (`oscillatory`) and it
-lies on the wave branch, before the branch falls into free fall or stops (branch_summary.edge)."""
+lies on the wave branch, before the branch falls into free fall or stops (branch_summary.edge).
+
+The claims are about wall classes (FR-FR, BS-BS, FR-BS: the engine's classes of the two walls, the
+wall_class column of regimes.csv), not about the codes a study gives its walls: each claim reads
+the walls label that `Walls` picks for its class."""
 
 
 import aggregate
 import branch_summary
 import hopf
+from tables import BUMPY, FLAT, MIXED, Walls  # noqa: F401 - Walls: readings.py and the tests build it here too
 from tables import OSCILLATING as OSC
 from tables import optional_float as _f
 # Paper §3: decreasing phi goes from jammed through steady and oscillatory to accelerated.
@@ -27,7 +32,7 @@ def _majority_by_phi(freq, walls):
                   key=lambda t: t[0])
 
 
-def _seeds(k: int, n: int) -> str:
+def seed_share(k: int, n: int) -> str:
     """How many seeds of a cell support a finding there, e.g. '1 of 5 seeds'."""
     return f"{k} of {n} seed{'s' if n != 1 else ''}"
 
@@ -36,18 +41,19 @@ def _claim(cid, paper, finding, verdict, protocol="cold release", **data):
     return {"id": cid, "paper": paper, "finding": finding, "verdict": verdict, "protocol": protocol, "data": data}
 
 
-def regime_order(freq):
+def regime_order(freq, walls: Walls):
     paper = ("Flat-rough walls (FR-FR): with decreasing solid fraction the flow goes from no flow (jammed) "
              "through steady, fully developed flow and a wave-like oscillatory regime to accelerated free fall.")
-    seq = _majority_by_phi(freq, "FR-FR")
+    fr = walls.symmetric()[0]
+    seq = _majority_by_phi(freq, fr)
     if not seq:
-        return _claim("regime-order", paper, "FR-FR is not in this study's grid.", "not testable")
+        return _claim("regime-order", paper, f"{fr} is not in this study's grid.", "not testable")
     text = ", ".join(f"{p:.2f}: {r}" for p, r in seq)
     ranks = [ORDER_RANK[r] for _, r in seq]
     if len(set(ranks)) < 2:
         return _claim("regime-order", paper, f"Only one regime class over the grid ({text}).", "not testable", sequence=seq)
     monotone = all(a <= b for a, b in zip(ranks, ranks[1:]))
-    found = f"FR-FR majority regime by phi: {text}. " + (
+    found = f"{fr} majority regime by phi: {text}. " + (
         "The regimes follow the paper's order with increasing phi." if monotone else
         "The regimes do not follow the paper's order with increasing phi.")
     seen = {r for _, r in seq}
@@ -62,48 +68,48 @@ PAPER_FR_FASTER = ("Where both symmetric configurations oscillate (paper: 0.47 <
                    "a higher frequency than bumpy-smooth walls.")
 
 
-def bumpy_wider(freq, bumpy="BS"):
-    """bs-wider for the bumpy wall coded `bumpy` (the default study's BS, or a reading of
-    params/bumpy-readings.yaml such as BD): its symmetric pair against FR-FR."""
+def bumpy_wider(freq, walls: Walls):
+    """bs-wider for the bumpy pair of `walls` (class BS-BS, or the symmetric pair of a reading of
+    params/bumpy-readings.yaml such as BD-BD) against the flat-rough pair."""
     paper = PAPER_BS_WIDER
-    bb = f"{bumpy}-{bumpy}"
-    walls = {r["walls"] for r in freq}
-    if not {"FR-FR", bb} <= walls:
-        return _claim("bs-wider", paper, f"FR-FR and {bb} are not both in this study's grid.", "not testable")
+    fr, bb = walls.symmetric()
+    if not {fr, bb} <= {r["walls"] for r in freq}:
+        return _claim("bs-wider", paper, f"{fr} and {bb} are not both in this study's grid.", "not testable")
     # A solid fraction belongs to the band when any seed sustains an oscillation there: the onset
     # of wall contact is stochastic (docs/reductions.md), so a seed still in free fall at t_end
     # says the walls have not engaged yet, not that the regime is another.
     support = {w: sorted((float(r["phi"]), aggregate.parse_regime_counts(r["regime_counts"]).get("oscillatory", 0),
                           int(r["n_runs"])) for r in freq if r["walls"] == w
                          and "oscillatory" in aggregate.parse_regime_counts(r["regime_counts"]))
-               for w in ("FR-FR", bb)}
+               for w in (fr, bb)}
     osc = {w: [p for p, _, _ in support[w]] for w in support}
-    n_fr, n_bs = len(osc["FR-FR"]), len(osc[bb])
-    where = {w: ", ".join(f"{p:.2f} ({_seeds(k, n)})" for p, k, n in support[w]) or "none" for w in support}
-    found = (f"Grid solid fractions at which a seed sustains an oscillation: FR-FR {n_fr} "
-             f"({where['FR-FR']}), {bb} {n_bs} ({where[bb]}).")
+    n_fr, n_bs = len(osc[fr]), len(osc[bb])
+    where = {w: ", ".join(f"{p:.2f} ({seed_share(k, n)})" for p, k, n in support[w]) or "none" for w in support}
+    found = (f"Grid solid fractions at which a seed sustains an oscillation: {fr} {n_fr} "
+             f"({where[fr]}), {bb} {n_bs} ({where[bb]}).")
     if n_fr == 0 and n_bs == 0:
         verdict = "not testable"
     else:
         verdict = "supported" if n_bs > n_fr else "contradicted"
-    return _claim("bs-wider", paper, found, verdict, fr=osc["FR-FR"], bs=osc[bb])
+    return _claim("bs-wider", paper, found, verdict, fr=osc[fr], bs=osc[bb])
 
 
-def symmetric_sustained(runs):
+def symmetric_sustained(runs, walls: Walls | None = None):
     paper = "With symmetric walls (FR-FR or BS-BS) the oscillations persist to the end of the simulation."
-    rs = [r for r in runs if r["walls"] in ("FR-FR", "BS-BS") and r["regime"] in OSC]
+    fr, bb = (walls or Walls(runs)).symmetric()
+    rs = [r for r in runs if r["walls"] in (fr, bb) and r["regime"] in OSC]
     n_sus = sum(r["regime"] == "oscillatory" for r in rs)
     n_dec = len(rs) - n_sus
-    found = f"Of the FR-FR and BS-BS runs that oscillate, {n_sus} sustain the oscillation to the end and {n_dec} decay."
+    found = f"Of the {fr} and {bb} runs that oscillate, {n_sus} sustain the oscillation to the end and {n_dec} decay."
     if not rs:
-        return _claim("symmetric-sustained", paper, "No FR-FR or BS-BS run oscillates.", "not testable")
+        return _claim("symmetric-sustained", paper, f"No {fr} or {bb} run oscillates.", "not testable")
     verdict = "supported" if n_dec == 0 else ("contradicted" if n_sus == 0 else "partly supported")
     return _claim("symmetric-sustained", paper, found, verdict, sustained=n_sus, decaying=n_dec)
 
 
-def asymmetric_decays(runs, bumpy="BS"):
+def asymmetric_decays(runs, bumpy: str | None = None, walls: Walls | None = None):
     paper = "With one wall flat-rough and the other bumpy-smooth (FR-BS) the waves are not sustained: the oscillations die away."
-    fb = f"FR-{bumpy}"
+    fb = (walls or Walls(runs, bumpy)).mixed or MIXED
     rs = [r for r in runs if r["walls"] == fb and r["regime"] in OSC]
     n_dec = sum(r["regime"] == "decaying" for r in rs)
     n_sus = len(rs) - n_dec
@@ -123,14 +129,14 @@ def _slope(xs, ys):
     return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
 
 
-def frequency_decreases(freq):
+def frequency_decreases(freq, walls: Walls):
     paper = PAPER_FREQ_DECREASES
     parts, slopes = [], {}
-    for w in ("FR-FR", "BS-BS"):
+    for w in walls.symmetric():
         cells = sorted((float(r["phi"]), float(r["scaled_frequency_mean"]), int(r["n_oscillating"]), int(r["n_runs"]))
                        for r in freq if r["walls"] == w and _f(r["scaled_frequency_mean"]) is not None)
         pts = [(p, f) for p, f, _, _ in cells]
-        seeds = ", ".join(f"{p:.2f} {_seeds(k, n)}" for p, _, k, n in cells)
+        seeds = ", ".join(f"{p:.2f} {seed_share(k, n)}" for p, _, k, n in cells)
         if len(pts) < 2:
             parts.append(f"{w}: oscillation at {len(pts)} solid fraction(s){f' ({seeds})' if seeds else ''}, too few for a trend")
             continue
@@ -154,27 +160,27 @@ def _slope_verdict(slopes: dict) -> str:
     return "partly supported"
 
 
-def flat_rough_faster(freq, bumpy="BS"):
+def flat_rough_faster(freq, walls: Walls):
     paper = PAPER_FR_FASTER
-    bb = f"{bumpy}-{bumpy}"
-    fr = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == "FR-FR" and _f(r["scaled_frequency_mean"]) is not None}
+    ff, bb = walls.symmetric()
+    fr = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == ff and _f(r["scaled_frequency_mean"]) is not None}
     bs = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == bb and _f(r["scaled_frequency_mean"]) is not None}
-    n = {(r["walls"], r["phi"]): _seeds(int(r["n_oscillating"]), int(r["n_runs"])) for r in freq}
+    n = {(r["walls"], r["phi"]): seed_share(int(r["n_oscillating"]), int(r["n_runs"])) for r in freq}
     common = sorted(set(fr) & set(bs), key=float)
     if not common:
-        return _claim("fr-faster", paper, f"No solid fraction at which both FR-FR and {bb} oscillate.", "not testable")
+        return _claim("fr-faster", paper, f"No solid fraction at which both {ff} and {bb} oscillate.", "not testable")
     higher = [p for p in common if fr[p] > bs[p]]
-    found = "; ".join(f"phi {p}: FR-FR {fr[p]:.3g} ({n[('FR-FR', p)]}), {bb} {bs[p]:.3g} ({n[(bb, p)]})"
+    found = "; ".join(f"phi {p}: {ff} {fr[p]:.3g} ({n[(ff, p)]}), {bb} {bs[p]:.3g} ({n[(bb, p)]})"
                       for p in common) + "."
     verdict = "supported" if len(higher) == len(common) else ("contradicted" if not higher else "partly supported")
     return _claim("fr-faster", paper, found, verdict, common=common)
 
 
-def bumpy_hotter(runs, phi_target=0.35, bumpy="BS"):
+def bumpy_hotter(runs, phi_target=0.35, bumpy: str | None = None, walls: Walls | None = None):
     paper = ("With one flat-rough and one bumpy-smooth wall (phi = 0.35), the bumpy-smooth wall agitates the flow more: "
              "at the end the granular temperature near it settles at about 200 m²/s² while near the flat-rough wall it nearly vanishes.")
-    fb = f"FR-{bumpy}"
-    name = "bumpy-smooth" if bumpy == "BS" else f"bumpy ({bumpy})"
+    fb = (walls or Walls(runs, bumpy)).mixed or MIXED
+    name = "bumpy-smooth" if bumpy in (None, "BS") else f"bumpy ({bumpy})"
     rs = [r for r in runs if r["walls"] == fb]
     if not rs:
         return _claim("bs-hotter", paper, f"{fb} is not in this study's grid.", "not testable")
@@ -197,11 +203,12 @@ def bumpy_hotter(runs, phi_target=0.35, bumpy="BS"):
     return _claim("bs-hotter", paper, found, verdict, phi=phi, pairs=settled)
 
 
-def hopf_onset(runs, freq):
+def hopf_onset(runs, freq, walls: Walls | None = None):
     paper = ("Ref. [7] (via the paper): the oscillatory band ends at a Hopf bifurcation, so near its upper edge the "
              "amplitude grows as sqrt(phi_cr - phi), vanishing at a critical solid fraction phi_cr.")
     parts, verdicts, fits = [], [], {}
-    for w in ("FR-FR", "BS-BS"):
+    pairs = (walls or Walls(runs)).symmetric()
+    for w in pairs:
         osc = [r for r in runs if r["walls"] == w and r["regime"] in OSC]
         if not osc:
             continue
@@ -222,14 +229,14 @@ def hopf_onset(runs, freq):
                      f"phi_cr = {res['phi_cr']:.3f} ± {res['phi_cr_se']:.3f} (fit's standard error), R² = {res['r2']:.2f}, "
                      f"slope {res['slope']:.3g} m²{f_on}; last oscillating phi {last:.2f}, {edge} ({v})")
     if not verdicts:
-        found = "; ".join(parts) + "." if parts else "No FR-FR or BS-BS run oscillates."
+        found = "; ".join(parts) + "." if parts else f"No {pairs[0]} or {pairs[1]} run oscillates."
         return _claim("hopf", paper, found, "not testable", fits=fits)
     verdict = (verdicts[0] if len(set(verdicts)) == 1 else "partly supported")
     return _claim("hopf", paper, "; ".join(parts) + ".", verdict, fits=fits)
 
 
 # ---- the same claims on the continuation branches ---------------------------------------------
-SYMMETRIC = ("FR-FR", "BS-BS")
+# Each reads the branches of the symmetric pairs Walls(runs) picks (their walls labels are grid runs').
 
 
 def _branches_of(branch_rows, walls) -> dict:
@@ -246,7 +253,7 @@ def _branch_list(branch_rows) -> str:
     return ", ".join(f"{w} from {p} seed {s}" for w, p, s in keys) or "none"
 
 
-def _missing(branch_rows, pairs=SYMMETRIC) -> str | None:
+def _missing(branch_rows, pairs) -> str | None:
     """None when every pair has a branch, else the finding that says which pair has none."""
     have = {r["walls"] for r in branch_rows}
     absent = [w for w in pairs if w not in have]
@@ -274,12 +281,13 @@ def _source_regimes(runs) -> dict:
 
 
 def bumpy_wider_branches(branch_rows, runs):
-    missing = _missing(branch_rows)
+    fr, bb = Walls(runs).symmetric()
+    missing = _missing(branch_rows, (fr, bb))
     if missing:
         return _claim("bs-wider", PAPER_BS_WIDER, missing, "not testable", protocol="branch")
     src = _source_regimes(runs)
     spans, parts = {}, []
-    for w in SYMMETRIC:
+    for w in (fr, bb):
         phis = sorted({float(l["phi"]) for l in _waving_links(branch_rows, w, src)})
         summary = [branch_summary.edge(src.get((w, k[0], k[1])), ls) for k, ls in _branches_of(branch_rows, w).items()]
         bound = [e for e in summary if e["end"] != "free fall"]
@@ -291,10 +299,10 @@ def bumpy_wider_branches(branch_rows, runs):
                      f"{', '.join(f'{p:.2f}' for p in phis)})" + (
                          f", the lower edge a bound ({len(bound)} of {len(summary)} branches end before free fall)" if bound else ""))
     found = "Solid fractions at which a branch state (link, or the grid run it starts from) sustains a wave: " + "; ".join(parts) + "."
-    if spans["FR-FR"] is None and spans["BS-BS"] is None:
+    if spans[fr] is None and spans[bb] is None:
         verdict = "not testable"
     else:
-        verdict = "supported" if (spans["BS-BS"] or 0) > (spans["FR-FR"] or 0) else "contradicted"
+        verdict = "supported" if (spans[bb] or 0) > (spans[fr] or 0) else "contradicted"
     return _claim("bs-wider", PAPER_BS_WIDER, found, verdict, protocol="branch", spans=spans)
 
 
@@ -310,7 +318,7 @@ def _branch_frequency_points(branch_rows, walls, runs) -> dict:
 
 def frequency_decreases_branches(branch_rows, runs):
     parts, slopes = [], {}
-    for w in SYMMETRIC:
+    for w in Walls(runs).symmetric():
         if not any(r["walls"] == w for r in branch_rows):
             parts.append(f"{w}: no branch in this study")
             continue
@@ -329,18 +337,19 @@ def frequency_decreases_branches(branch_rows, runs):
 
 
 def flat_rough_faster_branches(branch_rows, runs):
-    missing = _missing(branch_rows)
+    fr, bb = Walls(runs).symmetric()
+    missing = _missing(branch_rows, (fr, bb))
     if missing:
         return _claim("fr-faster", PAPER_FR_FASTER, missing, "not testable", protocol="branch")
     mean = {w: {p: (sum(fs) / len(fs), len(fs)) for p, fs in _branch_frequency_points(branch_rows, w, runs).items()}
-            for w in SYMMETRIC}
-    common = sorted(set(mean["FR-FR"]) & set(mean["BS-BS"]))
+            for w in (fr, bb)}
+    common = sorted(set(mean[fr]) & set(mean[bb]))
     if not common:
-        return _claim("fr-faster", PAPER_FR_FASTER, "No solid fraction at which both an FR-FR and a BS-BS branch link waves.",
+        return _claim("fr-faster", PAPER_FR_FASTER, f"No solid fraction at which both an {fr} and a {bb} branch link waves.",
                       "not testable", protocol="branch")
-    higher = [p for p in common if mean["FR-FR"][p][0] > mean["BS-BS"][p][0]]
-    found = "; ".join(f"phi {p:.2f}: FR-FR {mean['FR-FR'][p][0]:.3g} ({mean['FR-FR'][p][1]} link(s)), "
-                      f"BS-BS {mean['BS-BS'][p][0]:.3g} ({mean['BS-BS'][p][1]} link(s))" for p in common) + "."
+    higher = [p for p in common if mean[fr][p][0] > mean[bb][p][0]]
+    found = "; ".join(f"phi {p:.2f}: {fr} {mean[fr][p][0]:.3g} ({mean[fr][p][1]} link(s)), "
+                      f"{bb} {mean[bb][p][0]:.3g} ({mean[bb][p][1]} link(s))" for p in common) + "."
     verdict = "supported" if len(higher) == len(common) else ("contradicted" if not higher else "partly supported")
     return _claim("fr-faster", PAPER_FR_FASTER, found, verdict, protocol="branch", common=common)
 
@@ -349,8 +358,10 @@ def evaluate(runs: list[dict], freq: list[dict], branch_rows: list[dict] | None 
     """All claims, from the rows of tables/regimes.csv and tables/frequencies.csv, and where the
     study has branches (branch_rows: tables/branches.csv) bs-wider, frequency-decreases and
     fr-faster evaluated on them too, each after its cold-release verdict."""
-    out = [regime_order(freq), bumpy_wider(freq), symmetric_sustained(runs), asymmetric_decays(runs),
-           frequency_decreases(freq), flat_rough_faster(freq), bumpy_hotter(runs), hopf_onset(runs, freq)]
+    walls = Walls(runs)
+    out = [regime_order(freq, walls), bumpy_wider(freq, walls), symmetric_sustained(runs, walls),
+           asymmetric_decays(runs, walls=walls), frequency_decreases(freq, walls), flat_rough_faster(freq, walls),
+           bumpy_hotter(runs, walls=walls), hopf_onset(runs, freq, walls)]
     if branch_rows is None:
         return out
     on_branches = {"bs-wider": bumpy_wider_branches(branch_rows, runs),

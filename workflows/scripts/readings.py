@@ -62,7 +62,7 @@ def _where(runs, walls, regimes) -> str:
         if r["walls"] == walls:
             cells.setdefault(round(float(r["phi"]), 4), []).append(r["regime"])
     hits = [(p, sum(x in regimes for x in rs), len(rs)) for p, rs in sorted(cells.items())]
-    return ", ".join(f"{p:.2f} ({claims._seeds(k, n)})" for p, k, n in hits if k) or "none"
+    return ", ".join(f"{p:.2f} ({claims.seed_share(k, n)})" for p, k, n in hits if k) or "none"
 
 
 def _temperatures(runs, walls, phi_target):
@@ -91,8 +91,9 @@ def _branches(branch_rows, walls) -> str:
 
 def reading_claims(runs, freq, x: str) -> list[dict]:
     """The four bumpy-wall claims with X in the place of BS, by the same rules as the report's."""
-    return [claims.bumpy_wider(freq, bumpy=x), claims.flat_rough_faster(freq, bumpy=x),
-            claims.bumpy_hotter(runs, bumpy=x), claims.asymmetric_decays(runs, bumpy=x)]
+    walls = claims.Walls(runs, bumpy=x)
+    return [claims.bumpy_wider(freq, walls), claims.flat_rough_faster(freq, walls),
+            claims.bumpy_hotter(runs, walls=walls), claims.asymmetric_decays(runs, walls=walls)]
 
 
 def reading_rows(runs: list[dict], freq: list[dict], wall_kinds: dict, phi_asym: float = 0.35,

@@ -1,5 +1,6 @@
 """What every table of a study shares: the regimes in design §4's test order, the wall
-parameter columns, the regime-count text of a cell, and CSV reading and writing. It imports no
+parameter columns, the regime-count text of a cell, which walls label stands for each of the
+paper's wall classes (Walls), and CSV reading and writing. It imports no
 other workflow module, so that aggregate.py (tables/regimes.csv, frequencies.csv) and
 walldesign.py (tables/wall_design.csv) both build on it without importing each other."""
 
@@ -59,3 +60,37 @@ def to_csv(rows: list[dict], columns: list[str]) -> str:
 def read_csv(path) -> list[dict]:
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
+
+
+# The classes of the paper's configurations: both walls flat-rough, both bumpy-smooth, one of each.
+FLAT, BUMPY, MIXED = "FR-FR", "BS-BS", "FR-BS"
+
+
+class Walls:
+    """Which walls label each claim reads, from the rows of regimes.csv: for a class, the first
+    walls label in table order that has that class and no wall axes (a plain pair: designs that
+    vary a wall parameter are fig7's, not the paper's). A row without a wall class (a table
+    aggregated without designs) is read by its pair code in the paper's naming. `bumpy` names a
+    bumpy wall code (a reading of params/bumpy-readings.yaml, e.g. BD) to use in place of the
+    bumpy-smooth class: its symmetric pair X-X, and the pair of a flat-rough lo wall with it."""
+
+    def __init__(self, runs, bumpy: str | None = None):
+        self.classes: dict[str, str] = {}
+        for r in runs:
+            if "_" not in r["walls"]:
+                self.classes.setdefault(r["walls"], r.get("wall_class") or r["walls"])
+        self.flat = self.of_class(FLAT)
+        if bumpy is None:
+            self.bumpy, self.mixed = self.of_class(BUMPY), self.of_class(MIXED)
+        else:
+            self.bumpy = f"{bumpy}-{bumpy}"
+            lo = self.flat.split("-")[0] if self.flat else "FR"
+            self.mixed = next((w for w, c in self.classes.items() if w.split("-")[1] == bumpy and c.split("-")[0] == "FR"),
+                              f"{lo}-{bumpy}")
+
+    def of_class(self, wall_class: str) -> str | None:
+        return next((w for w, c in self.classes.items() if c == wall_class), None)
+
+    def symmetric(self) -> tuple[str, str]:
+        """The flat-rough and the bumpy pair, each its class where the table has none of it."""
+        return self.flat or FLAT, self.bumpy or BUMPY

@@ -74,7 +74,7 @@ def design_rows(run_rows: list[dict]) -> list[dict]:
     return out
 
 
-def _key(v) -> str:
+def param_key(v) -> str:
     """A parameter value as a comparable string: numbers as %g (as in labels), words as they are."""
     if v in (None, ""):
         return ""
@@ -93,7 +93,7 @@ def varied(rows: list[dict]) -> list[str]:
     """The wall parameter columns that take more than one value over the rows (the design axes
     of the grid, or whatever differs between its wall pairs); a flat wall's empty sphere keys
     are no value."""
-    return [c for c in PARAM_COLUMNS if len({_key(r.get(c)) for r in rows} - {""}) > 1]
+    return [c for c in PARAM_COLUMNS if len({param_key(r.get(c)) for r in rows} - {""}) > 1]
 
 
 def param_name(col: str) -> str:
@@ -149,7 +149,7 @@ def trends(rows: list[dict], d: float) -> list[dict]:
         coef, *_ = np.linalg.lstsq(x, np.array([_f(r["log10_ratio_mean"]) for r in pts]), rcond=None)
         out += [{"param": c, "kind": "slope", "slope": float(b), "fit": "joint"} for c, b in zip(joint, coef[:-1])]
     for c in cols:
-        have = [r for r in pts if _key(r.get(c))]
+        have = [r for r in pts if param_key(r.get(c))]
         if c in joint:
             continue
         if c in numeric:
@@ -159,7 +159,7 @@ def trends(rows: list[dict], d: float) -> list[dict]:
             continue
         means = {}
         for r in have:
-            means.setdefault(_key(r[c]), []).append(_f(r["log10_ratio_mean"]))
+            means.setdefault(param_key(r[c]), []).append(_f(r["log10_ratio_mean"]))
         out.append({"param": c, "kind": "means", "means": {k: sum(v) / len(v) for k, v in means.items()}})
     return out
 
@@ -170,8 +170,8 @@ def _unit(col: str) -> str:
 
 def symmetric(r: dict) -> bool:
     """Whether a design has the same wall on both sides (its T_hi/T_lo is 1 by symmetry)."""
-    lo = [_key(r.get(f"lo_{c}")) for c in WALL_PARAM_COLUMNS.values()]
-    return bool(lo[0]) and lo == [_key(r.get(f"hi_{c}")) for c in WALL_PARAM_COLUMNS.values()]
+    lo = [param_key(r.get(f"lo_{c}")) for c in WALL_PARAM_COLUMNS.values()]
+    return bool(lo[0]) and lo == [param_key(r.get(f"hi_{c}")) for c in WALL_PARAM_COLUMNS.values()]
 
 
 def findings(rows: list[dict], d: float) -> list[str]:

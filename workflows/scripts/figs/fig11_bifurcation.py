@@ -31,10 +31,11 @@ def _arrows(ax, pts, colour):
 
 
 def _walls_shown(runs, links):
-    """Every walls label with a branch, and FR-FR and BS-BS where the grid has them (so that a pair
-    without a branch shows as such)."""
+    """Every walls label with a branch, and the pairs of classes FR-FR and BS-BS (tables.Walls) where
+    the grid has them (so that a pair without a branch shows as such)."""
     out = []
-    for w in [*[l["walls"] for l in links], *[w for w in ("FR-FR", "BS-BS") if any(r["walls"] == w for r in runs)]]:
+    walls = tables.Walls(runs)
+    for w in [*[l["walls"] for l in links], *[w for w in (walls.flat, walls.bumpy) if w]]:
         if w not in out:
             out.append(w)
     return out

@@ -38,16 +38,16 @@ def fig7_wall_ratio(wall_design_csv, d, png, pdf, prov):
         elif p.split("_", 1)[1] in walldesign.NUMERIC:
             cats = None
         else:
-            cats = sorted({walldesign._key(r[p]) for r in rows})
+            cats = sorted({walldesign.param_key(r[p]) for r in rows})
         def xof(r):
             if p is None:
                 return cats.index(r["walls"])
-            return walldesign.param_x(p, r[p], d) if cats is None else cats.index(walldesign._key(r[p]))
+            return walldesign.param_x(p, r[p], d) if cats is None else cats.index(walldesign.param_key(r[p]))
         groups = {}
         for r in rows:
             if p is not None and r[p] == "":
                 continue
-            others = tuple(walldesign._key(r[c]) for c in params if c != p)
+            others = tuple(walldesign.param_key(r[c]) for c in params if c != p)
             groups.setdefault((r["phi"], others), []).append(r)
         name_lines = len(phis) == 1 and 1 < len(groups) <= 8
         for k, ((phi, _), rs) in enumerate(sorted(groups.items())):

@@ -18,14 +18,15 @@ from figs.provenance import save_figure  # noqa: E402
 
 def fig8_hopf(regimes_csv, png, pdf, prov):
     """Ref. [7]'s Hopf bifurcation (hopf.py): the squared z_COM amplitude A² of every oscillating
-    FR-FR and BS-BS run against phi, with the line A² = b (phi_cr - phi) fitted over the band's
+    run of the FR-FR and BS-BS wall classes (tables.Walls) against phi, with the line A² = b (phi_cr - phi) fitted over the band's
     upper branch and phi_cr with one standard error."""
     runs = tables.read_csv(regimes_csv)
-    note_runs(prov, [(r["walls"], r["phi"], r["seed"]) for r in runs if r["walls"] in ("FR-FR", "BS-BS")
+    pairs = tables.Walls(runs).symmetric()  # the walls labels of classes FR-FR and BS-BS
+    note_runs(prov, [(r["walls"], r["phi"], r["seed"]) for r in runs if r["walls"] in pairs
                      and r["regime"] in OSCILLATING and r["amplitude_m"] != ""])
     fig, ax = plt.subplots(figsize=(5.5, 4))
     notes = []
-    for k, w in enumerate(("FR-FR", "BS-BS")):
+    for k, w in enumerate(pairs):
         osc = [r for r in runs if r["walls"] == w and r["regime"] in OSCILLATING and r["amplitude_m"] != ""]
         if not osc:
             notes.append(f"{w}: no oscillating run")
@@ -43,7 +44,7 @@ def fig8_hopf(regimes_csv, png, pdf, prov):
                 label=f"{w}: φ̄_cr = {res['phi_cr']:.3f} ± {res['phi_cr_se']:.3f}")
         ax.errorbar([res["phi_cr"]], [0.0], xerr=[res["phi_cr_se"]], marker="v", color=colour, capsize=3)
     if not ax.lines:
-        placeholder(ax, "; ".join(notes) or "no oscillating FR-FR or BS-BS run")
+        placeholder(ax, "; ".join(notes) or f"no oscillating {pairs[0]} or {pairs[1]} run")
     else:
         ax.axhline(0.0, color="k", lw=0.6)
         ax.set_xlabel(r"$\bar\phi$")
