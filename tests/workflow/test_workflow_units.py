@@ -677,3 +677,22 @@ def test_every_figure_rule_has_its_module_in_figs():
     for rule in rules:
         mod = importlib.import_module(f"figs.{rule}")
         assert callable(getattr(mod, "from_snakemake", None)), f"figs/{rule}.py has no from_snakemake(sm, png, pdf, prov)"
+
+
+def test_a_study_is_checked_once_and_then_serves_its_run_configs(monkeypatch):
+    import cwflow.study
+    built = []
+    real = cwflow.study.design
+    monkeypatch.setattr(cwflow.study, "design", lambda *a: built.append(a[1:]) or real(*a))
+    st = cwflow.Study(smoke())
+    assert len(built) == 4 and [b[0] for b in built] == ["FR-FR", "BS-BS", "FR-BS", "FR-BR"]  # one per design
+    configs = [st.run_config(w, float(p), s) for w, p, s in st.runs]
+    assert len(built) == 4, "serving 20 run configs builds no design again"
+    assert len(configs) == 20 and configs[0]["walls"] == {"lo": "flat-rough", "hi": "flat-rough"}
+    assert configs == [cwflow.make_run_config(smoke(), w, float(p), s) for w, p, s in st.runs]
+    w, p, s = st.runs[-1]  # FR-BR: its hi wall is a mapping
+    assert isinstance(configs[-1]["walls"]["hi"], dict)
+    configs[-1]["walls"]["hi"]["friction"] = 9.0  # a served config is the caller's own
+    assert st.run_config(w, float(p), s)["walls"]["hi"]["friction"] != 9.0
+    with pytest.raises(cwflow.StudyError, match="'XX'.*wall_kinds"):
+        cwflow.Study({**smoke(), "grid": {"walls": ["FR-XX"], "phi": [0.35], "seeds": [1]}})
