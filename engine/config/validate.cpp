@@ -1,13 +1,13 @@
 // validate(): one place where every value's valid range is written down (derive.cpp computes
 // the contact law's constants it checks time.dt against, schedule.cpp the step counts).
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <string>
 
 #include "common/errors.hpp"
+#include "common/number_text.hpp"
 #include "config/load.hpp"
 #include "config/schedule.hpp"
 
@@ -30,14 +30,8 @@ constexpr double phi_max = 0.74048;
 // A run of more particles than this is a typo in box or phi, not a study (paper: 18541).
 constexpr double max_particles = 5.0e6;
 
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 [[noreturn]] void out_of_range(const std::string& key, double value, const std::string& valid) {
-  throw InputError(key + " = " + num(value) + " is out of range; valid: " + valid, key);
+  throw InputError(key + " = " + shortest_text(value) + " is out of range; valid: " + valid, key);
 }
 
 void positive(const std::string& key, double v, const char* unit) {
@@ -74,7 +68,8 @@ void validate_wall(const Config& c, int side, const std::string& key) {
       if (!(d_big <= 0.4 * len)) {
         out_of_range(key + ".diameter", p.bumpy.diameter,
                      key + ".diameter (1 + polydispersity) <= 0.4 " + std::string(bk) + " = " +
-                         num(0.4 * len) + " m (the largest wall spheres, 2.5 across the box)");
+                         shortest_text(0.4 * len) +
+                         " m (the largest wall spheres, 2.5 across the box)");
       }
     }
     return;
@@ -82,13 +77,13 @@ void validate_wall(const Config& c, int side, const std::string& key) {
   check_rule("spacing", key + ".spacing", p.bumpy.spacing);
   if (!(p.bumpy.spacing >= p.bumpy.diameter)) {
     out_of_range(key + ".spacing", p.bumpy.spacing,
-                 key + ".spacing >= " + key + ".diameter = " + num(p.bumpy.diameter) +
+                 key + ".spacing >= " + key + ".diameter = " + shortest_text(p.bumpy.diameter) +
                      " m (wall spheres do not overlap)");
   }
   for (const auto& [bk, len] : {std::pair{"box.lx", c.box.lx}, std::pair{"box.ly", c.box.ly}}) {
     if (!(p.bumpy.spacing <= 0.5 * len)) {
       out_of_range(key + ".spacing", p.bumpy.spacing,
-                   key + ".spacing <= " + std::string(bk) + "/2 = " + num(0.5 * len) +
+                   key + ".spacing <= " + std::string(bk) + "/2 = " + shortest_text(0.5 * len) +
                        " m (two wall spheres across the periodic box)");
     }
   }
@@ -111,7 +106,7 @@ void validate(const Config& c) {
   for (const auto& [key, len] : {std::pair{"box.lx", b.lx}, std::pair{"box.ly", b.ly}}) {
     if (!(len >= 4.0 * d_max)) {
       out_of_range(key, len,
-                   std::string(key) + " >= 4 d(1+p) = " + num(4.0 * d_max) +
+                   std::string(key) + " >= 4 d(1+p) = " + shortest_text(4.0 * d_max) +
                        " m (four of the largest particles across the periodic box)");
     }
   }
@@ -119,13 +114,14 @@ void validate(const Config& c) {
   const double clear = wall_clearance(wall_params(c, 0)) + wall_clearance(wall_params(c, 1));
   if (!(b.lz > d_max + clear)) {
     out_of_range("box.lz", b.lz,
-                 "box.lz > " + num(d_max + clear) +
+                 "box.lz > " + shortest_text(d_max + clear) +
                      " m (the largest particle, d(1+p), plus d_w/2 per bumpy wall)");
   }
   for (const auto& [key, len] : {std::pair{"box.lx", b.lx}, std::pair{"box.ly", b.ly}}) {
     if (!(c.bumpy.spacing <= 0.5 * len)) {
-      out_of_range("bumpy.spacing", c.bumpy.spacing,
-                   "0 < bumpy.spacing <= " + std::string(key) + "/2 = " + num(0.5 * len) + " m");
+      out_of_range(
+          "bumpy.spacing", c.bumpy.spacing,
+          "0 < bumpy.spacing <= " + std::string(key) + "/2 = " + shortest_text(0.5 * len) + " m");
     }
   }
 
@@ -152,8 +148,9 @@ void validate(const Config& c) {
                           (1.0 + p.polydispersity * p.polydispersity);
     const double n = phi * b.lx * b.ly * b.lz / v_mean;
     if (n > max_particles) {
-      throw InputError("particles.phi = " + num(phi) + " in box " + num(b.lx) + " x " + num(b.ly) +
-                           " x " + num(b.lz) + " m means about " + num(std::round(n)) +
+      throw InputError("particles.phi = " + shortest_text(phi) + " in box " + shortest_text(b.lx) +
+                           " x " + shortest_text(b.ly) + " x " + shortest_text(b.lz) +
+                           " m means about " + shortest_text(std::round(n)) +
                            " particles; valid: at most 5e6 (check box and particles.diameter)",
                        "particles.phi");
     }
@@ -215,7 +212,7 @@ void validate(const Config& c) {
     std::snprintf(tc, sizeof tc, "%.4g", dv.t_contact_1ms);
     std::snprintf(lim, sizeof lim, "%.4g", shown);
     throw InputError(
-        "time.dt = " + num(c.time.dt) + " s is above t_c(1 m/s)/10 (t_c = " + tc +
+        "time.dt = " + shortest_text(c.time.dt) + " s is above t_c(1 m/s)/10 (t_c = " + tc +
             " s, head-on contact of two nominal spheres); valid: 0 < time.dt <= " + lim + " s",
         "time.dt");
   }
@@ -227,7 +224,7 @@ void validate(const Config& c) {
   positive("output.checkpoint_every", o.checkpoint_every, "s");
   if (!(o.wall_layer > 0.0 && o.wall_layer <= 0.5 * b.lz)) {
     out_of_range("output.wall_layer", o.wall_layer,
-                 "0 < output.wall_layer <= box.lz/2 = " + num(0.5 * b.lz) + " m");
+                 "0 < output.wall_layer <= box.lz/2 = " + shortest_text(0.5 * b.lz) + " m");
   }
   if (!(o.profile_bins >= 1 && o.profile_bins <= 100000)) {
     throw InputError("output.profile_bins = " + std::to_string(o.profile_bins) +

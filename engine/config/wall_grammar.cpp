@@ -2,11 +2,11 @@
 // acts), wall_label(), wall_class() and the JSON of `chute walls --json`.
 #include "config/wall_grammar.hpp"
 
-#include <charconv>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "common/number_text.hpp"
 #include "config/config.hpp"
 
 namespace chutewave {
@@ -186,25 +186,17 @@ bool in_range(const WallKeyRule& rule, double v) {
   return true;
 }
 
-namespace {
-
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string range_text(const WallKeyRule& rule, const std::string& name) {
   std::string out;
   if (rule.min && rule.max) {
-    out = num(*rule.min) + (rule.min_open ? " < " : " <= ") + name +
-          (rule.max_open ? " < " : " <= ") + num(*rule.max);
+    out = shortest_text(*rule.min) + (rule.min_open ? " < " : " <= ") + name +
+          (rule.max_open ? " < " : " <= ") + shortest_text(*rule.max);
   } else if (rule.min) {
-    out = name + (rule.min_open ? " > " : " >= ") + num(*rule.min);
+    out = name + (rule.min_open ? " > " : " >= ") + shortest_text(*rule.min);
   } else if (rule.max) {
-    out = name + (rule.max_open ? " < " : " <= ") + num(*rule.max);
+    out = name + (rule.max_open ? " < " : " <= ") + shortest_text(*rule.max);
   } else {
     out = "any number";
   }

@@ -1,24 +1,13 @@
 #include "contact/head_on_collision.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <string>
 
 #include "common/errors.hpp"
+#include "common/number_text.hpp"
 
 namespace chutewave {
-
-namespace {
-
-// Shortest text that reads back to the same double (as config/validate.cpp's messages).
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-}  // namespace
 
 HeadOnCollision head_on_collision(double m_eff, double kappa_n, double gamma_n, double v0) {
   // Relative motion of a head-on pair: m_eff delta'' = -f_n,
@@ -35,8 +24,8 @@ HeadOnCollision head_on_collision(double m_eff, double kappa_n, double gamma_n, 
   const double t_hertz = 2.94325 * d_max / v0;
   const double h = t_hertz / 2.0e4;
   if (!(std::isfinite(t_hertz) && h > 0.0 && t_hertz < 1.0e6)) {
-    throw InputError("contact.kappa_n = " + num(kappa_n) + " with a particle mass of " +
-                         num(2.0 * m_eff) +
+    throw InputError("contact.kappa_n = " + shortest_text(kappa_n) + " with a particle mass of " +
+                         shortest_text(2.0 * m_eff) +
                          " kg gives no computable contact time; valid: "
                          "positive values of ordinary size (table 1: kappa_n = 1.57e6)",
                      "contact.kappa_n");
@@ -59,8 +48,8 @@ HeadOnCollision head_on_collision(double m_eff, double kappa_n, double gamma_n, 
     t += h;
     peak = std::max(peak, d);
     if (t > 50.0 * t_hertz) {
-      throw InputError("contact.gamma_n = " + num(gamma_n) + " damps a head-on contact at " +
-                           num(v0) +
+      throw InputError("contact.gamma_n = " + shortest_text(gamma_n) +
+                           " damps a head-on contact at " + shortest_text(v0) +
                            " m/s so strongly that it does not end within 50 Hertz contact times; "
                            "valid: a smaller contact.gamma_n (table 1: 0.285)",
                        "contact.gamma_n");
