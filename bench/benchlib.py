@@ -1,6 +1,6 @@
 """Helpers of the chutewave benchmark (bench/run.py, bench/check_series.py).
 
-States are particle files in the engine's CSV format (design §2: header
+States are particle files in the engine's CSV format (docs/design.md §2: header
 x,y,z,vx,vy,vz,wx,wy,wz,radius, SI units), so `chute` reads them through
 `particles: {initial: {file: ...}}` and LIGGGHTS through a data file written here
 from the same numbers.
@@ -27,7 +27,7 @@ TABLE1 = {"kappa_n": 1.57e6, "kappa_t": 2.06e6, "gamma_n": 0.285, "gamma_t": 0.3
 LIGGGHTS_MATERIAL = {"E": 1.0e8, "nu": 0.22, "e": 0.87, "mu": 0.5, "rho": 2500.0}
 
 
-# The paper's system (design §2) as the benchmark runs it.
+# The paper's system (docs/design.md §2) as the benchmark runs it.
 BOX = (0.05, 0.05, 0.05)
 DENSITY = 2500.0
 DT = 1.0e-6
@@ -63,7 +63,7 @@ def write_state_csv(path: str | os.PathLike, state: dict[str, np.ndarray]) -> No
 
 
 def export_last_snapshot(h5_path: str | os.PathLike) -> tuple[dict[str, np.ndarray], float]:
-    """The snapshot with the largest t of a run file (design §3: /snapshots/<index>/)."""
+    """The snapshot with the largest t of a run file (docs/design.md §3: /snapshots/<index>/)."""
     import h5py
 
     with h5py.File(h5_path, "r") as f:
@@ -110,7 +110,7 @@ def state_summary(state: dict[str, np.ndarray], box: tuple[float, float, float])
         "phi": volume / (box[0] * box[1] * box[2]),
         "mean_v": [float(np.mean(state[c])) for c in ("vx", "vy", "vz")],
         # Velocity fluctuation about the mean: what the relative-displacement rebuild
-        # criterion of design §2 sees.
+        # criterion of docs/design.md §2 sees.
         "rms_dv": float(np.sqrt(np.mean(sum((state[c] - np.mean(state[c])) ** 2
                                             for c in ("vx", "vy", "vz"))))),
     }
@@ -173,7 +173,7 @@ def bumpy_wall_spheres(params: dict, z_wall: float) -> np.ndarray:
 
 
 def liggghts_hertz(E: float, nu: float, e: float, rho: float, d: float, wall: bool = False) -> dict:
-    """Constants of our law (design §2) that LIGGGHTS's `model hertz tangential history`
+    """Constants of our law (docs/design.md §2) that LIGGGHTS's `model hertz tangential history`
     realises for two spheres of diameter d (or one sphere on a wall when wall=True).
 
     LIGGGHTS 3.8, normal_model_hertz.h: Y* = E/(2(1-nu^2)), G* = E/(4(2-nu)(1+nu)),
@@ -229,7 +229,7 @@ def run_config(*, t_end: float, walls: tuple[str, str] = ("flat-rough", "flat-ro
                phi: float | None = None, initial: Path | None = None, seed: int = 1,
                box: tuple[float, float, float] = BOX, sample_every: float | None = None,
                snapshots: list[float] | None = None, release_speed: float | None = None) -> str:
-    """A run config (design §2 keys). Output is kept to a minimum in timed runs so that
+    """A run config (docs/design.md §2 keys). Output is kept to a minimum in timed runs so that
     the timing measures the dynamics, not HDF5."""
     if (phi is None) == (initial is None):
         raise ValueError("give exactly one of phi and initial")
@@ -329,7 +329,7 @@ def stats(values: list[float]) -> dict:
 
 def our_collision(v0: float, kappa_n: float = TABLE1["kappa_n"], gamma_n: float = TABLE1["gamma_n"],
                   d: float = 0.002, rho: float = 2500.0, h: float = 2e-9) -> tuple[float, float]:
-    """Contact time and restitution of our normal law (design §2) for two spheres of
+    """Contact time and restitution of our normal law (docs/design.md §2) for two spheres of
     diameter d meeting head-on at relative speed v0: m* delta'' = -max(0, kappa_n delta^{3/2}
     + gamma_n delta^{1/4} delta'), integrated with classical RK4 from delta = 0 until the
     spheres part (delta back to 0)."""

@@ -6,7 +6,7 @@ with the same study config), and one row per run gives both regimes, the old tes
 slope of the mean flow velocity over the final window, in g) and the new one's (over the
 acceleration window), beside a check of the physics from the run's own wall forces: by momentum
 balance M d<v_y>/dt = -M g - (F_lo,y + F_hi,y), where F is the force of the particles on a wall
-(design §3), the walls carry the share W = -(F_lo,y + F_hi,y) / (M g) of the weight, and the mean
+(docs/design.md §3), the walls carry the share W = -(F_lo,y + F_hi,y) / (M g) of the weight, and the mean
 acceleration is (1 - W) g. The recorded forces are single steps 1 ms apart, so 1 - <W> from them
 is a sampled estimate of what the velocity integrates over every step.
 

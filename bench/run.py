@@ -8,7 +8,7 @@
    every run starts from the same particles): the paper's system (50 mm box, FR-FR) spun up
    by `chute` from packings at phi = 0.35, 0.55 and 0.62 (N = 18298 with seed 1, the paper's
    18541 within 1.3 %: the state for peak memory), and a fast flow: the phi = 0.35 state with
-   v_y shifted by -20 m/s, the speed the developed flow reaches (design §2: what a rebuild
+   v_y shifted by -20 m/s, the speed the developed flow reaches (docs/design.md §2: what a rebuild
    criterion on absolute displacement suffers from).
 4. Times a fixed number of steps (per state, STEPS; --steps for all) of `chute` on 1 and 2
    threads and of LIGGGHTS (one core, same particles, same dt, through a data file written

@@ -43,7 +43,7 @@ def test_our_collision_elastic_limit_is_hertz():
 
 
 def test_our_collision_table1_matches_design_numbers():
-    # design §2: t_c ~ 84 us at 1 m/s, ~ 53 us at 10 m/s; restitution ~ 0.87 at any speed.
+    # docs/design.md §2: t_c ~ 84 us at 1 m/s, ~ 53 us at 10 m/s; restitution ~ 0.87 at any speed.
     tc1, e1 = benchlib.our_collision(1.0)
     tc10, e10 = benchlib.our_collision(10.0)
     assert tc1 == pytest.approx(83.8e-6, rel=2e-3)

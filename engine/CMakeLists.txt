@@ -7,7 +7,7 @@ add_dependencies(chutewave_common chutewave_version_header)
 add_library(chutewave_hash STATIC common/sha256.cpp)
 target_link_libraries(chutewave_hash PUBLIC chutewave_common)
 
-# Analysis links none of the simulation libraries (design §4): it is built on its own.
+# Analysis links none of the simulation libraries (docs/design.md §4): it is built on its own.
 add_subdirectory(analysis)
 
 # The simulation's layers, lowest first: a library includes from its own layer and those below

@@ -1,4 +1,4 @@
-# Analysis library and chute-analyze (design §4). Links none of the simulation libraries, so a
+# Analysis library and chute-analyze (docs/design.md §4). Links none of the simulation libraries, so a
 # change here never rebuilds `chute`, and `chute` changes never rebuild this.
 add_library(chutewave_analysis
   analysis_config.cpp

@@ -1,7 +1,7 @@
 #pragma once
-// Thresholds and window choices of the analysis (design §4), read from the `analysis:` section
-// of a study config. Every threshold is dimensionless in the run's d, g and sqrt(g d), so one
-// set holds at any scale; only the transient `skip` is in seconds. Defaults and meanings are
+// Thresholds and window choices of the analysis (docs/design.md §4), read from the `analysis:`
+// section of a study config. Every threshold is dimensionless in the run's d, g and sqrt(g d), so
+// one set holds at any scale; only the transient `skip` is in seconds. Defaults and meanings are
 // documented in docs/analysis.md.
 #include <string>
 

@@ -1,4 +1,4 @@
-// chute-analyze: frequency extraction and regime classification of a run (design §4).
+// chute-analyze: frequency extraction and regime classification of a run (docs/design.md §4).
 #include <iostream>
 #include <string>
 #include <vector>

@@ -59,7 +59,7 @@ Classification classify(const RunSeries& run, const AnalysisConfig& c, double do
       fit_line(run.t.data() + k.accel_first, run.vel_y.data() + k.accel_first, k.accel_count).slope;
 
   const double sqrt_gd = std::sqrt(run.g * run.d);
-  // Flow is along -y (design §2), so the flow speeds up when v_y decreases.
+  // Flow is along -y (docs/design.md §2), so the flow speeds up when v_y decreases.
   Criterion accel{"accelerated",
                   -k.slope_vy_accel / run.g,
                   c.accel_slope,

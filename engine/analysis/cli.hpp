@@ -1,5 +1,5 @@
 #pragma once
-// chute-analyze's command line (design §4), as a function so tests can call it directly:
+// chute-analyze's command line (docs/design.md §4), as a function so tests can call it directly:
 //   chute-analyze spectrum RUN.h5 --out SPECTRUM.h5 [--config STUDY.yaml]
 //   chute-analyze classify RUN.h5 SPECTRUM.h5 --out METRICS.json [--config STUDY.yaml]
 //   chute-analyze --version

@@ -1,6 +1,6 @@
 #pragma once
-// Small RAII layer over the HDF5 C API for the analysis: reading the run format of design §3
-// and writing the spectrum file. Every failure is an InputError naming the file and the object.
+// Small RAII layer over the HDF5 C API for the analysis: reading the run format of docs/design.md
+// §3 and writing the spectrum file. Every failure is an InputError naming the file and the object.
 #include <hdf5.h>
 
 #include <cstdint>

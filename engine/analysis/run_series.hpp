@@ -1,5 +1,5 @@
 #pragma once
-// The parts of a run file (design §3, format "chutewave-run/1") that the analysis reads.
+// The parts of a run file (docs/design.md §3, format "chutewave-run/1") that the analysis reads.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -33,7 +33,7 @@ struct RunSeries {
 // what is read. Throws InputError naming the file and what is wrong.
 RunSeries read_run_series(const std::string& path);
 
-// Short wall code of design §5: flat-rough -> FR, bumpy-smooth -> BS; other kinds verbatim.
+// Short wall code of docs/design.md §5: flat-rough -> FR, bumpy-smooth -> BS; other kinds verbatim.
 std::string wall_code(const std::string& kind);
 
 }  // namespace chutewave::analysis

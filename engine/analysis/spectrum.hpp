@@ -1,5 +1,5 @@
 #pragma once
-// Dominant frequency of z_COM(t) (design §4): analysis window after the transient, mean and
+// Dominant frequency of z_COM(t) (docs/design.md §4): analysis window after the transient, mean and
 // linear trend removed, a window function, zero-padding, FFTW real-to-complex, the largest
 // non-DC local maximum, refined below the bin spacing.
 #include <cstddef>
@@ -54,8 +54,8 @@ struct Line {
 Line fit_line(const double* t, const double* y, std::size_t n);
 
 // The dominant peak of each of `windows` successive equal parts of the samples (uniform spacing
-// taken from t), each analysed like the whole window: the amplitude history of design §4 that
-// tells a sustained oscillation from a decaying one, robust to a drifting frequency.
+// taken from t), each analysed like the whole window: the amplitude history of docs/design.md §4
+// that tells a sustained oscillation from a decaying one, robust to a drifting frequency.
 struct WindowPeak {
   double t_start = 0.0, t_end = 0.0;  // first and last sample time of the part, s
   bool peak_found = false;

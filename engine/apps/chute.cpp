@@ -1,4 +1,4 @@
-// chute: the simulation executable (design §3). Thin: argument parsing and exit codes only.
+// chute: the simulation executable (docs/design.md §3). Thin: argument parsing and exit codes only.
 //   chute run CONFIG.yaml --out RUN.h5 [--threads N] [--resume]
 //   chute validate CONFIG.yaml
 //   chute walls --json [WALL] [--config CONFIG.yaml]

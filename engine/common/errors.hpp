@@ -1,6 +1,6 @@
 #pragma once
 // One error style for the whole engine: exceptions carrying a message, turned into an
-// exit code in main() (design §3: 2 bad input, 3 stopped by a signal, 4 numerical failure).
+// exit code in main() (docs/design.md §3: 2 bad input, 3 stopped by a signal, 4 numerical failure).
 // Each also carries the fields of chute's machine-readable diagnostic (docs/engine.md), so that
 // apps/diagnostic.cpp never reads them back out of the English.
 #include <array>

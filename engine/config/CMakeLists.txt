@@ -1,4 +1,4 @@
-# Run config: YAML parsing, validation, derived constants, resolved YAML (design §2).
+# Run config: YAML parsing, validation, derived constants, resolved YAML (docs/design.md §2).
 add_library(chutewave_config STATIC parse.cpp validate.cpp derive.cpp schedule.cpp emit.cpp
                                      wall_grammar.cpp)
 target_link_libraries(chutewave_config PUBLIC chutewave_common chutewave_contact

@@ -1,5 +1,5 @@
 #pragma once
-// A run's configuration (design §2): plain structs with the documented defaults.
+// A run's configuration (docs/design.md §2): plain structs with the documented defaults.
 // Parse (yaml-cpp) -> these structs -> validate() (throws InputError naming key, value and
 // valid range) -> derive() (constants computed once). Tests build the structs directly.
 #include <array>

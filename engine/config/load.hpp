@@ -11,7 +11,7 @@
 
 namespace chutewave {
 
-// Parses a run config (design §2) and validates it. `origin` (usually the file name) starts
+// Parses a run config (docs/design.md §2) and validates it. `origin` (usually the file name) starts
 // every message. Unknown keys, duplicate keys, wrong types, malformed YAML, more than one YAML
 // document and out-of-range values are InputErrors; arbitrary bytes never crash or hang.
 // A relative particles.initial.file stays as written (relative to the working directory).
@@ -22,7 +22,7 @@ Config parse_config(const std::string& yaml_text, const std::string& origin);
 Config load_config(const std::string& path);
 
 // Throws InputError "key = value ...; valid: range" at the first value out of range,
-// including time.dt above t_c(1 m/s)/10 (design §2).
+// including time.dt above t_c(1 m/s)/10 (docs/design.md §2).
 void validate(const Config& config);
 
 // One wall given alone (`chute walls`): a name or a YAML/JSON mapping, parsed as walls.lo/hi
@@ -50,7 +50,7 @@ Derived derive(const Config& config);
 // first placement of a packing, which then lets particles into the hollows).
 double wall_clearance(const WallParams& wall);
 
-// Every key with its value, defaults filled, in the order of design §2; doubles written in
+// Every key with its value, defaults filled, in the order of docs/design.md §2; doubles written in
 // the shortest form that reads back to the same bits (always with '.' and a signed exponent,
 // so YAML 1.1 readers such as PyYAML also see floats). parse_config(resolved_yaml(c)) == c.
 std::string resolved_yaml(const Config& config);

@@ -1,8 +1,8 @@
 #pragma once
-// The contact law of design §2 (table 1 of the paper): Hertz-Mindlin normal force with
+// The contact law of docs/design.md §2 (table 1 of the paper): Hertz-Mindlin normal force with
 // delta^{1/4} viscoelastic damping, history-dependent tangential spring, Coulomb slip.
-// Pure functions of numbers and a parameter struct (style.md): no particle arrays, no lists,
-// no walls. Pair loop and walls compute (delta, n, v) and call these.
+// Pure functions of numbers and a parameter struct (CONTRIBUTING.md, "Style"): no particle arrays,
+// no lists, no walls. Pair loop and walls compute (delta, n, v) and call these.
 //
 // Conventions: n is the unit normal from i to its partner j; v = v_i - v_j + (r_i w_i + r_j w_j) x
 // n is the relative velocity of i's surface at the contact point; vn = v.n > 0 while approaching.

@@ -11,7 +11,7 @@ namespace chutewave {
 
 HeadOnCollision head_on_collision(double m_eff, double kappa_n, double gamma_n, double v0) {
   // Relative motion of a head-on pair: m_eff delta'' = -f_n,
-  // f_n = max(0, kn delta^{3/2} + gn delta^{1/4} delta') (design §2). The max() cuts the
+  // f_n = max(0, kn delta^{3/2} + gn delta^{1/4} delta') (docs/design.md §2). The max() cuts the
   // tensile part near separation; without it the constants give e = 0.8695 instead of 0.8730.
   const auto accel = [&](double d, double v) {
     if (d <= 0.0) return 0.0;

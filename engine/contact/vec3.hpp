@@ -1,5 +1,5 @@
 #pragma once
-// Minimal 3-vector for per-contact scratch (locals on the stack, see style.md). Plain
+// Minimal 3-vector for per-contact scratch (locals on the stack, CONTRIBUTING.md, "Style"). Plain
 // aggregate, all inline: the pair loop must stay free of calls and allocation.
 #include <cmath>
 

@@ -1,5 +1,5 @@
-// Numerical guards (design §3): a particle given outside the walls or not finite, a particle
-// that left the box or went non-finite in a drift, and overlaps beyond the bounds of
+// Numerical guards (docs/design.md §3): a particle given outside the walls or not finite, a
+// particle that left the box or went non-finite in a drift, and overlaps beyond the bounds of
 // simulation.hpp (warning once, then failure). Each failure is a NumericalError naming the
 // step, time and particle.
 #include <algorithm>
@@ -46,7 +46,7 @@ void Simulation::check_initial_particle(std::size_t i) const {
     throw InputError(m.str());
   }
   // A particle given outside the walls (or not finite) is a numerical guard failure at step 0
-  // (design §3: a particle through a wall), not silently moved.
+  // (docs/design.md §3: a particle through a wall), not silently moved.
   if (!(p.z[i] >= 0.0 && p.z[i] <= cfg.box.lz) ||
       !std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.vz[i] + p.wx[i] + p.wy[i] + p.wz[i])) {
     std::ostringstream m;

@@ -1,5 +1,5 @@
 #pragma once
-// Time integration and the run loop (design §2-3).
+// Time integration and the run loop (docs/design.md §2-3).
 //
 // Simulation: velocity Verlet for translation and rotation (spheres: no orientation needed).
 // One step: half kick (F(t), tau(t)) -> drift -> neighbour rebuild if the skin requires it ->
@@ -50,7 +50,7 @@ namespace chutewave {
 inline constexpr double skin_fraction = 0.1;
 inline constexpr double smallest_skin_fraction = 0.02;
 inline constexpr std::uint64_t target_list_steps = 100;
-// Numerical guard (design §3): overlap beyond this fraction of d stops the run; above the
+// Numerical guard (docs/design.md §3): overlap beyond this fraction of d stops the run; above the
 // warning fraction the run warns once.
 inline constexpr double overlap_fail_fraction = 0.30;
 inline constexpr double overlap_warn_fraction = 0.10;

@@ -1,5 +1,5 @@
 #pragma once
-// Cell list + Verlet skin neighbour list, periodic in x and y, walls in z (design §2).
+// Cell list + Verlet skin neighbour list, periodic in x and y, walls in z (docs/design.md §2).
 //
 // Half list in CSR form over the particles' storage slots, keyed by their original indices
 // (id): row i holds the partners j with id[j] > id[i] within r_i + r_j + skin, sorted by id[j].
@@ -10,10 +10,10 @@
 // and new rows; pairs are keyed by particle index, never by periodic image, so a pair keeps its
 // history when one of them crosses a periodic boundary.
 //
-// Rebuild criterion (design §2 speed notes): displacement relative to the mean flow. With d_i the
-// displacement of particle i since the last build and m their mean, a pair's separation changed
-// by at most |d_i - d_j| <= |d_i - m| + |d_j - m|, so the list stays complete while
-// 2 max_i |d_i - m| < skin, however fast the whole packing falls.
+// Rebuild criterion (docs/design.md §2 speed notes): displacement relative to the mean flow. With
+// d_i the displacement of particle i since the last build and m their mean, a pair's separation
+// changed by at most |d_i - d_j| <= |d_i - m| + |d_j - m|, so the list stays complete while 2 max_i
+// |d_i - m| < skin, however fast the whole packing falls.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

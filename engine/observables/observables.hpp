@@ -1,5 +1,5 @@
 #pragma once
-// Observables of design §3: one /series row per sample, cross-stream profiles averaged over
+// Observables of docs/design.md §3: one /series row per sample, cross-stream profiles averaged over
 // windows, snapshots. Pure functions of the particle state (no neighbour lists, no walls): the
 // run loop passes in what only it knows (wall loads, contact count, largest overlap).
 //
@@ -27,7 +27,7 @@ struct WallLoads {
 // mass-weighted mean of the particles whose centre z lies in [z_min, z_max].
 double granular_temperature(const Particles& p, double z_min, double z_max);
 
-// One /series row (design §3). temperature_lo/hi: particles whose centre is within
+// One /series row (docs/design.md §3). temperature_lo/hi: particles whose centre is within
 // out.wall_layer of z = 0 and of z = box.lz. max_overlap_fraction is stored as given; d_nominal
 // names the d it is a fraction of (the agreed call states it; no value here depends on it).
 SeriesRow measure_series(double t, const Particles& p, const Box& box, const OutputSpec& out,

@@ -18,7 +18,7 @@ void fault_point(std::string_view stage);
 void write_atomically(const std::string& path,
                       const std::function<void(const std::string&)>& write);
 
-// Root attributes of design §3 (format given), filling writer-side fields of info.
+// Root attributes of docs/design.md §3 (format given), filling writer-side fields of info.
 void write_info(hid_t root, const char* format, const RunInfo& info);
 void read_info(hid_t root, const std::string& file, RunInfo& info);
 // /series, /profiles, /snapshots.

@@ -1,10 +1,10 @@
 #pragma once
-// A run's files (design §3): run.h5 (+ run.xdmf for ParaView) and checkpoints, both HDF5
+// A run's files (docs/design.md §3): run.h5 (+ run.xdmf for ParaView) and checkpoints, both HDF5
 // through the C API, both written under a temporary name and renamed when complete, so that a
 // crash or kill never leaves a file that looks complete and the previous checkpoint survives a
 // crash while the next one is written.
 //
-// run.h5 layout (names are the contract of design §3; extras marked +):
+// run.h5 layout (names are the contract of docs/design.md §3; extras marked +):
 //   root attributes  format = "chutewave-run/1", engine_version, git_commit ("<sha>[-dirty]"),
 //                    created, host, threads, config_yaml, config_sha256, seed, n_particles,
 //                    phi_actual, dt, wall_lo, wall_hi, box [3], d, g (= |gravity|, m/s^2),

@@ -1,4 +1,5 @@
-// run.h5 and run.xdmf (design §3): writing, reading back, and the last snapshot as particles.
+// run.h5 and run.xdmf (docs/design.md §3): writing, reading back, and the last snapshot as
+// particles.
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -399,7 +400,8 @@ std::string xdmf_text(const std::string& h5_name, const RunRecord& record) {
   std::ostringstream x;
   x.precision(17);
   x << "<?xml version=\"1.0\" ?>\n"
-    << "<!-- Snapshots of " << h5_name << " as point clouds (design §3); open in ParaView. -->\n"
+    << "<!-- Snapshots of " << h5_name
+    << " as point clouds (docs/design.md §3); open in ParaView. -->\n"
     << "<Xdmf Version=\"3.0\">\n  <Domain>\n"
     << "    <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (std::size_t k = 0; k < record.snapshots.size(); ++k) {
@@ -539,7 +541,7 @@ StoredState read_stored_state(const std::string& h5_path, double density) {
       throw InputError("file " + h5_path + ": particle " + std::to_string(i) + " has radius " +
                        std::to_string(r) + "; radii must be positive");
     p.radius[i] = r;
-    // Sphere mass and moment of inertia 2/5 m r^2 (design §2).
+    // Sphere mass and moment of inertia 2/5 m r^2 (docs/design.md §2).
     p.mass[i] = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     p.inertia[i] = 0.4 * p.mass[i] * r * r;
   }

@@ -1,4 +1,4 @@
-# Initial states (design §2): random packings and particles read from files, above walls/ and
+# Initial states (docs/design.md §2): random packings and particles read from files, above walls/ and
 # output/. read_last_snapshot() comes from the output library (an .h5 run or checkpoint as
 # initial state); the bumpy wall lattice from the walls library, so packings fill the hollows
 # between its spheres exactly as the engine places them.

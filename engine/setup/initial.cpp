@@ -1,5 +1,5 @@
-// Particles from files: the CSV of design §2 (collisions set up by hand), or the last state of
-// an HDF5 run or checkpoint; and initial_state(), which picks the source the config names.
+// Particles from files: the CSV of docs/design.md §2 (collisions set up by hand), or the last state
+// of an HDF5 run or checkpoint; and initial_state(), which picks the source the config names.
 #include <cerrno>
 #include <charconv>
 #include <cmath>

@@ -1,6 +1,6 @@
-// Random packing (design §2): draw diameters, place by random sequential addition at a loose
-// size, then grow the radii to full size while FIRE removes the overlaps. All on one thread in
-// a fixed order, so a seed gives the same packing bit for bit.
+// Random packing (docs/design.md §2): draw diameters, place by random sequential addition at a
+// loose size, then grow the radii to full size while FIRE removes the overlaps. All on one thread
+// in a fixed order, so a seed gives the same packing bit for bit.
 #include "setup/packing.hpp"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 #pragma once
-// Initial state of a run (design §2): a random non-overlapping packing at a target solid
+// Initial state of a run (docs/design.md §2): a random non-overlapping packing at a target solid
 // fraction, or particles read from a file.
 //
 // "Between the walls" means: a particle of radius r has its centre at r <= z <= lz - r (it

@@ -1,7 +1,7 @@
 #pragma once
-// A bumpy wall (design §2, table 2; issues 17, 22): fixed spheres of diameter d_w whose centres
-// lie in the wall plane, on a hexagonal or square lattice of spacing a made periodic in the box
-// (stretched by the least amount, or compressed, or whichever is nearer), or a disordered dense
+// A bumpy wall (docs/design.md §2, table 2; issues 17, 22): fixed spheres of diameter d_w whose
+// centres lie in the wall plane, on a hexagonal or square lattice of spacing a made periodic in the
+// box (stretched by the least amount, or compressed, or whichever is nearer), or a disordered dense
 // layer (walls/random_layer.hpp), over a backing plane at the centres' plane (the plate the
 // spheres are glued to; out of reach unless a hollow is wider than a particle).
 // Friction 0 (bumpy-smooth): normal force only. Friction mu_w > 0 (bumpy-rough): the full

@@ -1,5 +1,5 @@
 #pragma once
-// A flat wall (design §2, table 2; issue 17): the plane itself, at rest. Friction mu_w > 0
+// A flat wall (docs/design.md §2, table 2; issue 17): the plane itself, at rest. Friction mu_w > 0
 // (flat-rough: mu_w = the particles' mu): normal and tangential law with lever arm r_i and one
 // spring per (particle, wall). Friction 0 (flat-smooth): normal force only.
 #include "config/config.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// The two walls z = 0 (lo) and z = lz (hi), design §2 / table 2 of the paper, each flat or
+// The two walls z = 0 (lo) and z = lz (hi), docs/design.md §2 / table 2 of the paper, each flat or
 // bumpy, smooth or rough (walls/flat_wall.hpp, walls/bumpy_wall.hpp). No neighbour list: a
 // particle finds its wall contacts analytically from its own position. Each wall produces
 // (delta, n, v) and calls the same law (contact/contact_law.hpp), with the wall's friction

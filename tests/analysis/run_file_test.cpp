@@ -1,4 +1,5 @@
-// Reading the run format of design §3, and every bad-input case of issue 3 with its message.
+// Reading the run format of docs/design.md §3, and every bad-input case of issue 3 with its
+// message.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 

@@ -1,6 +1,6 @@
 #pragma once
-// Synthetic runs in the run-file format of design §3, written with the HDF5 C API directly so
-// the analysis is tested against files it did not write itself.
+// Synthetic runs in the run-file format of docs/design.md §3, written with the HDF5 C API directly
+// so the analysis is tested against files it did not write itself.
 #include <cstdint>
 #include <functional>
 #include <optional>

@@ -1,4 +1,4 @@
-// Particles files (design §2 CSV) and initial_state() reading them.
+// Particles files (docs/design.md §2 CSV) and initial_state() reading them.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Random packings: N and phi as design §2 defines them, no overlaps (checked against all
+// Random packings: N and phi as docs/design.md §2 defines them, no overlaps (checked against all
 // pairs), centres between the walls, deterministic from the seed, unreachable targets refused.
 #include <gtest/gtest.h>
 
@@ -67,7 +67,7 @@ double brute_force_wall_sphere_overlap(const cw::Particles& p, const cw::Config&
   return worst;
 }
 
-// Checks everything design §2 says about a packing of config c.
+// Checks everything docs/design.md §2 says about a packing of config c.
 void check_packing(const cw::Config& c, const cw::Packing& pk) {
   const cw::Particles& p = pk.particles;
   const std::size_t n = p.size();

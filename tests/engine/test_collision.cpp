@@ -1,5 +1,5 @@
 // Head-on collisions through the whole engine (neighbour list, pair loop, velocity Verlet)
-// against an independent integration of the contact ODE (design §2, issue 2 tests).
+// against an independent integration of the contact ODE (docs/design.md §2, issue 2 tests).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -112,7 +112,7 @@ TEST_P(HeadOn, RestitutionAndDurationMatchTheOde) {
 INSTANTIATE_TEST_SUITE_P(ImpactSpeeds, HeadOn, ::testing::Values(0.1, 1.0, 10.0));
 
 TEST(HeadOn, ReferenceMatchesDesignNumbers) {
-  // design §2: t_c ~ 84 us at 1 m/s, ~ 53 us at 10 m/s; e ~ 0.87.
+  // docs/design.md §2: t_c ~ 84 us at 1 m/s, ~ 53 us at 10 m/s; e ~ 0.87.
   const cw::ContactParams law;
   const Outcome a = ode(0.5 * m_nominal, law.kappa_n, law.gamma_n, 1.0);
   const Outcome b = ode(0.5 * m_nominal, law.kappa_n, law.gamma_n, 10.0);

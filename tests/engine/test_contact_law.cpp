@@ -1,4 +1,4 @@
-// The pure law of contact/contact_law.hpp against its formulas (design §2).
+// The pure law of contact/contact_law.hpp against its formulas (docs/design.md §2).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // A colliding, sliding pair across the periodic x and y boundaries feels the same forces as the
-// same pair inside the box, and its tangential spring survives the crossing (design §2).
+// same pair inside the box, and its tangential spring survives the crossing (docs/design.md §2).
 #include <gtest/gtest.h>
 
 #include <cmath>

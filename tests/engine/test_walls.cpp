@@ -1,5 +1,5 @@
-// Walls (design §2, table 2): a sphere sliding on a flat-rough wall, spheres on a bumpy-smooth
-// wall, the bumpy lattice.
+// Walls (docs/design.md §2, table 2): a sphere sliding on a flat-rough wall, spheres on a
+// bumpy-smooth wall, the bumpy lattice.
 #include <gtest/gtest.h>
 
 #include <cmath>

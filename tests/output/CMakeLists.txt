@@ -3,7 +3,7 @@ add_executable(output_tests observables_test.cpp output_test.cpp)
 target_include_directories(output_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(output_tests PRIVATE chutewave_output chutewave_observables ${HDF5_C_LIBRARIES}
                       GTest::gtest_main)
-# h5py cross-check script (design §3 layout), run by the tests under Debian's python.
+# h5py cross-check script (docs/design.md §3 layout), run by the tests under Debian's python.
 target_compile_definitions(output_tests PRIVATE
                            CHUTEWAVE_CHECK_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/check_run_h5.py")
 gtest_discover_tests(output_tests)

@@ -1,5 +1,5 @@
 """Independent check of a run.h5 (and the run.xdmf beside it) with h5py: every name, shape and
-type of design §3. Used by output_test (ctest) and reusable on any run: exits 1 listing what is
+type of docs/design.md §3. Used by output_test (ctest) and reusable on any run: exits 1 listing what is
 wrong.
 
 usage: check_run_h5.py RUN.h5 [--rows S] [--windows P] [--bins B] [--snapshots K]

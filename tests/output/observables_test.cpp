@@ -1,4 +1,5 @@
-// Observables of design §3 on hand-built particle sets whose answers are known in closed form.
+// Observables of docs/design.md §3 on hand-built particle sets whose answers are known in closed
+// form.
 #include "observables/observables.hpp"
 
 #include <gtest/gtest.h>

@@ -14,7 +14,7 @@ import yaml
 
 from robustlib import write
 
-# The design §2 example with its defaults: deleting any key but particles.phi leaves a config
+# The docs/design.md §2 example with its defaults: deleting any key but particles.phi leaves a config
 # that means the same, so deletions never mask or create the error a mutation targets.
 BASE = {
     "seed": 1,

@@ -1,4 +1,4 @@
-"""run.h5 of a real `chute run`, read with h5py: the layout of design §3 (checked by
+"""run.h5 of a real `chute run`, read with h5py: the layout of docs/design.md §3 (checked by
 tests/output/check_run_h5.py, including run.xdmf), and /series values recomputed independently
 from the /snapshots taken at the same instants (mass-weighted com, mean velocity, kinetic
 energy, granular temperature of the box and of the wall slabs)."""
@@ -81,7 +81,7 @@ def test_series_rows_agree_with_snapshots_taken_at_the_same_time(run_file):
 
 def test_early_flow_falls_freely(run_file):
     """Released from near rest: for the first milliseconds the mean flow velocity is -g t
-    (design §5, measured with LIGGGHTS to 0.1 %), whatever the walls do to a few particles."""
+    (docs/design.md §5, measured with LIGGGHTS to 0.1 %), whatever the walls do to a few particles."""
     with h5py.File(run_file, "r") as f:
         t, vy = f["series/t"][()], f["series/vel"][:, 1]
         g = float(f.attrs["g"])

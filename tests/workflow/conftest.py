@@ -1,5 +1,5 @@
 """Fixtures of the workflow tests: paths into the repository and synthetic run files in the
-formats of design §3 (run.h5) and §4 (metrics.json), with known contents, for the unit tests
+formats of docs/design.md §3 (run.h5) and §4 (metrics.json), with known contents, for the unit tests
 of the figure, table, report and archive scripts."""
 
 from __future__ import annotations

@@ -111,7 +111,7 @@ def test_smoke_study_makes_every_table_figure_and_the_report(smoke):
     regimes = {"accelerated", "jammed", "oscillatory", "decaying", "steady"}
     for row in rows:
         assert row["regime"] in regimes, row
-        # N as design §2 defines it: the packing reaches phi within a particle's volume of the target
+        # N as docs/design.md §2 defines it: the packing reaches phi within a particle's volume of the target
         n, phi, lx = int(row["n_particles"]), float(row["phi"]), 0.012
         v_mean = (3.14159265 / 6) * 0.002 ** 3 * (1 + 0.1 ** 2)  # <d^3> of the uniform diameter law
         assert abs(float(row["phi_actual"]) - phi) < 2 * v_mean / lx ** 3, row

@@ -54,7 +54,7 @@ def _sources(top, exclude=()):
 
 
 # chute: the whole engine but the analysis library; chute-analyze: analysis and common only,
-# so that an analysis change rebuilds chute-analyze and never chute (design §4).
+# so that an analysis change rebuilds chute-analyze and never chute (docs/design.md §4).
 CMAKE_TOP = ["CMakeLists.txt", "engine/CMakeLists.txt"]
 CHUTE_SOURCES = CMAKE_TOP + _sources("engine", exclude={"engine/analysis"})
 ANALYZE_SOURCES = CMAKE_TOP + _sources("engine/analysis") + _sources("engine/common")

@@ -1,4 +1,4 @@
-# Figures fig2-fig6 of design §5, fig7 (wall design) and fig8 (Hopf fit), PNG and PDF, each with its provenance in
+# Figures fig2-fig6 of docs/design.md §5, fig7 (wall design) and fig8 (Hopf fit), PNG and PDF, each with its provenance in
 # its own metadata. Every rule runs workflows/scripts/figures.py, which hands it to the module of the
 # rule's name, workflows/scripts/figs/<rule>.py; those and every module they import are inputs, so
 # that editing any code a figure runs rebuilds that figure.

@@ -1,7 +1,7 @@
 # Per-run config and simulation: one job per walls x phi x seed.
 
 
-# The run's config.yaml (design §2): the study's run settings plus walls, phi and seed. The
+# The run's config.yaml (docs/design.md §2): the study's run settings plus walls, phi and seed. The
 # config travels as a parameter, so a change to the run settings reruns exactly the runs it
 # reaches, and adding a phi or a seed leaves the existing runs alone.
 rule run_config:

@@ -2,7 +2,7 @@ $schema: "http://json-schema.org/draft-07/schema#"
 title: chutewave study config (params/<study>.yaml)
 description: >
   One study: a grid of wall configurations x solid fractions x seeds, the run settings every
-  run shares (design §2), the analysis thresholds (read by chute-analyze) and figure choices.
+  run shares (docs/design.md §2), the analysis thresholds (read by chute-analyze) and figure choices.
   Every default lives here; the workflow's scripts hold none. Snakemake fills the defaults
   when it validates the config (snakemake.utils.validate, set_default=True).
 type: object
@@ -68,7 +68,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: run settings merged into every run's config.yaml (design §2); seed, walls and particles.phi come from the grid
+    description: run settings merged into every run's config.yaml (docs/design.md §2); seed, walls and particles.phi come from the grid
     properties:
       box:
         type: object

@@ -26,7 +26,7 @@ FORMAT = "chutewave-outcome/1"
 COMPLETED, UNRESOLVED = "completed", "unresolved"
 # a branch link whose source is unresolved or not run has no initial state: it is not simulated
 NOT_RUN = "not-run"
-UNRESOLVED_EXIT = 4  # design §3: numerical failure with a diagnostic
+UNRESOLVED_EXIT = 4  # docs/design.md §3: numerical failure with a diagnostic
 GUARD_KINDS = ("overlap", "not-finite", "left-box", "outside-walls")
 # the diagnostic's partner in the words of place_text and of the tables
 _WALL_PARTNER = {"lo": "the lo wall", "hi": "the hi wall", None: "a wall"}

@@ -1,4 +1,4 @@
-"""provenance.json of one run: what made run.h5 (design §5, Provenance)."""
+"""provenance.json of one run: what made run.h5 (docs/design.md §5, Provenance)."""
 
 
 import os

@@ -1,4 +1,4 @@
-"""What every table of a study shares: the regimes in design §4's test order, the wall
+"""What every table of a study shares: the regimes in docs/design.md §4's test order, the wall
 parameter columns, the regime-count text of a cell, which walls label stands for each of the
 paper's wall classes (Walls), and CSV reading and writing. It imports no
 other workflow module, so that aggregate.py (tables/regimes.csv, frequencies.csv) and
@@ -10,7 +10,7 @@ import io
 import math
 from collections import Counter
 
-REGIMES = ["accelerated", "jammed", "oscillatory", "decaying", "steady"]  # design §4 test order
+REGIMES = ["accelerated", "jammed", "oscillatory", "decaying", "steady"]  # docs/design.md §4 test order
 OSCILLATING = ("oscillatory", "decaying")  # a wave, sustained or dying out
 ENGAGED = ("oscillatory", "decaying", "steady")  # the walls hold the flow and the material moves
 # A run the engine's numerical guard stopped (exit code 4; workflows/scripts/outcome.py): not a
@@ -23,7 +23,7 @@ WALL_PARAM_COLUMNS = {"geometry": "geometry", "friction": "friction", "diameter"
 
 
 def regime_counts_text(regimes) -> str:
-    """The regimes of a cell's seeds as "accelerated:1 oscillatory:1" (design §4 order)."""
+    """The regimes of a cell's seeds as "accelerated:1 oscillatory:1" (docs/design.md §4 order)."""
     counts = Counter(regimes)
     return " ".join(f"{k}:{counts[k]}" for k in OUTCOMES if k in counts)
 
@@ -34,7 +34,7 @@ def parse_regime_counts(text: str) -> dict[str, int]:
 
 
 def majority(regimes: list[str]) -> str:
-    """Most frequent regime among seeds; a tie goes to the regime tested first (design §4 order)."""
+    """Most frequent regime among seeds; a tie goes to the regime tested first (docs/design.md §4 order)."""
     counts = Counter(regimes)
     return max(counts, key=lambda r: (counts[r], -OUTCOMES.index(r) if r in OUTCOMES else -len(OUTCOMES)))
 

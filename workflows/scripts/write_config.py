@@ -1,4 +1,4 @@
-"""The branch_config job: write a run's config.yaml (design §2) from the config the
+"""The branch_config job: write a run's config.yaml (docs/design.md §2) from the config the
 rule computed as a parameter (JSON text, so that Snakemake reruns the job when it changes)."""
 
 

@@ -39,7 +39,7 @@ sys.path.insert(0, str(HERE.parents[1] / "scripts"))
 import cwflow  # noqa: E402  (the workflow's own grid: grid.exclude applies here too)
 THROUGHPUT_FILE = HERE / "throughput.yaml"
 
-# Engine defaults (design §2, engine/config/config.hpp) for keys a config leaves out.
+# Engine defaults (docs/design.md §2, engine/config/config.hpp) for keys a config leaves out.
 DEFAULTS = {
     "box": {"lx": 0.05, "ly": 0.05, "lz": 0.05},
     "particles": {"diameter": 0.002, "polydispersity": 0.10},
@@ -135,7 +135,7 @@ def estimate_run(cfg: dict, threads: int, tp: dict | None = None) -> dict:
     compute_s = steps * n / (rate_at(float(phi), tp) * threads * efficiency(threads, tp))
     # start-up: packing grows with N (and with phi: the densest packings are slowest)
     seconds = float(tp.get("overhead_s", 10.0)) + n * float(tp.get("packing_s_per_particle", 0.0)) + compute_s
-    # Memory: the run keeps its whole record until it writes run.h5 (design §3).
+    # Memory: the run keeps its whole record until it writes run.h5 (docs/design.md §3).
     rows = t_end / float(_get(cfg, "output", "sample_every"))
     snaps = len(_get(cfg, "output", "snapshots") or [])
     mem = tp.get("memory", {})

@@ -17,7 +17,7 @@ _SEGMENT = re.compile(r"_(lo|hi)\.(" + "|".join(WALL_KEYS) + r")([A-Za-z0-9.+-]+
 
 
 def phi_dir(phi: float) -> str:
-    """Directory name of a solid fraction: design §5 uses two decimals."""
+    """Directory name of a solid fraction: docs/design.md §5 uses two decimals."""
     return f"phi{float(phi):.2f}"
 
 

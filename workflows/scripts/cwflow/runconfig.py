@@ -1,5 +1,5 @@
 """Run configs: a run's settings (the study's run: with every matching overrides entry merged in)
-and its config.yaml (design §2: those settings plus the grid's walls, phi and seed); the checks of
+and its config.yaml (docs/design.md §2: those settings plus the grid's walls, phi and seed); the checks of
 overrides and of any mapping of run settings (a branch's run: too)."""
 
 import copy
@@ -54,7 +54,7 @@ def run_settings(config: dict, walls: str, phi, seed) -> dict:
 
 
 def run_config(run: dict, lo, hi, phi: float, seed: int) -> dict:
-    """The config.yaml of one run (design §2): its run settings (run_settings) plus the grid
+    """The config.yaml of one run (docs/design.md §2): its run settings (run_settings) plus the grid
     values: the walls.lo / walls.hi of its design, phi and seed."""
     particles = dict(run.get("particles", {}))
     particles["phi"] = round(float(phi), 2)

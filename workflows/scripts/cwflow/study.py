@@ -58,7 +58,7 @@ class Study:
         return run_settings(self.config, walls, phi, seed)
 
     def run_config(self, walls: str, phi: float, seed: int) -> dict:
-        """The config.yaml of one run (design §2)."""
+        """The config.yaml of one run (docs/design.md §2)."""
         lo, hi = self.walls_kinds(walls)
         return run_config(self.run_settings(walls, phi, seed), lo, hi, phi, seed)
 
