@@ -1,5 +1,5 @@
 #pragma once
-// Time integration and the run loop (design §2-3).
+// Time integration and the run loop (docs/design.md §2-3).
 //
 // Simulation: velocity Verlet for translation and rotation (spheres: no orientation needed).
 // One step: half kick (F(t), tau(t)) -> drift -> neighbour rebuild if the skin requires it ->
@@ -50,7 +50,7 @@ namespace chutewave {
 inline constexpr double skin_fraction = 0.1;
 inline constexpr double smallest_skin_fraction = 0.02;
 inline constexpr std::uint64_t target_list_steps = 100;
-// Numerical guard (design §3): overlap beyond this fraction of d stops the run; above the
+// Numerical guard (docs/design.md §3): overlap beyond this fraction of d stops the run; above the
 // warning fraction the run warns once.
 inline constexpr double overlap_fail_fraction = 0.30;
 inline constexpr double overlap_warn_fraction = 0.10;
@@ -60,7 +60,7 @@ class Simulation {
   // Takes the particles (positions inside the box, masses and inertia filled). Forces of the
   // initial state are computed unless initial_forces is false (resume: they are in the
   // checkpoint, and recomputing would advance the springs a second time). initial_springs
-  // (a state from a checkpoint, particles/initial_state.hpp) are imported before those forces.
+  // (a state from a checkpoint, setup/initial_state.hpp) are imported before those forces.
   Simulation(const Config& cfg, Particles particles, bool initial_forces = true,
              const std::vector<ContactHistoryEntry>& initial_springs = {});
   // The geometry checks of the constructor without particles (for `chute validate`): the
@@ -132,6 +132,9 @@ class Simulation {
   // kick (Pending).
   void gather_forces(std::size_t b, std::size_t e, bool kick, std::int64_t contacts,
                      int drift_thread);
+  // InputError for particle i of the initial state without positive radius, mass and inertia;
+  // NumericalError when it lies outside the walls or is not finite (guards.cpp).
+  void check_initial_particle(std::size_t i) const;
   // NumericalError naming the first particle that a drift found bad, if any.
   void throw_if_bad() const;
   // A step with this largest overlap ends a run of steps: check_overlap() fails or warns.

@@ -1,5 +1,5 @@
 #pragma once
-// Cell list + Verlet skin neighbour list, periodic in x and y, walls in z (design §2).
+// Cell list + Verlet skin neighbour list, periodic in x and y, walls in z (docs/design.md §2).
 //
 // Half list in CSR form over the particles' storage slots, keyed by their original indices
 // (id): row i holds the partners j with id[j] > id[i] within r_i + r_j + skin, sorted by id[j].
@@ -10,16 +10,17 @@
 // and new rows; pairs are keyed by particle index, never by periodic image, so a pair keeps its
 // history when one of them crosses a periodic boundary.
 //
-// Rebuild criterion (design §2 speed notes): displacement relative to the mean flow. With d_i the
-// displacement of particle i since the last build and m their mean, a pair's separation changed
-// by at most |d_i - d_j| <= |d_i - m| + |d_j - m|, so the list stays complete while
-// 2 max_i |d_i - m| < skin, however fast the whole packing falls.
+// Rebuild criterion (docs/design.md §2 speed notes): displacement relative to the mean flow. With
+// d_i the displacement of particle i since the last build and m their mean, a pair's separation
+// changed by at most |d_i - d_j| <= |d_i - m| + |d_j - m|, so the list stays complete while 2 max_i
+// |d_i - m| < skin, however fast the whole packing falls.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "config/config.hpp"
+#include "neighbor/cell_grid.hpp"
 #include "particles/particles.hpp"
 
 namespace chutewave {
@@ -140,18 +141,12 @@ class NeighborList {
   double max_deviation2(std::size_t b, std::size_t e, const double mean[3]) const;
   double lx = 0.0, ly = 0.0, lz = 0.0, half_lx = 0.0, half_ly = 0.0;
   double d_max = 0.0, skin_limit = 0.0;
-  double cell = 0.0;
-  int ncx = 1, ncy = 1, ncz = 1;
-  int cell_index(const Particles& p, std::size_t i) const;
-  void cell_coords(const Particles& p, std::size_t i, int c[3]) const;  // x, y, z
   std::uint64_t n_builds = 0;
   void touch_from_springs();  // touch = 1 where a spring is stored; contacts_of
-  std::vector<std::size_t> cell_start;
-  std::vector<std::int32_t> cell_items;
+  CellGrid grid;              // cells d_max + skin wide, filled by each build
   // build()'s working arrays, kept between builds (with the list's previous arrays, swapped in)
   // so that a build allocates nothing once the sizes have settled.
   struct BuildScratch {
-    std::vector<int> cell_of;
     std::vector<std::vector<std::int32_t>> rows;  // per thread
     std::vector<std::size_t> start;
     std::vector<std::int32_t> partner, pid, owner, slot_of;

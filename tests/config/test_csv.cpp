@@ -1,4 +1,4 @@
-// Particles files (design §2 CSV) and initial_state() reading them.
+// Particles files (docs/design.md §2 CSV) and initial_state() reading them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "config/load.hpp"
 #include "observables/observables.hpp"
 #include "output/output.hpp"
-#include "particles/packing.hpp"
+#include "setup/packing.hpp"
 
 namespace cw = chutewave;
 

@@ -1,4 +1,4 @@
-# Figures fig2-fig6 of design §5, fig7 (wall design) and fig8 (Hopf fit), PNG and PDF, each with its provenance in
+# Figures fig2-fig6 of docs/design.md §5, fig7 (wall design) and fig8 (Hopf fit), PNG and PDF, each with its provenance in
 # its own metadata. Every rule runs workflows/scripts/figures.py, which hands it to the module of the
 # rule's name, workflows/scripts/figs/<rule>.py; those and every module they import are inputs, so
 # that editing any code a figure runs rebuilds that figure.
@@ -92,7 +92,7 @@ rule fig3_zcom:
 # fig4: snapshots of figures.fig4_walls at the phi nearest figures.fig4_phi, at the paper's
 # times, scaled to the run's t_end when the run is shorter than them (overrides may lengthen it).
 _fig4 = pick_run(FIG4_WALLS, FIGCFG["fig4_phi"])
-FIG4_T_END = (cwflow.run_settings(config, *_fig4) if _fig4 else config["run"])["time"]["t_end"]
+FIG4_T_END = (CHECKED_STUDY.run_settings(*_fig4) if _fig4 else config["run"])["time"]["t_end"]
 rule fig4_snapshots:
     input:
         code=fig_code("fig4_snapshots"),

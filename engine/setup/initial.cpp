@@ -1,5 +1,5 @@
-// Particles from files: the CSV of design §2 (collisions set up by hand), or the last state of
-// an HDF5 run or checkpoint; and initial_state(), which picks the source the config names.
+// Particles from files: the CSV of docs/design.md §2 (collisions set up by hand), or the last state
+// of an HDF5 run or checkpoint; and initial_state(), which picks the source the config names.
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -16,8 +16,8 @@
 #include "common/sha256.hpp"
 #include "config/load.hpp"
 #include "output/output.hpp"
-#include "particles/initial_state.hpp"
-#include "particles/packing.hpp"
+#include "setup/initial_state.hpp"
+#include "setup/packing.hpp"
 #include "walls/walls.hpp"
 
 namespace chutewave {
