@@ -201,7 +201,7 @@ void validate(const Config& c) {
 
   positive("time.dt", c.time.dt, "s");
   positive("time.t_end", c.time.t_end, "s");
-  // Design §2: dt at most a tenth of the Hertz contact time at 1 m/s.
+  // docs/design.md §2: dt at most a tenth of the Hertz contact time at 1 m/s.
   const Derived dv = derive(c);
   const double dt_max = dv.t_contact_1ms / 10.0;
   if (c.time.dt > dt_max) {

@@ -356,7 +356,7 @@ TEST(ConfigDerive, ContactTimeAndRestitutionMatchAnIndependentIntegration) {
   EXPECT_NEAR(dv.t_contact_10ms, r10.duration, 1e-4 * r10.duration);
   EXPECT_NEAR(dv.restitution, r10.restitution, 1e-4);
   EXPECT_NEAR(cw::head_on_collision(0.5 * m, 1.57e6, 0.285, 1.0).restitution, r1.restitution, 1e-4);
-  // Design §2's numbers: t_c = 84 us at 1 m/s, 53 us at 10 m/s, e = 0.87.
+  // docs/design.md §2's numbers: t_c = 84 us at 1 m/s, 53 us at 10 m/s, e = 0.87.
   EXPECT_NEAR(dv.t_contact_1ms, 84e-6, 1e-6);
   EXPECT_NEAR(dv.t_contact_10ms, 53e-6, 1e-6);
   EXPECT_NEAR(dv.restitution, 0.873, 0.002);

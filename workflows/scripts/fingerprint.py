@@ -192,7 +192,7 @@ def _combine(runs: list[dict]) -> str:
 
 def write_series(path: str, s: dict) -> None:
     """A run file of analysis/series.yaml's entry s: z_COM oscillating at freq_hz with amplitude
-    amp_m decaying at decay_per_s, the flow accelerating to vy_final, in the run format of design §3."""
+    amp_m decaying at decay_per_s, the flow accelerating to vy_final, in the run format of docs/design.md §3."""
     t = np.arange(0.0, s["t_end"] + s["dt_sample"] / 2, s["dt_sample"])
     n, box, d = 40, (0.012, 0.012, 0.012), 0.002
     com = np.tile(np.array(box) / 2, (len(t), 1))

@@ -12,7 +12,7 @@ def nearest(values, target: float):
 
 
 def scaled_times(times_paper, t_end: float, paper_t_end: float) -> list[float]:
-    """Design §5: fig4's paper times scaled to the study's t_end."""
+    """docs/design.md §5: fig4's paper times scaled to the study's t_end."""
     return [float(t) * float(t_end) / float(paper_t_end) for t in times_paper]
 
 
