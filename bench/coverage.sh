@@ -2,7 +2,8 @@
 # bench/coverage.sh: line coverage of the engine's physics folders by the fingerprint's reference
 # set (workflows/fingerprint/chute, issue 29). Builds chute with gcc --coverage in build-coverage/
 # (apart from build/), runs the reference set through workflows/scripts/fingerprint.py, and prints
-# gcovr's line coverage of engine/contact, walls, integrator, particles and neighbor.
+# gcovr's line coverage of engine/contact, walls, integrator, particles (the state), setup (packings
+# and initial states, once part of particles/) and neighbor.
 #   bash bench/coverage.sh            # needs gcovr (workflows/setup-debian.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,12 +23,12 @@ trap 'rm -rf "$scratch"' EXIT
 /usr/bin/python3 workflows/scripts/fingerprint.py chute "$dir/bin/chute" --set workflows/fingerprint/chute \
   --out "$scratch/fingerprint.json" --check "$scratch/check.json"
 printf '%-20s %8s %8s %8s\n' folder lines covered percent
-for f in contact walls integrator particles neighbor; do
+for f in contact walls integrator particles setup neighbor; do
   gcovr -r . --object-directory "$dir" --exclude-directories "$dir/CMakeFiles" --filter "engine/$f/" --json-summary "$scratch/$f.json" > /dev/null
   /usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(f\"{'engine/'+sys.argv[2]:<20} {s['line_total']:8d} {s['line_covered']:8d} {s['line_percent']:7.1f}%\")" \
     "$scratch/$f.json" "$f"
 done
 if [ "${1:-}" = "--uncovered" ]; then
   gcovr -r . --object-directory "$dir" --exclude-directories "$dir/CMakeFiles" \
-    --filter 'engine/(contact|walls|integrator|particles|neighbor)/'
+    --filter 'engine/(contact|walls|integrator|particles|setup|neighbor)/'
 fi
