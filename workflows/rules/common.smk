@@ -37,7 +37,8 @@ BRANCH_TABLES = [R + "/tables/branches.csv", R + "/tables/branch_summary.csv"] i
 # simulations depend on FINGERPRINT["chute"], the analysis jobs on FINGERPRINT["analyze"], never
 # on the binaries. Shared by every study, and outside build/, so that a fresh build keeps them.
 FINGERPRINT_TOOL = os.path.join(workflow.basedir, "workflows", "scripts", "fingerprint.py")
-FINGERPRINT_SETS = {"chute": "workflows/fingerprint/chute", "analyze": "workflows/fingerprint/analyze"}
+# beside the Snakefile, as the scripts are, so that a study run from another directory finds them
+FINGERPRINT_SETS = {t: os.path.join(workflow.basedir, "workflows", "fingerprint", t) for t in ("chute", "analyze")}
 FINGERPRINT = {"chute": "results/fingerprints/chute.json", "analyze": "results/fingerprints/chute-analyze.json"}
 FINGERPRINT_CHECK = {t: f"build/fingerprint/{t}.check.json" for t in FINGERPRINT}
 
