@@ -6,6 +6,7 @@
 #include "analysis/spectrum_file.hpp"
 #include "chutewave_version.hpp"
 #include "common/errors.hpp"
+#include "common/wall_class.hpp"
 
 namespace chutewave::analysis {
 
@@ -184,9 +185,8 @@ nlohmann::json wall_params(const RunSeries& run, const std::string& text, const 
 // wall keeps its code (FR, BS); the parameters decide the others (FS, BR).
 std::string wall_class(const std::string& kind, const nlohmann::json& params) {
   if (params.is_null()) return wall_code(kind);
-  const bool flat = params["geometry"] == "flat";
-  const bool rough = params["friction"].get<double>() > 0.0;
-  return std::string(flat ? "F" : "B") + (rough ? "R" : "S");
+  return std::string(
+      wall_class_code(params["geometry"].get<std::string>(), params["friction"].get<double>()));
 }
 
 // The run.h5 initial_state attribute as an object; null for a random packing.

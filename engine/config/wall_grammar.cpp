@@ -158,16 +158,6 @@ const std::vector<NamedWall>& named_walls() {
   return walls;
 }
 
-const std::vector<WallClassRule>& wall_classes() {
-  static const std::vector<WallClassRule> classes{
-      {"FR", "flat", true, "flat, friction > 0"},
-      {"FS", "flat", false, "flat, friction 0"},
-      {"BR", "bumpy", true, "bumpy, friction > 0"},
-      {"BS", "bumpy", false, "bumpy, friction 0"},
-  };
-  return classes;
-}
-
 int word_index(const WallKeyRule& rule, std::string_view word) {
   for (std::size_t i = 0; i < rule.words.size(); ++i)
     if (rule.words[i] == word) return static_cast<int>(i);
@@ -306,11 +296,9 @@ std::string wall_label(const Config& c, int side) {
 }
 
 std::string wall_class(const WallParams& p) {
-  for (const auto& k : wall_classes()) {
-    if (k.geometry == to_string(p.geometry) && k.rough == (p.friction > 0.0))
-      return std::string(k.code);
-  }
-  throw std::logic_error("wall classes do not cover every wall");
+  const std::string_view code = wall_class_code(to_string(p.geometry), p.friction);
+  if (code.empty()) throw std::logic_error("wall classes do not cover every wall");
+  return std::string(code);
 }
 
 // ---- JSON -----------------------------------------------------------------------------------

@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/wall_class.hpp"
+
 namespace chutewave {
 
 // Defaults that are values of their own (the others come from another config key). The structs
@@ -58,14 +60,7 @@ struct NamedWall {
 };
 const std::vector<NamedWall>& named_walls();
 
-// A wall's class: flat or bumpy, rough (friction > 0) or smooth.
-struct WallClassRule {
-  std::string_view code;
-  std::string_view geometry;
-  bool rough;
-  std::string_view meaning;
-};
-const std::vector<WallClassRule>& wall_classes();
+// A wall's class (FR, FS, BR, BS): wall_classes() of common/wall_class.hpp.
 
 // Index of `word` in a word key's values, or -1.
 int word_index(const WallKeyRule& rule, std::string_view word);
