@@ -183,6 +183,17 @@ bool keeps_wall_spring(const ContactHistoryEntry& e, const Config& c, const RunI
   return !replicated && !was.empty() && was == wall_params_json(c, s);
 }
 
+// Positions into [0, lx) x [0, ly): the periodic directions. The second test catches a
+// floor() that rounds a position just below 0 up to exactly L.
+void wrap_periodic(Particles& p, double lx, double ly) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] -= lx * std::floor(p.x[i] / lx);
+    if (p.x[i] >= lx) p.x[i] -= lx;
+    p.y[i] -= ly * std::floor(p.y[i] / ly);
+    if (p.y[i] >= ly) p.y[i] -= ly;
+  }
+}
+
 }  // namespace
 
 Packing initial_state(const Config& c) {
@@ -239,12 +250,7 @@ Packing initial_state(const Config& c) {
   Particles& p = st.particles;
   // Periodic in x and y: any x is the same place as x mod lx (of the source's box, so that the
   // copies of a replicated state do not overlap).
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.x[i] -= o.box.lx * std::floor(p.x[i] / o.box.lx);
-    if (p.x[i] >= o.box.lx) p.x[i] -= o.box.lx;
-    p.y[i] -= o.box.ly * std::floor(p.y[i] / o.box.ly);
-    if (p.y[i] >= o.box.ly) p.y[i] -= o.box.ly;
-  }
+  wrap_periodic(p, o.box.lx, o.box.ly);
   o.springs_source = st.history.size();
   o.steps.push_back({"source", p.size(), solid_fraction(p, o.box)});
 
@@ -304,12 +310,7 @@ Packing initial_state(const Config& c) {
   out.history = std::move(st.history);
   Particles& q = out.particles;
   // The tiled box may differ from the run's by rounding: positions live in [0, L) of the run.
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    q.x[i] -= c.box.lx * std::floor(q.x[i] / c.box.lx);
-    if (q.x[i] >= c.box.lx) q.x[i] -= c.box.lx;
-    q.y[i] -= c.box.ly * std::floor(q.y[i] / c.box.ly);
-    if (q.y[i] >= c.box.ly) q.y[i] -= c.box.ly;
-  }
+  wrap_periodic(q, c.box.lx, c.box.ly);
   out.phi_actual = solid_fraction(q, c.box);
 
   nlohmann::json j;
