@@ -17,9 +17,11 @@ import fingerprint
 def test_digest_ignores_the_making_and_sees_every_number(tmp_path):
     a = write_run_h5(tmp_path / "a.h5")
     b = write_run_h5(tmp_path / "b.h5")
-    with h5py.File(b, "a") as f:  # another host, day, commit and wall time: the same numbers
+    with h5py.File(a, "a") as f:  # built from a clean tree
+        f.attrs["git_dirty"] = 0
+    with h5py.File(b, "a") as f:  # another host, day, commit, wall time and a dirty tree: the same numbers
         f.attrs["host"], f.attrs["created"], f.attrs["git_commit"] = "elsewhere", "2027-01-01T00:00:00Z", "f" * 40
-        f.attrs["wall_time_s"] = 99.0
+        f.attrs["wall_time_s"], f.attrs["git_dirty"] = 99.0, 1
     assert fingerprint.h5_digest(str(a)) == fingerprint.h5_digest(str(b))
     with h5py.File(b, "a") as f:  # one sample of one series one ulp off
         com = f["series/com"][()]

@@ -31,15 +31,16 @@ import yaml
 
 FORMAT = "chutewave-fingerprint/1"
 # Root attributes that describe the making of a file rather than its numbers: times of day, wall
-# time, host, the commit, the version label, the compiler (what it compiles to is in the numbers).
-MAKING_ATTRS = frozenset({"created", "started", "finished", "wall_time_s", "host", "git_commit",
+# time, host, the commit and whether the tree was dirty, the version label, the compiler (what it
+# compiles to is in the numbers).
+MAKING_ATTRS = frozenset({"created", "started", "finished", "wall_time_s", "host", "git_commit", "git_dirty",
                           "engine_version", "compiler", "compiler_flags", "initial_file", "initial_sha256"})
 # initial_state (a JSON attribute) names its source file and the hash of the source's bytes,
 # which hold the source's own times of day: both are left out, the source's numbers are not.
 JSON_ATTRS = frozenset({"initial_state"})
 JSON_MAKING_KEYS = frozenset({"file", "sha256"})
 # Keys of metrics.json that name files, their hashes or times rather than numbers (inputs, provenance).
-MAKING_KEYS = frozenset({"inputs", "provenance", "created", "git_commit", "engine_version",
+MAKING_KEYS = frozenset({"inputs", "provenance", "created", "git_commit", "git_dirty", "engine_version",
                          "compiler", "compiler_flags", "host"})
 
 
