@@ -13,7 +13,7 @@ description: >
   FR-FR down from its steady flow at 0.56 and BS-BS down from its jammed state at 0.60, in steps
   of 0.02 and 3 s a link, each link starting from the developed state of the one before.
 grid:
-  # Three sub-grids; the study is their union (`python3 workflows/scripts/cwflow.py plan` prints it).
+  # Three sub-grids; the study is their union (`/usr/bin/python3 workflows/scripts/cwflow plan` prints it).
   # The cold release, the paper's own protocol: seed 1 everywhere for the symmetric walls
   - walls: [FR-FR, BS-BS]
     phi: [0.20, 0.30, 0.35, 0.40, 0.45, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60, 0.62]
