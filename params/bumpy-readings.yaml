@@ -2,7 +2,7 @@
 # as BS-BS over phi 0.44-0.60 and as FR-BS at 0.35 for 60 s, with FR-FR as the reference, in the
 # default study's thin chute (10 x 20 mm, the paper's 50 mm wall gap, dt 2 us).
 # 60 runs of 4 s (phi 0.44-0.60 in steps of 0.04), 10 of 60 s (FR-X at 0.35) and 10 branch
-# links of 3 s; cost: README.md ("The studies") and docs/walls.md ("The readings study").
+# links of 3 s; cost: README.md ("The studies"), findings: docs/studies.md and docs/walls.md ("The readings study").
 study: bumpy-readings
 description: >
   The paper's bumpy-smooth wall read five ways (docs/walls.md): BS, a hexagonal close packing

@@ -1,8 +1,8 @@
 # Quick study (the default): the paper's wall gap, its three wall configurations and its phi
 # range in a thin chute, by cold release (33 runs) and by continuation (4 branches, 16 links).
 # docs/reductions.md gives the evidence for the thin chute (onset of wall contact, the wave
-# against lx, ly, dt and LIGGGHTS) and what it cannot show; README.md gives the measured cost
-# and the regimes found.
+# against lx, ly, dt and LIGGGHTS) and what it cannot show; README.md gives the measured cost,
+# docs/studies.md the regimes found.
 study: quick
 description: >
   The paper's 50 mm wall gap in a thin chute: 10 mm (5 d) across in x and 20 mm (10 d) along

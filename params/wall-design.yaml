@@ -1,6 +1,6 @@
 # Wall design study (issue 17): which bumpy hi wall agitates the flow as much as the flat-rough
 # lo wall opposite it? The lo wall stays flat-rough; the hi wall's sphere spacing a, sphere
-# diameter d_w and friction mu_w are grid axes (README "Changing a study": wall axes), and
+# diameter d_w and friction mu_w are grid axes (docs/configuring.md, "Vary a wall parameter"), and
 # tables/wall_design.csv, fig7 and the report's "Wall designs" section compare the near-wall
 # temperatures T_hi / T_lo of every design.
 study: wall-design
