@@ -177,5 +177,5 @@ def test_sigkill_while_writing_run_file_leaves_no_run_file_and_resume_finishes(s
 
 def test_results_do_not_depend_on_thread_count(study):
     """engine/integrator/simulation.hpp: each particle sums its pair forces in a fixed order,
-    so 1 and 2 threads give the same bits (README: results match across thread counts)."""
+    so 1 and 2 threads give the same bits (docs/engine.md, "Determinism": results match across thread counts)."""
     assert_identical_runs(study["refs"][1][0], study["refs"][2][0])
