@@ -63,7 +63,7 @@ properties:
     type: integer
     minimum: 1
     default: 1
-    description: OpenMP threads per simulate job (results are bit-identical only at equal thread count)
+    description: OpenMP threads per simulate job (results are bit-identical across thread counts, docs/engine.md Determinism)
   run:
     type: object
     additionalProperties: false
