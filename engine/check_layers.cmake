@@ -1,7 +1,7 @@
 # Fails when a library includes from a layer above its own (engine/CMakeLists.txt declares the
 # order). cmake -DROOT=<engine dir> "-DLAYERS=common;contact;..." -P check_layers.cmake
 # Every '#include "dir/file"' of a .hpp/.cpp under ROOT/<layer>/ must name a layer at or below
-# <layer>; analysis/ may include only common/ and itself. Includes of files that are no layer's
+# <layer>. Includes of files that are no layer's
 # (generated headers, a test's own) are not checked.
 if(NOT DEFINED ROOT OR NOT DEFINED LAYERS)
   message(FATAL_ERROR "usage: cmake -DROOT=<engine dir> -DLAYERS=<layer;...> -P check_layers.cmake")
@@ -15,7 +15,7 @@ function(check_dir dir allowed)
       string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"/]+)/([^\"]+)\".*" "\\1" to "${line}")
       string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"]+)\".*" "\\1" what "${line}")
       list(FIND LAYERS ${to} known)
-      if(known EQUAL -1 AND NOT to STREQUAL "analysis")
+      if(known EQUAL -1)
         continue()
       endif()
       list(FIND allowed ${to} ok)
@@ -34,9 +34,6 @@ foreach(layer ${LAYERS})
     check_dir(${layer} "${below}")
   endif()
 endforeach()
-if(IS_DIRECTORY ${ROOT}/analysis)
-  check_dir(analysis "common;analysis")
-endif()
 if(bad)
   message(FATAL_ERROR "an engine library includes from a layer above it")
 endif()

@@ -1,16 +1,20 @@
-# Analysis library and chute-analyze (docs/design.md §4). Links none of the simulation libraries, so a
-# change here never rebuilds `chute`, and `chute` changes never rebuild this.
+# Analysis (docs/design.md §4), in two libraries:
+# - chutewave_classify: the thresholds, the spectrum and the regime classifier, on in-memory series.
+#   `chute` links it too: its settle test (engine/settle/) judges a run's windows with this one
+#   classifier, so a change here rebuilds both binaries (their fingerprints say whether results moved).
+# - chutewave_analysis: run files, spectrum files, metrics.json and the chute-analyze command line.
+add_library(chutewave_classify STATIC analysis_config.cpp classify.cpp spectrum.cpp)
+target_link_libraries(chutewave_classify PUBLIC chutewave_common PRIVATE PkgConfig::FFTW3 yaml-cpp)
+
 add_library(chutewave_analysis
-  analysis_config.cpp
-  classify.cpp
   cli.cpp
   h5io.cpp
+  metrics.cpp
   run_series.cpp
-  spectrum.cpp
   spectrum_file.cpp)
 target_link_libraries(chutewave_analysis
-  PUBLIC chutewave_common chutewave_hash HDF5::HDF5 nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::FFTW3 yaml-cpp)
+  PUBLIC chutewave_classify chutewave_common chutewave_hash HDF5::HDF5 nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp)
 
 add_executable(chute-analyze chute_analyze.cpp)
 target_link_libraries(chute-analyze PRIVATE chutewave_analysis)

@@ -15,7 +15,7 @@ namespace chutewave::analysis {
 namespace {
 
 [[noreturn]] void fail(const std::string& origin, const std::string& key, const std::string& what) {
-  throw InputError(origin + ": analysis." + key + ": " + what);
+  throw InputError(origin + ": analysis." + key + ": " + what, "analysis." + key);
 }
 
 double as_number(const YAML::Node& n, const std::string& origin, const std::string& key) {

@@ -30,6 +30,7 @@ struct AnalysisConfig {
   double decay_ratio = 0.5;  // last-window amplitude / largest earlier one, for sustained
   int windows = 5;           // successive windows for the amplitude history
   double min_periods = 2.0;  // periods of the peak frequency each window must hold
+  bool operator==(const AnalysisConfig&) const = default;
 };
 
 // Parses the `analysis:` mapping of a study config given as YAML text; other top-level keys are

@@ -2,7 +2,6 @@
 // Regime of a run (docs/design.md §4), tested in this order: accelerated, jammed, oscillatory,
 // decaying, steady. Every quantity is made dimensionless with the run's d, g and sqrt(g d)
 // before it meets its threshold.
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -45,11 +44,5 @@ struct Classification {
 // sets how many parts there are: analysis.windows, or fewer (at least 2) if the window holds
 // fewer than windows x min_periods periods of it.
 Classification classify(const RunSeries& run, const AnalysisConfig& c, double dominant_hz);
-
-// metrics.json (docs/design.md §4): walls, phi, phi_target, seed, regime, frequency_hz,
-// scaled_frequency, amplitude_m, mean_vy_final, temperature_lo_final, temperature_hi_final,
-// the windows, the thresholds and every criterion with its value and threshold.
-nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const AnalysisConfig& c,
-                            const Classification& k);
 
 }  // namespace chutewave::analysis

@@ -4,7 +4,7 @@
 #include <ctime>
 #include <optional>
 
-#include "analysis/classify.hpp"
+#include "analysis/metrics.hpp"
 #include "analysis/run_series.hpp"
 #include "analysis/spectrum_file.hpp"
 #include "chutewave_version.hpp"

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/analysis_config.hpp"
 #include "config/wall_grammar.hpp"
 #include "contact/contact_params.hpp"
 
@@ -88,9 +89,30 @@ struct BumpySpec {
   unsigned long long seed = 1;
 };
 
+// time.settle (docs/engine.md, "Settling"): after t_end the run goes on one window at a time
+// and stops when its last two windows agree, by the analysis classifier's own tests (the run's
+// `analysis:` thresholds) and within these tolerances; a packing jammed in two consecutive
+// windows stops at once, even before t_end; a run that never agrees stops at `max`, unsettled.
+// Window boundaries lie at t_end + k window (k any integer), so the stop step depends on the
+// config alone.
+struct SettleSpec {
+  double window = 1.0;  // s, W
+  double max = 10.0;    // s, T_max: t_end plus a whole number of windows
+  // Two windows agree when |a2 - a1| <= accel_tolerance g (a: the acceleration test's value,
+  // -d<v_y>/dt in g) and, for an oscillation (oscillatory or decaying), the amplitude and the
+  // frequency of the windows' dominant z_COM peaks differ by at most these fractions of the larger.
+  double accel_tolerance = 0.05;
+  double amplitude_tolerance = 0.2;
+  double frequency_tolerance = 0.05;
+  bool operator==(const SettleSpec&) const = default;
+};
+
 struct TimeSpec {
   double dt = 1.0e-6;  // s
-  double t_end = 1.0;  // s
+  double t_end = 1.0;  // s; with settle, the shortest run T_min (a jammed packing may stop earlier)
+  std::optional<SettleSpec> settle;
+  // The longest the run may go: settle.max, or t_end.
+  double t_last() const { return settle ? settle->max : t_end; }
 };
 
 struct OutputSpec {
@@ -118,6 +140,9 @@ struct Config {
   std::array<double, 3> gravity{0.0, -9.81, 0.0};
   TimeSpec time;
   OutputSpec output;
+  // `analysis:` thresholds the settle test classifies its windows with (skip and skip_fraction
+  // unused: a window is judged whole); read only with time.settle.
+  std::optional<analysis::AnalysisConfig> analysis;
   std::string source_yaml;  // the config file's text as read (for provenance)
 };
 

@@ -121,6 +121,14 @@ std::string resolved_yaml(const Config& c) {
   y << "gravity: " << flow_list(c.gravity.data(), 3) << "\n";
   y << "time:\n  dt: " << yaml_double(c.time.dt) << "\n  t_end: " << yaml_double(c.time.t_end)
     << "\n";
+  // settle and analysis only where set, so that a config without them resolves as before
+  if (const auto& st = c.time.settle) {
+    y << "  settle:\n    window: " << yaml_double(st->window)
+      << "\n    max: " << yaml_double(st->max)
+      << "\n    accel_tolerance: " << yaml_double(st->accel_tolerance)
+      << "\n    amplitude_tolerance: " << yaml_double(st->amplitude_tolerance)
+      << "\n    frequency_tolerance: " << yaml_double(st->frequency_tolerance) << "\n";
+  }
   const auto& o = c.output;
   y << "output:\n  sample_every: " << yaml_double(o.sample_every)
     << "\n  wall_layer: " << yaml_double(o.wall_layer) << "\n  profile_bins: " << o.profile_bins
@@ -132,6 +140,19 @@ std::string resolved_yaml(const Config& c) {
   }
   y << "\n  snapshots: " << flow_list(o.snapshots.data(), o.snapshots.size())
     << "\n  checkpoint_every: " << yaml_double(o.checkpoint_every) << "\n";
+  if (const auto& a = c.analysis) {
+    y << "analysis:\n  skip: " << yaml_double(a->skip)
+      << "\n  skip_fraction: " << yaml_double(a->skip_fraction)
+      << "\n  window: " << analysis::to_string(a->window) << "\n  pad_factor: " << a->pad_factor
+      << "\n  final_window: " << yaml_double(a->final_window)
+      << "\n  accel_window: " << yaml_double(a->accel_window)
+      << "\n  accel_slope: " << yaml_double(a->accel_slope)
+      << "\n  jammed_speed: " << yaml_double(a->jammed_speed)
+      << "\n  min_prominence: " << yaml_double(a->min_prominence)
+      << "\n  oscillation_amplitude: " << yaml_double(a->oscillation_amplitude)
+      << "\n  decay_ratio: " << yaml_double(a->decay_ratio) << "\n  windows: " << a->windows
+      << "\n  min_periods: " << yaml_double(a->min_periods) << "\n";
+  }
   return y.str();
 }
 
@@ -177,6 +198,7 @@ bool same_settings(const Config& a, const Config& b) {
          a.contact.gamma_t == b.contact.gamma_t && a.contact.mu == b.contact.mu &&
          a.bumpy.diameter == b.bumpy.diameter && a.bumpy.spacing == b.bumpy.spacing &&
          a.gravity == b.gravity && a.time.dt == b.time.dt && a.time.t_end == b.time.t_end &&
+         a.time.settle == b.time.settle && a.analysis == b.analysis &&
          a.output.sample_every == b.output.sample_every &&
          a.output.wall_layer == b.output.wall_layer &&
          a.output.profile_bins == b.output.profile_bins &&

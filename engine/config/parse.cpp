@@ -237,15 +237,33 @@ class Reader {
   std::string origin_;
 };
 
-Config read_config(const YAML::Node& root, const Reader& r) {
+// time.settle: {window, max, accel_tolerance, amplitude_tolerance, frequency_tolerance}.
+SettleSpec read_settle(const YAML::Node& node, const Reader& r) {
+  SettleSpec s;
+  for (const auto& [k, v] : r.mapping(
+           node, "time.settle",
+           {"window", "max", "accel_tolerance", "amplitude_tolerance", "frequency_tolerance"})) {
+    const std::string key = "time.settle." + k;
+    if (k == "window") s.window = r.number(v, key, "s");
+    if (k == "max") s.max = r.number(v, key, "s");
+    if (k == "accel_tolerance") s.accel_tolerance = r.number(v, key, "g");
+    if (k == "amplitude_tolerance") s.amplitude_tolerance = r.number(v, key, "fraction");
+    if (k == "frequency_tolerance") s.frequency_tolerance = r.number(v, key, "fraction");
+  }
+  return s;
+}
+
+Config read_config(const YAML::Node& root, const Reader& r, bool& analysis_given) {
   Config c;
   // An empty document is an empty mapping: every key takes its default.
   if (root.IsNull()) return c;
   bool snapshots_given = false;
   for (const auto& [key, node] : r.mapping(root, "",
                                            {"seed", "box", "walls", "particles", "contact", "bumpy",
-                                            "gravity", "time", "output"})) {
-    if (key == "seed") {
+                                            "gravity", "time", "output", "analysis"})) {
+    if (key == "analysis") {
+      analysis_given = true;  // parse_config reads it with the analysis library's own parser
+    } else if (key == "seed") {
       c.seed = r.integer<unsigned long long>(node, "seed");
     } else if (key == "box") {
       for (const auto& [k, v] : r.mapping(node, "box", {"lx", "ly", "lz"})) {
@@ -312,8 +330,12 @@ Config read_config(const YAML::Node& root, const Reader& r) {
       }
       std::copy(g.begin(), g.end(), c.gravity.begin());
     } else if (key == "time") {
-      for (const auto& [k, v] : r.mapping(node, "time", {"dt", "t_end"})) {
-        (k == "dt" ? c.time.dt : c.time.t_end) = r.number(v, "time." + k, "s");
+      for (const auto& [k, v] : r.mapping(node, "time", {"dt", "t_end", "settle"})) {
+        if (k == "settle") {
+          c.time.settle = read_settle(v, r);
+        } else {
+          (k == "dt" ? c.time.dt : c.time.t_end) = r.number(v, "time." + k, "s");
+        }
       }
     } else if (key == "output") {
       auto& o = c.output;
@@ -372,14 +394,18 @@ Config parse_config(const std::string& yaml_text, const std::string& origin) {
                      " YAML documents; a run config is one");
   }
   Config c;
+  bool analysis_given = false;
   try {
-    c = docs.empty() ? Config{} : read_config(docs.front(), Reader(origin));
+    c = docs.empty() ? Config{} : read_config(docs.front(), Reader(origin), analysis_given);
     if (docs.empty()) c.output.snapshots = {0.0, 0.5 * c.time.t_end, c.time.t_end};
   } catch (const YAML::Exception& e) {
     // Not expected after the type checks above; kept so no yaml-cpp error escapes.
     throw InputError(origin + ": unreadable config: " + e.msg);
   }
   c.source_yaml = yaml_text;
+  // The same parser and checks as chute-analyze's --config, so the settle test and the
+  // analysis read one set of thresholds the same way (it names origin and analysis.<key>).
+  if (analysis_given) c.analysis = analysis::parse_analysis_config(yaml_text, origin);
   try {
     validate(c);
   } catch (const InputError& e) {

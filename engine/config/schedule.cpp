@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
+#include "analysis/spectrum.hpp"
 #include "common/errors.hpp"
 #include "common/number_text.hpp"
 
@@ -13,6 +15,9 @@ namespace {
 [[noreturn]] void out_of_range(const std::string& key, double value, const std::string& valid) {
   throw InputError(key + " = " + shortest_text(value) + " is out of range; valid: " + valid, key);
 }
+
+// The key that bounds a run's times: the longest it may go.
+std::string last_key(const Config& c) { return c.time.settle ? "time.settle.max" : "time.t_end"; }
 
 }  // namespace
 
@@ -33,12 +38,45 @@ Schedule schedule(const Config& c) {
   s.n_steps = steps(c.time.t_end, "time.t_end");
   s.sample_every_steps = steps(c.output.sample_every, "output.sample_every");
   s.profile_every_steps = steps(c.output.profile_every, "output.profile_every");
+  s.last_step = s.n_steps;
+  if (const auto& st = c.time.settle) {
+    s.window_steps = steps(st->window, "time.settle.window");
+    s.max_steps = steps(st->max, "time.settle.max");
+    s.last_step = s.max_steps;
+    // A window is judged on whole /series rows, so its ends must be sample steps.
+    for (const auto& [key, n] : {std::pair<const char*, std::uint64_t>{"time.t_end", s.n_steps},
+                                 {"time.settle.window", s.window_steps}}) {
+      if (n % s.sample_every_steps != 0) {
+        throw InputError(std::string(key) + " = " + shortest_text(static_cast<double>(n) * dt) +
+                             " is not a whole number of samples; valid with time.settle: a "
+                             "multiple of output.sample_every = " +
+                             shortest_text(c.output.sample_every),
+                         key);
+      }
+    }
+    if (s.window_steps / s.sample_every_steps < analysis::min_window_samples) {
+      throw InputError(
+          "time.settle.window = " + shortest_text(st->window) + " holds " +
+              std::to_string(s.window_steps / s.sample_every_steps) + " samples; valid: at least " +
+              std::to_string(analysis::min_window_samples) +
+              " samples of output.sample_every = " + shortest_text(c.output.sample_every),
+          "time.settle.window");
+    }
+    if ((s.max_steps - s.n_steps) % s.window_steps != 0) {
+      throw InputError("time.settle.max = " + shortest_text(st->max) +
+                           " is not time.t_end plus a whole number of windows; valid: " +
+                           shortest_text(c.time.t_end) + " + k * " + shortest_text(st->window) +
+                           " s (k = 0, 1, 2, ...)",
+                       "time.settle.max");
+    }
+  }
+  const double t_last = c.time.t_last();
   if (const auto& w = c.output.profile_window) {
     const std::string key = "output.profile_window";
-    if (!((*w)[0] >= 0.0 && (*w)[0] < (*w)[1] && (*w)[1] <= c.time.t_end)) {
+    if (!((*w)[0] >= 0.0 && (*w)[0] < (*w)[1] && (*w)[1] <= t_last)) {
       throw InputError(key + " = [" + shortest_text((*w)[0]) + ", " + shortest_text((*w)[1]) +
-                           "] is not a window of the run; valid: 0 <= t0 < t1 <= time.t_end = " +
-                           shortest_text(c.time.t_end),
+                           "] is not a window of the run; valid: 0 <= t0 < t1 <= " + last_key(c) +
+                           " = " + shortest_text(t_last),
                        key);
     }
     s.profile_window_every_steps =
@@ -56,8 +94,8 @@ Schedule schedule(const Config& c) {
   for (std::size_t i = 0; i < c.output.snapshots.size(); ++i) {
     const std::string key = "output.snapshots[" + std::to_string(i) + "]";
     const double t = c.output.snapshots[i];
-    if (!(t >= 0.0 && t <= c.time.t_end)) {
-      out_of_range(key, t, "0 <= " + key + " <= time.t_end = " + shortest_text(c.time.t_end));
+    if (!(t >= 0.0 && t <= t_last)) {
+      out_of_range(key, t, "0 <= " + key + " <= " + last_key(c) + " = " + shortest_text(t_last));
     }
     const auto n = static_cast<std::uint64_t>(std::round(t / dt));
     if (!s.snapshot_steps.empty() && n <= s.snapshot_steps.back()) {

@@ -201,6 +201,22 @@ void validate(const Config& c) {
 
   positive("time.dt", c.time.dt, "s");
   positive("time.t_end", c.time.t_end, "s");
+  if (const auto& st = c.time.settle) {
+    positive("time.settle.window", st->window, "s");
+    positive("time.settle.accel_tolerance", st->accel_tolerance, "g");
+    positive("time.settle.amplitude_tolerance", st->amplitude_tolerance, "(a fraction)");
+    positive("time.settle.frequency_tolerance", st->frequency_tolerance, "(a fraction)");
+    if (!(st->max >= c.time.t_end)) {
+      out_of_range("time.settle.max", st->max,
+                   "time.settle.max >= time.t_end = " + shortest_text(c.time.t_end) + " s");
+    }
+  }
+  if (c.analysis && !c.time.settle) {
+    throw InputError(
+        "analysis: the thresholds of a run config are read only by time.settle, which this "
+        "config lacks; valid: add time.settle, or leave analysis to chute-analyze --config",
+        "analysis");
+  }
   // docs/design.md §2: dt at most a tenth of the Hertz contact time at 1 m/s.
   const Derived dv = derive(c);
   const double dt_max = dv.t_contact_1ms / 10.0;

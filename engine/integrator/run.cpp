@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <random>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include "config/schedule.hpp"
 #include "integrator/simulation.hpp"
 #include "output/output.hpp"
+#include "settle/settle.hpp"
 #include "setup/packing.hpp"
 
 namespace chutewave {
@@ -209,24 +211,30 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
     cp.particles = Particles{};
   };
   if (!resumed) record_step();
+  // time.settle: the windows so far (a resumed run judges them again from its stored series).
+  std::optional<SettleMonitor> settle;
+  if (cfg.time.settle) {
+    settle.emplace(cfg, sch);
+    if (resumed) settle->replay(s.step_count(), cp.record.series);
+  }
+  const std::uint64_t last_step = sch.last_step;
 
   const std::uint64_t first = s.step_count();
   const auto seg0 = Clock::now();
   auto last_cp = Clock::now();
   auto last_progress = Clock::now();
   const double progress_every = opt.progress_tty ? 1.0 : 10.0;
-  const double t_end = static_cast<double>(sch.n_steps) * cfg.time.dt;
+  const double t_end = static_cast<double>(last_step) * cfg.time.dt;
   auto report = [&](bool final_line) {
     if (!opt.progress) return;
     const double el = seconds_since(seg0);
     const double rate = el > 0.0 ? static_cast<double>(s.step_count() - first) / el : 0.0;
-    const double left =
-        rate > 0.0 ? static_cast<double>(sch.n_steps - s.step_count()) / rate : -1.0;
+    const double left = rate > 0.0 ? static_cast<double>(last_step - s.step_count()) / rate : -1.0;
     std::ostringstream o;
     o << std::setprecision(4) << "chute: t = " << s.time() << " / " << t_end << " s (" << std::fixed
       << std::setprecision(1)
       << 100.0 * static_cast<double>(s.step_count()) /
-             static_cast<double>(std::max<std::uint64_t>(1, sch.n_steps))
+             static_cast<double>(std::max<std::uint64_t>(1, last_step))
       << " %), " << std::setprecision(0) << rate << " steps/s, ETA " << hms(left) << ", contacts "
       << s.contacts();
     if (opt.progress_tty)
@@ -241,8 +249,9 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
   auto steps_to_next_event = [&]() {
     const std::uint64_t k = s.step_count();
     auto after_k = [k](std::uint64_t every) { return (k / every + 1) * every; };
-    std::uint64_t next = std::min({sch.n_steps, after_k(64), after_k(sch.sample_every_steps),
+    std::uint64_t next = std::min({last_step, after_k(64), after_k(sch.sample_every_steps),
                                    after_k(sch.profile_every_steps)});
+    if (settle) next = std::min(next, settle->next_boundary(k));
     if (sch.profile_window_every_steps > 0 && k < sch.profile_window_steps[1]) {
       const std::uint64_t k0 = sch.profile_window_steps[0], every = sch.profile_window_every_steps;
       next = std::min(next, k < k0 ? k0 : k0 + ((k - k0) / every + 1) * every);
@@ -253,9 +262,12 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
     return next > k ? next - k : std::uint64_t{1};
   };
 
-  while (s.step_count() < sch.n_steps) {
+  while (s.step_count() < last_step) {
     sim_ref.advance(steps_to_next_event());
     record_step();
+    if (settle && settle->is_boundary(s.step_count()) &&
+        settle->at_boundary(s.step_count(), cp.record.series))
+      break;
     if (!s.warnings.empty() && opt.progress) {
       if (opt.progress_tty) *opt.progress << '\n';
       for (const auto& w : s.warnings) *opt.progress << "chute: " << w << '\n';
@@ -283,6 +295,13 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
     }
   }
   report(true);
+  if (settle) {
+    cp.info.settle = settle->json(s.time());
+    if (opt.progress)
+      *opt.progress << "chute: " << (settle->settled() ? "settled" : "unsettled") << " ("
+                    << settle->reason() << ") at t = " << s.time() << " s, last window "
+                    << settle->windows().back().regime << "\n";
+  }
   cp.info.finished = utc_now_iso8601();
   cp.info.wall_time_s = wall_before + seconds_since(t_wall0);
   write_run_file(opt.out_path, cp.info, cp.record);

@@ -77,6 +77,9 @@ struct RunInfo {
   std::string initial_file, initial_sha256;
   std::optional<double> initial_time;  // the source's time, s (none for a CSV source)
   std::string initial_state;           // JSON object
+  // time.settle's record (settle/settle.hpp): JSON object; empty for a run without settle, and
+  // in checkpoints (a resumed run judges its windows again from the series).
+  std::string settle;
 };
 
 // Everything a resumed run needs to continue bit-for-bit.

@@ -132,6 +132,7 @@ void write_info(hid_t root, const char* format, const RunInfo& info) {
   h5::attr_string(root, "started", info.started);
   h5::attr_string(root, "finished", info.finished);
   h5::attr_double(root, "wall_time_s", info.wall_time_s);
+  if (!info.settle.empty()) h5::attr_string(root, "settle", info.settle);
   if (!info.initial_state.empty()) {
     h5::attr_string(root, "initial_file", info.initial_file);
     h5::attr_string(root, "initial_sha256", info.initial_sha256);

@@ -1,6 +1,7 @@
 // Regime classification against synthetic runs with known regimes (issue 3), and the flip of
 // each decision when its threshold moves past the measured value.
 #include "analysis/classify.hpp"
+#include "analysis/metrics.hpp"
 
 #include <gtest/gtest.h>
 

@@ -267,7 +267,11 @@ TEST(ConfigResolved, RoundTripIsExactForAwkwardValues) {
   c.contact = {1.57e6, 2.06e6, 0.285, 1.0 / 7.0, 0.5};
   c.bumpy = {0.0021, 0.0022};
   c.gravity = {-0.0, -9.81, 1e-300};
-  c.time = {1.0e-7, 0.001};
+  c.time = {1.0e-7, 0.001, cw::SettleSpec{0.002, 0.005, 0.07, 0.3, 0.04}};
+  c.analysis = cw::analysis::AnalysisConfig{};
+  c.analysis->accel_slope = 0.07;
+  c.analysis->windows = 4;
+  c.analysis->window = cw::analysis::WindowFunction::blackman;
   c.output.sample_every = 1.0e-4;
   c.output.profile_every = 5.0e-4;
   c.output.wall_layer = 0.004;
