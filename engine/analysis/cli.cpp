@@ -66,8 +66,8 @@ AnalysisConfig config_of(const Args& a) {
 int spectrum_cmd(const Args& a, std::ostream& out) {
   if (a.positional.size() != 1)
     throw InputError(std::string("spectrum takes one RUN.h5\n") + usage);
-  const AnalysisConfig c = config_of(a);
   const RunSeries run = read_run_series(a.positional[0]);
+  const AnalysisConfig c = analysis_for_run(run, config_of(a));
   SpectrumRecord r = spectrum_of_run(run, c);
   r.run_sha256 = sha256_file(run.path);
   write_spectrum_file(a.out, r);
@@ -81,8 +81,8 @@ int spectrum_cmd(const Args& a, std::ostream& out) {
 int classify_cmd(const Args& a, const std::vector<std::string>& argv, std::ostream& out) {
   if (a.positional.size() != 2)
     throw InputError(std::string("classify takes RUN.h5 and SPECTRUM.h5\n") + usage);
-  const AnalysisConfig c = config_of(a);
   const RunSeries run = read_run_series(a.positional[0]);
+  const AnalysisConfig c = analysis_for_run(run, config_of(a));
   const SpectrumRecord spec = read_spectrum_file(a.positional[1]);
   const std::string run_sha = sha256_file(run.path);
   // The peak must come from this run and this window, or the classification mixes two analyses.

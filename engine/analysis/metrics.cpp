@@ -66,6 +66,11 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
   // Where the initial state came from (issue 21), so that a chain of runs traces back.
   m["initial_state"] = initial_state_json(run);
   m["regime"] = k.regime;
+  // When the run ended, and whether it settled (null: a run without a settle rule, judged at
+  // its fixed t_end); settle: the engine's record, windows included.
+  m["t_end_s"] = run.t.empty() ? json(nullptr) : json(run.t.back());
+  m["settled"] = run.settled ? json(*run.settled) : json(nullptr);
+  m["settle"] = run.settle.empty() ? json(nullptr) : json::parse(run.settle);
   m["d"] = run.d;
   m["g"] = run.g;
   if (peak.peak_found) {

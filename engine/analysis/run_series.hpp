@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis/analysis_config.hpp"
+
 namespace chutewave::analysis {
 
 inline constexpr const char* run_format = "chutewave-run/1";
@@ -21,6 +23,10 @@ struct RunSeries {
   std::string config_yaml;                     // resolved run config ("" if absent)
   std::optional<double> phi_target;  // particles.phi (or particles.initial.phi) of config_yaml
   std::string initial_state;  // JSON object (run.h5 initial_state) of a state from a file, or ""
+  // time.settle's record (run.h5 settle, JSON) of a run with a settle rule, or "".
+  std::string settle;
+  std::optional<double> settle_window_s;  // its window, s
+  std::optional<bool> settled;            // whether its last two windows agreed
   // /series, one value per sample.
   std::vector<double> t;
   std::vector<double> com_z;  // z component of /series/com
@@ -32,6 +38,11 @@ struct RunSeries {
 // uniformly sampled, the other series of matching length, and no NaN or infinity anywhere in
 // what is read. Throws InputError naming the file and what is wrong.
 RunSeries read_run_series(const std::string& path);
+
+// The analysis config for this run: unchanged for a run without a settle rule; for one with it,
+// the window taken from the run's actual end, its last two settle windows (analysis.skip and
+// skip_fraction replaced), whatever t_end the config had and wherever the run stopped.
+AnalysisConfig analysis_for_run(const RunSeries& run, AnalysisConfig c);
 
 // Short wall code of docs/design.md §5: flat-rough -> FR, bumpy-smooth -> BS; other kinds verbatim.
 std::string wall_code(const std::string& kind);

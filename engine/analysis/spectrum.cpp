@@ -84,6 +84,12 @@ double main_lobe_half_width(WindowFunction w) {
   return 2.0;
 }
 
+std::size_t min_analysis_samples(const AnalysisConfig& c) {
+  return std::max({min_window_samples, min_window_samples * static_cast<std::size_t>(c.windows),
+                   static_cast<std::size_t>(std::ceil(3.0 / c.final_window)),
+                   static_cast<std::size_t>(std::ceil(3.0 / c.accel_window))});
+}
+
 AnalysisWindow analysis_window(const std::vector<double>& t, const AnalysisConfig& c,
                                const std::string& where) {
   AnalysisWindow w;
@@ -97,10 +103,7 @@ AnalysisWindow analysis_window(const std::vector<double>& t, const AnalysisConfi
   const double start = t0 + w.skip_used - 1e-9 * span;
   w.first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), start) - t.begin());
   w.count = t.size() - std::min(w.first, t.size());
-  const std::size_t need =
-      std::max({min_window_samples, min_window_samples * static_cast<std::size_t>(c.windows),
-                static_cast<std::size_t>(std::ceil(3.0 / c.final_window)),
-                static_cast<std::size_t>(std::ceil(3.0 / c.accel_window))});
+  const std::size_t need = min_analysis_samples(c);
   if (w.count < need) {
     throw InputError(
         where + ": series shorter than the analysis window: /series/t spans " + fmt(t0) + " .. " +

@@ -20,6 +20,10 @@ struct AnalysisWindow {
 // Fewest samples an analysis window may hold.
 inline constexpr std::size_t min_window_samples = 16;
 
+// Fewest samples an analysis window may hold under config c: min_window_samples in each of
+// c.windows parts, and 3 in the final and acceleration windows.
+std::size_t min_analysis_samples(const AnalysisConfig& c);
+
 // Chooses the window from the sample times and the config; throws InputError (naming `where`)
 // if the series is shorter than the window needs.
 AnalysisWindow analysis_window(const std::vector<double>& t, const AnalysisConfig& c,

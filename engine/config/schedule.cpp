@@ -54,12 +54,16 @@ Schedule schedule(const Config& c) {
                          key);
       }
     }
-    if (s.window_steps / s.sample_every_steps < analysis::min_window_samples) {
+    // The classifier judges each window whole: it must hold the samples an analysis window needs.
+    const std::size_t need =
+        analysis::min_analysis_samples(c.analysis.value_or(analysis::AnalysisConfig{}));
+    const std::uint64_t held = s.window_steps / s.sample_every_steps + 1;
+    if (held < need) {
       throw InputError(
-          "time.settle.window = " + shortest_text(st->window) + " holds " +
-              std::to_string(s.window_steps / s.sample_every_steps) + " samples; valid: at least " +
-              std::to_string(analysis::min_window_samples) +
-              " samples of output.sample_every = " + shortest_text(c.output.sample_every),
+          "time.settle.window = " + shortest_text(st->window) + " holds " + std::to_string(held) +
+              " samples; valid: at least " + std::to_string(need) +
+              " samples of output.sample_every = " + shortest_text(c.output.sample_every) +
+              " (what the classifier needs under analysis.windows)",
           "time.settle.window");
     }
     if ((s.max_steps - s.n_steps) % s.window_steps != 0) {

@@ -186,6 +186,7 @@ void read_info(hid_t root, const std::string& file, RunInfo& info) {
   info.started = h5::read_attr_string(root, "started", file);
   info.finished = h5::read_attr_string(root, "finished", file);
   info.wall_time_s = h5::read_attr_double(root, "wall_time_s", file);
+  if (h5::has_attr(root, "settle")) info.settle = h5::read_attr_string(root, "settle", file);
   // Only in runs started from a file (and in their checkpoints, so that a resumed run keeps it).
   if (h5::has_attr(root, "initial_state")) {
     info.initial_state = h5::read_attr_string(root, "initial_state", file);
