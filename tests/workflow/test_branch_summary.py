@@ -167,3 +167,30 @@ def test_branch_claims_with_both_symmetric_pairs():
     bs_up = [dict(r, scaled_frequency=str(0.2 + float(r["phi"]))) for r in bs]
     fr_up = [dict(r, scaled_frequency=str(0.2 + float(r["phi"])) if r["scaled_frequency"] else "") for r in fr]
     assert _claims(fr_up + bs_up, runs)[1]["frequency-decreases"]["verdict"] == "contradicted"
+
+
+# ---- time.settle (issue 28): an unsettled link ends the walk, settled links count as before ------
+def test_an_unsettled_link_ends_the_walk_as_an_upper_bound_and_stays_out_of_the_hopf_fit():
+    rows = [link(1, 0.52, "oscillatory", 50 * 0.03), link(2, 0.50, "oscillatory", 50 * 0.05),
+            link(3, 0.48, "oscillatory", 50 * 0.07), link(4, 0.46, "accelerated"), link(5, 0.44, "accelerated")]
+    for r in rows:
+        r.update(settled="true", t_end_s="4.0")
+    rows[2].update(settled="false", t_end_s="10.0")  # 0.48 never agreed: its "oscillatory" is no verdict
+    s = one(rows, [grid("FR-FR", 0.54, 1, "oscillatory")])
+    assert (s["phi_min"], s["phi_fall"], s["end"]) == (0.50, None, "unsettled")
+    assert s["phi_min_note"] == ("upper bound: the branch stops at 0.48 (unsettled at t = 10.0 s, last judged "
+                                 "oscillatory) before it falls into free fall")
+    # the fit has only 0.52 and 0.50 left: not determined, where all three links gave 0.55
+    assert s["phi_cr"] is None and s["hopf_n"] == 2
+    # the same table with 0.48 settled walks on to the free fall at 0.46
+    rows[2].update(settled="true")
+    s = one(rows, [grid("FR-FR", 0.54, 1, "oscillatory")])
+    assert (s["phi_min"], s["phi_fall"], s["end"]) == (0.48, 0.46, "free fall")
+    assert s["phi_cr"] == pytest.approx(0.55, abs=1e-9)
+
+
+def test_links_without_a_settle_rule_are_walked_as_before():
+    rows = [link(1, 0.52, "oscillatory", 1.0), link(2, 0.50, "accelerated")]
+    rows[0].update(settled="", t_end_s="3.0")
+    s = one(rows, [grid("FR-FR", 0.54, 1, "oscillatory")])
+    assert (s["phi_min"], s["phi_fall"], s["end"]) == (0.52, 0.50, "free fall")

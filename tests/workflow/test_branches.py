@@ -52,7 +52,7 @@ def test_a_branch_run_section_reaches_its_links_only():
 
 @pytest.mark.parametrize("branch, message", [
     ({"phis": [0.5]}, r"branches\[0\]\.phis: not a branch key \(valid: walls, seeds, from, phi, run, perturb\)"),
-    ({"run": {"time": {"t_ends": 2.0}}}, r"branches\[0\]\.run\.time\.t_ends: not a run setting \(valid here: dt, t_end\)"),
+    ({"run": {"time": {"t_ends": 2.0}}}, r"branches\[0\]\.run\.time\.t_ends: not a run setting \(valid here: dt, settle, t_end\)"),
     ({"run": {}}, r"branches\[0\]\.run: must be a non-empty mapping of run settings"),
     ({"walls": "FR-BS"}, r"branches\[0\]\.walls: 'FR-BS' is not a walls label of the grid's runs \(valid: BS-BS, FR-FR\)"),
     ({"from": 0.52}, r"branches\[0\]\.from: FR-FR phi 0.52 seed 1 is not a run of the grid .*phi 0.50, 0.54"),

@@ -298,9 +298,9 @@ def test_overrides_change_exactly_the_runs_they_match():
 @pytest.mark.parametrize("over, message", [
     ({"walls": "BS-FR", "run": {"time": {"t_end": 1.0}}}, r"overrides\[0\]: walls 'BS-FR'"),
     ({"phi": 0.5, "run": {"time": {"t_end": 1.0}}}, r"overrides\[0\]: phi 0.5"),
-    ({"run": {"time": {"t_endd": 1.0}}}, r"overrides\[0\].run.time.t_endd: not a run setting \(valid here: dt, t_end\)"),
+    ({"run": {"time": {"t_endd": 1.0}}}, r"overrides\[0\].run.time.t_endd: not a run setting \(valid here: dt, settle, t_end\)"),
     ({"run": {"particles": {"phi": 0.4}}}, r"overrides\[0\].run.particles.phi: not a run setting"),
-    ({"run": {"time": 5}}, r"overrides\[0\].run.time: must be a mapping of dt, t_end"),
+    ({"run": {"time": 5}}, r"overrides\[0\].run.time: must be a mapping of dt, settle, t_end"),
 ])
 def test_overrides_refuse_what_they_cannot_change_naming_the_key(over, message):
     cfg = smoke()
@@ -696,3 +696,25 @@ def test_a_study_is_checked_once_and_then_serves_its_run_configs(monkeypatch):
     assert st.run_config(w, float(p), s)["walls"]["hi"]["friction"] != 9.0
     with pytest.raises(cwflow.StudyError, match="'XX'.*wall_kinds"):
         cwflow.Study({**smoke(), "grid": {"walls": ["FR-XX"], "phi": [0.35], "seeds": [1]}})
+
+
+def test_a_run_with_time_settle_carries_the_study_analysis_and_one_without_does_not():
+    """time.settle judges windows with the study's analysis thresholds (issue 28): the run's
+    config.yaml carries them; a run without settle gets none, so its config is as before."""
+    import cwflow
+    import tables
+
+    run = {"particles": {}, "time": {"dt": 2e-6, "t_end": 4.0, "settle": {"window": 1.0, "max": 8.0}}}
+    analysis = {"skip": 2.0, "accel_slope": 0.05, "windows": 5}
+    cfg = cwflow.with_analysis(cwflow.run_config(run, "flat-rough", "flat-rough", 0.5, 1), analysis)
+    assert cfg["analysis"] == analysis
+    assert cfg["time"]["settle"] == {"window": 1.0, "max": 8.0}
+    plain = {"particles": {}, "time": {"dt": 2e-6, "t_end": 4.0}}
+    assert "analysis" not in cwflow.with_analysis(cwflow.run_config(plain, "flat-rough", "flat-rough", 0.5, 1), analysis)
+    # an override may add time.settle although the study's run has none (it has no default)
+    cwflow.check_run_keys("overrides[0].run", {"time": {"settle": {"window": 1.0, "max": 8.0}}}, {"time": {"dt": 1, "t_end": 1}})
+    with pytest.raises(cwflow.StudyError, match=r"overrides\[0\]\.run\.time\.settle\.windw: not a run setting"):
+        cwflow.check_run_keys("overrides[0].run", {"time": {"settle": {"windw": 1.0}}}, {"time": {"dt": 1, "t_end": 1}})
+    # the tables' cells: "true"/"false", and "" for a run without a settle rule
+    assert tables.settle_cells({"t_end_s": 5.0, "settled": False}) == {"t_end_s": 5.0, "settled": "false"}
+    assert tables.settle_cells({"t_end_s": 4.0, "settled": None})["settled"] == ""

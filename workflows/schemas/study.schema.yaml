@@ -119,7 +119,23 @@ properties:
         default: {}
         properties:
           dt: {type: number, exclusiveMinimum: 0, default: 1.0e-6, description: "time step, s (the engine refuses dt > t_c(1 m/s)/10)"}
-          t_end: {type: number, exclusiveMinimum: 0, default: 1.0, description: "simulated time, s"}
+          t_end: {type: number, exclusiveMinimum: 0, default: 1.0, description: "simulated time, s; with settle, the shortest run T_min (a packing jammed for two windows stops earlier)"}
+          settle:
+            type: object
+            additionalProperties: false
+            required: [window, max]
+            description: >
+              the run ends when its state has settled (docs/engine.md, "Settling"): after t_end it goes on one
+              window at a time and stops when its last two windows agree (the classifier's regime under the
+              study's analysis: thresholds, the acceleration, and for an oscillation its amplitude and
+              frequency, within the tolerances); two jammed windows stop it at once; at max it stops unsettled.
+              The run's config.yaml then carries the study's analysis: section.
+            properties:
+              window: {type: number, exclusiveMinimum: 0, description: "s, the window W (a whole number of samples, holding what the classifier needs)"}
+              max: {type: number, exclusiveMinimum: 0, description: "s, the longest run T_max: t_end plus a whole number of windows"}
+              accel_tolerance: {type: number, exclusiveMinimum: 0, default: 0.05, description: "g: the largest difference of the two windows' -d<v_y>/dt"}
+              amplitude_tolerance: {type: number, exclusiveMinimum: 0, default: 0.2, description: "the largest difference of the two windows' z_COM amplitudes, as a fraction of the larger"}
+              frequency_tolerance: {type: number, exclusiveMinimum: 0, default: 0.05, description: "the largest difference of the two windows' frequencies, as a fraction of the larger"}
       output:
         type: object
         additionalProperties: false

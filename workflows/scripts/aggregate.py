@@ -12,7 +12,7 @@ import math
 import cwflow
 import shares
 import walldesign
-from tables import OSCILLATING, OUTCOMES, REGIMES, WALL_PARAM_COLUMNS, majority, parse_regime_counts, read_csv, regime_counts_text, to_csv  # noqa: F401 - re-exported
+from tables import OSCILLATING, OUTCOMES, REGIMES, SETTLE_COLUMNS, WALL_PARAM_COLUMNS, majority, parse_regime_counts, read_csv, regime_counts_text, settle_cells, to_csv  # noqa: F401 - re-exported
 
 # Each wall's parameters: the design's (cwflow.wall_params: defaults filled, spacing before the
 # engine stretches it to the box) and, from chute-analyze's wall_<side>_params, the spacings the
@@ -24,9 +24,9 @@ WALL_COLUMNS = ["pair", "wall_class", "wall_lo", "wall_hi"] + [
 # An unresolved run (tables.UNRESOLVED): when and where the engine's numerical guard stopped it
 # (its unresolved.json); empty for every other run.
 UNRESOLVED_COLUMNS = ["t_stop_s", "failure", "overlap_d", "place"]
-RUN_COLUMNS = ["walls", "phi", "seed", "n_particles", "phi_actual", "regime", "frequency_hz", "scaled_frequency",
-               "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final", *WALL_COLUMNS,
-               *UNRESOLVED_COLUMNS]
+RUN_COLUMNS = ["walls", "phi", "seed", "n_particles", "phi_actual", "regime", *SETTLE_COLUMNS, "frequency_hz",
+               "scaled_frequency", "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final",
+               *WALL_COLUMNS, *UNRESOLVED_COLUMNS]
 FREQ_COLUMNS = ["walls", "phi", "n_runs", "regime", "regime_counts", "n_oscillating", "scaled_frequency_mean",
                 "scaled_frequency_std", "scaled_frequency_min", "scaled_frequency_max", "frequency_hz_mean"]
 # Per cell (walls label x phi): the seeds in each regime and the share that engages the walls, with
@@ -86,6 +86,7 @@ def run_rows(runs, metrics_files, provenance_files, designs: dict | None = None)
         rows.append({
             "walls": walls, "phi": f"{float(phi):.2f}", "seed": int(seed),
             "n_particles": p.get("n_particles"), "phi_actual": p.get("phi_actual"), "regime": m["regime"],
+            **settle_cells(m),
             "frequency_hz": m.get("frequency_hz"), "scaled_frequency": m.get("scaled_frequency"),
             "amplitude_m": m.get("amplitude_m"), "mean_vy_final": m.get("mean_vy_final"),
             "temperature_lo_final": m.get("temperature_lo_final"), "temperature_hi_final": m.get("temperature_hi_final"),

@@ -8,7 +8,9 @@ one row per branch (walls, from, seed), beside the paper's band and the cold-rel
   it starts from, which is its first state); it falls into free fall at its first `accelerated`
   link (phi_fall). phi_min is then bracketed by (phi_fall, phi_min]. A branch that ends before it
   falls (its last link, or an unresolved link whose successors did not run) gives phi_min as an
-  upper bound only, and says so in phi_min_note.
+  upper bound only, and says so in phi_min_note. So does a link that never settled (settled =
+  false in tables/branches.csv: its last two windows still disagreed at time.settle.max): its
+  regime is no verdict on the state, and the walk ends before it.
 - phi_cr: hopf.fit (A^2 = b (phi_cr - phi) over the upper branch, with the standard error of
   phi_cr) applied to the branch's links before it falls into free fall or stops, selected as
   hopf.py selects cold-release runs (oscillatory or decaying, amplitude > 0). Too few points give
@@ -28,6 +30,7 @@ WAVING = "oscillatory"  # a sustained wave (see above)
 FREE_FALL = "accelerated"
 PAPER_BAND = (0.47, 0.53)  # paper, section 3: both FR-FR and BS-BS oscillate for 0.47 < phi < 0.53
 STOPS = ("unresolved", "not run")  # a link with no final state: the branch cannot go on past it
+UNSETTLED = "false"  # tables' settled column of a link whose windows never agreed before settle.max
 
 COLUMNS = ["walls", "from", "seed", "n_links", "source_regime", "phi_last", "end", "phi_min", "phi_fall", "phi_min_note",
            "phi_cr", "phi_cr_se", "hopf_n", "hopf_r2", "phi_cr_note", "cold_phi_lo", "cold_phi_hi",
@@ -61,6 +64,10 @@ def edge(source_regime: str | None, links: list[dict]) -> dict:
         if reg in STOPS:
             stop, end = link, reg
             break
+        # its last two windows never agreed (time.settle): its regime is no verdict on the state
+        if link.get("settled") == UNSETTLED:
+            stop, end = link, "unsettled"
+            break
         on_branch.append(link)
         if reg == WAVING:
             waving.append(phi)
@@ -73,7 +80,10 @@ def edge(source_regime: str | None, links: list[dict]) -> dict:
     elif phi_fall is not None:
         note = f"falls into free fall at {_p(phi_fall)}: phi_min lies in ({_p(phi_fall)}, {_p(phi_min)}]"
     elif stop is not None:
-        note = (f"upper bound: the branch stops at {_p(stop['phi'])} ({stop['regime']}) before it falls into free fall")
+        what = (f"unsettled at t = {float(stop['t_end_s']):.1f} s, last judged {stop['regime']}"
+                if end == "unsettled" and _f(stop.get("t_end_s")) is not None else
+                f"unsettled, last judged {stop['regime']}" if end == "unsettled" else stop["regime"])
+        note = (f"upper bound: the branch stops at {_p(stop['phi'])} ({what}) before it falls into free fall")
     else:
         note = (f"upper bound: the branch ends at {_p(last)} ({links[-1]['regime'] if links else 'no link'}) "
                 "without falling into free fall")

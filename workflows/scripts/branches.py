@@ -19,6 +19,7 @@ import json
 import os
 
 import cwflow
+import tables
 
 BRANCH_KEYS = ("walls", "seeds", "from", "phi")
 # run: settings for this branch's links, merged over the study's and its overrides; perturb: random
@@ -151,11 +152,12 @@ def make_link_config(study, link: dict) -> dict:
     if link.get("perturb"):  # absent when 0, so that a branch without perturb keeps its configs
         particles["initial"]["perturb"] = float(link["perturb"])
     run["particles"] = particles
-    return run
+    # the branch's own run: may add or change time.settle
+    return cwflow.with_analysis(run, cwflow.as_study(study).config.get("analysis", {}))
 
 
 # ---- records and tables ---------------------------------------------------------------------
-BRANCH_COLUMNS = ["walls", "from", "seed", "link", "phi", "source", "regime", "frequency_hz", "scaled_frequency",
+BRANCH_COLUMNS = ["walls", "from", "seed", "link", "phi", "source", "regime", "t_end_s", "settled", "frequency_hz", "scaled_frequency",
                   "amplitude_d", "mean_vy_final", "accel_g", "temperature_lo_final", "temperature_hi_final", "t_stop_s", "place"]
 
 
@@ -198,7 +200,8 @@ def branch_rows(chain_files: list[str], d: float) -> list[dict]:
             rows.append({
                 "walls": link["walls"], "from": link["src"], "seed": link["seed"], "link": link["index"] + 1,
                 "phi": link["phi"], "source": os.path.relpath(link["source_dir"], study_dir(link["dir"])),
-                "regime": link["regime"], "frequency_hz": m.get("frequency_hz"), "scaled_frequency": m.get("scaled_frequency"),
+                "regime": link["regime"], **tables.settle_cells(m),
+                "frequency_hz": m.get("frequency_hz"), "scaled_frequency": m.get("scaled_frequency"),
                 "amplitude_d": float(amp) / d if amp is not None else None, "mean_vy_final": m.get("mean_vy_final"),
                 "accel_g": accel_g, "temperature_lo_final": m.get("temperature_lo_final"), "temperature_hi_final": m.get("temperature_hi_final"),
                 "t_stop_s": m.get("t_stop_s"), "place": m.get("place"),

@@ -48,6 +48,17 @@ def _num(x):
     return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else x
 
 
+# When a run ended and whether it settled (time.settle; docs/engine.md, "Settling"), from its
+# metrics.json: settled is "true" or "false", "" for a run without a settle rule (judged at its
+# fixed t_end) or one with no metrics (unresolved, not run).
+SETTLE_COLUMNS = ["t_end_s", "settled"]
+
+
+def settle_cells(m: dict) -> dict:
+    s = m.get("settled")
+    return {"t_end_s": m.get("t_end_s"), "settled": "" if s is None else ("true" if s else "false")}
+
+
 def to_csv(rows: list[dict], columns: list[str]) -> str:
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")

@@ -23,7 +23,7 @@ from .paths import (SIDES, WALL_KEYS, WALLS_LABEL_PATTERN, axis_name, fmt_value,
 from .plan import branch_plan_lines, load_checked_study, load_study, main, plan_table, seeds_text
 from .provenance import (RUN_FORMAT, binary_version, environment, git_info, h5_root_attrs, iso_mtime, now_iso,
                          snakemake_version, study_configfiles)
-from .runconfig import check_overrides, check_run_keys, merge, run_config, run_settings
+from .runconfig import check_overrides, check_run_keys, merge, run_config, run_settings, with_analysis
 from .study import Study, as_study, check_grid, grid_runs, make_run_config, wall_design, wall_designs
 from .walls import (BUMPY_ONLY, axis_text, check_lattice_keys, check_mapping, design, design_record, inherited,
                     named_wall, run_setting, wall_class, wall_params, wall_text)

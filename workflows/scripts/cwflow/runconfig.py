@@ -17,9 +17,18 @@ def merge(base: dict, over: dict) -> dict:
     return out
 
 
+# Run settings that have no default, so config["run"] lacks them unless the study sets them:
+# an override or a branch may still add them.
+OPTIONAL_RUN_KEYS = {"time": {"settle": {"window": None, "max": None, "accel_tolerance": None,
+                                         "amplitude_tolerance": None, "frequency_tolerance": None}}}
+
+
 def check_run_keys(where: str, over, known) -> None:
     """Every key of an override's run section must be a run setting (config["run"] holds them
-    all once the schema's defaults are filled); particles.phi, seed and walls come from the grid."""
+    all once the schema's defaults are filled, OPTIONAL_RUN_KEYS the others); particles.phi,
+    seed and walls come from the grid."""
+    if where.endswith(".run") and isinstance(known, dict):
+        known = merge(OPTIONAL_RUN_KEYS, known)
     for k, v in over.items():
         if not isinstance(known, dict) or k not in known:
             valid = ", ".join(sorted(known)) if isinstance(known, dict) else "none (a value, not a section)"
@@ -66,4 +75,15 @@ def run_config(run: dict, lo, hi, phi: float, seed: int) -> dict:
     for key in ("contact", "bumpy", "gravity", "time", "output"):
         if key in run:
             out[key] = run[key]
+    return out
+
+
+def with_analysis(cfg: dict, analysis: dict) -> dict:
+    """A run config with time.settle carries the study's analysis: thresholds, which its settle
+    test classifies windows with (the same that chute-analyze reads); one without has none, so
+    its config.yaml stays as it was before settle existed."""
+    out = dict(cfg)
+    out.pop("analysis", None)
+    if out.get("time", {}).get("settle"):
+        out["analysis"] = copy.deepcopy(analysis)
     return out

@@ -5,7 +5,7 @@ workflow reading many runs' configs checks the study once."""
 from .errors import StudyError
 from .grid import check_sub_grid, expand_grid, sub_grids
 from .paths import parse_walls_label, walls_label
-from .runconfig import check_overrides, run_config, run_settings
+from .runconfig import check_overrides, run_config, run_settings, with_analysis
 from .walls import check_mapping, design
 
 
@@ -60,7 +60,8 @@ class Study:
     def run_config(self, walls: str, phi: float, seed: int) -> dict:
         """The config.yaml of one run (docs/design.md §2)."""
         lo, hi = self.walls_kinds(walls)
-        return run_config(self.run_settings(walls, phi, seed), lo, hi, phi, seed)
+        return with_analysis(run_config(self.run_settings(walls, phi, seed), lo, hi, phi, seed),
+                             self.config.get("analysis", {}))
 
 
 def as_study(study) -> Study:
