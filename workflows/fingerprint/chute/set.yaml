@@ -13,3 +13,4 @@ runs:
   - {config: from-file.yaml, threads: 2}
   - {config: dense-threads.yaml, threads: 2}
   - {config: square-hex.yaml, threads: 2, resume: true}
+  - {config: settle.yaml, threads: 1}
