@@ -143,9 +143,9 @@ def test_branch_claims_without_a_bs_bs_branch_say_so():
     assert "BS-BS: no branch in this study" in fd["finding"]
     # each branch verdict follows the cold-release verdict of the same claim; all others are cold release
     ids = [(x["id"], x["protocol"]) for x in out]
-    for cid in ("bs-wider", "frequency-decreases", "fr-faster"):
+    for cid in ("regime-order", "bs-wider", "frequency-decreases", "fr-faster"):
         assert ids[ids.index((cid, "cold release")) + 1] == (cid, "branch")
-    assert sum(p == "branch" for _, p in ids) == 3 and len(ids) == 11
+    assert sum(p == "branch" for _, p in ids) == 4 and len(ids) == 12
 
 
 def test_branch_claims_with_both_symmetric_pairs():

@@ -29,15 +29,19 @@ FX_STUDY = [run("FX-FX", 0.20, "accelerated", "FR-FR"), run("FX-FX", 0.35, "osci
 
 
 def test_a_flat_rough_wall_named_fx_still_gets_its_regime_order_claim():
-    walls = tables.Walls(FX_STUDY)
+    # four agreeing seeds a cell: each cell's majority is decided (Wilson's lower bound 4/7.84 > 0.5)
+    study = [{**r, "seed": str(s)} for r in FX_STUDY for s in (1, 2, 3, 4)]
+    walls = tables.Walls(study)
     assert (walls.flat, walls.bumpy) == ("FX-FX", "FR-FR")
-    c = claims.regime_order(_freq(FX_STUDY), walls)
+    c = claims.regime_order(study, walls)
     assert c["verdict"] == "supported", c
     assert c["finding"].startswith("FX-FX majority regime by phi: 0.20: accelerated, 0.35: oscillatory, 0.50: steady, "
                                    "0.62: jammed."), c["finding"]
     # by code the FR-FR rows (bumpy-smooth walls) would give the reversed order: contradicted
-    by_code = claims.regime_order(_freq(FX_STUDY), tables.Walls([{**r, "wall_class": ""} for r in FX_STUDY]))
+    by_code = claims.regime_order(study, tables.Walls([{**r, "wall_class": ""} for r in study]))
     assert by_code["verdict"] == "contradicted" and by_code["finding"].startswith("FR-FR majority"), by_code
+    # one seed a cell decides no majority
+    assert claims.regime_order(FX_STUDY, tables.Walls(FX_STUDY))["verdict"] == "undecided"
 
 
 def test_every_claim_reads_the_pairs_of_their_class():

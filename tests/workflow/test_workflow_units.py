@@ -398,6 +398,9 @@ def test_claims_all_supported_by_a_paper_like_study(tmp_path):
     # Ref. [7]'s Hopf fit needs three solid fractions on the band's upper branch; this table has
     # fewer (tests/workflow/test_hopf.py tests the fit itself).
     assert c.pop("hopf")["verdict"] == "not testable"
+    # one seed a cell decides no cell's majority (claims.py; tests/workflow/test_verdicts.py)
+    order = c.pop("regime-order")
+    assert (order["verdict"], order["data"]["decided_verdict"]) == ("undecided", "not testable"), order["finding"]
     assert {k: v["verdict"] for k, v in c.items()} == {k: "supported" for k in c}, {k: v["finding"] for k, v in c.items()}
     assert "-0.0" in c["frequency-decreases"]["finding"] or "-" in c["frequency-decreases"]["finding"]
     assert c["bs-wider"]["data"]["bs"] == [0.35, 0.50, 0.56] and c["bs-wider"]["data"]["fr"] == [0.35, 0.50]
@@ -413,7 +416,8 @@ def test_claims_contradicted_when_the_data_say_otherwise(tmp_path):
         if r[0] == "FR-FR" and r[1] == 0.62:
             r[3] = "accelerated"         # regime order broken
     c = _claims(tmp_path, [tuple(r) for r in table])
-    assert c["regime-order"]["verdict"] == "contradicted"
+    assert c["regime-order"]["verdict"] == "undecided"  # one seed a cell: contradicted as observed, not decided
+    assert "The regimes do not follow the paper's order" in c["regime-order"]["finding"]
     assert c["asymmetric-decays"]["verdict"] == "contradicted"
     assert c["fr-faster"]["verdict"] == "contradicted"
     assert c["frequency-decreases"]["verdict"] == "partly supported"  # FR-FR still decreases, BS-BS grows

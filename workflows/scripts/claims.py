@@ -1,15 +1,43 @@
 """The paper's claims, each evaluated from a study's tables (never typed in): for every claim the
 paper's statement, what this study measured, and a verdict.
 
-Verdicts: "supported", "partly supported", "contradicted", "not testable" (the grid lacks the
-wall configurations or regimes the claim is about).
+Verdicts (docs/design.md §5.7):
+- "supported", "partly supported", "contradicted": what the data decide;
+- "undecided": the data are there but do not decide the claim, and the finding says what would
+  (more seeds in the cells it names, or the unsettled runs it names settled);
+- "not testable": the data the claim is about are absent (the grid lacks the wall configurations
+  or the regimes the claim is about).
+
+Settled runs. A run made with a settle rule (time.settle) records `settled` ("true" or "false");
+a run made without one has "" (or no column) and is judged at its fixed t_end, as a settled run
+is. A verdict that rests on an unsettled run (settled "false") is undecided. Every claim says how
+many runs it rests on (`n_runs`), how many of them settled (`n_settled`) and how many did not
+(`n_unsettled`); the rest ran without a settle rule.
+
+regime-order, by cold release, is decided cell by cell. A cell (walls label x phi) is a set of
+seeds, each a Bernoulli trial (shares.py); its majority regime counts by its class in the paper's
+order (ORDER_RANK: oscillatory and decaying are one class). The cell's majority is decided when
+the 95 % Wilson interval (shares.wilson) of k/n lies wholly above 0.5, where n is the cell's
+classified seeds and k those of them in the majority's class that settled (or ran without a
+settle rule): an unsettled seed counts against the decision. Unanimous seeds decide from 4 up
+(n / (n + 1.96²) > 0.5); one seed never does ([0.21, 1]). The verdict of the decided cells alone
+is the claim's verdict when the majorities of all cells give the same one; otherwise the claim is
+undecided, naming the cells that are not decided with their seed counts and intervals.
+
+regime-order on the branches (protocol "branch") reads each branch's states in the order followed
+(its source, the grid run it starts from, then its links, up to a link with no final state): the
+class of consecutive states must not fall as phi rises. A branch state is one realisation
+followed from its neighbour, no coin flip between seeds; a state counts toward a decided verdict
+when it settled or ran without a settle rule. The verdict of those states alone is the claim's
+verdict when all states give the same one; otherwise it is undecided, naming the unsettled links.
 
 Every claim says which protocol its verdict uses (`protocol`): "cold release" for the grid runs,
 each released from a random packing (the paper's protocol), or "branch" for the links of the
 study's continuation branches (branches.py), each started from the developed state of its
-neighbour in phi. bs-wider, frequency-decreases and fr-faster are evaluated on both where the
-study has branches; on a branch a link waves when its wave is sustained (`oscillatory`) and it
-lies on the wave branch, before the branch falls into free fall or stops (branch_summary.edge).
+neighbour in phi. regime-order, bs-wider, frequency-decreases and fr-faster are evaluated on both
+where the study has branches; on a branch a link waves when its wave is sustained (`oscillatory`)
+and it lies on the wave branch, before the branch falls into free fall or stops
+(branch_summary.edge).
 
 The claims are about wall classes (FR-FR, BS-BS, FR-BS: the engine's classes of the two walls, the
 wall_class column of regimes.csv), not about the codes a study gives its walls: each claim reads
@@ -19,17 +47,37 @@ the walls label that `Walls` picks for its class."""
 import aggregate
 import branch_summary
 import hopf
+import shares
 from tables import BUMPY, FLAT, MIXED, Walls  # noqa: F401 - Walls: readings.py and the tests build it here too
 from tables import OSCILLATING as OSC
 from tables import optional_float as _f
 # Paper §3: decreasing phi goes from jammed through steady and oscillatory to accelerated.
 ORDER_RANK = {"accelerated": 0, "oscillatory": 1, "decaying": 1, "steady": 2, "jammed": 3}
+DECIDED = ("supported", "partly supported", "contradicted")
 
 
-def _majority_by_phi(freq, walls):
-    # a cell whose majority is unresolved (the numerical guard stopped its runs) has no regime to order
-    return sorted(((float(r["phi"]), r["regime"]) for r in freq if r["walls"] == walls and r["regime"] in ORDER_RANK),
-                  key=lambda t: t[0])
+def settled_state(row: dict) -> str:
+    """A run's `settled` column: "true", "false", or "" for a run made without a settle rule
+    (tables older than time.settle have no column: the same)."""
+    v = str(row.get("settled", "") or "").strip().lower()
+    return v if v in ("true", "false") else ""
+
+
+def _run_name(r: dict) -> str:
+    if "link" in r:
+        return f"{r['walls']} link {r['link']} at {float(r['phi']):.2f} (from {float(r['from']):.2f}, seed {r['seed']})"
+    return f"{r['walls']} {float(r['phi']):.2f} seed {r['seed']}"
+
+
+def settled_text(c: dict) -> str:
+    """The claims table's runs column, e.g. '3 of 5 settled, 2 unsettled' or '4, no settle rule'."""
+    n, s, u = c["n_runs"], c["n_settled"], c["n_unsettled"]
+    if n == 0:
+        return "none"
+    if s == 0 and u == 0:
+        return f"{n}, no settle rule"
+    rest = n - s - u
+    return f"{s} of {n} settled" + (f", {u} unsettled" if u else "") + (f", {rest} without a settle rule" if rest else "")
 
 
 def seed_share(k: int, n: int) -> str:
@@ -37,28 +85,106 @@ def seed_share(k: int, n: int) -> str:
     return f"{k} of {n} seed{'s' if n != 1 else ''}"
 
 
-def _claim(cid, paper, finding, verdict, protocol="cold release", **data):
-    return {"id": cid, "paper": paper, "finding": finding, "verdict": verdict, "protocol": protocol, "data": data}
+def _claim(cid, paper, finding, verdict, protocol="cold release", basis=(), judge_settled=True, **data):
+    """One claim; `basis` the rows (runs or links) its verdict rests on. With judge_settled, a
+    decided verdict that rests on an unsettled run becomes undecided (regime-order judges its
+    runs' settling itself, cell by cell or state by state)."""
+    basis = list(basis)
+    states = [settled_state(r) for r in basis]
+    unsettled = [r for r, s in zip(basis, states) if s == "false"]
+    if judge_settled and unsettled and verdict in DECIDED:
+        names = ", ".join(_run_name(r) for r in unsettled)
+        finding += (f" Undecided: {len(unsettled)} of the {len(basis)} {'links' if protocol == 'branch' else 'runs'} "
+                    f"it rests on did not settle ({names}); with them as they ended it would be {verdict}. "
+                    "Deciding it needs them settled (a longer time.settle.max).")
+        data["verdict_as_ended"] = verdict
+        verdict = "undecided"
+    c = {"id": cid, "paper": paper, "finding": finding, "verdict": verdict, "protocol": protocol,
+         "n_runs": len(basis), "n_settled": states.count("true"), "n_unsettled": len(unsettled), "data": data}
+    c["runs_text"] = settled_text(c)
+    return c
 
 
-def regime_order(freq, walls: Walls):
-    paper = ("Flat-rough walls (FR-FR): with decreasing solid fraction the flow goes from no flow (jammed) "
-             "through steady, fully developed flow and a wave-like oscillatory regime to accelerated free fall.")
+PAPER_REGIME_ORDER = ("Flat-rough walls (FR-FR): with decreasing solid fraction the flow goes from no flow (jammed) "
+                      "through steady, fully developed flow and a wave-like oscillatory regime to accelerated free fall.")
+
+
+def order_verdict(sequences: list[list[tuple[float, str]]]) -> str:
+    """The paper's order over sequences of states (phi, regime), each in its own order (by phi for
+    the cold-release cells, in the order followed for a branch): contradicted when the class of
+    two consecutive states falls as phi rises; otherwise supported when the states, pooled, span
+    accelerated to jammed or three classes, partly supported for two, not testable for fewer."""
+    seen = {ORDER_RANK[r] for seq in sequences for _, r in seq}
+    if len(seen) < 2:
+        return "not testable"
+    for seq in sequences:
+        for (p0, r0), (p1, r1) in zip(seq, seq[1:]):
+            if (p1 - p0) * (ORDER_RANK[r1] - ORDER_RANK[r0]) < 0:
+                return "contradicted"
+    return "supported" if {0, 3} <= seen or len(seen) >= 3 else "partly supported"
+
+
+def _cells(runs, walls) -> list[dict]:
+    """Per grid phi of `walls`: the majority regime of its classified seeds and whether it is
+    decided (module docstring)."""
+    groups: dict[float, list] = {}
+    for r in runs:
+        if r["walls"] == walls and r["regime"] in ORDER_RANK:
+            groups.setdefault(float(r["phi"]), []).append(r)
+    out = []
+    for phi in sorted(groups):
+        rs = groups[phi]
+        regime = aggregate.majority([r["regime"] for r in rs])
+        in_class = [r for r in rs if ORDER_RANK[r["regime"]] == ORDER_RANK[regime]]
+        k = sum(settled_state(r) != "false" for r in in_class)
+        _, lo, hi = shares.wilson(k, len(rs))
+        eng = shares.cell_stats([r["regime"] for r in rs])
+        out.append({"phi": phi, "regime": regime, "n": len(rs), "k": k, "k_class": len(in_class), "low": lo, "high": hi,
+                    "decided": lo > 0.5, "n_engaged": eng["n_engaged"], "engaged_low": eng["engaged_low"],
+                    "engaged_high": eng["engaged_high"], "runs": rs})
+    return out
+
+
+def _cell_text(c) -> str:
+    unsettled = c["k_class"] - c["k"]
+    t = (f"{c['phi']:.2f}: {c['regime']} in {seed_share(c['k_class'], c['n'])}"
+         + (f" ({unsettled} unsettled)" if unsettled else "") + f", 95 % interval [{c['low']:.2f}, {c['high']:.2f}]")
+    if ORDER_RANK[c["regime"]] in (0, 3):  # not engaged: the share fig9 draws says the same from the other side
+        t += f" (walls engaged in {c['n_engaged']} of {c['n']}, [{c['engaged_low']:.2f}, {c['engaged_high']:.2f}])"
+    return t
+
+
+def regime_order(runs, walls: Walls):
+    """regime-order by cold release, from the rows of regimes.csv (module docstring)."""
+    paper = PAPER_REGIME_ORDER
     fr = walls.symmetric()[0]
-    seq = _majority_by_phi(freq, fr)
-    if not seq:
+    cells = _cells(runs, fr)
+    basis = [r for c in cells for r in c["runs"]]
+    if not cells:
         return _claim("regime-order", paper, f"{fr} is not in this study's grid.", "not testable")
+    seq = [(c["phi"], c["regime"]) for c in cells]
     text = ", ".join(f"{p:.2f}: {r}" for p, r in seq)
-    ranks = [ORDER_RANK[r] for _, r in seq]
-    if len(set(ranks)) < 2:
-        return _claim("regime-order", paper, f"Only one regime class over the grid ({text}).", "not testable", sequence=seq)
-    monotone = all(a <= b for a, b in zip(ranks, ranks[1:]))
+    observed = order_verdict([seq])
+    if observed == "not testable":
+        return _claim("regime-order", paper, f"Only one regime class over the grid ({text}).", "not testable",
+                      basis=basis, judge_settled=False, sequence=seq)
     found = f"{fr} majority regime by phi: {text}. " + (
-        "The regimes follow the paper's order with increasing phi." if monotone else
-        "The regimes do not follow the paper's order with increasing phi.")
-    seen = {r for _, r in seq}
-    verdict = "contradicted" if not monotone else ("supported" if {"accelerated", "jammed"} <= seen or len(set(ranks)) >= 3 else "partly supported")
-    return _claim("regime-order", paper, found, verdict, sequence=seq)
+        "The regimes do not follow the paper's order with increasing phi." if observed == "contradicted" else
+        "The regimes follow the paper's order with increasing phi.")
+    open_cells = [c for c in cells if not c["decided"]]
+    decided_seq = [(c["phi"], c["regime"]) for c in cells if c["decided"]]
+    decided = order_verdict([decided_seq])
+    verdict = observed
+    if decided != observed:
+        verdict = "undecided"
+        alone = ("no cell is decided" if not decided_seq else
+                 f"the decided cells alone ({', '.join(f'{p:.2f}' for p, _ in decided_seq)}) give {decided}")
+        found += (f" Undecided: {len(open_cells)} of the {len(cells)} cells have no decided majority (its class's share "
+                  f"of the cell's seeds, settled ones only, with a 95 % Wilson interval wholly above 0.5): "
+                  f"{'; '.join(_cell_text(c) for c in open_cells)}; {alone}. Deciding it needs more seeds in those "
+                  "cells (at least 4, settled and agreeing) or the branch verdict.")
+    return _claim("regime-order", paper, found, verdict, basis=basis, judge_settled=False, sequence=seq,
+                  undecided_cells=[c["phi"] for c in open_cells], decided_verdict=decided)
 
 
 PAPER_BS_WIDER = ("With both walls bumpy-smooth (BS-BS) the oscillatory regime extends over a broader range of solid "
@@ -68,11 +194,18 @@ PAPER_FR_FASTER = ("Where both symmetric configurations oscillate (paper: 0.47 <
                    "a higher frequency than bumpy-smooth walls.")
 
 
-def bumpy_wider(freq, walls: Walls):
+def _runs_of(runs, labels, regimes=None) -> list[dict]:
+    """The runs of the walls labels (in `regimes` only, where given): what a claim's verdict rests on."""
+    return [r for r in (runs or ()) if r["walls"] in labels and (regimes is None or r["regime"] in regimes)]
+
+
+def bumpy_wider(freq, walls: Walls, runs=None):
     """bs-wider for the bumpy pair of `walls` (class BS-BS, or the symmetric pair of a reading of
-    params/bumpy-readings.yaml such as BD-BD) against the flat-rough pair."""
+    params/bumpy-readings.yaml such as BD-BD) against the flat-rough pair. `runs` (regimes.csv)
+    say which runs it rests on and whether they settled."""
     paper = PAPER_BS_WIDER
     fr, bb = walls.symmetric()
+    basis = _runs_of(runs, (fr, bb))
     if not {fr, bb} <= {r["walls"] for r in freq}:
         return _claim("bs-wider", paper, f"{fr} and {bb} are not both in this study's grid.", "not testable")
     # A solid fraction belongs to the band when any seed sustains an oscillation there: the onset
@@ -91,7 +224,7 @@ def bumpy_wider(freq, walls: Walls):
         verdict = "not testable"
     else:
         verdict = "supported" if n_bs > n_fr else "contradicted"
-    return _claim("bs-wider", paper, found, verdict, fr=osc[fr], bs=osc[bb])
+    return _claim("bs-wider", paper, found, verdict, basis=basis, fr=osc[fr], bs=osc[bb])
 
 
 def symmetric_sustained(runs, walls: Walls | None = None):
@@ -104,7 +237,7 @@ def symmetric_sustained(runs, walls: Walls | None = None):
     if not rs:
         return _claim("symmetric-sustained", paper, f"No {fr} or {bb} run oscillates.", "not testable")
     verdict = "supported" if n_dec == 0 else ("contradicted" if n_sus == 0 else "partly supported")
-    return _claim("symmetric-sustained", paper, found, verdict, sustained=n_sus, decaying=n_dec)
+    return _claim("symmetric-sustained", paper, found, verdict, basis=rs, sustained=n_sus, decaying=n_dec)
 
 
 def asymmetric_decays(runs, bumpy: str | None = None, walls: Walls | None = None):
@@ -121,7 +254,7 @@ def asymmetric_decays(runs, bumpy: str | None = None, walls: Walls | None = None
                       f"{aggregate.regime_counts_text([r['regime'] for r in runs if r['walls'] == fb])}).", "not testable")
     found = f"Of the {fb} runs that oscillate, {n_dec} decay and {n_sus} sustain the oscillation to the end."
     verdict = "supported" if n_sus == 0 else ("contradicted" if n_dec == 0 else "partly supported")
-    return _claim("asymmetric-decays", paper, found, verdict, decaying=n_dec, sustained=n_sus)
+    return _claim("asymmetric-decays", paper, found, verdict, basis=rs, decaying=n_dec, sustained=n_sus)
 
 
 def _slope(xs, ys):
@@ -129,7 +262,7 @@ def _slope(xs, ys):
     return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
 
 
-def frequency_decreases(freq, walls: Walls):
+def frequency_decreases(freq, walls: Walls, runs=None):
     paper = PAPER_FREQ_DECREASES
     parts, slopes = [], {}
     for w in walls.symmetric():
@@ -145,7 +278,8 @@ def frequency_decreases(freq, walls: Walls):
                      f"{pts[0][0]:.2f}..{pts[-1][0]:.2f} ({len(pts)} points, each the mean over its oscillating seeds: {seeds})")
     found = "; ".join(parts) + "."
     verdict = _slope_verdict(slopes)
-    return _claim("frequency-decreases", paper, found, verdict, slopes=slopes)
+    basis = _runs_of(runs, tuple(slopes), OSC)  # the oscillating runs of the pairs with a trend
+    return _claim("frequency-decreases", paper, found, verdict, basis=basis, slopes=slopes)
 
 
 def _slope_verdict(slopes: dict) -> str:
@@ -160,7 +294,7 @@ def _slope_verdict(slopes: dict) -> str:
     return "partly supported"
 
 
-def flat_rough_faster(freq, walls: Walls):
+def flat_rough_faster(freq, walls: Walls, runs=None):
     paper = PAPER_FR_FASTER
     ff, bb = walls.symmetric()
     fr = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == ff and _f(r["scaled_frequency_mean"]) is not None}
@@ -173,7 +307,9 @@ def flat_rough_faster(freq, walls: Walls):
     found = "; ".join(f"phi {p}: {ff} {fr[p]:.3g} ({n[(ff, p)]}), {bb} {bs[p]:.3g} ({n[(bb, p)]})"
                       for p in common) + "."
     verdict = "supported" if len(higher) == len(common) else ("contradicted" if not higher else "partly supported")
-    return _claim("fr-faster", paper, found, verdict, common=common)
+    at = {f"{float(p):.2f}" for p in common}
+    basis = [r for r in _runs_of(runs, (ff, bb), OSC) if f"{float(r['phi']):.2f}" in at]
+    return _claim("fr-faster", paper, found, verdict, basis=basis, common=common)
 
 
 def bumpy_hotter(runs, phi_target=0.35, bumpy: str | None = None, walls: Walls | None = None):
@@ -200,7 +336,8 @@ def bumpy_hotter(runs, phi_target=0.35, bumpy: str | None = None, walls: Walls |
                       phi=phi, pairs=[p[:3] for p in pairs])
     hotter = [s for s, lo, hi in settled if hi > lo]
     verdict = "supported" if len(hotter) == len(settled) else ("contradicted" if not hotter else "partly supported")
-    return _claim("bs-hotter", paper, found, verdict, phi=phi, pairs=settled)
+    return _claim("bs-hotter", paper, found, verdict, basis=[r for r in at if r["regime"] != "accelerated"], phi=phi,
+                  pairs=settled)
 
 
 def hopf_onset(runs, freq, walls: Walls | None = None):
@@ -232,7 +369,7 @@ def hopf_onset(runs, freq, walls: Walls | None = None):
         found = "; ".join(parts) + "." if parts else f"No {pairs[0]} or {pairs[1]} run oscillates."
         return _claim("hopf", paper, found, "not testable", fits=fits)
     verdict = (verdicts[0] if len(set(verdicts)) == 1 else "partly supported")
-    return _claim("hopf", paper, "; ".join(parts) + ".", verdict, fits=fits)
+    return _claim("hopf", paper, "; ".join(parts) + ".", verdict, basis=_runs_of(runs, tuple(fits), OSC), fits=fits)
 
 
 # ---- the same claims on the continuation branches ---------------------------------------------
@@ -280,12 +417,71 @@ def _source_regimes(runs) -> dict:
     return {(r["walls"], f"{float(r['phi']):.2f}", int(r["seed"])): r["regime"] for r in runs}
 
 
+def _walked(branch_rows, labels, runs) -> list[dict]:
+    """The links of the branches of `labels` that decide their wave branch: those on it (before it
+    falls into free fall or stops) and the link that ends it; what the branch claims rest on."""
+    src, out = _source_regimes(runs), []
+    for w in labels:
+        for (p, seed), links in _branches_of(branch_rows, w).items():
+            n = len(branch_summary.edge(src.get((w, p, seed)), links)["on_branch"])
+            out += links[:n + 1]
+    return out
+
+
+def _branch_states(branch_rows, walls, runs) -> dict:
+    """Per branch (from, seed) of `walls`: its states in the order followed, each (phi, regime,
+    row): its source (the grid run, where regimes.csv has it) and its links, up to the first link
+    with no final state (unresolved, not run), past which the branch did not go."""
+    by_run = {(r["walls"], f"{float(r['phi']):.2f}", int(r["seed"])): r for r in runs}
+    out = {}
+    for (p, seed), links in _branches_of(branch_rows, walls).items():
+        src = by_run.get((walls, p, seed))
+        states = [(float(p), src["regime"], src)] if src is not None and src["regime"] in ORDER_RANK else []
+        for l in links:
+            if l["regime"] not in ORDER_RANK:
+                break
+            states.append((float(l["phi"]), l["regime"], l))
+        out[(p, seed)] = states
+    return out
+
+
+def regime_order_branches(branch_rows, runs):
+    """regime-order along the branches of the flat-rough pair (module docstring)."""
+    fr = Walls(runs).symmetric()[0]
+    missing = _missing(branch_rows, (fr,))
+    if missing:
+        return _claim("regime-order", PAPER_REGIME_ORDER, missing, "not testable", protocol="branch")
+    branches = _branch_states(branch_rows, fr, runs)
+    basis = [row for states in branches.values() for _, _, row in states]
+    every = [[(p, r) for p, r, _ in states] for states in branches.values()]
+    settled = [[(p, r) for p, r, row in states if settled_state(row) != "false"] for states in branches.values()]
+    observed, decided = order_verdict(every), order_verdict(settled)
+    text = "; ".join(f"from {p} seed {seed}: " + (", ".join(
+        f"{q:.2f} {r}" + (" (unsettled)" if settled_state(row) == "false" else "") for q, r, row in states) or "no state")
+        for (p, seed), states in sorted(branches.items()))
+    found = f"{fr} branch states in the order followed (source first): {text}. "
+    if observed == "not testable":
+        return _claim("regime-order", PAPER_REGIME_ORDER, found + "Only one regime class along the branches.", "not testable",
+                      protocol="branch", basis=basis, judge_settled=False)
+    found += ("They do not follow the paper's order." if observed == "contradicted" else "They follow the paper's order.")
+    verdict = observed
+    if decided != observed:
+        verdict = "undecided"
+        open_ = [row for row in basis if settled_state(row) == "false"]
+        found += (f" Undecided: {len(open_)} of the {len(basis)} states did not settle "
+                  f"({', '.join(_run_name(r) for r in open_)}); the settled states alone give {decided}. "
+                  "Deciding it needs them settled (a longer time.settle.max).")
+    return _claim("regime-order", PAPER_REGIME_ORDER, found, verdict, protocol="branch", basis=basis, judge_settled=False,
+                  decided_verdict=decided)
+
+
 def bumpy_wider_branches(branch_rows, runs):
     fr, bb = Walls(runs).symmetric()
     missing = _missing(branch_rows, (fr, bb))
     if missing:
         return _claim("bs-wider", PAPER_BS_WIDER, missing, "not testable", protocol="branch")
     src = _source_regimes(runs)
+    basis = _walked(branch_rows, (fr, bb), runs)
     spans, parts = {}, []
     for w in (fr, bb):
         phis = sorted({float(l["phi"]) for l in _waving_links(branch_rows, w, src)})
@@ -303,7 +499,7 @@ def bumpy_wider_branches(branch_rows, runs):
         verdict = "not testable"
     else:
         verdict = "supported" if (spans[bb] or 0) > (spans[fr] or 0) else "contradicted"
-    return _claim("bs-wider", PAPER_BS_WIDER, found, verdict, protocol="branch", spans=spans)
+    return _claim("bs-wider", PAPER_BS_WIDER, found, verdict, protocol="branch", basis=basis, spans=spans)
 
 
 def _branch_frequency_points(branch_rows, walls, runs) -> dict:
@@ -333,7 +529,8 @@ def frequency_decreases_branches(branch_rows, runs):
                      f"phi = {min(pts):.2f}..{max(pts):.2f}")
     found = "; ".join(parts) + "."
     verdict = _slope_verdict(slopes)
-    return _claim("frequency-decreases", PAPER_FREQ_DECREASES, found, verdict, protocol="branch", slopes=slopes)
+    return _claim("frequency-decreases", PAPER_FREQ_DECREASES, found, verdict, protocol="branch",
+                  basis=_walked(branch_rows, tuple(slopes), runs), slopes=slopes)
 
 
 def flat_rough_faster_branches(branch_rows, runs):
@@ -351,20 +548,22 @@ def flat_rough_faster_branches(branch_rows, runs):
     found = "; ".join(f"phi {p:.2f}: {fr} {mean[fr][p][0]:.3g} ({mean[fr][p][1]} link(s)), "
                       f"{bb} {mean[bb][p][0]:.3g} ({mean[bb][p][1]} link(s))" for p in common) + "."
     verdict = "supported" if len(higher) == len(common) else ("contradicted" if not higher else "partly supported")
-    return _claim("fr-faster", PAPER_FR_FASTER, found, verdict, protocol="branch", common=common)
+    return _claim("fr-faster", PAPER_FR_FASTER, found, verdict, protocol="branch", basis=_walked(branch_rows, (fr, bb), runs),
+                  common=common)
 
 
 def evaluate(runs: list[dict], freq: list[dict], branch_rows: list[dict] | None = None) -> list[dict]:
     """All claims, from the rows of tables/regimes.csv and tables/frequencies.csv, and where the
-    study has branches (branch_rows: tables/branches.csv) bs-wider, frequency-decreases and
-    fr-faster evaluated on them too, each after its cold-release verdict."""
+    study has branches (branch_rows: tables/branches.csv) regime-order, bs-wider,
+    frequency-decreases and fr-faster evaluated on them too, each after its cold-release verdict."""
     walls = Walls(runs)
-    out = [regime_order(freq, walls), bumpy_wider(freq, walls), symmetric_sustained(runs, walls),
-           asymmetric_decays(runs, walls=walls), frequency_decreases(freq, walls), flat_rough_faster(freq, walls),
+    out = [regime_order(runs, walls), bumpy_wider(freq, walls, runs), symmetric_sustained(runs, walls),
+           asymmetric_decays(runs, walls=walls), frequency_decreases(freq, walls, runs), flat_rough_faster(freq, walls, runs),
            bumpy_hotter(runs, walls=walls), hopf_onset(runs, freq, walls)]
     if branch_rows is None:
         return out
-    on_branches = {"bs-wider": bumpy_wider_branches(branch_rows, runs),
+    on_branches = {"regime-order": regime_order_branches(branch_rows, runs),
+                   "bs-wider": bumpy_wider_branches(branch_rows, runs),
                    "frequency-decreases": frequency_decreases_branches(branch_rows, runs),
                    "fr-faster": flat_rough_faster_branches(branch_rows, runs)}
     return [x for c in out for x in ([c, on_branches[c["id"]]] if c["id"] in on_branches else [c])]

@@ -92,7 +92,7 @@ def _branches(branch_rows, walls) -> str:
 def reading_claims(runs, freq, x: str) -> list[dict]:
     """The four bumpy-wall claims with X in the place of BS, by the same rules as the report's."""
     walls = claims.Walls(runs, bumpy=x)
-    return [claims.bumpy_wider(freq, walls), claims.flat_rough_faster(freq, walls),
+    return [claims.bumpy_wider(freq, walls, runs), claims.flat_rough_faster(freq, walls, runs),
             claims.bumpy_hotter(runs, walls=walls), claims.asymmetric_decays(runs, walls=walls)]
 
 

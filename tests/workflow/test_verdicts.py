@@ -1,0 +1,185 @@
+"""The verdict states of the claims (claims.py): supported, partly supported, contradicted,
+undecided and not testable, each on small hand-built rows of regimes.csv and branches.csv whose
+answer is known, for regime-order by cold release and on the branches, and for the rule that a
+verdict resting on an unsettled run is undecided (symmetric-sustained, bs-wider on branches)."""
+
+from __future__ import annotations
+
+import claims
+import shares
+import tables
+
+Z2 = shares.Z95 ** 2
+
+
+def run(phi, regime, seed=1, walls="FR-FR", settled=None):
+    """One row of regimes.csv; settled None leaves the column out (a table made before time.settle)."""
+    r = {"walls": walls, "phi": f"{phi:.2f}", "seed": str(seed), "regime": regime, "wall_class": walls}
+    if settled is not None:
+        r["settled"] = settled
+    return r
+
+
+def cell(phi, regime, n, walls="FR-FR", settled=None, first=1):
+    return [run(phi, regime, s, walls, settled) for s in range(first, first + n)]
+
+
+def order(runs):
+    return claims.regime_order(runs, tables.Walls(runs))
+
+
+# ---- regime-order by cold release: a cell's majority is decided when the 95 % Wilson interval of
+# its class's share of the seeds lies wholly above 0.5 -----------------------------------------------
+
+def test_wilson_decides_from_four_agreeing_seeds():
+    # unanimous n of n: Wilson's lower bound n / (n + z²); 3/6.84 = 0.439, 4/7.84 = 0.510
+    assert shares.wilson(3, 3)[1] < 0.5 < shares.wilson(4, 4)[1]
+    assert abs(shares.wilson(4, 4)[1] - 4 / (4 + Z2)) < 1e-12
+    cells = {c["phi"]: c for c in claims._cells(cell(0.50, "steady", 3) + cell(0.54, "jammed", 4), "FR-FR")}
+    assert (cells[0.50]["decided"], cells[0.54]["decided"]) == (False, True)
+
+
+def test_regime_order_supported_when_every_cell_is_decided_in_the_paper_order():
+    runs = (cell(0.20, "accelerated", 4) + cell(0.35, "oscillatory", 3) + cell(0.35, "decaying", 1, first=4)
+            + cell(0.50, "steady", 4) + cell(0.62, "jammed", 4))
+    c = order(runs)
+    assert c["verdict"] == "supported", c["finding"]
+    assert c["data"]["undecided_cells"] == [] and c["protocol"] == "cold release"
+    # no settle column: 16 runs judged at their fixed t_end
+    assert (c["n_runs"], c["n_settled"], c["n_unsettled"], c["runs_text"]) == (16, 0, 0, "16, no settle rule")
+
+
+def test_regime_order_partly_supported_over_two_decided_classes():
+    c = order(cell(0.50, "oscillatory", 4, settled="true") + cell(0.56, "steady", 5, settled="true"))
+    assert c["verdict"] == "partly supported", c["finding"]
+    assert c["runs_text"] == "9 of 9 settled"
+
+
+def test_regime_order_contradicted_by_decided_cells():
+    c = order(cell(0.35, "oscillatory", 4) + cell(0.50, "accelerated", 4) + cell(0.62, "steady", 4))
+    assert c["verdict"] == "contradicted", c["finding"]
+    assert "The regimes do not follow the paper's order" in c["finding"]
+
+
+def test_one_cold_release_seed_in_a_coin_flip_cell_leaves_regime_order_undecided():
+    # issue 28's case: a single seed at 0.52 falls freely between waving 0.50 and steady 0.54
+    runs = cell(0.50, "oscillatory", 4) + [run(0.52, "accelerated")] + cell(0.54, "steady", 4)
+    c = order(runs)
+    assert c["verdict"] == "undecided", c["finding"]
+    assert c["data"]["decided_verdict"] == "partly supported" and c["data"]["undecided_cells"] == [0.52]
+    assert ("0.52: accelerated in 1 of 1 seed, 95 % interval [0.21, 1.00] (walls engaged in 0 of 1, [0.00, 0.79])"
+            in c["finding"]), c["finding"]
+    assert "the decided cells alone (0.50, 0.54) give partly supported" in c["finding"]
+    assert "more seeds in those cells" in c["finding"] and "or the branch verdict" in c["finding"]
+    # four seeds at 0.52 that fall freely decide it: contradicted
+    decided = order(cell(0.50, "oscillatory", 4) + cell(0.52, "accelerated", 4) + cell(0.54, "steady", 4))
+    assert decided["verdict"] == "contradicted"
+
+
+def test_an_unsettled_seed_counts_against_its_cell_decision():
+    runs = cell(0.35, "oscillatory", 4, settled="true") + cell(0.50, "steady", 3, settled="true") + \
+        [run(0.50, "steady", 4, settled="false")]
+    c = order(runs)
+    # 0.50: 3 settled of 4 steady seeds, [0.30, 0.95]; the decided 0.35 alone has one class
+    assert c["verdict"] == "undecided", c["finding"]
+    assert "0.50: steady in 4 of 4 seeds (1 unsettled), 95 % interval [0.30, 0.95]" in c["finding"], c["finding"]
+    assert (c["n_runs"], c["n_settled"], c["n_unsettled"]) == (8, 7, 1)
+    assert c["runs_text"] == "7 of 8 settled, 1 unsettled"
+    # the same seed settled: partly supported
+    settled = order([{**r, "settled": "true"} for r in runs])
+    assert settled["verdict"] == "partly supported"
+
+
+def test_regime_order_not_testable_without_the_walls_or_with_one_class():
+    assert order(cell(0.50, "oscillatory", 4, walls="BS-BS"))["verdict"] == "not testable"
+    one = order(cell(0.50, "accelerated", 4) + cell(0.54, "accelerated", 1, settled="false"))
+    assert one["verdict"] == "not testable" and one["finding"].startswith("Only one regime class")
+
+
+# ---- regime-order on the branches ------------------------------------------------------------------
+
+def link(k, phi, regime, settled="", src="0.56", seed=1, walls="FR-FR"):
+    return {"walls": walls, "from": src, "seed": str(seed), "link": str(k), "phi": f"{phi:.2f}", "regime": regime,
+            "amplitude_d": "", "scaled_frequency": "", "settled": settled}
+
+
+def on_branches(rows, runs):
+    out = claims.evaluate(runs, [], rows)
+    return {c["id"]: c for c in out if c["protocol"] == "branch"}
+
+
+SOURCE = [run(0.56, "steady", settled="true")]
+
+
+def test_branch_regime_order_supported_steady_through_waves_to_free_fall():
+    rows = [link(1, 0.54, "oscillatory", "true"), link(2, 0.52, "decaying", "true"), link(3, 0.50, "accelerated", "true")]
+    c = on_branches(rows, SOURCE)["regime-order"]
+    assert c["verdict"] == "supported", c["finding"]
+    assert c["finding"].startswith("FR-FR branch states in the order followed (source first): from 0.56 seed 1: "
+                                   "0.56 steady, 0.54 oscillatory, 0.52 decaying, 0.50 accelerated."), c["finding"]
+    assert (c["n_runs"], c["n_settled"], c["runs_text"]) == (4, 4, "4 of 4 settled")
+
+
+def test_branch_regime_order_partly_supported_and_contradicted():
+    partly = [link(1, 0.54, "oscillatory"), link(2, 0.52, "accelerated")]
+    c = on_branches(partly, [run(0.56, "oscillatory")])["regime-order"]
+    assert c["verdict"] == "partly supported" and c["runs_text"] == "3, no settle rule", c
+    # a settled wave below a settled free fall: the class rises as phi falls
+    broken = [link(1, 0.54, "oscillatory", "true"), link(2, 0.52, "accelerated", "true"), link(3, 0.50, "oscillatory", "true")]
+    c = on_branches(broken, SOURCE)["regime-order"]
+    assert c["verdict"] == "contradicted" and "They do not follow the paper's order." in c["finding"], c["finding"]
+
+
+def test_branch_regime_order_undecided_where_the_link_that_breaks_it_did_not_settle():
+    rows = [link(1, 0.54, "oscillatory", "true"), link(2, 0.52, "accelerated", "false"), link(3, 0.50, "oscillatory", "true")]
+    c = on_branches(rows, SOURCE)["regime-order"]
+    assert c["verdict"] == "undecided", c["finding"]
+    assert "0.52 accelerated (unsettled)" in c["finding"]
+    assert ("Undecided: 1 of the 4 states did not settle (FR-FR link 2 at 0.52 (from 0.56, seed 1)); the settled states "
+            "alone give partly supported.") in c["finding"], c["finding"]
+    assert (c["n_settled"], c["n_unsettled"]) == (3, 1)
+
+
+def test_branch_regime_order_stops_at_a_link_without_a_final_state_and_needs_a_branch():
+    rows = [link(1, 0.54, "oscillatory"), link(2, 0.52, "unresolved"), link(3, 0.50, "jammed")]
+    c = on_branches(rows, [run(0.56, "oscillatory")])["regime-order"]
+    assert c["verdict"] == "not testable" and c["n_runs"] == 2, c  # the jammed 0.50 is past the stop
+    bs = [link(1, 0.54, "oscillatory", walls="BS-BS")]
+    c = on_branches(bs, [run(0.56, "oscillatory"), run(0.56, "oscillatory", walls="BS-BS")])["regime-order"]
+    assert (c["verdict"], c["finding"]) == ("not testable", "No FR-FR branch in this study (its branches: BS-BS from 0.56 seed 1).")
+
+
+def test_regime_order_on_branches_follows_its_cold_release_verdict():
+    ids = [(c["id"], c["protocol"]) for c in claims.evaluate(SOURCE, [], [link(1, 0.54, "oscillatory")])]
+    assert ids[:2] == [("regime-order", "cold release"), ("regime-order", "branch")]
+
+
+# ---- any other claim: a verdict that rests on an unsettled run is undecided ----------------------
+
+def test_symmetric_sustained_in_each_verdict_state():
+    def sustained(rows):
+        return claims.symmetric_sustained(rows, tables.Walls(rows))
+    both = [run(0.50, "oscillatory", 1, settled="true"), run(0.50, "oscillatory", 1, "BS-BS", settled="true")]
+    assert sustained(both)["verdict"] == "supported" and sustained(both)["runs_text"] == "2 of 2 settled"
+    assert sustained(both + [run(0.52, "decaying", settled="true")])["verdict"] == "partly supported"
+    assert sustained([run(0.50, "decaying", settled="")])["verdict"] == "contradicted"
+    assert sustained([run(0.50, "steady", settled="false")])["verdict"] == "not testable"
+    c = sustained(both + [run(0.52, "oscillatory", 2, settled="false")])
+    assert c["verdict"] == "undecided" and c["data"]["verdict_as_ended"] == "supported", c
+    assert ("Undecided: 1 of the 3 runs it rests on did not settle (FR-FR 0.52 seed 2); with them as they ended it "
+            "would be supported.") in c["finding"], c["finding"]
+    # an unsettled run the claim does not rest on (it does not oscillate) leaves it decided
+    assert sustained(both + [run(0.52, "steady", 2, settled="false")])["verdict"] == "supported"
+
+
+def test_bs_wider_on_branches_undecided_when_a_link_it_walks_did_not_settle():
+    runs = [run(0.54, "oscillatory"), run(0.58, "jammed", walls="BS-BS")]
+    fr = [link(1, 0.52, "oscillatory", "true", src="0.54"), link(2, 0.50, "accelerated", "true", src="0.54")]
+    bs = [link(k + 1, p, "oscillatory", "true", src="0.58", walls="BS-BS") for k, p in enumerate((0.56, 0.52, 0.48))]
+    c = on_branches(fr + bs, runs)["bs-wider"]
+    assert c["verdict"] == "supported" and c["n_runs"] == 5, c
+    # the link at which FR-FR's wave branch ends did not settle: the span it bounds is not decided
+    fr[1]["settled"] = "false"
+    c = on_branches(fr + bs, runs)["bs-wider"]
+    assert c["verdict"] == "undecided" and "FR-FR link 2 at 0.50 (from 0.54, seed 1)" in c["finding"], c["finding"]
+    assert c["data"]["verdict_as_ended"] == "supported"
