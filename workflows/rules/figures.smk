@@ -42,11 +42,12 @@ def _fig6_runs(walls):
 FIG6_RUNS = _fig6_runs(FIG6_WALLS) if isinstance(FIG6_WALLS, str) else [r for w in FIG6_WALLS for r in _fig6_runs(w)]
 
 
-# fig2: regime map, wall configuration x phi.
+# fig2: regime map, wall configuration x phi; regimes.csv says which runs ended unsettled (ringed).
 rule fig2_regime_map:
     input:
         code=fig_code("fig2_regime_map"),
         frequencies=R + "/tables/frequencies.csv",
+        regimes=R + "/tables/regimes.csv",
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig2_regime_map.png",

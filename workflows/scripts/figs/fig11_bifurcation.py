@@ -1,7 +1,8 @@
 """fig11, the bifurcation diagram (issue 21, item 4): amplitude/d and f sqrt(d/g) against solid
 fraction per wall pair, the cold-release runs of the grid as points and each continuation branch
 as a line with arrows in the direction it was followed (tables/branches.csv), beside the paper's
-band 0.47 < phi < 0.53 and the branch's phi_cr (tables/branch_summary.csv)."""
+band 0.47 < phi < 0.53 and the branch's phi_cr (tables/branch_summary.csv); runs and links that
+ended unsettled (settled == "false", issue 28) ringed as in fig2."""
 
 
 import matplotlib
@@ -16,6 +17,7 @@ from tables import optional_float as _f  # noqa: E402
 from figs.common import REGIME_COLOURS, placeholder  # noqa: E402
 from figs.drawn import note_links, note_runs  # noqa: E402
 from figs.provenance import save_figure  # noqa: E402
+from figs.settled import legend_handle, note_settle, ring, status  # noqa: E402
 
 # one colour per branch, apart from the regime colours of the cold-release points
 BRANCH_COLOURS = ["#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#393b79", "#637939", "#843c39"]
@@ -49,7 +51,8 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
     (drawn at its own amplitude); unresolved links as a black X and links not run as a grey bar at
     the bottom of the amplitude panel. The frequency panel draws oscillating states only
     (oscillatory, or decaying hollow). phi_cr of a branch (hopf.fit) as a triangle with one
-    standard error at A = 0; grey band: the paper's 0.47 < phi < 0.53."""
+    standard error at A = 0; grey band: the paper's 0.47 < phi < 0.53. A run or link that ended
+    unsettled (settled == "false") is ringed (figs.settled) wherever it is drawn."""
     runs = tables.read_csv(regimes_csv)
     links = tables.read_csv(branches_csv) if branches_csv else []
     summary = {(s["walls"], s["from"], s["seed"]): s for s in (tables.read_csv(summary_csv) if summary_csv else [])}
@@ -57,6 +60,10 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
     drawn_runs = [(r["walls"], r["phi"], r["seed"]) for r in runs if r["walls"] in walls_list and r["regime"] != "unresolved"]
     note_runs(prov, drawn_runs)
     note_links(prov, [(l["walls"], l["from"], l["seed"], l["phi"]) for l in links])
+    note_settle(prov, [(r["walls"], r["phi"], r["seed"], status(r)) for r in runs
+                       if r["walls"] in walls_list and r["regime"] != "unresolved"],
+                [(l["walls"], l["from"], l["seed"], l["phi"], status(l)) for l in links
+                 if l["walls"] in walls_list and l["regime"] not in branch_summary.STOPS])
     ncol = max(1, len(walls_list))
     fig, axes = plt.subplots(2, ncol, figsize=(4.2 * ncol, 7.0), squeeze=False, sharex="col")
     if not walls_list:
@@ -73,11 +80,16 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
             colour = REGIME_COLOURS.get(r["regime"], "k")
             filled = r["regime"] == branch_summary.WAVING
             amp = _f(r["amplitude_m"])
+            loose = status(r) == "false"
             if amp is not None:
                 ax_a.plot(float(r["phi"]), amp / d, "o", ms=5, mec=colour, mfc=colour if filled else "none", alpha=0.8, zorder=2)
+                if loose:
+                    ring(ax_a, float(r["phi"]), amp / d, ms=11)
             if r["regime"] in tables.OSCILLATING and _f(r["scaled_frequency"]) is not None:
                 ax_f.plot(float(r["phi"]), float(r["scaled_frequency"]), "o", ms=5, mec=colour,
                           mfc=colour if filled else "none", alpha=0.8, zorder=2)
+                if loose:
+                    ring(ax_f, float(r["phi"]), float(r["scaled_frequency"]), ms=11)
         source = {(r["phi"], int(r["seed"])): r for r in runs if r["walls"] == walls}
         chains: dict[tuple, list] = {}
         for l in links:
@@ -102,6 +114,8 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
                     if not s.get("grid_run"):  # drawn as a cold-release point
                         ax.plot(float(s["phi"]), float(s[key]), "s", ms=5, mec=colour,
                                 mfc=colour if s["regime"] == branch_summary.WAVING else "none", zorder=3)
+                        if status(s) == "false":
+                            ring(ax, float(s["phi"]), float(s[key]), ms=11)
             for l in chain:
                 if l["regime"] in STOP_MARKS:
                     m, c = STOP_MARKS[l["regime"]]
@@ -131,6 +145,8 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
                Line2D([], [], ls="", marker="|", color="#888888", mew=2, label="link not run"),
                Line2D([], [], ls="", marker="v", color="0.3", label="branch φ̄_cr ± 1 s.e."),
                plt.Rectangle((0, 0), 1, 1, color="0.85", label="paper: 0.47 < φ̄ < 0.53")]
+    if prov["settle"]["unsettled_runs"] or prov["settle"]["unsettled_links"]:
+        handles.append(legend_handle())
     # the key below the panels, where it hides no point; each panel names its own branches
     per_row = 4 if ncol > 1 else 2
     fig.legend(handles=handles, fontsize=6, loc="lower center", ncol=per_row, frameon=False)
