@@ -3,7 +3,8 @@ streamwise velocity v_y(z, t) across the gap of the oscillating run fig3 shows (
 configuration that has one), with z_COM(t) drawn over it. It reads /profiles_window, the
 instantaneous profiles the engine records inside output.profile_window; a run without them has
 only /profiles, whose windows (output.profile_every) are drawn with a note when they are too
-long to resolve the wave (fewer than 10 per period)."""
+long to resolve the wave (fewer than 10 per period). Window profiles asked for past the run's
+actual end (time.settle may stop it early) are not written: the title and the caption say which."""
 
 
 import json
@@ -19,6 +20,7 @@ from figs.common import placeholder  # noqa: E402
 from figs.drawn import note_runs, run_of_path  # noqa: E402
 from figs.fig3_zcom import fig3_choice  # noqa: E402
 from figs.provenance import save_figure  # noqa: E402
+from figs.run_end import asked_window_times, missing_record, missing_sentence, run_end  # noqa: E402
 
 
 def read_profiles(h5: str) -> dict | None:
@@ -60,9 +62,13 @@ def fig10_kymograph(choice, png, pdf, prov):
     with open(mfile) as f:
         m = json.load(f)
     prof = read_profiles(h5)
+    missing = missing_record("window profiles (output.profile_window)", asked_window_times(h5), run_end(h5))
+    gap = f" {missing_sentence(missing)}" if missing else ""
+    if missing:
+        prov["missing"] = [missing]
     if prof is None:
         fig, ax = plt.subplots(figsize=(7, 2.5))
-        placeholder(ax, f"{walls}: the run recorded no profiles")
+        placeholder(ax, f"{walls}: the run recorded no profiles.{gap}")
         save_figure(fig, png, pdf, prov)
         return
     s = common.read_series(h5)
@@ -88,7 +94,8 @@ def fig10_kymograph(choice, png, pdf, prov):
     res = (f"{per_period:.1f} profiles per period of {period:.3g} s" if per_period else "no measured period")
     coarse = per_period is not None and per_period < 10
     axes[0].set_title(f"{walls}, $\\bar\\phi$ = {float(s['attrs']['phi_actual']):.3f}, {m['regime']}: /{prof['group']}, {res}"
-                      + (" (too coarse to resolve the wave: set output.profile_window)" if coarse else ""), fontsize=8)
+                      + (" (too coarse to resolve the wave: set output.profile_window)" if coarse else "")
+                      + (f"\n{gap.strip()}" if gap else ""), fontsize=8)
     fig.tight_layout()
     save_figure(fig, png, pdf, prov)
 

@@ -14,7 +14,9 @@ the frames) and z_COM(t) over the frames with the frame's time marked.
 The frames are the run's last stretch of snapshots recorded at least MIN_FRAMES_PER_PERIOD times a
 period of the measured frequency that covers MIN_PERIODS periods (output.snapshots). Where fig3's
 runs do not oscillate, or the run has no such stretch, the figure is a placeholder that says why
-and the GIF one frame saying the same, so that the rule's outputs are always made. The GIF
+and the GIF one frame saying the same, so that the rule's outputs are always made. Snapshots asked
+for past the run's actual end (time.settle may stop it early) are not written: the placeholder or
+the still's title and the caption say which times are missing and when the run ended. The GIF
 carries the figure's provenance record (JSON) in its comment extension."""
 
 
@@ -36,6 +38,7 @@ from figs.drawn import note_runs, run_of_path  # noqa: E402
 from figs.fig3_zcom import fig3_choice  # noqa: E402
 from figs.fig10_kymograph import kymograph_choice  # noqa: E402
 from figs.provenance import save_figure  # noqa: E402
+from figs.run_end import asked_snapshots, missing_record, missing_sentence, run_end  # noqa: E402
 
 MIN_FRAMES_PER_PERIOD = 6  # fewer frames a period and the wave's phases are no longer seen
 MIN_PERIODS = 2  # the issue's: the wave over at least two periods
@@ -171,12 +174,19 @@ def fig12_animation(choice, png, pdf, gif, prov) -> dict:
         why = f"no run of fig3's wall configurations oscillates in this study ({what}, the run fig3 shows first, is {m['regime']}): no wave to animate"
     elif not m.get("frequency_hz"):
         why = f"{what} is {m['regime']} but has no measured frequency: no period to animate over"
+    missing = None
     if why is None:
         snaps = common.read_snapshots(h5)
+        # the frames come from the snapshots; those asked for past the run's end were not written
+        missing = missing_record("snapshots", asked_snapshots(h5) or [], run_end(h5))
+        if missing:
+            prov["missing"] = [missing]
         period = 1.0 / float(m["frequency_hz"])
         idx, reason = animation_frames([s["t"] for s in snaps], period)
         if not idx:
             why = f"{what} ({m['regime']}, {float(m['frequency_hz']):.3g} Hz): {reason}"
+            if missing:
+                why += f". {missing_sentence(missing)}"
     if why is not None:
         note_runs(prov, [])
         _placeholder(why, png, pdf, gif, prov)
@@ -278,7 +288,7 @@ def fig12_animation(choice, png, pdf, gif, prov) -> dict:
     fig.colorbar(c, cax=fig.add_subplot(gs[0, len(strip) + 2]), label="speed |v| (m/s)")
     fig.suptitle(f"{head}: one period from t = {times[0]:.4f} s of the animation's {len(frames)} frames over "
                  f"{drawn['periods']:.2g} periods; slab |x − Lx/2| < {slab / 2 / d:.2g} d, y moving with the flow, "
-                 f"red: z_COM", fontsize=7)
+                 f"red: z_COM" + (f"\n{missing_sentence(missing)}" if missing else ""), fontsize=7)
     save_figure(fig, png, pdf, prov)
     return drawn
 
