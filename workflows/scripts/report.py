@@ -12,7 +12,7 @@ import aggregate
 import claims
 import cwflow
 import fingerprint as engine_fingerprint
-from figs import drawn, provenance
+from figs import drawn, provenance, run_end, settled
 import readings
 import walldesign
 
@@ -72,6 +72,10 @@ def _figure_entry(png: str, pdf: str, study_cfg: dict | None = None, all_runs=()
         caption += " Draws " + drawn.runs_text(prov["runs"], study_cfg, all_runs)
     if prov.get("links"):  # continuation-branch links: not grid runs, their own protocol
         caption += " " + drawn.links_text(prov["links"])
+    if prov.get("settle"):  # which runs ended unsettled (fig2, fig11; issue 28)
+        caption += " " + settled.settle_text(prov["settle"])
+    for rec in prov.get("missing") or []:  # times the figure needed past its run's end
+        caption += " " + run_end.missing_sentence(rec)
     return {"name": name, "caption": caption, "data": data, "png": cwflow.file_record(png),
             "pdf": cwflow.file_record(pdf), "provenance": prov, "command": meta.get("Command", ""),
             "animation": _animation_entry(animation) if animation else None}

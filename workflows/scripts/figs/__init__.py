@@ -11,6 +11,8 @@
 - fig12_animation: a GIF of a cross-section of the snapshots of fig10's run over two periods of its wave, and its still
 
 common holds the regime colours, the empty-panel placeholder and the run.h5 readers;
+settled the ring fig2 and fig11 draw on runs that ended unsettled and its caption sentence;
+run_end when a run ended and which times a figure needs lie past that end (time.settle);
 provenance writes each figure with its provenance in the files' metadata and reads it back.
 Each figure module has a plain function that tests call and `from_snakemake(sm, png, pdf, prov)`,
 which workflows/scripts/figures.py (the rules' script) calls for the rule of the same name."""
