@@ -1,5 +1,7 @@
 # Quick study (the default): the paper's wall gap, its three wall configurations and its phi
-# range in a thin chute, by cold release (33 runs) and by continuation (4 branches, 16 links).
+# range in a thin chute, by cold release (33 runs) and by continuation (4 branches, 22 links).
+# Every run ends when its state has settled (time.settle; docs/branches.md, "Settled links",
+# gives the measurements the windows are chosen from).
 # docs/reductions.md gives the evidence for the thin chute (onset of wall contact, the wave
 # against lx, ly, dt and LIGGGHTS) and what it cannot show; README.md gives the measured cost,
 # docs/studies.md the regimes found.
@@ -9,9 +11,11 @@ description: >
   the flow, both periodic, instead of 50 x 50 mm. Walls FR-FR, BS-BS and FR-BS; solid fractions
   0.20 to 0.62 with steps of 0.02 from 0.48 to 0.62, seed 1, released cold (0.01 m/s random
   velocities) as the paper's text says; 4 s of flow at dt = 2 us (60 s for FR-BS at 0.35, the
-  paper's decay time) instead of 400 s at 1 us. Continuation branches, two seeds each, follow
-  FR-FR down from its steady flow at 0.56 and BS-BS down from its jammed state at 0.60, in steps
-  of 0.02 and 3 s a link, each link starting from the developed state of the one before.
+  paper's decay time) instead of 400 s at 1 us, judged on its last two 1 s windows (a packing
+  jammed in two 1 s windows stops at once). Continuation branches, two seeds each, follow FR-FR
+  down from its steady flow at 0.56 in steps of 0.01 to 0.50 and of 0.02 below, and BS-BS down
+  from its jammed state at 0.60 in steps of 0.02, each link starting from the developed state of
+  the one before and running until two consecutive 2 s windows agree (4 to 8 s).
 grid:
   # Three sub-grids; the study is their union (`/usr/bin/python3 workflows/scripts/cwflow plan` prints it).
   # The cold release, the paper's own protocol: seed 1 everywhere for the symmetric walls
@@ -34,16 +38,23 @@ grid:
     phi: [0.60]
     seeds: [2]
 # Continuation (issue 21; docs/branches.md): each link thins the developed state of the one
-# before by 0.02 and runs 3 s (2 s to settle, the analysis window after analysis.skip). A branch
-# follows one branch of states down in phi until it falls into free fall.
+# before and runs until it has settled (issue 28): 2 s windows, long against the wander of the
+# mean flow (over 1 s windows a held wave's acceleration wanders by +-0.4 g, over 2 s by 0.04 g;
+# docs/branches.md, "Settled links"), judged from 4 s (two windows) to 8 s. A branch follows one
+# branch of states down in phi until it falls into free fall. FR-FR steps by 0.01 from its source
+# to the band's middle (0.50), so that the Hopf fit has points on the upper branch, then by 0.02.
 branches:
   - walls: FR-FR
     seeds: [1, 2]
     from: 0.56
-    phi: [0.54, 0.52, 0.50, 0.48, 0.46, 0.44]
-    # output: a link's own times, since the study's (up to 4 s) lie past its 3 s and chute refuses
-    # a snapshot or a profile window after t_end; the window is the link's analysis window, 2-3 s
-    run: {time: {t_end: 3.0}, output: {profile_window: [2.0, 3.0], snapshots: [0.0, 1.0, 2.0, 3.0]}}
+    phi: [0.55, 0.54, 0.53, 0.52, 0.51, 0.50, 0.48, 0.46, 0.44]
+    # output: a link's own times (inside its shortest run, 4 s), the profile window its first
+    # settle window after the transient
+    run: &link
+      time:
+        t_end: 4.0
+        settle: {window: 2.0, max: 8.0, frequency_tolerance: 0.2}
+      output: {profile_window: [2.0, 4.0], snapshots: [0.0, 2.0, 4.0]}
   # BS-BS never holds a cold-released flow at this wall gap: follow it down from jammed (two
   # links: a branch that lets go into free fall needs no more; one that holds is extended by
   # appending a phi, which runs one new simulation)
@@ -51,11 +62,13 @@ branches:
     seeds: [1, 2]
     from: 0.60
     phi: [0.58, 0.56]
-    run: {time: {t_end: 3.0}, output: {profile_window: [2.0, 3.0], snapshots: [0.0, 1.0, 2.0, 3.0]}}
+    run: *link
 threads: 1
 run:
   box: {lx: 0.01, ly: 0.02, lz: 0.05}
-  time: {dt: 2.0e-6, t_end: 4.0}
+  # judged at 4 s on its last two 1 s windows (the analysis window after analysis.skip, 2-4 s):
+  # settled or not, it stops there (max = t_end), but a packing jammed in two windows stops at 2 s
+  time: {dt: 2.0e-6, t_end: 4.0, settle: {window: 1.0, max: 4.0, frequency_tolerance: 0.2}}
   output:
     sample_every: 1.0e-3
     profile_bins: 25
@@ -79,7 +92,7 @@ overrides:
   - walls: FR-BS
     phi: 0.35
     run:
-      time: {t_end: 60.0}
+      time: {t_end: 60.0, settle: {max: 60.0}}
       # its own profile window (the study's 3-4 s lies inside its 60 s, but says nothing of the
       # decay): 45-50 s, the end of the paper's decay, about 100 periods of a 20 Hz wave
       output: {profile_every: 1.0, snapshots: [0.0, 20.0, 35.0, 45.0, 50.0, 60.0], profile_window: [45.0, 50.0]}

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,8 @@
 #include "common/errors.hpp"
 #include "config/load.hpp"
 #include "integrator/simulation.hpp"
+#include "output/output.hpp"
+#include "settle/settle.hpp"
 #include "setup/packing.hpp"
 
 namespace cw = chutewave;
@@ -32,6 +35,7 @@ const char* usage =
     "usage: chute run CONFIG.yaml --out RUN.h5 [--threads N] [--resume]\n"
     "       chute validate CONFIG.yaml\n"
     "       chute walls --json [WALL] [--config CONFIG.yaml]\n"
+    "       chute settle RUN.h5 --config CONFIG.yaml\n"
     "       chute --version\n";
 
 int parse_threads(const std::string& s) {
@@ -108,6 +112,44 @@ int cmd_validate(const std::vector<std::string>& args) {
   return cw::exit_code::ok;
 }
 
+// The settle rule of CONFIG.yaml (time.t_end, time.settle, analysis) replayed over RUN.h5's
+// /series: every window, and where a run under that rule would have stopped (settle/settle.hpp),
+// as the JSON of run.h5's settle attribute plus `decided` (false when the record ends first).
+int cmd_settle(const std::vector<std::string>& args) {
+  std::string run, config;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    if (args[k] == "--config") {
+      if (k + 1 >= args.size())
+        throw cw::InputError("--config needs a value\n" + std::string(usage));
+      config = args[++k];
+    } else if (run.empty() && !(args[k].size() > 1 && args[k][0] == '-')) {
+      run = args[k];
+    } else {
+      throw cw::InputError("settle: unexpected argument " + args[k] + "\n" + usage);
+    }
+  }
+  if (run.empty() || config.empty())
+    throw cw::InputError(std::string("settle: RUN.h5 and --config CONFIG.yaml are required\n") +
+                         usage);
+  const cw::Config cfg = cw::load_config(config);
+  if (!cfg.time.settle)
+    throw cw::InputError(config + ": time.settle: missing; valid: a config with a settle rule",
+                         "time.settle");
+  cw::RunInfo info;
+  cw::RunRecord rec;
+  cw::read_run_file(run, info, rec);
+  const cw::SettleMonitor m = cw::replay_settle(cfg, rec.series);
+  if (m.windows().empty())
+    throw cw::InputError(run + ": /series ends before the first window of " + config +
+                         "'s settle rule");
+  const double t_end = m.stopped() ? m.windows().back().t_end : rec.series.back().t;
+  auto j = nlohmann::json::parse(m.json(t_end));
+  j["decided"] = m.stopped();
+  j["run"] = run;
+  std::cout << j.dump(1) << '\n';
+  return cw::exit_code::ok;
+}
+
 // The wall grammar (config/wall_grammar.hpp) as JSON; given a wall (a name or a YAML/JSON
 // mapping), its parameters resolved against CONFIG.yaml's (or the defaults), label and class.
 int cmd_walls(const std::vector<std::string>& args) {
@@ -157,6 +199,7 @@ int main(int argc, char** argv) {
     if (args[0] == "run") return cmd_run(rest);
     if (args[0] == "validate") return cmd_validate(rest);
     if (args[0] == "walls") return cmd_walls(rest);
+    if (args[0] == "settle") return cmd_settle(rest);
     throw cw::InputError("unknown command " + args[0] + "\n" + usage);
   } catch (const cw::InputError& e) {
     std::cerr << "chute: error: " << e.what() << '\n' << cw::diagnostic_line(e) << '\n';

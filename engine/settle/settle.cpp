@@ -186,4 +186,16 @@ std::string SettleMonitor::json(double t_end_s) const {
   return j.dump();
 }
 
+SettleMonitor replay_settle(const Config& cfg, const std::vector<SeriesRow>& series) {
+  const Schedule sch = schedule(cfg);
+  SettleMonitor m(cfg, sch);
+  if (series.empty()) return m;
+  // /series rows are every sample_every_steps from step 0
+  const std::uint64_t last = (series.size() - 1) * sch.sample_every_steps;
+  for (std::uint64_t b = m.next_boundary(0); b <= last; b = m.next_boundary(b)) {
+    if (m.at_boundary(b, series) || b >= sch.max_steps) break;
+  }
+  return m;
+}
+
 }  // namespace chutewave

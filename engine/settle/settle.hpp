@@ -89,4 +89,10 @@ class SettleMonitor {
   std::string reason_;
 };
 
+// `chute settle`: the rule of cfg (time.t_end, time.settle, analysis) applied to a series that
+// was recorded already (a run of the same dynamics, e.g. one without settle or a longer one; the
+// rule only reads /series, so it stops where a run under it would have stopped, provided the
+// series reaches that far). The monitor is returned as it stands at the series' last boundary.
+SettleMonitor replay_settle(const Config& cfg, const std::vector<SeriesRow>& series);
+
 }  // namespace chutewave

@@ -59,10 +59,12 @@ def branch_plan_lines(config: dict) -> list[str]:
     n = sum(len(b["seeds"]) * len(b["phi"]) for b in entries)
     out = [f"branches: {len(entries)} entries, {n} links; each link starts from the final state of the one before"]
     for b in entries:
-        t_end = b.get("run", {}).get("time", {}).get("t_end")
+        time = b.get("run", {}).get("time", {})
+        t_end, settle = time.get("t_end"), time.get("settle")
+        length = (f" ({t_end:g} to {settle['max']:g} s a link, until two {settle['window']:g} s windows agree)"
+                  if t_end is not None and settle else f" ({t_end:g} s a link)" if t_end is not None else "")
         out.append(f"  {b['walls']} from {float(b['from']):.2f}, seeds {seeds_text(b['seeds'])}: "
-                   + " > ".join(f"{float(p):.2f}" for p in b["phi"])
-                   + (f" ({t_end:g} s a link)" if t_end is not None else ""))
+                   + " > ".join(f"{float(p):.2f}" for p in b["phi"]) + length)
     return out
 
 
