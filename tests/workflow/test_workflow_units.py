@@ -157,10 +157,13 @@ def _quick_run_config(walls, phi, seed):
         "particles": {"diameter": 0.002, "polydispersity": 0.1, "density": 2500, "release_speed": 0.01, "phi": float(phi)},
         "contact": {"kappa_n": 1.57e6, "kappa_t": 2.06e6, "gamma_n": 0.285, "gamma_t": 0.326, "mu": 0.5},
         "bumpy": {"diameter": 0.002, "spacing": 0.002}, "gravity": [0.0, -9.81, 0.0],
-        "time": {"dt": 2.0e-6, "t_end": 4.0},
+        # judged at 4 s on its last two 1 s windows, a jammed packing stopping at 2 s (issue 28)
+        "time": {"dt": 2.0e-6, "t_end": 4.0, "settle": {"window": 1.0, "max": 4.0, "accel_tolerance": 0.05,
+                                                          "amplitude_tolerance": 0.2, "frequency_tolerance": 0.2}},
         "output": {"sample_every": 0.001, "profile_bins": 25, "profile_every": 0.2, "profile_window": [3.0, 4.0],
                    "profile_window_every": 0.004, "snapshots": QUICK_SNAPSHOTS, "checkpoint_every": 300,
                    "wall_layer": 0.004},
+        "analysis": {"skip": 2.0},
     }
 
 
@@ -177,6 +180,7 @@ def test_quick_yaml_plans_the_33_runs_written_out_here():
         expected = _quick_run_config(walls, phi, seed)
         if (walls, phi) == ("FR-BS", "0.35"):
             expected["time"]["t_end"] = 60.0
+            expected["time"]["settle"]["max"] = 60.0
             expected["output"].update(profile_every=1.0, snapshots=[0.0, 20.0, 35.0, 45.0, 50.0, 60.0],
                                       profile_window=[45.0, 50.0])
         assert cwflow.make_run_config(cfg, walls, phi, seed) == expected, (walls, phi, seed)
@@ -271,8 +275,9 @@ def test_plan_command_prints_the_table_and_refuses_a_bad_config(tmp_path):
     assert lines[0].startswith("study quick: 33 runs, the union of 4 sub-grids")
     assert lines[2].split() == ["FR-FR", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1,2", "1", "1", "1", "14"]
     assert lines[3].split() == ["BS-BS", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1,2", ".", "13"]
-    assert "branches: 2 entries, 16 links; each link starts from the final state of the one before" in lines
-    assert "  FR-FR from 0.56, seeds 1,2: 0.54 > 0.52 > 0.50 > 0.48 > 0.46 > 0.44 (3 s a link)" in lines
+    assert "branches: 2 entries, 22 links; each link starts from the final state of the one before" in lines
+    assert ("  FR-FR from 0.56, seeds 1,2: 0.55 > 0.54 > 0.53 > 0.52 > 0.51 > 0.50 > 0.48 > 0.46 > 0.44 "
+            "(4 to 8 s a link, until two 2 s windows agree)") in lines
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({"study": "b", "grid": [_sub(["FR-FR"], [0.35], [1]), _sub(["FR-YY"], [0.35], [1])]}))
     res = subprocess.run(["/usr/bin/python3", script, "plan", "--configfile", str(bad)], capture_output=True, text=True, timeout=120)

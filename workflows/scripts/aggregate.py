@@ -24,9 +24,9 @@ WALL_COLUMNS = ["pair", "wall_class", "wall_lo", "wall_hi"] + [
 # An unresolved run (tables.UNRESOLVED): when and where the engine's numerical guard stopped it
 # (its unresolved.json); empty for every other run.
 UNRESOLVED_COLUMNS = ["t_stop_s", "failure", "overlap_d", "place"]
-RUN_COLUMNS = ["walls", "phi", "seed", "n_particles", "phi_actual", "regime", *SETTLE_COLUMNS, "frequency_hz",
-               "scaled_frequency", "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final",
-               *WALL_COLUMNS, *UNRESOLVED_COLUMNS]
+RUN_COLUMNS = ["walls", "phi", "seed", "n_particles", "phi_actual", "regime", "frequency_hz", "scaled_frequency",
+               "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final", *WALL_COLUMNS,
+               *UNRESOLVED_COLUMNS, *SETTLE_COLUMNS]
 FREQ_COLUMNS = ["walls", "phi", "n_runs", "regime", "regime_counts", "n_oscillating", "scaled_frequency_mean",
                 "scaled_frequency_std", "scaled_frequency_min", "scaled_frequency_max", "frequency_hz_mean"]
 # Per cell (walls label x phi): the seeds in each regime and the share that engages the walls, with

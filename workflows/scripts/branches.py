@@ -157,8 +157,8 @@ def make_link_config(study, link: dict) -> dict:
 
 
 # ---- records and tables ---------------------------------------------------------------------
-BRANCH_COLUMNS = ["walls", "from", "seed", "link", "phi", "source", "regime", "t_end_s", "settled", "frequency_hz", "scaled_frequency",
-                  "amplitude_d", "mean_vy_final", "accel_g", "temperature_lo_final", "temperature_hi_final", "t_stop_s", "place"]
+BRANCH_COLUMNS = ["walls", "from", "seed", "link", "phi", "source", "regime", "frequency_hz", "scaled_frequency",
+                  "amplitude_d", "mean_vy_final", "accel_g", "temperature_lo_final", "temperature_hi_final", "t_stop_s", "place", "t_end_s", "settled"]
 
 
 def chain_record(links: list[dict], results: list[str]) -> dict:
