@@ -22,7 +22,10 @@ grid:
 # a continuation branch (issue 21): FR-FR seed 1's final state at 0.45 thinned to 0.40, then that
 # link's to 0.35 (the workflow's branch rules end to end, not physics: the flow is still in free fall)
 branches:
-  - {walls: FR-FR, seeds: [1], from: 0.45, phi: [0.40, 0.35]}
+  # its links end when they have settled (issue 28): two 0.08 s windows that agree, from 0.16 s
+  # to 0.32 s (a window must hold the 80 samples the classifier needs)
+  - {walls: FR-FR, seeds: [1], from: 0.45, phi: [0.40, 0.35],
+     run: {time: {t_end: 0.16, settle: {window: 0.08, max: 0.32}}}}
 threads: 1
 run:
   box: {lx: 0.012, ly: 0.012, lz: 0.012}

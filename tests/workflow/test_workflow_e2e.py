@@ -413,6 +413,23 @@ def test_branch_runs_and_its_links_are_in_the_tables_the_report_and_the_archive(
     assert [r["source"] for r in rows] == ["runs/FR-FR/phi0.45/seed1", "branches/FR-FR/from0.45/seed1/phi0.40"]
     regimes = {"accelerated", "jammed", "oscillatory", "decaying", "steady"}
     assert all(r["regime"] in regimes and r["mean_vy_final"] != "" for r in rows), rows
+    # the links run with time.settle (issue 28): each ends at a window boundary between t_end and
+    # settle.max, its record in metrics.json and the tables; the grid runs have no settle rule
+    for r in rows:
+        m = json.load(open(repo / "results/smoke" / f"branches/FR-FR/from0.45/seed1/phi{r['phi']}/metrics.json"))
+        with __import__("h5py").File(repo / BRANCH / f"phi{r['phi']}/run.h5") as f:
+            t_last = float(f["series/t"][-1])
+        assert r["settled"] in ("true", "false") and r["settled"] == str(m["settled"]).lower(), (r, m["settled"])
+        assert float(r["t_end_s"]) == pytest.approx(m["t_end_s"]) == pytest.approx(t_last)
+        assert min(abs(m["t_end_s"] - b) for b in (0.16, 0.24, 0.32)) < 1e-9, m["t_end_s"]
+        assert m["settle"]["rule"] == {"t_min_s": 0.16, "window_s": 0.08, "t_max_s": 0.32, "accel_tolerance_g": 0.05,
+                                       "amplitude_tolerance": 0.2, "frequency_tolerance": 0.05}
+        assert len(m["settle"]["windows"]) == round(m["t_end_s"] / 0.08), m["settle"]["windows"]
+        assert m["window"]["t_start"] == pytest.approx(m["t_end_s"] - 0.16), "analysed over its last two windows"
+        config = yaml.safe_load(open(repo / BRANCH / f"phi{r['phi']}/config.yaml"))
+        assert config["analysis"] == {"skip": 0.05} and config["time"]["settle"] == {"window": 0.08, "max": 0.32}
+    grid = list(__import__("csv").DictReader(open(repo / "results/smoke/tables/regimes.csv")))
+    assert {g["settled"] for g in grid} == {""} and all(float(g["t_end_s"]) == pytest.approx(0.25) for g in grid)
     # each link started from its source's final state: the source's run.h5 by hash, thinned to fewer particles
     n = []
     for src, link in ((repo / "results/smoke/runs/FR-FR/phi0.45/seed1", repo / BRANCH / "phi0.40"),
