@@ -96,7 +96,7 @@ struct BumpySpec {
 // Window boundaries lie at t_end + k window (k any integer), so the stop step depends on the
 // config alone.
 struct SettleSpec {
-  double window = 1.0;  // s, W
+  double window = 1.0;  // s, W (required in a config, as is max: a rule states its own length)
   double max = 10.0;    // s, T_max: t_end plus a whole number of windows
   // Two windows agree when |a2 - a1| <= accel_tolerance g (a: the acceleration test's value,
   // -d<v_y>/dt in g) and, for an oscillation (oscillatory or decaying), the amplitude and the

@@ -240,6 +240,7 @@ class Reader {
 // time.settle: {window, max, accel_tolerance, amplitude_tolerance, frequency_tolerance}.
 SettleSpec read_settle(const YAML::Node& node, const Reader& r) {
   SettleSpec s;
+  bool given_window = false, given_max = false;
   for (const auto& [k, v] : r.mapping(
            node, "time.settle",
            {"window", "max", "accel_tolerance", "amplitude_tolerance", "frequency_tolerance"})) {
@@ -249,6 +250,13 @@ SettleSpec read_settle(const YAML::Node& node, const Reader& r) {
     if (k == "accel_tolerance") s.accel_tolerance = r.number(v, key, "g");
     if (k == "amplitude_tolerance") s.amplitude_tolerance = r.number(v, key, "fraction");
     if (k == "frequency_tolerance") s.frequency_tolerance = r.number(v, key, "fraction");
+    given_window = given_window || k == "window";
+    given_max = given_max || k == "max";
+  }
+  // No default run length: a rule says how long its windows are and how long it may go.
+  for (const auto& [given, key] :
+       {std::pair{given_window, "time.settle.window"}, std::pair{given_max, "time.settle.max"}}) {
+    if (!given) r.fail(node, key, "missing; valid: time.settle needs window and max (s)");
   }
   return s;
 }

@@ -66,6 +66,14 @@ Schedule schedule(const Config& c) {
               " (what the classifier needs under analysis.windows)",
           "time.settle.window");
     }
+    // The agreement test compares two windows: the longest run must hold them.
+    if (s.max_steps < 2 * s.window_steps) {
+      throw InputError("time.settle.max = " + shortest_text(st->max) +
+                           " s holds fewer than two windows; valid: time.settle.max >= 2 * "
+                           "time.settle.window = " +
+                           shortest_text(2.0 * st->window) + " s",
+                       "time.settle.max");
+    }
     if ((s.max_steps - s.n_steps) % s.window_steps != 0) {
       throw InputError("time.settle.max = " + shortest_text(st->max) +
                            " is not time.t_end plus a whole number of windows; valid: " +

@@ -469,3 +469,57 @@ TEST(ConfigDescribe, PrintsTheDerivedNumbers) {
   EXPECT_MENTIONS(text, "restitution:        0.873");
   EXPECT_MENTIONS(text, "83.8 at 1 m/s");
 }
+
+TEST(ConfigSettle, ParsesTheRuleAndItsSchedule) {
+  const cw::Config c =
+      cw::parse_config(base +
+                           "time: {dt: 1.0e-6, t_end: 2.0, settle: {window: 0.5, max: 4.0}}\n"
+                           "output: {snapshots: [0.0, 3.5]}\nanalysis: {accel_slope: 0.07}\n",
+                       "run.yaml");
+  ASSERT_TRUE(c.time.settle.has_value());
+  EXPECT_EQ(c.time.settle->window, 0.5);
+  EXPECT_EQ(c.time.settle->max, 4.0);
+  EXPECT_EQ(c.time.settle->accel_tolerance, 0.05);  // the defaults
+  EXPECT_EQ(c.time.settle->amplitude_tolerance, 0.2);
+  EXPECT_EQ(c.time.settle->frequency_tolerance, 0.05);
+  ASSERT_TRUE(c.analysis.has_value());
+  EXPECT_EQ(c.analysis->accel_slope, 0.07);
+  EXPECT_EQ(c.time.t_last(), 4.0);
+  const cw::Schedule s = cw::schedule(c);
+  EXPECT_EQ(s.n_steps, 2000000u);
+  EXPECT_EQ(s.window_steps, 500000u);
+  EXPECT_EQ(s.max_steps, 4000000u);
+  EXPECT_EQ(s.last_step, 4000000u);
+  EXPECT_EQ(s.snapshot_steps.back(), 3500000u) << "a snapshot may lie past t_end, up to max";
+  // without settle: no window, the run ends at t_end
+  const cw::Schedule plain = cw::schedule(cw::parse_config(base, "run.yaml"));
+  EXPECT_EQ(plain.window_steps, 0u);
+  EXPECT_EQ(plain.last_step, plain.n_steps);
+}
+
+TEST(ConfigSettle, BadRulesNameTheKeyAndWhatIsValid) {
+  const std::string t = base + "time: {dt: 1.0e-6, t_end: 2.0, settle: ";
+  EXPECT_MENTIONS(
+      error_of(t + "{window: 0.5, max: 1.0}}\n"),
+      "time.settle.max = 1 is out of range; valid: time.settle.max >= time.t_end = 2 s");
+  EXPECT_MENTIONS(error_of(t + "{window: 0.5, max: 3.2}}\n"),
+                  "time.settle.max = 3.2 is not time.t_end plus a whole number of windows; valid: "
+                  "2 + k * 0.5 s");
+  EXPECT_MENTIONS(error_of(t + "{window: 0.0005, max: 3.0}}\n"),
+                  "time.settle.window = 0.0005 is not a whole number of samples");
+  EXPECT_MENTIONS(error_of(t + "{window: 0.05, max: 3.0}}\n"),
+                  "time.settle.window = 0.05 holds 51 samples; valid: at least 80");
+  EXPECT_MENTIONS(
+      error_of(base + "time: {dt: 1.0e-6, t_end: 0.2, settle: {window: 0.2, max: 0.2}}\n"),
+      "time.settle.max = 0.2 s holds fewer than two windows");
+  EXPECT_MENTIONS(error_of(t + "{window: 0.5}}\n"), "time.settle.max");
+  EXPECT_MENTIONS(error_of(t + "{window: 0.5, max: 3.0, accel_tolerance: -1}}\n"),
+                  "time.settle.accel_tolerance = -1 is out of range");
+  EXPECT_MENTIONS(error_of(t + "{windw: 0.5, max: 3.0}}\n"), "time.settle.windw");
+  EXPECT_MENTIONS(error_of(base + "analysis: {accel_slope: 0.07}\n"),
+                  "analysis: the thresholds of a run config are read only by time.settle");
+  EXPECT_MENTIONS(error_of(t + "{window: 0.5, max: 3.0}}\nanalysis: {windowz: 3}\n"),
+                  "analysis.windowz");
+  EXPECT_MENTIONS(error_of(base + "output: {snapshots: [0.0, 1.5]}\n"),
+                  "0 <= output.snapshots[1] <= time.t_end = 1");
+}

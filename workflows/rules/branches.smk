@@ -57,6 +57,10 @@ checkpoint branch_simulate:
         chute=CHUTE,
         source=lambda w, input: f"--source {input.source}",
     threads: config["threads"]
+    # A branch is a chain of simulations, the study's longest path: a link whose source is done
+    # goes before grid runs, which fill the other cores (in the default study a link waited
+    # 20 min behind grid runs without it).
+    priority: 10
     retries: 2
     shell:
         r"""
