@@ -194,3 +194,13 @@ def test_links_without_a_settle_rule_are_walked_as_before():
     rows[0].update(settled="", t_end_s="3.0")
     s = one(rows, [grid("FR-FR", 0.54, 1, "oscillatory")])
     assert (s["phi_min"], s["phi_fall"], s["end"]) == (0.52, 0.50, "free fall")
+
+
+def test_a_branch_that_stops_at_an_unsettled_link_before_any_wave_says_so():
+    rows = [link(1, 0.55, "steady"), link(2, 0.54, "oscillatory", 0.02)]
+    rows[0].update(settled="true", t_end_s="6.0")
+    rows[1].update(settled="false", t_end_s="8.0")
+    s = one(rows, [grid("FR-FR", 0.56, 1, "steady")])
+    assert (s["phi_min"], s["end"]) == (None, "unsettled")
+    assert s["phi_min_note"] == ("no state of the branch sustains a wave before it stops at 0.54 "
+                                 "(unsettled at t = 8.0 s, last judged oscillatory)")

@@ -75,14 +75,18 @@ def edge(source_regime: str | None, links: list[dict]) -> dict:
         end = f"last link {links[-1]['regime']}" if links else "no link"
     phi_min = min(waving) if waving else None
     last = links[-1]["phi"] if links else None
-    if phi_min is None:
-        note = ("no state of the branch sustains a wave" + (f" before it falls into free fall at {_p(phi_fall)}" if phi_fall is not None else ""))
-    elif phi_fall is not None:
-        note = f"falls into free fall at {_p(phi_fall)}: phi_min lies in ({_p(phi_fall)}, {_p(phi_min)}]"
-    elif stop is not None:
+    what = None
+    if stop is not None:
         what = (f"unsettled at t = {float(stop['t_end_s']):.1f} s, last judged {stop['regime']}"
                 if end == "unsettled" and _f(stop.get("t_end_s")) is not None else
                 f"unsettled, last judged {stop['regime']}" if end == "unsettled" else stop["regime"])
+    if phi_min is None:
+        note = ("no state of the branch sustains a wave" +
+                (f" before it falls into free fall at {_p(phi_fall)}" if phi_fall is not None else
+                 f" before it stops at {_p(stop['phi'])} ({what})" if stop is not None else ""))
+    elif phi_fall is not None:
+        note = f"falls into free fall at {_p(phi_fall)}: phi_min lies in ({_p(phi_fall)}, {_p(phi_min)}]"
+    elif stop is not None:
         note = (f"upper bound: the branch stops at {_p(stop['phi'])} ({what}) before it falls into free fall")
     else:
         note = (f"upper bound: the branch ends at {_p(last)} ({links[-1]['regime'] if links else 'no link'}) "
