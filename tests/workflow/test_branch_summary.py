@@ -180,7 +180,8 @@ def test_an_unsettled_link_ends_the_walk_as_an_upper_bound_and_stays_out_of_the_
     assert (s["phi_min"], s["phi_fall"], s["end"]) == (0.50, None, "unsettled")
     assert s["phi_min_note"] == ("upper bound: the branch stops at 0.48 (unsettled at t = 10.0 s, last judged "
                                  "oscillatory) before it falls into free fall")
-    # the fit has only 0.52 and 0.50 left: not determined, where all three links gave 0.55
+    # the fit leaves 0.48 out: only 0.52 and 0.50 are settled oscillations before the free fall
+    # at 0.46, not determined, where all three links gave 0.55
     assert s["phi_cr"] is None and s["hopf_n"] == 2
     # the same table with 0.48 settled walks on to the free fall at 0.46
     rows[2].update(settled="true")
@@ -204,3 +205,16 @@ def test_a_branch_that_stops_at_an_unsettled_link_before_any_wave_says_so():
     assert (s["phi_min"], s["end"]) == (None, "unsettled")
     assert s["phi_min_note"] == ("no state of the branch sustains a wave before it stops at 0.54 "
                                  "(unsettled at t = 8.0 s, last judged oscillatory)")
+
+
+def test_the_hopf_fit_takes_the_settled_links_on_both_sides_of_an_unsettled_one():
+    # A² = 50 (0.55 - phi) at 0.53, 0.52, 0.50; 0.51 unsettled (its amplitude off the line): phi_min
+    # stops at 0.51, the fit goes on through it and finds 0.55 from the other three
+    rows = [link(1, 0.53, "oscillatory", 50 * 0.02), link(2, 0.52, "oscillatory", 50 * 0.03),
+            link(3, 0.51, "oscillatory", 9.0), link(4, 0.50, "oscillatory", 50 * 0.05), link(5, 0.48, "accelerated")]
+    for r in rows:
+        r.update(settled="true", t_end_s="6.0")
+    rows[2].update(settled="false", t_end_s="8.0")
+    s = one(rows, [grid("FR-FR", 0.54, 1, "steady")])
+    assert (s["phi_min"], s["end"]) == (0.52, "unsettled")
+    assert s["phi_cr"] == pytest.approx(0.55, abs=1e-9) and s["hopf_n"] == 3

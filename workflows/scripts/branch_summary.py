@@ -12,8 +12,10 @@ one row per branch (walls, from, seed), beside the paper's band and the cold-rel
   false in tables/branches.csv: its last two windows still disagreed at time.settle.max): its
   regime is no verdict on the state, and the walk ends before it.
 - phi_cr: hopf.fit (A^2 = b (phi_cr - phi) over the upper branch, with the standard error of
-  phi_cr) applied to the branch's links before it falls into free fall or stops, selected as
-  hopf.py selects cold-release runs (oscillatory or decaying, amplitude > 0). Too few points give
+  phi_cr) applied to the branch's settled links (and links without a settle rule) before it
+  falls into free fall or loses its state, selected as hopf.py selects cold-release runs
+  (oscillatory or decaying, amplitude > 0); an unsettled link stays out of the fit, but does not
+  end it. Too few points give
   "not determined" with the reason in phi_cr_note.
 - cold_phi_lo, cold_phi_hi: the cold-release band of the same walls, the lowest and highest grid
   phi at which any seed sustains an oscillation (tables/regimes.csv), as claim bs-wider counts it.
@@ -103,7 +105,19 @@ def edge(source_regime: str | None, links: list[dict]) -> dict:
             note += (f"; but the branch waves again below it, at {', '.join(_p(l['phi']) for l in again)}: "
                      f"the link at {_p(phi_fall)} accelerated" + (f" at {a:.2f} g" if a is not None else "") +
                      " over its analysis window without falling freely, so phi_min is an upper bound")
+    # The Hopf fit's states: every settled link (or one without a settle rule) of the branch before
+    # it falls freely (a settled accelerated link) or loses its state (unresolved, not run). An
+    # unsettled link ends the walk for phi_min but is one state of the branch among others: it
+    # stays out of the fit, and the settled states followed through it count.
+    fit_links = []
+    for link in links:
+        if link.get("settled") == UNSETTLED:
+            continue
+        if link["regime"] == FREE_FALL or link["regime"] in STOPS:
+            break
+        fit_links.append(link)
     return {"phi_min": phi_min, "phi_fall": phi_fall, "end": end, "note": note, "on_branch": on_branch,
+            "fit_links": fit_links,
             "phi_last": last}
 
 
@@ -144,7 +158,7 @@ def summary_rows(branch_rows: list[dict], runs: list[dict], d: float) -> list[di
         links = sorted(links, key=lambda l: int(l["link"]))
         source_regime = regime_of.get((walls, src, seed))
         e = edge(source_regime, links)
-        c = critical(e["on_branch"], d)
+        c = critical(e["fit_links"], d)
         band = cold_band(runs, walls)
         out.append({"walls": walls, "from": src, "seed": seed, "n_links": len(links), "source_regime": source_regime,
                     "phi_last": e["phi_last"], "end": e["end"], "phi_min": e["phi_min"], "phi_fall": e["phi_fall"],
