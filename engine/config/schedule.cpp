@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "analysis/spectrum.hpp"
@@ -44,10 +45,11 @@ Schedule schedule(const Config& c) {
     s.max_steps = steps(st->max, "time.settle.max");
     s.last_step = s.max_steps;
     // A window is judged on whole /series rows, so its ends must be sample steps.
-    for (const auto& [key, n] : {std::pair<const char*, std::uint64_t>{"time.t_end", s.n_steps},
-                                 {"time.settle.window", s.window_steps}}) {
+    for (const auto& [key, n, value] :
+         {std::tuple<const char*, std::uint64_t, double>{"time.t_end", s.n_steps, c.time.t_end},
+          {"time.settle.window", s.window_steps, st->window}}) {
       if (n % s.sample_every_steps != 0) {
-        throw InputError(std::string(key) + " = " + shortest_text(static_cast<double>(n) * dt) +
+        throw InputError(std::string(key) + " = " + shortest_text(value) +
                              " is not a whole number of samples; valid with time.settle: a "
                              "multiple of output.sample_every = " +
                              shortest_text(c.output.sample_every),

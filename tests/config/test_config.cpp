@@ -267,7 +267,8 @@ TEST(ConfigResolved, RoundTripIsExactForAwkwardValues) {
   c.contact = {1.57e6, 2.06e6, 0.285, 1.0 / 7.0, 0.5};
   c.bumpy = {0.0021, 0.0022};
   c.gravity = {-0.0, -9.81, 1e-300};
-  c.time = {1.0e-7, 0.001, cw::SettleSpec{0.002, 0.005, 0.07, 0.3, 0.04}};
+  // settle: windows of 81 samples (the classifier's 4 parts need 64), max = t_end + 2 windows
+  c.time = {1.0e-7, 0.001, cw::SettleSpec{0.008, 0.017, 0.07, 0.3, 0.04}};
   c.analysis = cw::analysis::AnalysisConfig{};
   c.analysis->accel_slope = 0.07;
   c.analysis->windows = 4;
@@ -505,8 +506,11 @@ TEST(ConfigSettle, BadRulesNameTheKeyAndWhatIsValid) {
   EXPECT_MENTIONS(error_of(t + "{window: 0.5, max: 3.2}}\n"),
                   "time.settle.max = 3.2 is not time.t_end plus a whole number of windows; valid: "
                   "2 + k * 0.5 s");
-  EXPECT_MENTIONS(error_of(t + "{window: 0.0005, max: 3.0}}\n"),
-                  "time.settle.window = 0.0005 is not a whole number of samples");
+  const std::string half_sample = error_of(t + "{window: 0.0005, max: 3.0}}\n");
+  EXPECT_MENTIONS(half_sample, "time.settle.window = ");
+  EXPECT_MENTIONS(half_sample,
+                  "is not a whole number of samples; valid with time.settle: a "
+                  "multiple of output.sample_every = 0.001");
   EXPECT_MENTIONS(error_of(t + "{window: 0.05, max: 3.0}}\n"),
                   "time.settle.window = 0.05 holds 51 samples; valid: at least 80");
   EXPECT_MENTIONS(
