@@ -427,7 +427,8 @@ def test_branch_runs_and_its_links_are_in_the_tables_the_report_and_the_archive(
         assert len(m["settle"]["windows"]) == round(m["t_end_s"] / 0.08), m["settle"]["windows"]
         assert m["window"]["t_start"] == pytest.approx(m["t_end_s"] - 0.16), "analysed over its last two windows"
         config = yaml.safe_load(open(repo / BRANCH / f"phi{r['phi']}/config.yaml"))
-        assert config["analysis"] == {"skip": 0.05} and config["time"]["settle"] == {"window": 0.08, "max": 0.32}
+        study_analysis = yaml.safe_load(open(repo / "results/smoke/analysis.yaml"))["analysis"]
+        assert config["analysis"] == study_analysis and config["time"]["settle"] == {"window": 0.08, "max": 0.32}
     grid = list(__import__("csv").DictReader(open(repo / "results/smoke/tables/regimes.csv")))
     assert {g["settled"] for g in grid} == {""} and all(float(g["t_end_s"]) == pytest.approx(0.25) for g in grid)
     # each link started from its source's final state: the source's run.h5 by hash, thinned to fewer particles

@@ -262,7 +262,7 @@ def test_plan_table_shows_the_seeds_of_each_cell():
         "FR-BR           .  1,2*     .     2\n"
         "* overrides change the run settings of some runs of that cell\n"
         "branches: 1 entries, 2 links; each link starts from the final state of the one before\n"
-        "  FR-FR from 0.45, seeds 1: 0.40 > 0.35\n")
+        "  FR-FR from 0.45, seeds 1: 0.40 > 0.35 (0.16 to 0.32 s a link, until two 0.08 s windows agree)\n")
     assert cwflow.seeds_text([5, 1, 2, 3, 7, 8]) == "1-3,5,7,8"
 
 
