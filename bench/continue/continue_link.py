@@ -4,7 +4,10 @@ writes a run config whose particles.initial is the link's run.h5 (no thinning, n
 time section is the rule's, with the study's analysis thresholds, and the link's other settings.
 
 usage: /usr/bin/python3 bench/continue/continue_link.py LINK_DIR OUT.yaml [--rule params/quick.yaml]
-The rule is the study's FR-FR branch `run.time` (default: params/quick.yaml's first branch)."""
+                                                     [--fixed T]
+The rule is the study's first branch's `run.time` (default: params/quick.yaml's, FR-FR). With
+--fixed T the state runs T seconds without a settle rule instead, so that any rule can be replayed
+on it afterwards (`chute settle`, bench/continue/window_stats.py)."""
 
 import argparse
 import os
@@ -17,6 +20,7 @@ def main():
     ap.add_argument("link_dir")
     ap.add_argument("out")
     ap.add_argument("--rule", default=os.path.join(os.path.dirname(__file__), "..", "..", "params", "quick.yaml"))
+    ap.add_argument("--fixed", type=float, help="run this many seconds, without a settle rule")
     a = ap.parse_args()
     with open(os.path.join(a.link_dir, "config.yaml")) as f:
         cfg = yaml.safe_load(f)
@@ -24,9 +28,14 @@ def main():
         study = yaml.safe_load(f)
     branch = study["branches"][0]
     time = dict(cfg["time"])
-    time.update({k: v for k, v in branch["run"]["time"].items()})
+    if a.fixed:
+        time.pop("settle", None)
+        time["t_end"] = a.fixed
+        cfg.pop("analysis", None)
+    else:
+        time.update(branch["run"]["time"])
+        cfg["analysis"] = study.get("analysis", {})
     cfg["time"] = time
-    cfg["analysis"] = study.get("analysis", {})
     cfg["particles"]["initial"] = {"file": os.path.abspath(os.path.join(a.link_dir, "run.h5"))}
     # the state's own times: start and the rule's shortest run
     cfg["output"]["snapshots"] = [0.0, float(time["t_end"])]

@@ -53,7 +53,6 @@ def stop(settle, rule):
 
 def main():
     study = sys.argv[1]
-    r0 = None
     print("| link | as run | one oscillation class | and accel ±0.1 g |")
     print("|---|---|---|---|")
     for h5 in sorted(glob.glob(os.path.join(study, "branches", "*", "*", "*", "*", "run.h5"))):
