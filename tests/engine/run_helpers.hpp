@@ -2,6 +2,7 @@
 // Shared by the engine tests that run whole simulations: a scratch directory per test, and a
 // run that can be stopped after a given step (as a signal would) or resumed.
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -23,6 +24,20 @@ struct TempDir {
     std::filesystem::create_directories(path);
   }
   ~TempDir() { std::filesystem::remove_all(path); }
+};
+
+// Threads on even for a small system (the engine runs it serially by default); the thread
+// count and the threshold are restored when the guard goes out of scope.
+struct ThreadGuard {
+  int saved = omp_get_max_threads();
+  std::size_t min = tuning::parallel_min_particles;
+  ThreadGuard() { tuning::parallel_min_particles = 0; }
+  ~ThreadGuard() {
+    omp_set_num_threads(saved);
+    tuning::parallel_min_particles = min;
+  }
+  ThreadGuard(const ThreadGuard&) = delete;
+  ThreadGuard& operator=(const ThreadGuard&) = delete;
 };
 
 // stop_after > 0 stops the run after that step with a checkpoint, as SIGTERM would.

@@ -11,6 +11,7 @@
 #include "common/errors.hpp"
 #include "helpers.hpp"
 #include "integrator/simulation.hpp"
+#include "run_helpers.hpp"
 
 namespace cw = chutewave;
 
@@ -38,16 +39,7 @@ void expect_identical(const cw::Particles& a, const cw::Particles& b) {
   EXPECT_EQ(a.wz, b.wz);
 }
 
-// Threads on even for this small system (the engine runs it serially by default).
-struct ThreadGuard {
-  int saved = omp_get_max_threads();
-  std::size_t min = cw::tuning::parallel_min_particles;
-  ThreadGuard() { cw::tuning::parallel_min_particles = 0; }
-  ~ThreadGuard() {
-    omp_set_num_threads(saved);
-    cw::tuning::parallel_min_particles = min;
-  }
-};
+using cw::testing::ThreadGuard;
 
 // Two runs of the same start on 2 threads, the first with a tuning switch off, the second with
 // it on; the switch is restored before the caller's assertions.

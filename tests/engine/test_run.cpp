@@ -149,15 +149,14 @@ TEST(Run, ProfileWindowRecordsInstantaneousProfilesAndLeavesTheRestAlone) {
 TEST(Run, TwoThreadsEqualOneThread) {
   TempDir d;
   const cw::Config c = cw::parse_config(yaml, "test");
-  const int saved = omp_get_max_threads();
-  const std::size_t min = cw::tuning::parallel_min_particles;
-  cw::tuning::parallel_min_particles = 0;
-  omp_set_num_threads(1);
-  const auto one = run(c, d.path / "one.h5");
-  omp_set_num_threads(2);
-  const auto two = run(c, d.path / "two.h5");
-  omp_set_num_threads(saved);
-  cw::tuning::parallel_min_particles = min;
+  cw::RunRecord one, two;
+  {
+    const cw::testing::ThreadGuard threads;
+    omp_set_num_threads(1);
+    one = run(c, d.path / "one.h5");
+    omp_set_num_threads(2);
+    two = run(c, d.path / "two.h5");
+  }
   expect_same(one, two);
 }
 

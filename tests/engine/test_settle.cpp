@@ -218,15 +218,14 @@ TEST(SettleRun, StopStepIsTheSameOnTwoThreadsAndAfterAResume) {
       config("{lo: flat-rough, hi: bumpy-smooth}", 0.45,
              "{dt: 2.0e-6, t_end: 0.16, settle: {window: 0.08, max: 0.8, accel_tolerance: 0.5}}"),
       "threads.yaml");
-  const int saved = omp_get_max_threads();
-  const std::size_t min = cw::tuning::parallel_min_particles;
-  cw::tuning::parallel_min_particles = 0;
-  omp_set_num_threads(1);
-  const Ran one = run(c, tmp.path / "one.h5");
-  omp_set_num_threads(2);
-  const Ran two = run(c, tmp.path / "two.h5");
-  omp_set_num_threads(saved);
-  cw::tuning::parallel_min_particles = min;
+  Ran one, two;
+  {
+    const cw::testing::ThreadGuard threads;
+    omp_set_num_threads(1);
+    one = run(c, tmp.path / "one.h5");
+    omp_set_num_threads(2);
+    two = run(c, tmp.path / "two.h5");
+  }
   // stopped between two boundaries after t_end (step 100 001 = 0.200002 s), then resumed
   ASSERT_EQ(cw::testing::run_until(c, tmp.path / "resumed.h5", 100001), cw::RunStatus::signalled);
   const Ran resumed = run(c, tmp.path / "resumed.h5", 0, true);
