@@ -10,9 +10,10 @@ from snakemake.utils import min_version, validate
 
 min_version("7.21")
 
-sys.path.insert(0, os.path.join(workflow.basedir, "workflows", "scripts"))
-import codedeps  # noqa: E402
-import cwflow  # noqa: E402
+# workflows/ holds the workflow's one package, chutewave_workflow, and nothing else importable.
+sys.path.insert(0, os.path.join(workflow.basedir, "workflows"))
+from chutewave_workflow import codedeps  # noqa: E402
+from chutewave_workflow import cwflow  # noqa: E402
 
 # The default study. A --configfile replaces it whole, so that no key of quick.yaml leaks into
 # another study through Snakemake's config merging.

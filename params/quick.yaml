@@ -17,7 +17,7 @@ description: >
   from its jammed state at 0.60 in steps of 0.02, each link starting from the developed state of
   the one before and running until two consecutive 2 s windows agree (4 to 8 s).
 grid:
-  # Three sub-grids; the study is their union (`/usr/bin/python3 workflows/scripts/cwflow plan` prints it).
+  # Three sub-grids; the study is their union (`/usr/bin/python3 workflows/scripts/cwflow.py plan` prints it).
   # The cold release, the paper's own protocol: seed 1 everywhere for the symmetric walls
   - walls: [FR-FR, BS-BS]
     phi: [0.20, 0.30, 0.35, 0.40, 0.45, 0.48, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60, 0.62]

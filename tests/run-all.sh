@@ -7,6 +7,16 @@ set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
 bash workflows/setup-debian.sh
+# PyTables (python3-tables), a common companion of h5py that users have, though nothing here needs it:
+# the suite runs beside it, because its top-level module `tables` once stood in for the workflow's
+# (issue 34; tests/workflow/test_namespace.py). The main command's setup does not install it.
+if ! dpkg-query -W -f='${Status}' python3-tables 2>/dev/null | grep -q "install ok installed"; then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get install -y -qq --no-install-recommends python3-tables ||
+    { $SUDO apt-get update -qq && $SUDO apt-get install -y -qq --no-install-recommends python3-tables; }
+fi
 jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >build-configure.log 2>&1 || { cat build-configure.log; exit 1; }
 cmake --build build -j"$jobs"

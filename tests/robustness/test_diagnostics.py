@@ -14,8 +14,8 @@ import pytest
 from robustlib import REPO, checkpoint_step, finish, run, run_config_text, start, wait_for, write
 from test_numerical_guards import R, bulk, particles_csv
 
-sys.path.insert(0, str(REPO / "workflows" / "scripts"))
-import outcome  # noqa: E402
+sys.path.insert(0, str(REPO / "workflows"))  # the chutewave_workflow package
+from chutewave_workflow import outcome  # noqa: E402
 
 EXIT4_KEYS = {"exit_code", "kind", "message", "step", "time", "overlap_d", "bound_d", "particle",
               "partner", "position", "velocity"}

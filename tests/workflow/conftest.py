@@ -13,8 +13,9 @@ import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-SCRIPTS = REPO / "workflows" / "scripts"
-sys.path.insert(0, str(SCRIPTS))
+SCRIPTS = REPO / "workflows" / "scripts"  # the rules' entry points
+PACKAGE = REPO / "workflows" / "chutewave_workflow"
+sys.path.insert(0, str(PACKAGE.parent))  # the package's parent, not SCRIPTS: no bare module names
 
 WALL_KIND = {"FR": "flat-rough", "BS": "bumpy-smooth"}
 

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from conftest import write_metrics, write_run_h5
 
-from figs import fig12_animation as a12
-from figs import provenance
+from chutewave_workflow.figs import fig12_animation as a12
+from chutewave_workflow.figs import provenance
 
 BOX = (0.012, 0.012, 0.012)
 D = 0.002
@@ -173,7 +173,7 @@ def test_without_a_wave_to_animate_the_gif_is_one_frame_that_says_why(tmp_path, 
 def test_report_entry_embeds_the_animation_beside_its_still(tmp_path):
     import base64
 
-    import report
+    from chutewave_workflow import report
 
     choice = _run(tmp_path)
     png, pdf, gif = (str(tmp_path / f"fig12_animation.{e}") for e in ("png", "pdf", "gif"))

@@ -9,11 +9,11 @@ import json
 import pytest
 from conftest import REPO
 
-import branch_summary
-import branches
-import report
-import tables
-from figs import fig11_bifurcation as fig11, provenance
+from chutewave_workflow import branch_summary
+from chutewave_workflow import branches
+from chutewave_workflow import report
+from chutewave_workflow import tables
+from chutewave_workflow.figs import fig11_bifurcation as fig11, provenance
 
 D = 0.002
 REGIME_COLUMNS = ["walls", "phi", "seed", "regime", "amplitude_m", "scaled_frequency"]

@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-import branch_summary as bs
+from chutewave_workflow import branch_summary as bs
 
 D = 0.002
 
@@ -114,7 +114,7 @@ def test_cold_release_band_and_paper_band_beside_each_branch():
 
 
 def test_table_columns(tmp_path):
-    import tables
+    from chutewave_workflow import tables
 
     b, r = tmp_path / "branches.csv", tmp_path / "regimes.csv"
     b.write_text(tables.to_csv([link(1, 0.52, "oscillatory", 1.0)], ["walls", "from", "seed", "link", "phi", "regime",
@@ -127,7 +127,7 @@ def test_table_columns(tmp_path):
 
 # ---- claims bs-wider, frequency-decreases and fr-faster on the branches (claims.py) ----------------
 def _claims(rows, runs=()):
-    import claims
+    from chutewave_workflow import claims
 
     out = claims.evaluate(list(runs), [], rows)
     return out, {c["id"]: c for c in out if c["protocol"] == "branch"}

@@ -5,8 +5,8 @@ import copy
 
 import pytest
 
-import branches
-import cwflow
+from chutewave_workflow import branches
+from chutewave_workflow import cwflow
 
 BASE = {"study": "b", "wall_kinds": {"FR": "flat-rough", "BS": "bumpy-smooth"},
         "grid": {"walls": ["FR-FR", "BS-BS"], "phi": [0.50, 0.54], "seeds": [1, 2]},

@@ -11,9 +11,9 @@ import pytest
 import yaml
 from conftest import REPO, write_metrics, write_run_h5
 
-import cwflow
-import report
-from figs import drawn, fig6_wall_temperature as fig6mod, provenance
+from chutewave_workflow import cwflow
+from chutewave_workflow import report
+from chutewave_workflow.figs import drawn, fig6_wall_temperature as fig6mod, provenance
 
 
 def _cfg():
@@ -88,5 +88,5 @@ def test_report_captions_say_which_runs_each_figure_draws(tmp_path):
                                   "fig6_wall_temperature", "fig7_wall_ratio", "fig8_hopf", "fig9_engagement",
                                   "fig10_kymograph", "fig11_bifurcation", "fig12_animation"])
 def test_every_figure_module_records_the_runs_it_draws(name):
-    text = (REPO / "workflows/scripts/figs" / f"{name}.py").read_text()
+    text = (REPO / "workflows/chutewave_workflow/figs" / f"{name}.py").read_text()
     assert "note_runs(prov" in text, f"figs/{name}.py does not record the runs it draws (figs/drawn.py note_runs)"

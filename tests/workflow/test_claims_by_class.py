@@ -3,10 +3,10 @@ BS-BS, FR-BS), not by the codes a study gives its walls (issue 30, item 5)."""
 
 from __future__ import annotations
 
-import aggregate
-import claims
-import tables
-from figs import fig11_bifurcation
+from chutewave_workflow import aggregate
+from chutewave_workflow import claims
+from chutewave_workflow import tables
+from chutewave_workflow.figs import fig11_bifurcation
 
 
 def run(walls, phi, regime, wall_class, seed=1, f=None):

@@ -11,7 +11,7 @@ import numpy as np
 import yaml
 from conftest import REPO, write_run_h5
 
-import fingerprint
+from chutewave_workflow import fingerprint
 
 
 def test_digest_ignores_the_making_and_sees_every_number(tmp_path):

@@ -1,4 +1,4 @@
-"""The Hopf fit (workflows/scripts/hopf.py) on synthetic bands with a known critical phi."""
+"""The Hopf fit (workflows/chutewave_workflow/hopf.py) on synthetic bands with a known critical phi."""
 
 import math
 import sys
@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "workflows" / "scripts"))
-import claims  # noqa: E402
-import hopf  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "workflows"))
+from chutewave_workflow import claims  # noqa: E402
+from chutewave_workflow import hopf  # noqa: E402
 
 
 def band(phi_cr, k, phis, seeds=2, noise=0.0, rise_below=None, f0=0.2, df=-0.5, rng=None):
@@ -103,9 +103,9 @@ def test_claim_row_from_tables():
 
 
 def test_fig8_draws_fit_and_placeholder(tmp_path):
-    import aggregate
-    from figs import provenance
-    from figs.fig8_hopf import fig8_hopf
+    from chutewave_workflow import aggregate
+    from chutewave_workflow.figs import provenance
+    from chutewave_workflow.figs.fig8_hopf import fig8_hopf
 
     rows = []
     for r in band(0.53, 2e-5, [0.47, 0.49, 0.51, 0.52]):

@@ -7,7 +7,7 @@ import h5py
 import numpy as np
 from conftest import write_metrics, write_run_h5
 
-from figs import fig10_kymograph as k10
+from chutewave_workflow.figs import fig10_kymograph as k10
 
 
 def _with_profiles(h5, group, t, bins=6, lz=0.012, freq=3.0):

@@ -12,8 +12,8 @@ import numpy as np
 import yaml
 from conftest import write_metrics, write_run_h5
 
-import report
-from figs import fig4_snapshots as f4, fig10_kymograph as k10, fig12_animation as a12, provenance, run_end
+from chutewave_workflow import report
+from chutewave_workflow.figs import fig4_snapshots as f4, fig10_kymograph as k10, fig12_animation as a12, provenance, run_end
 from test_animation import _snapshots
 from test_kymograph import _with_profiles
 

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-import outcome
+from chutewave_workflow import outcome
 
 
 def engine_log(message, **fields):

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import math
 
-import aggregate
-import claims
-import readings
-from figs import fig6_wall_temperature as fig6mod
+from chutewave_workflow import aggregate
+from chutewave_workflow import claims
+from chutewave_workflow import readings
+from chutewave_workflow.figs import fig6_wall_temperature as fig6mod
 from conftest import write_metrics, write_run_h5
 
 

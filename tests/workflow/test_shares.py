@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 from conftest import write_metrics, write_provenance
 
-import aggregate
-import claims
-import shares
-from figs import provenance
-from figs.fig2_regime_map import fig2_regime_map
-import figs.fig9_engagement as fig9_module
-from figs.fig9_engagement import fig9_engagement, save_figure
+from chutewave_workflow import aggregate
+from chutewave_workflow import claims
+from chutewave_workflow import shares
+from chutewave_workflow.figs import provenance
+from chutewave_workflow.figs.fig2_regime_map import fig2_regime_map
+from chutewave_workflow.figs import fig9_engagement as fig9_module
+from chutewave_workflow.figs.fig9_engagement import fig9_engagement, save_figure
 
 Z = 1.959964
 

@@ -6,10 +6,10 @@ from __future__ import annotations
 
 import json
 
-import tables
-import branches
-import report
-from figs import fig11_bifurcation as fig11, fig2_regime_map as fig2, provenance, settled
+from chutewave_workflow import tables
+from chutewave_workflow import branches
+from chutewave_workflow import report
+from chutewave_workflow.figs import fig11_bifurcation as fig11, fig2_regime_map as fig2, provenance, settled
 
 D = 0.002
 RUN_COLUMNS = ["walls", "phi", "seed", "regime", "amplitude_m", "scaled_frequency", "t_end_s", "settled"]

@@ -5,9 +5,9 @@ verdict resting on an unsettled run is undecided (symmetric-sustained, bs-wider 
 
 from __future__ import annotations
 
-import claims
-import shares
-import tables
+from chutewave_workflow import claims
+from chutewave_workflow import shares
+from chutewave_workflow import tables
 
 Z2 = shares.Z95 ** 2
 

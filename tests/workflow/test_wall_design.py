@@ -15,13 +15,13 @@ import pytest
 import yaml
 from conftest import REPO, write_metrics, write_provenance
 
-import aggregate
-import cwflow
-from figs import provenance
-from figs.fig2_regime_map import fig2_regime_map
-from figs.fig7_wall_ratio import fig7_wall_ratio
-import report
-import walldesign
+from chutewave_workflow import aggregate
+from chutewave_workflow import cwflow
+from chutewave_workflow.figs import provenance
+from chutewave_workflow.figs.fig2_regime_map import fig2_regime_map
+from chutewave_workflow.figs.fig7_wall_ratio import fig7_wall_ratio
+from chutewave_workflow import report
+from chutewave_workflow import walldesign
 
 SCHEMA = str(REPO / "workflows" / "schemas" / "study.schema.yaml")
 SNAKEMAKE = "/usr/bin/snakemake"

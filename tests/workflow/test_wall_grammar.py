@@ -10,8 +10,8 @@ import subprocess
 import pytest
 import yaml
 
-import cwflow
-import wallgrammar
+from chutewave_workflow import cwflow
+from chutewave_workflow import wallgrammar
 from conftest import REPO
 
 SCHEMA = yaml.safe_load((REPO / "workflows" / "schemas" / "study.schema.yaml").read_text())

@@ -17,9 +17,9 @@ import pytest
 import yaml
 from conftest import REPO
 
-import aggregate
-import cwflow
-from figs import provenance
+from chutewave_workflow import aggregate
+from chutewave_workflow import cwflow
+from chutewave_workflow.figs import provenance
 
 SNAKEMAKE = "/usr/bin/snakemake"
 SMOKE = "params/smoke.yaml"
@@ -159,9 +159,9 @@ def test_animation_is_built_by_the_dag_embedded_in_the_report_and_archived(smoke
     either way with the still's provenance, embedded in the report and in the archive. Then the
     real smoke run FR-FR 0.45 seed 1, taken as a 25 Hz wave, is animated from its snapshots every
     5 ms over 0.15-0.25 s (params/smoke.yaml): 21 frames."""
-    from figs import common
-    from figs import fig12_animation as a12
-    from figs.fig3_zcom import fig3_choice
+    from chutewave_workflow.figs import common
+    from chutewave_workflow.figs import fig12_animation as a12
+    from chutewave_workflow.figs.fig3_zcom import fig3_choice
 
     repo = smoke["repo"]
     r = repo / "results/smoke"
@@ -178,7 +178,7 @@ def test_animation_is_built_by_the_dag_embedded_in_the_report_and_archived(smoke
         assert gif["frames"] == 1 and still["runs"] == []
         assert still["animation"]["placeholder"].startswith("no run of fig3's wall configurations oscillates in this study ("), still
     else:  # the run fig10 shows: frames where its snapshots cover two periods, else the placeholder says so
-        from figs.fig10_kymograph import kymograph_choice
+        from chutewave_workflow.figs.fig10_kymograph import kymograph_choice
 
         w, h5, mfile = kymograph_choice(fig3_choice(runs, walls, study["figures"]["fig3_phi"]))
         m = json.load(open(mfile))

@@ -15,17 +15,17 @@ import pytest
 import yaml
 from conftest import REPO, write_metrics, write_provenance, write_run_h5
 
-import aggregate
-import archive
-import claims
-import cwflow
-from figs import common, provenance
-from figs.fig2_regime_map import fig2_regime_map
-from figs.fig3_zcom import fig3_choice, fig3_zcom
-from figs.fig4_snapshots import fig4_snapshots
-from figs.fig5_scaled_frequency import fig5_scaled_frequency
-from figs.fig6_wall_temperature import fig6_wall_temperature
-import report
+from chutewave_workflow import aggregate
+from chutewave_workflow import archive
+from chutewave_workflow import claims
+from chutewave_workflow import cwflow
+from chutewave_workflow.figs import common, provenance
+from chutewave_workflow.figs.fig2_regime_map import fig2_regime_map
+from chutewave_workflow.figs.fig3_zcom import fig3_choice, fig3_zcom
+from chutewave_workflow.figs.fig4_snapshots import fig4_snapshots
+from chutewave_workflow.figs.fig5_scaled_frequency import fig5_scaled_frequency
+from chutewave_workflow.figs.fig6_wall_temperature import fig6_wall_temperature
+from chutewave_workflow import report
 
 SCHEMA = str(REPO / "workflows" / "schemas" / "study.schema.yaml")
 
@@ -267,7 +267,7 @@ def test_plan_table_shows_the_seeds_of_each_cell():
 
 
 def test_plan_command_prints_the_table_and_refuses_a_bad_config(tmp_path):
-    script = str(REPO / "workflows/scripts/cwflow")  # the package runs as a script: cwflow/__main__.py
+    script = str(REPO / "workflows/scripts/cwflow.py")  # the entry point of chutewave_workflow.cwflow.plan
     res = subprocess.run(["/usr/bin/python3", script, "plan", "--configfile", str(REPO / "params/quick.yaml")],
                          capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
@@ -518,7 +518,7 @@ def _mini_study(tmp_path):
         h5 = write_run_h5(d / "run.h5", walls, phi, seed)
         (d / "config.yaml").write_text(f"seed: {seed}\n")
         write_metrics(d / "metrics.json", walls, phi, seed, regime, f_hz)
-        from run_provenance import run_provenance
+        from chutewave_workflow.run_provenance import run_provenance
 
         run_provenance(str(h5), str(d / "config.yaml"), "/bin/true", str(d / "provenance.json"), walls, f"{phi:.2f}", str(seed))
         runs.append((walls, f"{phi:.2f}", seed))
@@ -649,21 +649,22 @@ def test_band_counts_a_solid_fraction_where_one_seed_oscillates(tmp_path):
 
 
 def _imports(path) -> set[str]:
-    """Top-level names of the workflow modules a script imports (at any depth of its code)."""
+    """The chutewave_workflow modules a module imports (at any depth of its code), by their names
+    in the package: `from chutewave_workflow import tables` and `from chutewave_workflow.tables import x`."""
     import ast
 
     names = set()
     for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.Import):
-            names |= {a.name.split(".")[0] for a in node.names}
-        elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
-            names.add(node.module.split(".")[0])
+        if isinstance(node, ast.ImportFrom) and node.module and not node.level:
+            parts = node.module.split(".")
+            if parts[0] == "chutewave_workflow":
+                names |= {parts[1]} if len(parts) > 1 else {a.name for a in node.names}
     return names
 
 
-def test_workflow_scripts_import_no_circle():
-    scripts = REPO / "workflows" / "scripts"
-    mods = {p.stem: p for p in scripts.glob("*.py")}
+def test_workflow_modules_import_no_circle():
+    pkg = REPO / "workflows" / "chutewave_workflow"
+    mods = {p.stem: p for p in pkg.glob("*.py") if p.stem != "__init__"}
     graph = {m: _imports(p) & set(mods) for m, p in mods.items()}
     # every module reachable from each module; a module that reaches itself sits on a circle
     for m in graph:
@@ -673,7 +674,7 @@ def test_workflow_scripts_import_no_circle():
             if n not in seen:
                 seen.add(n)
                 todo += graph[n]
-        assert m not in seen, f"workflows/scripts/{m}.py imports itself through {sorted(seen & set(graph))}"
+        assert m not in seen, f"chutewave_workflow/{m}.py imports itself through {sorted(seen & set(graph))}"
     assert "aggregate" not in graph["walldesign"] and "walldesign" in graph["aggregate"]
 
 
@@ -684,15 +685,15 @@ def test_every_figure_rule_has_its_module_in_figs():
     rules = re.findall(r"^rule (\w+):", (REPO / "workflows/rules/figures.smk").read_text(), re.M)
     assert len(rules) >= 7, rules
     for rule in rules:
-        mod = importlib.import_module(f"figs.{rule}")
+        mod = importlib.import_module(f"chutewave_workflow.figs.{rule}")
         assert callable(getattr(mod, "from_snakemake", None)), f"figs/{rule}.py has no from_snakemake(sm, png, pdf, prov)"
 
 
 def test_a_study_is_checked_once_and_then_serves_its_run_configs(monkeypatch):
-    import cwflow.study
+    from chutewave_workflow.cwflow import study as cwflow_study
     built = []
-    real = cwflow.study.design
-    monkeypatch.setattr(cwflow.study, "design", lambda *a: built.append(a[1:]) or real(*a))
+    real = cwflow_study.design
+    monkeypatch.setattr(cwflow_study, "design", lambda *a: built.append(a[1:]) or real(*a))
     st = cwflow.Study(smoke())
     assert len(built) == 4 and [b[0] for b in built] == ["FR-FR", "BS-BS", "FR-BS", "FR-BR"]  # one per design
     configs = [st.run_config(w, float(p), s) for w, p, s in st.runs]
@@ -710,8 +711,8 @@ def test_a_study_is_checked_once_and_then_serves_its_run_configs(monkeypatch):
 def test_a_run_with_time_settle_carries_the_study_analysis_and_one_without_does_not():
     """time.settle judges windows with the study's analysis thresholds (issue 28): the run's
     config.yaml carries them; a run without settle gets none, so its config is as before."""
-    import cwflow
-    import tables
+    from chutewave_workflow import cwflow
+    from chutewave_workflow import tables
 
     run = {"particles": {}, "time": {"dt": 2e-6, "t_end": 4.0, "settle": {"window": 1.0, "max": 8.0}}}
     analysis = {"skip": 2.0, "accel_slope": 0.05, "windows": 5}

@@ -1,4 +1,4 @@
-# Continuation branches (issue 21, item 2; workflows/scripts/branches.py): each link is an
+# Continuation branches (issue 21, item 2; workflows/chutewave_workflow/branches.py): each link is an
 # ordinary run whose initial state is the final state of its source (the grid run it starts
 # from, or the link before it), thinned to the link's phi. Same analysis and provenance as a
 # grid run, in results/<study>/branches/<walls>/from<from>/seed<seed>/phi<phi>/.
@@ -153,7 +153,7 @@ rule branch_chain:
         "../scripts/branch_jobs.py"
 
 
-# tables/branches.csv: one row per link of every branch (workflows/scripts/branches.py).
+# tables/branches.csv: one row per link of every branch (workflows/chutewave_workflow/branches.py).
 rule branches_table:
     input:
         chains=[f"{R}/branches/{c[0]['walls']}/from{c[0]['src']}/seed{c[0]['seed']}/chain.json" for c in CHAINS],

@@ -38,6 +38,7 @@ checkpoint fingerprint_chute:
         binary=CHUTE,
         set=sorted(glob.glob(os.path.join(FINGERPRINT_SETS["chute"], "*.yaml"))),
         tool=FINGERPRINT_TOOL,
+        code=codedeps.code_closure("fingerprint.py"),
     output:
         FINGERPRINT_CHECK["chute"],
     log:
@@ -56,6 +57,7 @@ checkpoint fingerprint_analyze:
         binary=ANALYZE,
         set=os.path.join(FINGERPRINT_SETS["analyze"], "series.yaml"),
         tool=FINGERPRINT_TOOL,
+        code=codedeps.code_closure("fingerprint.py"),
     output:
         FINGERPRINT_CHECK["analyze"],
     log:

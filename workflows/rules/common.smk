@@ -2,8 +2,8 @@
 import os
 import re
 
-import branches as branch_chain  # workflows/scripts/branches.py
-import outcome as outcomes  # workflows/scripts/outcome.py
+from chutewave_workflow import branches as branch_chain
+from chutewave_workflow import outcome as outcomes
 from snakemake.exceptions import IncompleteCheckpointException
 from snakemake.io import checkpoint_target
 

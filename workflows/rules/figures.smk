@@ -1,15 +1,15 @@
 # Figures fig2-fig6 of docs/design.md §5, fig7 (wall design) and fig8 (Hopf fit), PNG and PDF, each with its provenance in
 # its own metadata. Every rule runs workflows/scripts/figures.py, which hands it to the module of the
-# rule's name, workflows/scripts/figs/<rule>.py; those and every module they import are inputs, so
+# rule's name, chutewave_workflow/figs/<rule>.py; those and every module they import are inputs, so
 # that editing any code a figure runs rebuilds that figure.
 FIGCFG = config["figures"]
 FIG_CONFIGS = [R + "/study.yaml", R + "/analysis.yaml"]
 
 
 def fig_code(name):
-    """The code a figure rule runs: figures.py, the figure's module workflows/scripts/figs/<name>.py
+    """The code a figure rule runs: figures.py, the figure's module chutewave_workflow/figs/<name>.py
     and every workflow module either imports, directly or not (codedeps.py)."""
-    return codedeps.code_closure("figures.py", f"figs/{name}.py")
+    return codedeps.code_closure("figures.py", codedeps.module_file(f"chutewave_workflow.figs.{name}"))
 
 
 def fig_params(name):
@@ -172,7 +172,7 @@ rule fig7_wall_ratio:
 
 
 # fig8: ref. [7]'s Hopf bifurcation: A² of the oscillating FR-FR and BS-BS runs against phi and
-# the fit A² = b (phi_cr - phi) over the band's upper branch (workflows/scripts/hopf.py).
+# the fit A² = b (phi_cr - phi) over the band's upper branch (workflows/chutewave_workflow/hopf.py).
 rule fig8_hopf:
     input:
         code=fig_code("fig8_hopf"),

@@ -1,25 +1,15 @@
-"""The branch rules' records (workflows/rules/branches.smk), one function per rule: a branch's
-plan.json (its links), its chain.json (each link's record) and tables/branches.csv."""
+"""Entry point of rule branch_plan, branch_chain and branches_table (workflows/rules/branches.smk).
+The work is done by chutewave_workflow.branch_jobs."""
 
+import os
+import sys
 
-import branches
-import cwflow
+# chutewave_workflow is in workflows/, beside this folder of entry points, which is itself taken off
+# the import path: none of its file names may shadow an installed module (issue 34).
+_HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path[:] = [os.path.dirname(_HERE)] + [p for p in sys.path if os.path.abspath(p or os.curdir) != _HERE]
 
-
-def branch_plan(links_json: str, out: str) -> str:
-    cwflow.write_text_atomic(out, links_json + "\n")
-    return f"wrote {out}"
-
-
-def branch_chain(links: list[dict], results: list[str], out: str) -> str:
-    cwflow.write_json_atomic(out, branches.chain_record(links, results))
-    return f"wrote {out}"
-
-
-def branches_table(chains: list[str], out: str, d: float) -> str:
-    branches.branches_table(chains, out, d)
-    return f"wrote {out} from {len(chains)} branches"
-
+from chutewave_workflow.branch_jobs import branch_chain, branch_plan, branches_table  # noqa: E402
 
 if __name__ == "__main__":
     sm = snakemake  # noqa: F821 - injected by Snakemake's script directive

@@ -1,36 +1,15 @@
-"""The script of every figure rule (workflows/rules/figures.smk): builds the figure's provenance
-record and hands the rule to the module of the same name in figs/ (figs/__init__.py lists them),
-which draws it and saves PNG and PDF with that record in their metadata."""
+"""Entry point of rule every figure rule (workflows/rules/figures.smk).
+The work is done by chutewave_workflow.figures."""
 
-
-import importlib
 import os
+import sys
 
-import cwflow
-import figs
-from figs.provenance import figure_provenance
+# chutewave_workflow is in workflows/, beside this folder of entry points, which is itself taken off
+# the import path: none of its file names may shadow an installed module (issue 34).
+_HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path[:] = [os.path.dirname(_HERE)] + [p for p in sys.path if os.path.abspath(p or os.curdir) != _HERE]
 
-
-def _code_record(path) -> dict:
-    """A code file's record with its path in the repository (the rule names it absolutely)."""
-    repo = os.path.abspath(os.path.join(os.path.dirname(figs.__file__), "..", "..", ".."))
-    return {**cwflow.file_record(path), "path": os.path.relpath(os.path.abspath(path), repo)}
-
-
-def run(sm) -> None:
-    p = sm.params
-    try:
-        module = importlib.import_module(f"figs.{sm.rule}")
-    except ModuleNotFoundError as e:
-        if e.name != f"figs.{sm.rule}":  # a module it imports is missing: that is the error to show
-            raise
-        raise ValueError(f"figures.py: no module figs/{sm.rule}.py draws rule {sm.rule}") from e
-    code = [str(x) for x in sm.input.code]
-    inputs = [str(x) for x in sm.input if not str(x).endswith((".yaml", ".yml")) and str(x) not in code]
-    prov = figure_provenance(sm.rule, p.study, inputs, [str(x) for x in sm.input.configs] + list(p.configfiles),
-                             p.command, extra={"dpi": p.dpi, "code": [_code_record(c) for c in code]})
-    module.from_snakemake(sm, sm.output.png, sm.output.pdf, prov)
-
+from chutewave_workflow.figures import run  # noqa: E402
 
 if __name__ == "__main__":
     run(snakemake)  # noqa: F821 - injected by Snakemake's script directive

@@ -1,19 +1,15 @@
-"""The branch_config job: write a run's config.yaml (docs/design.md §2) from the config the
-rule computed as a parameter (JSON text, so that Snakemake reruns the job when it changes)."""
+"""Entry point of rule branch_config (workflows/rules/branches.smk): a branch link's config.yaml.
+The work is done by chutewave_workflow.write_config."""
 
+import os
+import sys
 
-import json
+# chutewave_workflow is in workflows/, beside this folder of entry points, which is itself taken off
+# the import path: none of its file names may shadow an installed module (issue 34).
+_HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path[:] = [os.path.dirname(_HERE)] + [p for p in sys.path if os.path.abspath(p or os.curdir) != _HERE]
 
-import yaml
-
-import cwflow
-
-
-def write_config(run_json: str, out: str, log: str, what: str) -> None:
-    cwflow.write_text_atomic(out, yaml.safe_dump(json.loads(run_json), sort_keys=False))
-    with open(log, "w") as f:
-        print(f"wrote {out} for {what}", file=f)
-
+from chutewave_workflow.write_config import write_config  # noqa: E402
 
 if __name__ == "__main__":
     sm = snakemake  # noqa: F821 - injected by Snakemake's script directive

@@ -35,8 +35,8 @@ from pathlib import Path
 import yaml
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parents[1] / "scripts"))
-import cwflow  # noqa: E402  (the workflow's own grid: grid.exclude applies here too)
+sys.path.insert(0, str(HERE.parents[1]))  # workflows/: the chutewave_workflow package
+from chutewave_workflow import cwflow  # noqa: E402  (the workflow's own grid: grid.exclude applies here too)
 THROUGHPUT_FILE = HERE / "throughput.yaml"
 
 # Engine defaults (docs/design.md §2, engine/config/config.hpp) for keys a config leaves out.
