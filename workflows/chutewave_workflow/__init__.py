@@ -7,7 +7,7 @@ module of this package. This file imports nothing, so that a module's code closu
 - cwflow: the study itself (grid, walls, run configs, paths, plan, provenance, atomic writes);
 - tables: what every table shares; aggregate, walldesign, shares, readings: the study's tables;
 - branches, branch_jobs, branch_summary, hopf: continuation branches and their summary;
-- outcome, run_provenance, write_config, fingerprint: a run's outcome, provenance and config, and
+- outcome, run_provenance, fingerprint: a run's outcome and provenance, and
   the binaries' fingerprints;
 - claims, report, archive: the verdicts, the report and its archive;
 - figures and figs: the figure rules' dispatcher and one module per figure;

@@ -23,17 +23,17 @@ def link_source_h5(w):
 
 
 # The link's config.yaml: the run settings of a grid run at its walls, phi and seed (overrides
-# apply), starting from particles.initial {file: the source's run.h5, phi: the link's}.
-rule branch_config:
+# apply), starting from particles.initial {file: the source's run.h5, phi: the link's}. Written
+# as run_config writes a grid run's, by a run: block and not a script, so that editing a script
+# never reruns the links through their configs (Snakemake reruns a script's jobs whose outputs are
+# older than the script).
+use rule run_config as branch_config with:
     output:
         LINK + "/config.yaml",
     log:
         LINK + "/run_config.log",
     params:
         run=lambda w: json.dumps(branch_chain.make_link_config(CHECKED_STUDY, link_of(w)), sort_keys=True),
-        what=lambda w: f"branch link {w.walls} from {w.src} seed {w.seed} phi {w.phi}",
-    script:
-        "../scripts/write_config.py"
 
 
 # One link's simulation, as simulate (SIMULATE_SHELL); its source's outcome and run.h5 are inputs,
