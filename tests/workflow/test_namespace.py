@@ -44,13 +44,14 @@ def _figure_modules():
 
 
 CHECK = textwrap.dedent("""
-    import importlib, json, os, runpy, sys
+    import json, os, runpy, sys
     scripts, entries, figures = sys.argv[1], json.loads(sys.argv[2]), json.loads(sys.argv[3])
     sys.path.append(scripts)  # as Snakemake's script preamble appends the script's folder
     for e in entries:
         runpy.run_path(os.path.join(scripts, e + ".py"), run_name="entry_point_check")
+    from chutewave_workflow.figures import figure_module
     for f in figures:  # figures.py imports the module of its rule's name when the rule runs
-        importlib.import_module("chutewave_workflow.figs." + f)
+        figure_module(f)
     loaded = {n: getattr(m, "__file__", None) for n, m in sys.modules.items() if n.split(".")[0] == "chutewave_workflow"}
     print(json.dumps(loaded))
 """)

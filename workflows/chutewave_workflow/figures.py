@@ -17,14 +17,20 @@ def _code_record(path) -> dict:
     return {**cwflow.file_record(path), "path": os.path.relpath(os.path.abspath(path), repo)}
 
 
+def figure_module(rule: str):
+    """The module of figs/ that draws a figure rule, named as the rule."""
+    name = f"{figs.__name__}.{rule}"
+    try:
+        return importlib.import_module(name)
+    except ModuleNotFoundError as e:
+        if e.name != name:  # a module it imports is missing: that is the error to show
+            raise
+        raise ValueError(f"figures.py: no module figs/{rule}.py draws rule {rule}") from e
+
+
 def run(sm) -> None:
     p = sm.params
-    try:
-        module = importlib.import_module(f"figs.{sm.rule}")
-    except ModuleNotFoundError as e:
-        if e.name != f"figs.{sm.rule}":  # a module it imports is missing: that is the error to show
-            raise
-        raise ValueError(f"figures.py: no module figs/{sm.rule}.py draws rule {sm.rule}") from e
+    module = figure_module(sm.rule)
     code = [str(x) for x in sm.input.code]
     inputs = [str(x) for x in sm.input if not str(x).endswith((".yaml", ".yml")) and str(x) not in code]
     prov = figure_provenance(sm.rule, p.study, inputs, [str(x) for x in sm.input.configs] + list(p.configfiles),
