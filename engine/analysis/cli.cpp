@@ -1,7 +1,6 @@
 #include "analysis/cli.hpp"
 
 #include <cmath>
-#include <ctime>
 #include <optional>
 
 #include "analysis/metrics.hpp"
@@ -10,6 +9,7 @@
 #include "chutewave_version.hpp"
 #include "common/errors.hpp"
 #include "common/sha256.hpp"
+#include "common/utc_time.hpp"
 
 namespace chutewave::analysis {
 
@@ -48,15 +48,6 @@ Args parse_args(const std::vector<std::string>& a, std::size_t from) {
   }
   if (r.out.empty()) throw InputError(std::string("--out is required\n") + usage);
   return r;
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 AnalysisConfig config_of(const Args& a) {
@@ -110,7 +101,7 @@ int classify_cmd(const Args& a, const std::vector<std::string>& argv, std::ostre
   std::string command = "chute-analyze";
   for (const auto& s : argv) command += " " + s;
   m["provenance"]["command"] = command;
-  m["provenance"]["created"] = utc_now();
+  m["provenance"]["created"] = utc_now_iso8601();
   write_file_atomic(a.out, m.dump(2) + "\n");
   out << a.out << ": " << k.regime << "\n";
   return exit_code::ok;

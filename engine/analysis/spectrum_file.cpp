@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <stdexcept>
 
 #include "analysis/h5io.hpp"
 #include "chutewave_version.hpp"
 #include "common/errors.hpp"
+#include "common/utc_time.hpp"
 
 namespace chutewave::analysis {
 
@@ -26,15 +26,6 @@ void commit_temp(const std::string& tmp, const std::string& path) {
     std::remove(tmp.c_str());
     throw std::runtime_error("cannot rename " + tmp + " to " + path);
   }
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 }  // namespace
@@ -103,7 +94,7 @@ void write_spectrum_file(const std::string& path, const SpectrumRecord& r) {
     h5::write_string_attribute(f, "engine_version", build::version);
     h5::write_string_attribute(f, "git_commit", build::git_commit);
     h5::write_int_attribute(f, "git_dirty", build::git_dirty ? 1 : 0);
-    h5::write_string_attribute(f, "created", utc_now());
+    h5::write_string_attribute(f, "created", utc_now_iso8601());
     // The stored spectrum is for plots: every stride-th padded bin (spacing about half the native
     // resolution) up to max(sqrt(g/d), 4 f_peak). Collective waves lie far below the particle
     // frequency sqrt(g/d); a 400 s run would otherwise store millions of padded bins.

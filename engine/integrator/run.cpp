@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "common/errors.hpp"
+#include "common/utc_time.hpp"
 #include "config/load.hpp"
 #include "config/schedule.hpp"
 #include "integrator/simulation.hpp"

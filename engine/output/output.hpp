@@ -95,9 +95,6 @@ struct Checkpoint {
   std::string config_yaml;  // the resolved config the run was started with
 };
 
-// Current UTC time as ISO 8601 ("2026-12-15T00:12:34Z").
-std::string utc_now_iso8601();
-
 // "<commit>" or "<commit>-dirty" from the build's version header.
 std::string engine_git_commit();
 

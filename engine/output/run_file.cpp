@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -19,20 +18,12 @@
 
 #include "chutewave_version.hpp"
 #include "common/errors.hpp"
+#include "common/utc_time.hpp"
 #include "output/files.hpp"
 
 namespace chutewave {
 
 std::function<void(std::string_view)> output_testing::fault_hook;
-
-std::string utc_now_iso8601() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 std::string engine_git_commit() {
   return std::string(build::git_commit) + (build::git_dirty ? "-dirty" : "");
