@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <variant>
 
 #include "chutewave_version.hpp"
 #include "common/errors.hpp"
@@ -190,6 +191,78 @@ void read_info(hid_t root, const std::string& file, RunInfo& info) {
 
 namespace {
 
+// The /series datasets in the order they are written, one per SeriesRow member: the one list
+// that the writer and the reader (and so checkpoints) both go through.
+using SeriesMember = std::variant<double SeriesRow::*, std::array<double, 3> SeriesRow::*,
+                                  std::int64_t SeriesRow::*>;
+struct SeriesField {
+  const char* name;
+  SeriesMember member;
+};
+constexpr auto series_fields = std::to_array<SeriesField>({
+    {"t", &SeriesRow::t},
+    {"com", &SeriesRow::com},
+    {"vel", &SeriesRow::vel},
+    {"ke", &SeriesRow::ke},
+    {"temperature", &SeriesRow::temperature},
+    {"temperature_lo", &SeriesRow::temperature_lo},
+    {"temperature_hi", &SeriesRow::temperature_hi},
+    {"wall_force_lo", &SeriesRow::wall_force_lo},
+    {"wall_force_hi", &SeriesRow::wall_force_hi},
+    {"contacts", &SeriesRow::contacts},
+    {"max_overlap", &SeriesRow::max_overlap},
+});
+
+// /series/<name>: [S] doubles, [S, 3] doubles or [S] int64, by the member's type.
+void write_series_column(hid_t g, const char* name, const std::vector<SeriesRow>& rows,
+                         double SeriesRow::*member) {
+  std::vector<double> col(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) col[i] = rows[i].*member;
+  h5::dataset_doubles(g, name, col.data(), rows.size());
+}
+void write_series_column(hid_t g, const char* name, const std::vector<SeriesRow>& rows,
+                         std::array<double, 3> SeriesRow::*member) {
+  std::vector<double> col(3 * rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (int k = 0; k < 3; ++k) col[3 * i + k] = (rows[i].*member)[k];
+  h5::dataset_doubles(g, name, col.data(), rows.size(), 3);
+}
+void write_series_column(hid_t g, const char* name, const std::vector<SeriesRow>& rows,
+                         std::int64_t SeriesRow::*member) {
+  std::vector<std::int64_t> col(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) col[i] = rows[i].*member;
+  h5::dataset_int64(g, name, col.data(), rows.size());
+}
+
+void check_series_rows(const char* name, const std::string& file, std::size_t rows, std::size_t s) {
+  if (rows != s)
+    throw InputError("file " + file + ": /series/" + name + " has " + std::to_string(rows) +
+                     " rows, /series/t has " + std::to_string(s));
+}
+
+// Reads /series/<name> into that member of every row (rows is already /series/t's length).
+void read_series_column(hid_t g, const char* name, const std::string& file,
+                        std::vector<SeriesRow>& rows, double SeriesRow::*member) {
+  std::size_t n = 0;
+  const auto v = h5::read_doubles(g, name, file, 1, 0, &n);
+  check_series_rows(name, file, n, rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i].*member = v[i];
+}
+void read_series_column(hid_t g, const char* name, const std::string& file,
+                        std::vector<SeriesRow>& rows, std::array<double, 3> SeriesRow::*member) {
+  std::size_t n = 0;
+  const auto v = h5::read_doubles(g, name, file, 2, 3, &n);
+  check_series_rows(name, file, n, rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (int k = 0; k < 3; ++k) (rows[i].*member)[k] = v[3 * i + k];
+}
+void read_series_column(hid_t g, const char* name, const std::string& file,
+                        std::vector<SeriesRow>& rows, std::int64_t SeriesRow::*member) {
+  const auto v = h5::read_int64(g, name, file);
+  check_series_rows(name, file, v.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i].*member = v[i];
+}
+
 // /<name>/: z_edges [B+1], t [P], phi, vy, temperature [P,B] (/profiles and /profiles_window).
 void write_profiles(hid_t root, const char* name, const std::vector<double>& z_edges,
                     const std::vector<ProfileWindow>& windows) {
@@ -250,32 +323,11 @@ std::vector<ProfileWindow> read_profiles(hid_t root, const char* name, const std
 }  // namespace
 
 void write_record(hid_t root, const RunRecord& rec) {
-  const std::size_t s = rec.series.size();
   {
     h5::Handle g = h5::create_group(root, "series");
-    std::vector<double> col(s), col3(3 * s);
-    const auto scalar = [&](const char* name, double SeriesRow::*field) {
-      for (std::size_t i = 0; i < s; ++i) col[i] = rec.series[i].*field;
-      h5::dataset_doubles(g, name, col.data(), s);
-    };
-    const auto vector3 = [&](const char* name, std::array<double, 3> SeriesRow::*field) {
-      for (std::size_t i = 0; i < s; ++i)
-        for (int k = 0; k < 3; ++k) col3[3 * i + k] = (rec.series[i].*field)[k];
-      h5::dataset_doubles(g, name, col3.data(), s, 3);
-    };
-    scalar("t", &SeriesRow::t);
-    vector3("com", &SeriesRow::com);
-    vector3("vel", &SeriesRow::vel);
-    scalar("ke", &SeriesRow::ke);
-    scalar("temperature", &SeriesRow::temperature);
-    scalar("temperature_lo", &SeriesRow::temperature_lo);
-    scalar("temperature_hi", &SeriesRow::temperature_hi);
-    vector3("wall_force_lo", &SeriesRow::wall_force_lo);
-    vector3("wall_force_hi", &SeriesRow::wall_force_hi);
-    std::vector<std::int64_t> contacts(s);
-    for (std::size_t i = 0; i < s; ++i) contacts[i] = rec.series[i].contacts;
-    h5::dataset_int64(g, "contacts", contacts.data(), s);
-    scalar("max_overlap", &SeriesRow::max_overlap);
+    for (const SeriesField& f : series_fields)
+      std::visit([&](auto member) { write_series_column(g, f.name, rec.series, member); },
+                 f.member);
   }
   write_profiles(root, "profiles", rec.z_edges, rec.profiles);
   // only with output.profile_window, so that a run without it writes the file it always did
@@ -304,39 +356,11 @@ void read_record(hid_t root, const std::string& file, RunRecord& rec) {
   {
     h5::Handle g = h5::open_group(root, "series", file);
     std::size_t s = 0;
-    const auto t = h5::read_doubles(g, "t", file, 1, 0, &s);
+    h5::read_doubles(g, "t", file, 1, 0, &s);  // /series/t sets the row count every column has
     rec.series.resize(s);
-    const auto scalar = [&](const char* name, double SeriesRow::*field) {
-      std::size_t rows = 0;
-      const auto v = h5::read_doubles(g, name, file, 1, 0, &rows);
-      if (rows != s)
-        throw InputError("file " + file + ": /series/" + name + " has " + std::to_string(rows) +
-                         " rows, /series/t has " + std::to_string(s));
-      for (std::size_t i = 0; i < s; ++i) rec.series[i].*field = v[i];
-    };
-    const auto vector3 = [&](const char* name, std::array<double, 3> SeriesRow::*field) {
-      std::size_t rows = 0;
-      const auto v = h5::read_doubles(g, name, file, 2, 3, &rows);
-      if (rows != s)
-        throw InputError("file " + file + ": /series/" + name + " has " + std::to_string(rows) +
-                         " rows, /series/t has " + std::to_string(s));
-      for (std::size_t i = 0; i < s; ++i)
-        for (int k = 0; k < 3; ++k) (rec.series[i].*field)[k] = v[3 * i + k];
-    };
-    scalar("t", &SeriesRow::t);
-    vector3("com", &SeriesRow::com);
-    vector3("vel", &SeriesRow::vel);
-    scalar("ke", &SeriesRow::ke);
-    scalar("temperature", &SeriesRow::temperature);
-    scalar("temperature_lo", &SeriesRow::temperature_lo);
-    scalar("temperature_hi", &SeriesRow::temperature_hi);
-    vector3("wall_force_lo", &SeriesRow::wall_force_lo);
-    vector3("wall_force_hi", &SeriesRow::wall_force_hi);
-    const auto contacts = h5::read_int64(g, "contacts", file);
-    if (contacts.size() != s)
-      throw InputError("file " + file + ": /series/contacts has the wrong number of rows");
-    for (std::size_t i = 0; i < s; ++i) rec.series[i].contacts = contacts[i];
-    scalar("max_overlap", &SeriesRow::max_overlap);
+    for (const SeriesField& f : series_fields)
+      std::visit([&](auto member) { read_series_column(g, f.name, file, rec.series, member); },
+                 f.member);
   }
   rec.profiles = read_profiles(root, "profiles", file, rec.z_edges);
   if (H5Lexists(root, "profiles_window", H5P_DEFAULT) > 0) {
