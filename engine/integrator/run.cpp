@@ -104,198 +104,252 @@ void clear_stop_request() {
 }
 void request_stop_after_step(std::uint64_t n) { g_stop_after = n; }
 
-RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
-  const Schedule sch = schedule(cfg);
-  const std::string cp_path = checkpoint_path(opt.out_path);
-  const std::string resolved = resolved_yaml(cfg);
-  const auto t_wall0 = Clock::now();
+namespace {
 
+// What a run segment starts from: a new initial state, or the checkpoint it resumes.
+struct Start {
   Checkpoint cp;  // what the loop keeps: record, profiles, info
-  bool resumed = false;
   std::unique_ptr<Simulation> sim;
+  bool resumed = false;
   double wall_before = 0.0;  // wall time of earlier segments of a resumed run
+};
+
+Start resume_from_checkpoint(const Config& cfg, const std::string& cp_path,
+                             const std::string& resolved) {
+  Start st;
+  st.cp = read_checkpoint(cp_path);
+  if (st.cp.config_yaml != resolved) {
+    throw InputError("--resume: checkpoint " + cp_path +
+                     " was written for a different config; valid: the same config file the "
+                     "run was started with (or delete the checkpoint to start over)");
+  }
+  Particles p = std::move(st.cp.particles);
+  st.sim = std::make_unique<Simulation>(cfg, std::move(p), false);
+  st.sim->set_step(st.cp.step);
+  st.sim->import_history(st.cp.history);
+  st.wall_before = st.cp.info.wall_time_s;
+  st.resumed = true;
+  return st;
+}
+
+Start start_from_initial_state(const Config& cfg, const std::string& resolved) {
+  Start st;
+  Packing pk = initial_state(cfg);
+  st.sim = std::make_unique<Simulation>(cfg, std::move(pk.particles), true, pk.history);
+  Checkpoint& cp = st.cp;
+  RunInfo& info = cp.info;
+  if (pk.origin) {  // kept in every checkpoint, so a resumed run records it too
+    info.initial_file = pk.origin->file;
+    info.initial_sha256 = pk.origin->sha256;
+    info.initial_time = pk.origin->t;
+    info.initial_state = pk.origin->json;
+  }
+  info.config_yaml = resolved;
+  info.seed = cfg.seed;
+  info.n_particles = static_cast<std::int64_t>(st.sim->particles().size());
+  info.phi_actual = pk.phi_actual;
+  info.dt = cfg.time.dt;
+  info.wall_lo = wall_label(cfg, 0);
+  info.wall_hi = wall_label(cfg, 1);
+  info.wall_lo_params = wall_params_json(cfg, 0);
+  info.wall_hi_params = wall_params_json(cfg, 1);
+  info.box = {cfg.box.lx, cfg.box.ly, cfg.box.lz};
+  info.d = cfg.particles.diameter;
+  info.g = norm3(cfg.gravity);
+  info.gravity = cfg.gravity;
+  info.bumpy_spacing = bumpy_spacing(*st.sim);
+  info.started = utc_now_iso8601();
+  cp.config_yaml = resolved;
+  cp.profiles = ProfileAccumulator(cfg.box, cfg.output);
+  cp.record.z_edges = cp.profiles.z_edges();
+  // The run draws no random numbers after the initial state; this is its generator, seeded.
+  std::ostringstream rng;
+  rng << std::mt19937_64(cfg.seed);
+  cp.rng_state = rng.str();
+  return st;
+}
+
+// The checkpoint when --resume finds one, else the initial state.
+Start start_run(const Config& cfg, const RunOptions& opt, const std::string& cp_path) {
+  const std::string resolved = resolved_yaml(cfg);
+  Start st;
   if (opt.resume && std::filesystem::exists(cp_path)) {
-    cp = read_checkpoint(cp_path);
-    if (cp.config_yaml != resolved) {
-      throw InputError("--resume: checkpoint " + cp_path +
-                       " was written for a different config; valid: the same config file the "
-                       "run was started with (or delete the checkpoint to start over)");
-    }
-    Particles p = std::move(cp.particles);
-    sim = std::make_unique<Simulation>(cfg, std::move(p), false);
-    sim->set_step(cp.step);
-    sim->import_history(cp.history);
-    wall_before = cp.info.wall_time_s;
-    resumed = true;
+    st = resume_from_checkpoint(cfg, cp_path, resolved);
   } else {
     if (opt.resume && opt.progress)
       *opt.progress << "chute: --resume: no checkpoint " << cp_path
                     << " yet, starting from the initial state\n";
-    Packing pk = initial_state(cfg);
-    sim = std::make_unique<Simulation>(cfg, std::move(pk.particles), true, pk.history);
-    RunInfo& info = cp.info;
-    if (pk.origin) {  // kept in every checkpoint, so a resumed run records it too
-      info.initial_file = pk.origin->file;
-      info.initial_sha256 = pk.origin->sha256;
-      info.initial_time = pk.origin->t;
-      info.initial_state = pk.origin->json;
-    }
-    info.config_yaml = resolved;
-    info.seed = cfg.seed;
-    info.n_particles = static_cast<std::int64_t>(sim->particles().size());
-    info.phi_actual = pk.phi_actual;
-    info.dt = cfg.time.dt;
-    info.wall_lo = wall_label(cfg, 0);
-    info.wall_hi = wall_label(cfg, 1);
-    info.wall_lo_params = wall_params_json(cfg, 0);
-    info.wall_hi_params = wall_params_json(cfg, 1);
-    info.box = {cfg.box.lx, cfg.box.ly, cfg.box.lz};
-    info.d = cfg.particles.diameter;
-    info.g = norm3(cfg.gravity);
-    info.gravity = cfg.gravity;
-    info.bumpy_spacing = bumpy_spacing(*sim);
-    info.started = utc_now_iso8601();
-    cp.config_yaml = resolved;
-    cp.profiles = ProfileAccumulator(cfg.box, cfg.output);
-    cp.record.z_edges = cp.profiles.z_edges();
-    // The run draws no random numbers after the initial state; this is its generator, seeded.
-    std::ostringstream rng;
-    rng << std::mt19937_64(cfg.seed);
-    cp.rng_state = rng.str();
+    st = start_from_initial_state(cfg, resolved);
   }
-  cp.info.threads = opt.threads;
-  cp.info.wall_spheres = wall_spheres(*sim);  // new or resumed: from the walls the run uses
-  Simulation& sim_ref = *sim;
-  // Read-only: particles() of a const Simulation is the original-order view, without reordering.
-  const Simulation& s = sim_ref;
-  const double d = cfg.particles.diameter;
-  std::size_t next_snap = 0;
-  while (next_snap < sch.snapshot_steps.size() && sch.snapshot_steps[next_snap] < s.step_count())
-    ++next_snap;
-  if (resumed) {
+  st.cp.info.threads = opt.threads;
+  st.cp.info.wall_spheres = wall_spheres(*st.sim);  // new or resumed: from the walls the run uses
+  return st;
+}
+
+// The records of a run at its current step: series row, profile sample and window, snapshot.
+class Recorder {
+ public:
+  Recorder(const Config& cfg, const Schedule& sch, std::uint64_t step, bool resumed)
+      : cfg_(cfg), sch_(sch) {
+    const auto& snaps = sch.snapshot_steps;
+    while (next_snap_ < snaps.size() && snaps[next_snap_] < step) ++next_snap_;
     // Snapshots at the checkpoint's own step were taken before it was written.
-    while (next_snap < sch.snapshot_steps.size() && sch.snapshot_steps[next_snap] <= s.step_count())
-      ++next_snap;
+    if (resumed)
+      while (next_snap_ < snaps.size() && snaps[next_snap_] <= step) ++next_snap_;
   }
 
-  // Records of the current step: series row, profile sample and window, snapshot.
-  auto record_step = [&]() {
+  // s is const: particles() of a const Simulation is the original-order view.
+  void record(const Simulation& s, Checkpoint& cp) {
     const std::uint64_t k = s.step_count();
     const double t = s.time();
-    if (k % sch.sample_every_steps == 0) {
-      cp.record.series.push_back(measure_series(t, s.particles(), cfg.box, cfg.output, d,
+    const double d = cfg_.particles.diameter;
+    if (k % sch_.sample_every_steps == 0) {
+      cp.record.series.push_back(measure_series(t, s.particles(), cfg_.box, cfg_.output, d,
                                                 s.wall_loads(), s.contacts(), s.max_overlap() / d));
       if (k > 0) cp.profiles.add(s.particles());
     }
-    if (k > 0 && k % sch.profile_every_steps == 0)
+    if (k > 0 && k % sch_.profile_every_steps == 0)
       cp.record.profiles.push_back(cp.profiles.take_window(t));
-    const auto& win = sch.profile_window_steps;
-    if (sch.profile_window_every_steps > 0 && k >= win[0] && k <= win[1] &&
-        (k - win[0]) % sch.profile_window_every_steps == 0) {
+    const auto& win = sch_.profile_window_steps;
+    if (sch_.profile_window_every_steps > 0 && k >= win[0] && k <= win[1] &&
+        (k - win[0]) % sch_.profile_window_every_steps == 0) {
       // one sample, its own window: an accumulator of its own leaves /profiles' sums alone
-      ProfileAccumulator one(cfg.box, cfg.output);
+      ProfileAccumulator one(cfg_.box, cfg_.output);
       one.add(s.particles());
       cp.record.window_profiles.push_back(one.take_window(t));
     }
-    while (next_snap < sch.snapshot_steps.size() && sch.snapshot_steps[next_snap] == k) {
+    while (next_snap_ < sch_.snapshot_steps.size() && sch_.snapshot_steps[next_snap_] == k) {
       cp.record.snapshots.push_back(take_snapshot(t, s.particles()));
-      ++next_snap;
+      ++next_snap_;
     }
-  };
-  auto save_checkpoint = [&]() {
-    cp.particles = s.particles();
-    cp.history = s.export_history();
-    cp.step = s.step_count();
-    cp.t = s.time();
-    cp.info.wall_time_s = wall_before + seconds_since(t_wall0);
-    write_checkpoint(cp_path, cp);
-    cp.particles = Particles{};
-  };
-  if (!resumed) record_step();
-  // time.settle: the windows so far (a resumed run judges them again from its stored series).
+  }
+
+  // The step of the next snapshot still to take, if any.
+  std::optional<std::uint64_t> next_snapshot_step() const {
+    if (next_snap_ < sch_.snapshot_steps.size()) return sch_.snapshot_steps[next_snap_];
+    return std::nullopt;
+  }
+
+ private:
+  const Config& cfg_;
+  const Schedule& sch_;
+  std::size_t next_snap_ = 0;
+};
+
+// time.settle: the windows so far (a resumed run judges them again from its stored series).
+std::optional<SettleMonitor> start_settle(const Config& cfg, const Schedule& sch,
+                                          std::uint64_t step, bool resumed,
+                                          const std::vector<SeriesRow>& series) {
   std::optional<SettleMonitor> settle;
   if (cfg.time.settle) {
     settle.emplace(cfg, sch);
-    if (resumed) settle->replay(s.step_count(), cp.record.series);
+    if (resumed) settle->replay(step, series);
   }
-  const std::uint64_t last_step = sch.last_step;
+  return settle;
+}
 
-  const std::uint64_t first = s.step_count();
-  const auto seg0 = Clock::now();
-  auto last_cp = Clock::now();
-  auto last_progress = Clock::now();
-  const double progress_every = opt.progress_tty ? 1.0 : 10.0;
-  const double t_end = static_cast<double>(last_step) * cfg.time.dt;
-  auto report = [&](bool final_line) {
-    if (!opt.progress) return;
-    const double el = seconds_since(seg0);
-    const double rate = el > 0.0 ? static_cast<double>(s.step_count() - first) / el : 0.0;
-    const double left = rate > 0.0 ? static_cast<double>(last_step - s.step_count()) / rate : -1.0;
+// Steps until the next one at which the loop has something to do: a record, the checkpoint
+// and progress check (every 64 steps), the test hook's stop, the end. The engine takes them in
+// one call, which keeps its threads in one parallel region.
+std::uint64_t steps_to_next_event(std::uint64_t k, const Schedule& sch, const Recorder& rec,
+                                  const std::optional<SettleMonitor>& settle) {
+  auto after_k = [k](std::uint64_t every) { return (k / every + 1) * every; };
+  std::uint64_t next = std::min({sch.last_step, after_k(64), after_k(sch.sample_every_steps),
+                                 after_k(sch.profile_every_steps)});
+  if (settle) next = std::min(next, settle->next_boundary(k));
+  if (sch.profile_window_every_steps > 0 && k < sch.profile_window_steps[1]) {
+    const std::uint64_t k0 = sch.profile_window_steps[0], every = sch.profile_window_every_steps;
+    next = std::min(next, k < k0 ? k0 : k0 + ((k - k0) / every + 1) * every);
+  }
+  if (const auto snap = rec.next_snapshot_step()) next = std::min(next, *snap);
+  const std::uint64_t stop_at = g_stop_after.load();
+  if (stop_at > k) next = std::min(next, stop_at);
+  return next > k ? next - k : std::uint64_t{1};
+}
+
+// The progress line (time, percent, rate, ETA, contacts) of this segment of the run.
+class Progress {
+ public:
+  Progress(const RunOptions& opt, const Simulation& s, std::uint64_t last_step, double dt)
+      : opt_(opt),
+        s_(s),
+        first_(s.step_count()),
+        last_step_(last_step),
+        t_end_(static_cast<double>(last_step) * dt),
+        every_(opt.progress_tty ? 1.0 : 10.0) {}
+
+  void report(bool final_line) const {
+    if (!opt_.progress) return;
+    const double el = seconds_since(seg0_);
+    const double rate = el > 0.0 ? static_cast<double>(s_.step_count() - first_) / el : 0.0;
+    const double left =
+        rate > 0.0 ? static_cast<double>(last_step_ - s_.step_count()) / rate : -1.0;
     std::ostringstream o;
-    o << std::setprecision(4) << "chute: t = " << s.time() << " / " << t_end << " s (" << std::fixed
-      << std::setprecision(1)
-      << 100.0 * static_cast<double>(s.step_count()) /
-             static_cast<double>(std::max<std::uint64_t>(1, last_step))
+    o << std::setprecision(4) << "chute: t = " << s_.time() << " / " << t_end_ << " s ("
+      << std::fixed << std::setprecision(1)
+      << 100.0 * static_cast<double>(s_.step_count()) /
+             static_cast<double>(std::max<std::uint64_t>(1, last_step_))
       << " %), " << std::setprecision(0) << rate << " steps/s, ETA " << hms(left) << ", contacts "
-      << s.contacts();
-    if (opt.progress_tty)
-      *opt.progress << '\r' << o.str() << "\033[K" << (final_line ? "\n" : "") << std::flush;
+      << s_.contacts();
+    if (opt_.progress_tty)
+      *opt_.progress << '\r' << o.str() << "\033[K" << (final_line ? "\n" : "") << std::flush;
     else
-      *opt.progress << o.str() << '\n' << std::flush;
-  };
-
-  // Steps until the next one at which this loop has something to do: a record, the checkpoint
-  // and progress check (every 64 steps), the test hook's stop, the end. The engine takes them in
-  // one call, which keeps its threads in one parallel region.
-  auto steps_to_next_event = [&]() {
-    const std::uint64_t k = s.step_count();
-    auto after_k = [k](std::uint64_t every) { return (k / every + 1) * every; };
-    std::uint64_t next = std::min({last_step, after_k(64), after_k(sch.sample_every_steps),
-                                   after_k(sch.profile_every_steps)});
-    if (settle) next = std::min(next, settle->next_boundary(k));
-    if (sch.profile_window_every_steps > 0 && k < sch.profile_window_steps[1]) {
-      const std::uint64_t k0 = sch.profile_window_steps[0], every = sch.profile_window_every_steps;
-      next = std::min(next, k < k0 ? k0 : k0 + ((k - k0) / every + 1) * every);
-    }
-    if (next_snap < sch.snapshot_steps.size()) next = std::min(next, sch.snapshot_steps[next_snap]);
-    const std::uint64_t stop_at = g_stop_after.load();
-    if (stop_at > k) next = std::min(next, stop_at);
-    return next > k ? next - k : std::uint64_t{1};
-  };
-
-  while (s.step_count() < last_step) {
-    sim_ref.advance(steps_to_next_event());
-    record_step();
-    if (settle && settle->is_boundary(s.step_count()) &&
-        settle->at_boundary(s.step_count(), cp.record.series))
-      break;
-    if (!s.warnings.empty() && opt.progress) {
-      if (opt.progress_tty) *opt.progress << '\n';
-      for (const auto& w : s.warnings) *opt.progress << "chute: " << w << '\n';
-      s.warnings.clear();
-    }
-    const std::uint64_t after = g_stop_after.load();
-    if (stop_requested() || (after != 0 && s.step_count() >= after)) {
-      save_checkpoint();
-      if (opt.progress) {
-        report(true);
-        *opt.progress << "chute: stopped by a signal at step " << s.step_count()
-                      << "; checkpoint written to " << cp_path << " (continue with --resume)\n";
-      }
-      return RunStatus::signalled;
-    }
-    if ((s.step_count() & 63u) == 0) {
-      if (seconds_since(last_cp) >= cfg.output.checkpoint_every) {
-        save_checkpoint();
-        last_cp = Clock::now();
-      }
-      if (seconds_since(last_progress) >= progress_every) {
-        report(false);
-        last_progress = Clock::now();
-      }
-    }
+      *opt_.progress << o.str() << '\n' << std::flush;
   }
-  report(true);
+
+  // A line every second on a terminal, every 10 s otherwise.
+  void report_if_due() {
+    if (seconds_since(last_) < every_) return;
+    report(false);
+    last_ = Clock::now();
+  }
+
+ private:
+  const RunOptions& opt_;
+  const Simulation& s_;
+  std::uint64_t first_, last_step_;
+  double t_end_, every_;
+  Clock::time_point seg0_ = Clock::now(), last_ = seg0_;
+};
+
+// The engine's warnings since the last call, on the progress stream.
+void print_warnings(const Simulation& s, const RunOptions& opt) {
+  if (s.warnings.empty() || !opt.progress) return;
+  if (opt.progress_tty) *opt.progress << '\n';
+  for (const auto& w : s.warnings) *opt.progress << "chute: " << w << '\n';
+  s.warnings.clear();
+}
+
+// The checkpoint of the current step. The particles are copied for the write only: the loop
+// keeps none of its own.
+void save_checkpoint(Checkpoint& cp, const Simulation& s, const std::string& cp_path,
+                     double wall_time_s) {
+  cp.particles = s.particles();
+  cp.history = s.export_history();
+  cp.step = s.step_count();
+  cp.t = s.time();
+  cp.info.wall_time_s = wall_time_s;
+  write_checkpoint(cp_path, cp);
+  cp.particles = Particles{};
+}
+
+// SIGTERM/SIGINT, or the test hook's step reached.
+bool stop_due(std::uint64_t step) {
+  const std::uint64_t after = g_stop_after.load();
+  return stop_requested() || (after != 0 && step >= after);
+}
+
+void report_stop(const Progress& progress, const RunOptions& opt, std::uint64_t step,
+                 const std::string& cp_path) {
+  if (!opt.progress) return;
+  progress.report(true);
+  *opt.progress << "chute: stopped by a signal at step " << step << "; checkpoint written to "
+                << cp_path << " (continue with --resume)\n";
+}
+
+// The settle record, the run file, and the checkpoint gone (the run file holds everything).
+void finish_run(Checkpoint& cp, const Simulation& s, const std::optional<SettleMonitor>& settle,
+                const RunOptions& opt, const std::string& cp_path, double wall_time_s) {
   if (settle) {
     cp.info.settle = settle->json(s.time());
     if (opt.progress)
@@ -304,10 +358,53 @@ RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
                     << settle->windows().back().regime << "\n";
   }
   cp.info.finished = utc_now_iso8601();
-  cp.info.wall_time_s = wall_before + seconds_since(t_wall0);
+  cp.info.wall_time_s = wall_time_s;
   write_run_file(opt.out_path, cp.info, cp.record);
   std::error_code ec;
-  std::filesystem::remove(cp_path, ec);  // the run file now holds everything
+  std::filesystem::remove(cp_path, ec);
+}
+
+}  // namespace
+
+RunStatus run_simulation(const Config& cfg, const RunOptions& opt) {
+  const Schedule sch = schedule(cfg);
+  const std::string cp_path = checkpoint_path(opt.out_path);
+  const auto t_wall0 = Clock::now();
+  Start st = start_run(cfg, opt, cp_path);
+  Checkpoint& cp = st.cp;
+  const auto wall_time = [&] { return st.wall_before + seconds_since(t_wall0); };
+  // Read-only: particles() of a const Simulation is the original-order view, without reordering.
+  const Simulation& s = *st.sim;
+
+  Recorder recorder(cfg, sch, s.step_count(), st.resumed);
+  if (!st.resumed) recorder.record(s, cp);
+  std::optional<SettleMonitor> settle =
+      start_settle(cfg, sch, s.step_count(), st.resumed, cp.record.series);
+  Progress progress(opt, s, sch.last_step, cfg.time.dt);
+  auto last_cp = Clock::now();
+
+  while (s.step_count() < sch.last_step) {
+    st.sim->advance(steps_to_next_event(s.step_count(), sch, recorder, settle));
+    recorder.record(s, cp);
+    if (settle && settle->is_boundary(s.step_count()) &&
+        settle->at_boundary(s.step_count(), cp.record.series))
+      break;
+    print_warnings(s, opt);
+    if (stop_due(s.step_count())) {
+      save_checkpoint(cp, s, cp_path, wall_time());
+      report_stop(progress, opt, s.step_count(), cp_path);
+      return RunStatus::signalled;
+    }
+    if ((s.step_count() & 63u) == 0) {
+      if (seconds_since(last_cp) >= cfg.output.checkpoint_every) {
+        save_checkpoint(cp, s, cp_path, wall_time());
+        last_cp = Clock::now();
+      }
+      progress.report_if_due();
+    }
+  }
+  progress.report(true);
+  finish_run(cp, s, settle, opt, cp_path, wall_time());
   return RunStatus::done;
 }
 
