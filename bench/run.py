@@ -191,7 +191,8 @@ def series_end(h5: Path) -> dict:
 # ------------------------------------------------------------------------------- main
 
 
-def main(argv: list[str] | None = None) -> int:
+def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, list[int], list[str], dict[str, int]]:
+    """The options, and from them the chute thread counts, the states and each state's steps."""
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--steps", type=int, default=None,
                     help="time steps per timed run, every state (default per state: "
@@ -236,23 +237,40 @@ def main(argv: list[str] | None = None) -> int:
     if (args.steps is not None and args.steps < 1) or args.repeats < 1:
         ap.error("--steps and --repeats must be at least 1")
     steps_of = {n: args.steps if args.steps is not None else STEPS[n] for n in names}
+    return args, threads, names, steps_of
 
+
+def make_out_dir(base: Path) -> Path:
+    """base/<UTC stamp>/, this invocation's output folder."""
     stamp = dt_.datetime.now(dt_.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
-    out = args.out / stamp
+    out = base / stamp
     out.mkdir(parents=True, exist_ok=True)
     log(f"bench: output in {out}")
     log("bench: the machine may be shared; timings are noisy (load average "
         f"{' '.join(f'{x:.2f}' for x in os.getloadavg())} at start)")
+    return out
 
+
+def hertz_check() -> dict:
+    """LIGGGHTS's contact constants against table 1, logged."""
     lines, hertz = benchlib.hertz_comparison()
     for line in lines:
         log(line)
+    return hertz
 
+
+def find_liggghts(args: argparse.Namespace) -> str | None:
+    """The LIGGGHTS binary to time, or None (--no-liggghts, or not installed)."""
     liggghts = None if args.no_liggghts else shutil.which(args.liggghts)
     if args.no_liggghts:
         log("bench: LIGGGHTS skipped (--no-liggghts)")
     elif liggghts is None:
         log(f"bench: LIGGGHTS skipped: '{args.liggghts}' is not installed (Debian: apt-get install liggghts)")
+    return liggghts
+
+
+def collision_check(liggghts: str | None) -> list[dict]:
+    """A head-on collision at 1 and 10 m/s in LIGGGHTS and in our contact law (none without LIGGGHTS)."""
     collision = []
     if liggghts:
         for v0 in (1.0, 10.0):
@@ -261,29 +279,36 @@ def main(argv: list[str] | None = None) -> int:
             collision.append({"v0": v0, "tc_liggghts": tc_l, "e_liggghts": e_l, "tc_ours": tc_o, "e_ours": e_o})
             log(f"  head-on collision at {v0:g} m/s: contact time LIGGGHTS {tc_l * 1e6:.2f} us, our law "
                 f"{tc_o * 1e6:.2f} us; restitution LIGGGHTS {e_l:.4f}, our law {e_o:.4f}")
+    return collision
 
-    chute, version = None, "not run (--no-chute)"
-    if not args.no_chute:
-        chute = args.chute.resolve() if args.chute else build_chute(args.build_dir.resolve(), args.jobs)
-        if not chute.exists():
-            raise benchlib.BenchError(f"{chute}: no chute binary")
-        version = chute_version(chute)
-        log(f"bench: chute: {chute} ({version})")
 
-    check = None
-    if chute is not None and not args.skip_check:
-        check = check_series.check(chute, threads=threads, workdir=out / "series-check")
-        for line in check["lines"]:
-            log(line)
+def find_chute(args: argparse.Namespace) -> tuple[Path | None, str]:
+    """The chute binary (--chute, else built in --build-dir) and its version; None with --no-chute."""
+    if args.no_chute:
+        return None, "not run (--no-chute)"
+    chute = args.chute.resolve() if args.chute else build_chute(args.build_dir.resolve(), args.jobs)
+    if not chute.exists():
+        raise benchlib.BenchError(f"{chute}: no chute binary")
+    version = chute_version(chute)
+    log(f"bench: chute: {chute} ({version})")
+    return chute, version
 
-    metas = prepare_states(names, chute, BENCH / "states", args.spinup, args.spinup_threads,
-                           args.rebuild_states)
 
-    if args.prepare_only:
-        return 0
+def series_check(chute: Path | None, skip: bool, threads: list[int], out: Path) -> dict | None:
+    """The /series reference check (check_series.py), or None when skipped or without chute."""
+    if chute is None or skip:
+        return None
+    check = check_series.check(chute, threads=threads, workdir=out / "series-check")
+    for line in check["lines"]:
+        log(line)
+    return check
 
-    # Timed-run inputs, written once: the timed run and a 1-step run that measures start-up
-    # (reading the state, building lists, writing output; LIGGGHTS: MPI and input parsing).
+
+def write_inputs(names: list[str], steps_of: dict[str, int], out: Path,
+                 liggghts: str | None) -> tuple[dict, dict]:
+    """Timed-run inputs, written once: the timed run and a 1-step run that measures start-up
+    (reading the state, building lists, writing output; LIGGGHTS: MPI and input parsing).
+    Returns chute's configs by (state, steps) and LIGGGHTS's data files by state."""
     cfgs, datas = {}, {}
     for n in names:
         for steps in (1, steps_of[n]):
@@ -294,78 +319,145 @@ def main(argv: list[str] | None = None) -> int:
             datas[n] = out / f"{n}.data"
             benchlib.write_liggghts_data(datas[n], benchlib.read_state_csv(BENCH / "states" / f"{n}.csv"),
                                          BOX, DENSITY)
+    return cfgs, datas
 
+
+def baseline_chute(path: Path | None) -> Path | None:
+    """--baseline-chute, checked and logged."""
+    if path is None:
+        return None
+    baseline = path.resolve()
+    if not baseline.exists():
+        raise benchlib.BenchError(f"--baseline-chute {baseline}: no such binary")
+    log(f"bench: baseline chute: {baseline} ({chute_version(baseline)})")
+    return baseline
+
+
+def engines_to_time(threads: list[int], liggghts: str | None, baseline: Path | None) -> list[str]:
+    """chute-t<threads>..., base-t1 after them with a baseline, then liggghts."""
     engines = [f"chute-t{t}" for t in threads] + (["liggghts"] if liggghts else [])
-    baseline = args.baseline_chute.resolve() if args.baseline_chute else None
     if baseline is not None:
-        if not baseline.exists():
-            raise benchlib.BenchError(f"--baseline-chute {baseline}: no such binary")
         engines.insert(len(threads), "base-t1")
-        log(f"bench: baseline chute: {baseline} ({chute_version(baseline)})")
     if not engines:
         raise benchlib.BenchError("nothing to time: no chute (--no-chute) and no LIGGGHTS")
+    return engines
 
-    def run_engine(e: str, n: str, steps: int, cpu: int | None = None) -> dict:
-        npart = metas[n]["summary"]["n"]
+
+class EngineRunner:
+    """One timed run of an engine on a state: runner(engine, state, steps, cpu=None), pinned to
+    cpu when given. Returns run_timed's record without the process's output."""
+
+    def __init__(self, chute: Path | None, baseline: Path | None, liggghts: str | None, liggghts_skin: float,
+                 cfgs: dict, datas: dict, metas: dict[str, dict], out: Path):
+        self.chute, self.baseline, self.liggghts, self.liggghts_skin = chute, baseline, liggghts, liggghts_skin
+        self.cfgs, self.datas, self.metas, self.out = cfgs, datas, metas, out
+
+    def __call__(self, e: str, n: str, steps: int, cpu: int | None = None) -> dict:
         prefix = ["taskset", "-c", str(cpu)] if cpu is not None else []
-        if e == "liggghts":
-            res = benchlib.run_timed(prefix + [liggghts, "-in", str(BENCH / "liggghts" / "in.bench"),
-                                      "-var", "data", str(datas[n]), "-var", "steps", str(steps),
-                                      "-var", "skin", repr(args.liggghts_skin), "-var", "dt", repr(DT),
-                                      "-var", "lz", repr(BOX[2]), "-log", "none"],
-                                     cwd=out, env=dict(os.environ, OMP_NUM_THREADS="1"))
-            if res["rc"] != 0:
-                raise benchlib.BenchError(f"LIGGGHTS on {datas[n]} failed (exit {res['rc']}):\n"
-                                          + (res["stdout"] + res["stderr"])[-3000:])
-            lg = benchlib.parse_liggghts_log(res["stdout"])
-            if lg["atoms"] != npart:
-                raise benchlib.BenchError(f"LIGGGHTS on {n} ended with {lg['atoms']} atoms, started with {npart}")
-            res.update(liggghts_loop_s=lg["loop_s"], neigh_builds=lg["neigh_builds"],
-                       breakdown_pct=lg["breakdown_pct"])
-        else:
-            h5 = out / f"{n}-{e}-{steps}{'' if cpu is None else f'-cpu{cpu}'}.h5"
-            res = run_chute(baseline if e.startswith("base-") else chute, cfgs[(n, steps)], h5,
-                            int(e.split("-t")[1]), prefix=prefix)
-            h5.unlink()
-            h5.with_suffix(".xdmf").unlink(missing_ok=True)
+        res = self._liggghts(n, steps, prefix) if e == "liggghts" else self._chute(e, n, steps, cpu, prefix)
         del res["stdout"], res["stderr"]
         return res
 
+    def _liggghts(self, n: str, steps: int, prefix: list[str]) -> dict:
+        npart = self.metas[n]["summary"]["n"]
+        data = self.datas[n]
+        res = benchlib.run_timed(prefix + [self.liggghts, "-in", str(BENCH / "liggghts" / "in.bench"),
+                                           "-var", "data", str(data), "-var", "steps", str(steps),
+                                           "-var", "skin", repr(self.liggghts_skin), "-var", "dt", repr(DT),
+                                           "-var", "lz", repr(BOX[2]), "-log", "none"],
+                                 cwd=self.out, env=dict(os.environ, OMP_NUM_THREADS="1"))
+        if res["rc"] != 0:
+            raise benchlib.BenchError(f"LIGGGHTS on {data} failed (exit {res['rc']}):\n"
+                                      + (res["stdout"] + res["stderr"])[-3000:])
+        lg = benchlib.parse_liggghts_log(res["stdout"])
+        if lg["atoms"] != npart:
+            raise benchlib.BenchError(f"LIGGGHTS on {n} ended with {lg['atoms']} atoms, started with {npart}")
+        res.update(liggghts_loop_s=lg["loop_s"], neigh_builds=lg["neigh_builds"],
+                   breakdown_pct=lg["breakdown_pct"])
+        return res
+
+    def _chute(self, e: str, n: str, steps: int, cpu: int | None, prefix: list[str]) -> dict:
+        h5 = self.out / f"{n}-{e}-{steps}{'' if cpu is None else f'-cpu{cpu}'}.h5"
+        res = run_chute(self.baseline if e.startswith("base-") else self.chute, self.cfgs[(n, steps)], h5,
+                        int(e.split("-t")[1]), prefix=prefix)
+        h5.unlink()
+        h5.with_suffix(".xdmf").unlink(missing_ok=True)
+        return res
+
+
+def time_engines(names: list[str], engines: list[str], run_engine, metas: dict[str, dict],
+                 steps_of: dict[str, int], repeats: int) -> tuple[dict, dict]:
+    """Every repeat runs every engine once on every state: its start-up (1 step) and its timed run.
+    Returns the timed runs and the start-ups by (state, engine)."""
     runs: dict[tuple[str, str], list[dict]] = {(n, e): [] for n in names for e in engines}
     startups: dict[tuple[str, str], list[dict]] = {(n, e): [] for n in names for e in engines}
     log("bench: timing " + ", ".join(f"{n} {steps_of[n]}" for n in names) + " steps (and 1 step for "
-        f"start-up) x {args.repeats} repeats, interleaved over {len(names)} states x {len(engines)} engines")
-    for rep in range(args.repeats):
+        f"start-up) x {repeats} repeats, interleaved over {len(names)} states x {len(engines)} engines")
+    for rep in range(repeats):
         for n in names:
             npart = metas[n]["summary"]["n"]
             for e in engines:
                 startups[(n, e)].append(run_engine(e, n, 1))
                 rec = run_engine(e, n, steps_of[n])
                 runs[(n, e)].append(rec)
-                log(f"  [{rep + 1}/{args.repeats}] {n:8s} {e:9s} process {rec['wall_s']:7.3f} s "
+                log(f"  [{rep + 1}/{repeats}] {n:8s} {e:9s} process {rec['wall_s']:7.3f} s "
                     f"(1 step: {startups[(n, e)][-1]['wall_s']:.3f} s), CPU {rec['cpu_s']:7.3f} s, "
                     f"RSS {rec['rss_mib']:.0f} MiB, {npart * steps_of[n] / rec['wall_s']:.4g} particle-steps/s "
                     "before start-up subtraction")
+    return runs, startups
+
+
+def profile_chute(chute: Path, names: list[str], cfgs: dict, steps_of: dict[str, int], out: Path) -> dict:
+    """--profile: where a 1-thread chute run's time goes, per state (perf); {} without perf."""
+    profiles = {}
+    if shutil.which("perf") is None:
+        log("bench: --profile skipped: perf is not installed (Debian: linux-perf)")
+        return profiles
+    for n in names:
+        h5 = out / f"{n}-profile.h5"
+        profiles[n] = benchlib.perf_profile(
+            [str(chute), "run", str(cfgs[(n, steps_of[n])]), "--out", str(h5), "--threads", "1"],
+            out / f"{n}.perf.data", env=dict(os.environ, OMP_NUM_THREADS="1"))
+        h5.unlink(missing_ok=True)
+        h5.with_suffix(".xdmf").unlink(missing_ok=True)
+    return profiles
+
+
+def write_outputs(out: Path, report: str, results: dict) -> None:
+    """report.md and results.json in out, and the report on stdout."""
+    (out / "report.md").write_text(report)
+    (out / "results.json").write_text(json.dumps(results, indent=1) + "\n")
+    log("")
+    log(report)
+    log(f"bench: report in {out / 'report.md'}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    args, threads, names, steps_of = parse_args(argv)
+    out = make_out_dir(args.out)
+    hertz = hertz_check()
+    liggghts = find_liggghts(args)
+    collision = collision_check(liggghts)
+    chute, version = find_chute(args)
+    check = series_check(chute, args.skip_check, threads, out)
+    metas = prepare_states(names, chute, BENCH / "states", args.spinup, args.spinup_threads,
+                           args.rebuild_states)
+    if args.prepare_only:
+        return 0
+
+    cfgs, datas = write_inputs(names, steps_of, out, liggghts)
+    baseline = baseline_chute(args.baseline_chute)
+    engines = engines_to_time(threads, liggghts, baseline)
+    run_engine = EngineRunner(chute, baseline, liggghts, args.liggghts_skin, cfgs, datas, metas, out)
+    runs, startups = time_engines(names, engines, run_engine, metas, steps_of, args.repeats)
 
     results = summarise(names, engines, runs, startups, metas, steps_of)
     side = {}
     if args.side_by_side and liggghts and "chute-t1" in engines:
         side = side_by_side(names, run_engine, startups, metas, steps_of, args.side_by_side)
-    profiles = {}
-    if args.profile and chute is not None:
-        if shutil.which("perf") is None:
-            log("bench: --profile skipped: perf is not installed (Debian: linux-perf)")
-        else:
-            for n in names:
-                h5 = out / f"{n}-profile.h5"
-                profiles[n] = benchlib.perf_profile(
-                    [str(chute), "run", str(cfgs[(n, steps_of[n])]), "--out", str(h5), "--threads", "1"],
-                    out / f"{n}.perf.data", env=dict(os.environ, OMP_NUM_THREADS="1"))
-                h5.unlink(missing_ok=True)
-                h5.with_suffix(".xdmf").unlink(missing_ok=True)
+    profiles = profile_chute(chute, names, cfgs, steps_of, out) if args.profile and chute is not None else {}
     report = format_report(results, hertz, collision, check, version, args, profiles, steps_of, side)
-    (out / "report.md").write_text(report)
-    (out / "results.json").write_text(json.dumps({
+    write_outputs(out, report, {
         "host": socket.gethostname(), "platform": platform.platform(), "cpu_count": os.cpu_count(),
         "chute": version, "steps": steps_of, "repeats": args.repeats, "dt": DT,
         "liggghts_skin": args.liggghts_skin, "states": {n: metas[n] for n in names},
@@ -373,10 +465,7 @@ def main(argv: list[str] | None = None) -> int:
         "results": results, "side_by_side": side, "profiles": profiles, "raw": {f"{n}/{e}": {"runs": r, "startup": startups[(n, e)]}
                                     for (n, e), r in runs.items()},
         "load_end": os.getloadavg(),
-    }, indent=1) + "\n")
-    log("")
-    log(report)
-    log(f"bench: report in {out / 'report.md'}")
+    })
     return 0 if check is None or check["ok"] else 1
 
 
