@@ -86,7 +86,7 @@ def test_without_branches_the_diagram_shows_the_cold_release(tmp_path, monkeypat
 
 
 def test_report_shows_the_branch_tables_and_each_claims_protocol(in_tmp):
-    from test_workflow_units import _mini_study
+    from studies import _mini_study
 
     s = _mini_study(in_tmp)
     regimes, links, summary = _tables(in_tmp)
