@@ -106,41 +106,6 @@ def fingerprint_file(tool):
     return path
 
 
-def grid_phis():
-    return sorted({p for _, p, _ in RUNS}, key=float)
-
-
-def runs_of(walls=None, phi=None):
-    return [r for r in RUNS if (walls is None or r[0] == walls) and (phi is None or r[1] == phi)]
-
-
-def pick_phi(target):
-    """The grid phi nearest a figure's target, as its directory string."""
-    return cwflow.nearest(grid_phis(), target)
-
-
-def design_of(walls):
-    """A figure's wall choice as a walls label of the grid: the label itself, or for a bare pair
-    code (figures.fig4_walls: FR-BS) the first design of that pair; None if the grid has neither."""
-    if walls in DESIGNS:
-        return walls
-    return next((label for label, d in DESIGNS.items() if d["pair"] == walls), None)
-
-
-def pick_run(walls, target):
-    """The run a one-run figure shows for a wall configuration: the phi nearest the target
-    among that configuration's runs (grid.exclude may leave some out), its first seed."""
-    runs = runs_of(walls)
-    if not runs:
-        return None
-    phi = cwflow.nearest({p for _, p, _ in runs}, target)
-    return runs_of(walls, phi)[0]
-
-
-def one_run_files(name, walls_list, target):
-    return [f"{R}/runs/{w}/phi{p}/seed{s}/{name}" for w, p, s in filter(None, (pick_run(w, target) for w in walls_list))]
-
-
 # ---- outcomes (issue 21, item 6) -----------------------------------------------------------
 # A simulation ends as `completed` (run.h5) or `unresolved` (the engine's numerical guard
 # stopped it; no run.h5). simulate and branch_simulate are checkpoints whose output,

@@ -23,23 +23,9 @@ def fig_params(name):
     )
 
 
-# Wall designs in grid order; a figure's wall choice may be a bare pair code (design_of).
-DESIGN_LABELS = list(DESIGNS)
-FIG4_WALLS = design_of(FIGCFG["fig4_walls"]) or FIGCFG["fig4_walls"]
-FIG5_WALLS = [w for w in (design_of(x) for x in FIGCFG["fig5_walls"]) if w]
-# fig6 shows every seed of one wall configuration at the phi nearest figures.fig6_phi, or of each
-# of a list of them (one panel each: the FR-X pair of every bumpy reading).
-_FIG6_CHOICE = FIGCFG["fig6_walls"]
-FIG6_WALLS = (design_of(_FIG6_CHOICE) or _FIG6_CHOICE if isinstance(_FIG6_CHOICE, str)
-              else [design_of(w) or w for w in _FIG6_CHOICE])
-
-
-def _fig6_runs(walls):
-    run = pick_run(walls, FIGCFG["fig6_phi"])
-    return runs_of(walls, run[1]) if run else []
-
-
-FIG6_RUNS = _fig6_runs(FIG6_WALLS) if isinstance(FIG6_WALLS, str) else [r for w in FIG6_WALLS for r in _fig6_runs(w)]
+# Every figure's choice of wall designs and runs (cwflow.figure_choice, figchoice.py), made once: the
+# designs in grid order, and each figure's wall choice, which may be a bare pair code (design_of).
+FIGS = cwflow.figure_choice(CHECKED_STUDY)
 
 
 # fig2: regime map, wall configuration x phi; regimes.csv says which runs ended unsettled (ringed).
@@ -56,9 +42,9 @@ rule fig2_regime_map:
         R + "/logs/fig2_regime_map.log",
     params:
         **fig_params("fig2_regime_map"),
-        walls=DESIGN_LABELS,
-        labels=[DESIGNS[w]["short"] for w in DESIGN_LABELS],
-        phis=grid_phis(),
+        walls=FIGS.walls,
+        labels=FIGS.labels,
+        phis=FIGS.phis,
     script:
         "../scripts/figures.py"
 
@@ -67,14 +53,11 @@ rule fig2_regime_map:
 # decaying) at the phi nearest figures.fig3_phi, or the run nearest fig3_phi when none
 # oscillates. The choice reads metrics.json, so fig3 takes every completed run of each
 # configuration (an unresolved run has no series to show; fig4 and fig6 leave them out too).
-FIG3_RUNS = [r for w in DESIGN_LABELS for r in runs_of(w)]
-
-
 rule fig3_zcom:
     input:
         code=fig_code("fig3_zcom"),
-        h5=lambda w: run_files("run.h5", completed_runs(FIG3_RUNS)),
-        metrics=lambda w: run_files("metrics.json", completed_runs(FIG3_RUNS)),
+        h5=lambda w: run_files("run.h5", completed_runs(FIGS.fig3_runs)),
+        metrics=lambda w: run_files("metrics.json", completed_runs(FIGS.fig3_runs)),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig3_zcom.png",
@@ -83,8 +66,8 @@ rule fig3_zcom:
         R + "/logs/fig3_zcom.log",
     params:
         **fig_params("fig3_zcom"),
-        runs=lambda w: [list(r) for r in completed_runs_on_disk(FIG3_RUNS)],
-        walls=[w for w in DESIGN_LABELS if runs_of(w)],
+        runs=lambda w: [list(r) for r in completed_runs_on_disk(FIGS.fig3_runs)],
+        walls=FIGS.fig3_walls,
         target=FIGCFG["fig3_phi"],
     script:
         "../scripts/figures.py"
@@ -92,12 +75,10 @@ rule fig3_zcom:
 
 # fig4: snapshots of figures.fig4_walls at the phi nearest figures.fig4_phi, at the paper's
 # times, scaled to the run's t_end when the run is shorter than them (overrides may lengthen it).
-_fig4 = pick_run(FIG4_WALLS, FIGCFG["fig4_phi"])
-FIG4_T_END = (CHECKED_STUDY.run_settings(*_fig4) if _fig4 else config["run"])["time"]["t_end"]
 rule fig4_snapshots:
     input:
         code=fig_code("fig4_snapshots"),
-        h5=lambda w: run_files("run.h5", completed_runs([_fig4] if _fig4 else [])),
+        h5=lambda w: run_files("run.h5", completed_runs(FIGS.fig4_runs)),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig4_snapshots.png",
@@ -106,8 +87,8 @@ rule fig4_snapshots:
         R + "/logs/fig4_snapshots.log",
     params:
         **fig_params("fig4_snapshots"),
-        walls=FIG4_WALLS,
-        times=cwflow.fig4_times(FIGCFG["fig4_times_paper"], FIG4_T_END, FIGCFG["paper_t_end"]),
+        walls=FIGS.fig4_walls,
+        times=FIGS.fig4_times,
     script:
         "../scripts/figures.py"
 
@@ -126,17 +107,19 @@ rule fig5_scaled_frequency:
         R + "/logs/fig5_scaled_frequency.log",
     params:
         **fig_params("fig5_scaled_frequency"),
-        walls=FIG5_WALLS or FIGCFG["fig5_walls"],
+        walls=FIGS.fig5_walls,
     script:
         "../scripts/figures.py"
 
 
-# fig6: near-wall granular temperature against t for figures.fig6_walls, every seed.
+# fig6: near-wall granular temperature against t: every seed of figures.fig6_walls at the phi
+# nearest figures.fig6_phi, or of each of a list of them (one panel each: the FR-X pair of every
+# bumpy reading).
 rule fig6_wall_temperature:
     input:
         code=fig_code("fig6_wall_temperature"),
-        h5=lambda w: run_files("run.h5", completed_runs(FIG6_RUNS)),
-        metrics=lambda w: run_files("metrics.json", completed_runs(FIG6_RUNS)),
+        h5=lambda w: run_files("run.h5", completed_runs(FIGS.fig6_runs)),
+        metrics=lambda w: run_files("metrics.json", completed_runs(FIGS.fig6_runs)),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig6_wall_temperature.png",
@@ -145,9 +128,9 @@ rule fig6_wall_temperature:
         R + "/logs/fig6_wall_temperature.log",
     params:
         **fig_params("fig6_wall_temperature"),
-        walls=FIG6_WALLS,
-        seeds=lambda w: [s for _, _, s in completed_runs_on_disk(FIG6_RUNS)],
-        run_walls=lambda w: [x for x, _, _ in completed_runs_on_disk(FIG6_RUNS)],
+        walls=FIGS.fig6_walls,
+        seeds=lambda w: [s for _, _, s in completed_runs_on_disk(FIGS.fig6_runs)],
+        run_walls=lambda w: [x for x, _, _ in completed_runs_on_disk(FIGS.fig6_runs)],
     script:
         "../scripts/figures.py"
 
@@ -203,8 +186,8 @@ rule fig9_engagement:
         R + "/logs/fig9_engagement.log",
     params:
         **fig_params("fig9_engagement"),
-        walls=DESIGN_LABELS,
-        labels=[DESIGNS[w]["short"] for w in DESIGN_LABELS],
+        walls=FIGS.walls,
+        labels=FIGS.labels,
     script:
         "../scripts/figures.py"
 
@@ -214,8 +197,8 @@ rule fig9_engagement:
 rule fig10_kymograph:
     input:
         code=fig_code("fig10_kymograph"),
-        h5=lambda w: run_files("run.h5", completed_runs(FIG3_RUNS)),
-        metrics=lambda w: run_files("metrics.json", completed_runs(FIG3_RUNS)),
+        h5=lambda w: run_files("run.h5", completed_runs(FIGS.fig3_runs)),
+        metrics=lambda w: run_files("metrics.json", completed_runs(FIGS.fig3_runs)),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig10_kymograph.png",
@@ -224,8 +207,8 @@ rule fig10_kymograph:
         R + "/logs/fig10_kymograph.log",
     params:
         **fig_params("fig10_kymograph"),
-        runs=lambda w: [list(r) for r in completed_runs_on_disk(FIG3_RUNS)],
-        walls=[w for w in DESIGN_LABELS if runs_of(w)],
+        runs=lambda w: [list(r) for r in completed_runs_on_disk(FIGS.fig3_runs)],
+        walls=FIGS.fig3_walls,
         target=FIGCFG["fig3_phi"],
     script:
         "../scripts/figures.py"
@@ -259,8 +242,8 @@ rule fig11_bifurcation:
 rule fig12_animation:
     input:
         code=fig_code("fig12_animation"),
-        h5=lambda w: run_files("run.h5", completed_runs(FIG3_RUNS)),
-        metrics=lambda w: run_files("metrics.json", completed_runs(FIG3_RUNS)),
+        h5=lambda w: run_files("run.h5", completed_runs(FIGS.fig3_runs)),
+        metrics=lambda w: run_files("metrics.json", completed_runs(FIGS.fig3_runs)),
         configs=FIG_CONFIGS,
     output:
         png=FIG + "/fig12_animation.png",
@@ -270,8 +253,8 @@ rule fig12_animation:
         R + "/logs/fig12_animation.log",
     params:
         **fig_params("fig12_animation"),
-        runs=lambda w: [list(r) for r in completed_runs_on_disk(FIG3_RUNS)],
-        walls=[w for w in DESIGN_LABELS if runs_of(w)],
+        runs=lambda w: [list(r) for r in completed_runs_on_disk(FIGS.fig3_runs)],
+        walls=FIGS.fig3_walls,
         target=FIGCFG["fig3_phi"],
     script:
         "../scripts/figures.py"

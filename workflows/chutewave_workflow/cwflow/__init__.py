@@ -6,7 +6,7 @@ defaults live here (they are in workflows/schemas/study.schema.yaml). One job pe
 - walls: wall designs (parameters, class, text) and the checks of a wall mapping;
 - runconfig: run settings, overrides and a run's config.yaml;
 - study: Study, a config checked once, which serves runs, designs and run configs;
-- figchoice: the grid value a figure shows, fig4's times;
+- figchoice: what each figure shows of the grid (its wall designs and runs, figure_choice), fig4's times;
 - atomicio: hashes and atomic writes;
 - provenance: commit, host, binaries, run-file attributes;
 - plan: the plan table and `cwflow plan` (python3 workflows/scripts/cwflow.py plan).
@@ -15,7 +15,8 @@ Every public name is re-exported here, so that `cwflow.<name>` reaches it."""
 
 from .atomicio import atomic_path, file_record, sha256_file, sha256_text, write_json_atomic, write_text_atomic
 from .errors import StudyError
-from .figchoice import fig4_times, nearest, scaled_times
+from .figchoice import (FigureChoice, design_of, fig4_times, fig5_walls, fig6_runs, fig6_walls, figure_choice,
+                        grid_phis, nearest, pick_run, runs_of, scaled_times, seed_runs, wall_choice)
 from .grid import (GRID_KEYS, check_axes, check_match, check_sub_grid, check_value, excluded, expand_grid, grid_points,
                    grid_values, sub_grids, wall_axes)
 from .paths import (SIDES, WALL_KEYS, WALLS_LABEL_PATTERN, axis_name, fmt_value, parse_walls_label, phi_dir, run_dir,
