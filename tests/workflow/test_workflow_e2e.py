@@ -323,22 +323,27 @@ def test_threshold_change_reruns_analysis_and_no_simulation(smoke):
     assert metrics["thresholds"]["min_prominence"] == 25.0
 
 
-def test_changing_analysis_source_rebuilds_only_chute_analyze(smoke):
+def test_changing_analysis_source_rebuilds_the_binaries_that_link_it(smoke):
     """A change to analysis code (here a comment appended to a source file: Snakemake 7.21
-    compares the checksum of inputs under 100 kB, so a bare `touch` is not a change) rebuilds
-    chute-analyze alone; its fingerprint is unchanged, so no analysis job runs (issue 29)."""
+    compares the checksum of inputs under 100 kB, so a bare `touch` is not a change) rebuilds the
+    binaries that compile it: a file only chute-analyze compiles rebuilds chute-analyze alone; the
+    classifier, which chute links for its settle test, rebuilds both (issue 35, item 5). Their
+    fingerprints are unchanged, so no simulation and no analysis job runs (issue 29)."""
     repo = smoke["repo"]
-    chute_mtime = os.path.getmtime(repo / "build/bin/chute")
-    src = sorted((repo / "engine/analysis").glob("*.cpp"))[0]
-    with open(src, "a") as f:
-        f.write("// changed by tests/workflow/test_workflow_e2e.py\n")
-    res = snakemake(repo, "--configfile", SMOKE)
-    assert res.returncode == 0, res.text[-3000:]
-    jobs = job_counts(res.text)
-    assert jobs.get("build_chute_analyze") == 1 and jobs.get("fingerprint_analyze") == 1, jobs
-    for rule in ("build_chute", "simulate", "spectrum", "classify", "branch_spectrum", "branch_classify"):
-        assert rule not in jobs, f"changing {src.name} reran {rule}: {jobs}"
-    assert os.path.getmtime(repo / "build/bin/chute") == chute_mtime, "chute was relinked"
+    for name, rebuilt in (("cli.cpp", {"build_chute_analyze"}), ("classify.cpp", {"build_chute", "build_chute_analyze"})):
+        chute_mtime = os.path.getmtime(repo / "build/bin/chute")
+        with open(repo / "engine/analysis" / name, "a") as f:
+            f.write("// changed by tests/workflow/test_workflow_e2e.py\n")
+        res = snakemake(repo, "--configfile", SMOKE)
+        assert res.returncode == 0, res.text[-3000:]
+        jobs = job_counts(res.text)
+        assert {r for r in ("build_chute", "build_chute_analyze") if jobs.get(r) == 1} == rebuilt, (name, jobs)
+        checks = {"build_chute": "fingerprint_chute", "build_chute_analyze": "fingerprint_analyze"}
+        assert all(jobs.get(checks[r]) == 1 for r in rebuilt), (name, jobs)
+        for rule in ("simulate", "branch_simulate", "spectrum", "classify", "branch_spectrum", "branch_classify"):
+            assert rule not in jobs, f"changing {name} reran {rule}: {jobs}"
+        assert (os.path.getmtime(repo / "build/bin/chute") == chute_mtime) == ("build_chute" not in rebuilt), \
+            f"changing {name}: chute was {'relinked' if 'build_chute' not in rebuilt else 'not rebuilt'}"
 
 
 def test_adding_a_phi_runs_only_the_new_simulations(smoke):

@@ -1,8 +1,10 @@
 import glob
 
-# Builds the two binaries with CMake into build/. Each has only its own sources as inputs, so
-# touching analysis code rebuilds chute-analyze alone and reruns no simulation. After each build
-# its fingerprint is checked (issue 29): the jobs downstream depend on what the binary computes.
+# Builds the two binaries with CMake into build/. Each has as inputs the sources it compiles
+# (chutewave_workflow/build_sources.py): chute's include the classifier it links for its settle
+# test, so a classifier change rebuilds both, and a change only chute-analyze compiles rebuilds it
+# alone. After each build its fingerprint is checked (issue 29): the jobs downstream depend on what
+# the binary computes, so a rebuild that computes the same numbers reruns nothing.
 
 
 # The DEM engine `chute`.

@@ -3,6 +3,7 @@ import os
 import re
 
 from chutewave_workflow import branches as branch_chain
+from chutewave_workflow import build_sources
 from chutewave_workflow import outcome as outcomes
 from snakemake.exceptions import IncompleteCheckpointException
 from snakemake.io import checkpoint_target
@@ -54,22 +55,11 @@ def run_files(name, runs=None):
     return [f"{R}/runs/{w}/phi{p}/seed{s}/{name}" for w, p, s in (RUNS if runs is None else runs)]
 
 
-def _sources(top, exclude=()):
-    """Source files under top (C++ and CMake), skipping excluded directories and editor files."""
-    out = []
-    for d, subdirs, files in os.walk(top):
-        subdirs[:] = sorted(s for s in subdirs if os.path.join(d, s) not in exclude and not s.startswith("."))
-        out += [os.path.join(d, f) for f in sorted(files) if f.endswith((".cpp", ".hpp", ".h", ".cc", ".txt", ".cmake"))]
-    return out
-
-
-# chute: the whole engine but the analysis library; chute-analyze: analysis and common only,
-# so that an analysis change rebuilds chute-analyze and never chute (docs/design.md §4).
-CMAKE_TOP = ["CMakeLists.txt", "engine/CMakeLists.txt"]
-CHUTE_SOURCES = CMAKE_TOP + _sources("engine", exclude={"engine/analysis"})
-ANALYZE_SOURCES = CMAKE_TOP + _sources("engine/analysis") + _sources("engine/common")
-CHUTE_SOURCES = sorted(set(CHUTE_SOURCES))
-ANALYZE_SOURCES = sorted(set(ANALYZE_SOURCES))
+# Each binary's sources (chutewave_workflow/build_sources.py): chute's are the whole engine but the
+# files only chute-analyze compiles (chute links the classifier: its settle test judges windows
+# with it); chute-analyze's are engine/analysis and engine/common.
+CHUTE_SOURCES = build_sources.chute_sources()
+ANALYZE_SOURCES = build_sources.analyze_sources()
 
 FIG = R + "/figures"
 FIGURE_NAMES = ["fig2_regime_map", "fig3_zcom", "fig4_snapshots", "fig5_scaled_frequency", "fig6_wall_temperature",
