@@ -30,12 +30,13 @@ def test_figure_closure_holds_every_module_it_imports_directly_or_not():
     assert {"cwflow/study.py", "cwflow/walls.py", "cwflow/atomicio.py", "wallgrammar.py"} <= got
     # nothing that is not the workflow's own (numpy, matplotlib) and no unrelated figure
     assert all(os.path.isfile(os.path.join(PKG, n)) or os.path.isfile(os.path.join(codedeps.ROOT, n)) for n in got)
-    assert "figs/fig2_regime_map.py" not in got and "claims.py" not in got
+    assert "figs/fig2_regime_map.py" not in got and "claims/__init__.py" not in got
 
 
 def test_readings_closure_reaches_walldesign_and_claims_dependencies():
     got = _names(codedeps.code_closure("readings.py"))
-    assert {"scripts/readings.py", "readings.py", "claims.py", "walldesign.py", "aggregate.py", "branch_summary.py",
+    assert {"scripts/readings.py", "readings.py", "claims/__init__.py", "claims/verdicts.py", "claims/cold_release.py",
+            "claims/branches.py", "walldesign.py", "aggregate.py", "branch_summary.py",
             "hopf.py", "shares.py", "tables.py"} <= got
 
 
