@@ -2,6 +2,7 @@
 //   chute run CONFIG.yaml --out RUN.h5 [--threads N] [--resume]
 //   chute validate CONFIG.yaml
 //   chute walls --json [WALL] [--config CONFIG.yaml]
+//   chute settle RUN.h5 --config CONFIG.yaml   (CONFIG's settle rule replayed over RUN's /series)
 //   chute --version
 // Exit codes: 0 done, 2 bad input, 3 stopped by a signal (checkpoint written), 4 numerical
 // failure, 1 anything else (e.g. a file system error while writing). After 2, 3 and 4 the last
