@@ -1,7 +1,10 @@
-# Figures fig2-fig6 of docs/design.md §5, fig7 (wall design) and fig8 (Hopf fit), PNG and PDF, each with its provenance in
-# its own metadata. Every rule runs workflows/scripts/figures.py, which hands it to the module of the
-# rule's name, chutewave_workflow/figs/<rule>.py; those and every module they import are inputs, so
-# that editing any code a figure runs rebuilds that figure.
+# Figures fig2-fig12 of docs/design.md §5.7: fig2 regime map, fig3 z_COM(t), fig4 snapshots, fig5
+# scaled frequency, fig6 near-wall temperature, fig7 T_hi/T_lo of each wall design, fig8 Hopf fit,
+# fig9 engagement share, fig10 kymograph, fig11 bifurcation diagram, fig12 animation; PNG and PDF
+# (fig12 also a GIF), each with its provenance in its own metadata. Every rule runs
+# workflows/scripts/figures.py, which hands it to the module of the rule's name,
+# chutewave_workflow/figs/<rule>.py; those and every module they import are inputs, so that
+# editing any code a figure runs rebuilds that figure.
 FIGCFG = config["figures"]
 FIG_CONFIGS = [R + "/study.yaml", R + "/analysis.yaml"]
 
