@@ -1,6 +1,7 @@
 """Parametric walls in the workflow (issue 17): wall_kinds mappings, wall parameters as grid axes,
 their run labels and run configs, the records (regimes.csv, wall_design.csv), fig7 and the
-report's wall-design sentence; all on synthetic metrics with known numbers."""
+report's wall-design section (only where a study varies a wall's design, its findings in the
+table's rows); all on synthetic metrics with known numbers."""
 
 from __future__ import annotations
 
@@ -390,29 +391,133 @@ def test_fig7_and_a_regime_map_of_wall_designs_carry_their_provenance(tmp_path):
     assert (out / "e.png").stat().st_size > 1000
 
 
-def test_report_has_the_wall_design_section_with_its_sentence(in_tmp):
-    cfg, t = _spacing_study(in_tmp)
-    cfg["study"] = "unit"
+def _report(root, cfg, tables, figure_files=()):
+    """The report of cfg's runs (written by _design_study) and their tables: (context, html)."""
+    cfg = {**cfg, "study": "unit"}
+    (root / "study.yaml").write_text(yaml.safe_dump(cfg))
+    (root / "analysis.yaml").write_text("analysis: {}\n")
+    runs = cwflow.grid_runs(cfg)
+    prov = [str(root / "runs" / w / f"phi{p}" / f"seed{s}" / "provenance.json") for w, p, s in runs]
+    met = [p.replace("provenance.json", "metrics.json") for p in prov]
+    ctx = report.build_report(str(REPO / "reports/index.html.j2"), root / "index.html", study_cfg=cfg, configfiles=[],
+                              study_yaml="study.yaml", analysis_yaml="analysis.yaml", regimes_csv=str(tables / "regimes.csv"),
+                              frequencies_csv=str(tables / "frequencies.csv"), figure_files=[str(f) for f in figure_files],
+                              provenance_files=prov, chute="/bin/true", analyze="/bin/true", metrics_files=met,
+                              wall_design_csv=str(tables / "wall_design.csv"))
+    return ctx, (root / "index.html").read_text().replace("&#39;", "'")
+
+
+def _section(html):
+    """The report's wall-design section: from its anchor to the next section's heading."""
+    start = html.index('id="wall-design"')
+    return html[html.rindex("<", 0, start):html.index('<h2 id="runs">')]
+
+
+def _study_with_temperatures(root, cfg, temps):
+    runs, mf, pf, designs = _design_study(root / "runs", cfg, temps)
+    t = root / "tables"
+    aggregate.aggregate(runs, mf, pf, t / "regimes.csv", t / "frequencies.csv", t / "wall_design.csv", designs=designs)
+    return t
+
+
+def test_wall_design_question_is_asked_only_where_a_wall_design_varies(tmp_path):
+    def rows(cfg, temps, name):
+        return aggregate.read_csv(_study_with_temperatures(tmp_path / name, cfg, temps) / "wall_design.csv")
+
+    paper = validated({"study": "s", "grid": {"walls": ["FR-FR", "BS-BS", "FR-BS"], "phi": [0.35], "seeds": [1]}})
+    q = walldesign.question(rows(paper, {(w, 1): (1.0, 2.0) for w in ("FR-FR", "BS-BS", "FR-BS")}, "paper"))
+    assert q == {"asked": False, "why": "This study varies no wall's design: its wall configurations (FR-FR, BS-BS, FR-BS) carry "
+                 "no wall axis (grid wall_lo.<key>, wall_hi.<key>) and FR-BS is the only one with different walls on its two "
+                 "sides, so there are no designs to compare; their near-wall temperatures are in tables/wall_design.csv."}
+    sym = validated({"study": "s", "grid": {"walls": ["FR-FR", "BS-BS"], "phi": [0.35], "seeds": [1]}})
+    q = walldesign.question(rows(sym, {(w, 1): (1.0, 1.0) for w in ("FR-FR", "BS-BS")}, "sym"))
+    assert not q["asked"] and "every one has the same wall on both sides" in q["why"]
+    # a wall axis: the hi wall's friction, one value only, still a design of the study's own
+    axis = study(**{"wall_hi.friction": [0.5]})
+    assert walldesign.question(rows(axis, {("FR-BS_hi.friction0.5", s): (1.0, 2.0) for s in (1, 2)}, "axis"))["asked"]
+    # no axis, but two designs with different walls that differ in the hi wall's spacing (wall_kinds codes)
+    kinds = validated({"study": "s", "grid": {"walls": ["FR-BA", "FR-BB"], "phi": [0.35], "seeds": [1]},
+                       "wall_kinds": {"FR": "flat-rough", "BA": {"geometry": "bumpy", "friction": 0, "spacing": 0.002},
+                                      "BB": {"geometry": "bumpy", "friction": 0, "spacing": 0.003}}})
+    assert walldesign.question(rows(kinds, {("FR-BA", 1): (1.0, 2.0), ("FR-BB", 1): (1.0, 3.0)}, "kinds"))["asked"]
+
+
+def test_report_of_the_default_study_has_no_wall_design_question_but_one_line(in_tmp):
+    # params/quick.yaml's own grid: FR-FR and BS-BS at 13 and 12 solid fractions, FR-BS at 6
+    cfg = validated(yaml.safe_load((REPO / "params" / "quick.yaml").read_text()))
+    labels = {w for w, _, _ in cwflow.grid_runs(cfg)}
+    assert labels == {"FR-FR", "BS-BS", "FR-BS"}
+    temps = {("FR-FR", s): (1.0, 1.1) for s in (1, 2)} | {("BS-BS", s): (5.0, 4.0) for s in (1, 2)} | \
+            {("FR-BS", s): (1.0, 200.0) for s in (1, 2)}
+    ctx, html = _report(in_tmp, cfg, _study_with_temperatures(in_tmp, cfg, temps))
+    # one row per walls label x phi: seed 2 of FR-FR at 0.56 and of BS-BS at 0.60 joins its cell
+    assert len(aggregate.read_csv(in_tmp / "tables" / "wall_design.csv")) == 13 + 12 + 6
+    assert ctx["wall_design_question"]["asked"] is False and ctx["wall_design"] == [] and ctx["wall_findings"] == []
+    section = _section(html)
+    assert section.strip() == (
+        '<p id="wall-design"><strong>Wall designs.</strong> This study varies no wall\'s design: its wall configurations '
+        "(FR-FR, BS-BS, FR-BS) carry no wall axis (grid wall_lo.&lt;key&gt;, wall_hi.&lt;key&gt;) and FR-BS is the only "
+        "one with different walls on its two sides, so there are no designs to compare; their near-wall temperatures are "
+        "in tables/wall_design.csv.</p>")
+    assert html.count('id="wall-design"') == 1 and "<h2 id=\"wall-design\">" not in html
+    assert "every design has the same wall on both sides" not in html and "At φ̄ =" not in html
+
+
+def test_report_of_a_wall_design_study_puts_each_finding_in_its_table_rows(in_tmp):
+    # params/wall-design.yaml's own grid: 20 hi-wall designs at phi 0.35, two seeds. T_lo 1 and 1.2
+    # for seeds 1 and 2, T_hi = k for both with k = 1000 a + 200 d_w + 0.2 mu_w (a, d_w in m): the
+    # ratio's geometric mean is k / sqrt(1.2), its s.e. log10(1.2) / 2, so no design reaches 1 and
+    # the closest is a = 0.002, d_w = 0.001, mu_w = 0 (k = 2.2)
+    cfg = validated(yaml.safe_load((REPO / "params" / "wall-design.yaml").read_text()))
+    designs = cwflow.wall_designs(cfg)
+    assert len(designs) == 20
+
+    def k(label):
+        hi = designs[label]["hi"]["params"]
+        return 1000 * hi["spacing"] + 200 * hi["diameter"] + 0.2 * hi["friction"]
+
+    temps = {(w, s): ((1.0, 1.2)[s - 1], k(w)) for w in designs for s in (1, 2)}
+    closest = min(designs, key=k)
+    hi = designs[closest]["hi"]["params"]
+    assert (hi["spacing"], hi["diameter"], hi["friction"]) == (0.002, 0.001, 0)
+    t = _study_with_temperatures(in_tmp, cfg, temps)
     fig = in_tmp / "figures"
     fig7_wall_ratio(str(t / "wall_design.csv"), 0.002, fig / "fig7_wall_ratio.png", fig / "fig7_wall_ratio.pdf",
-                            _prov("fig7_wall_ratio", [str(t / "wall_design.csv")]))
-    (in_tmp / "study.yaml").write_text(yaml.safe_dump(cfg))
-    (in_tmp / "analysis.yaml").write_text("analysis: {}\n")
-    runs = cwflow.grid_runs(cfg)
-    prov = [str(in_tmp / "runs" / w / f"phi{p}" / f"seed{s}" / "provenance.json") for w, p, s in runs]
-    met = [p.replace("provenance.json", "metrics.json") for p in prov]
-    ctx = report.build_report(str(REPO / "reports/index.html.j2"), in_tmp / "index.html", study_cfg=cfg, configfiles=[],
-                              study_yaml="study.yaml", analysis_yaml="analysis.yaml", regimes_csv=str(t / "regimes.csv"),
-                              frequencies_csv=str(t / "frequencies.csv"), figure_files=[str(fig / "fig7_wall_ratio.png")],
-                              provenance_files=prov, chute="/bin/true", analyze="/bin/true", metrics_files=met,
-                              wall_design_csv=str(t / "wall_design.csv"))
-    html = (in_tmp / "index.html").read_text()
+                    _prov("fig7_wall_ratio", [str(t / "wall_design.csv")]))
+    ctx, html = _report(in_tmp, cfg, t, [fig / "fig7_wall_ratio.png"])
+    assert ctx["wall_design_question"]["asked"] is True
     (finding,) = ctx["wall_findings"]
-    assert f"<p><strong>{finding}</strong></p>" in html.replace("&#39;", "'")
-    assert "3 wall configuration(s)" in html
-    assert html.count("<td><code>FR-BS_hi.spacing") == 3 and "bumpy a=1.5d d_w=1d μ=0 hex" in html
-    assert cwflow.sha256_file(t / "wall_design.csv") in html
+    assert finding.startswith("At φ̄ = 0.35 (20 wall designs), no design reaches T_hi/T_lo = 1 within its uncertainty. "
+                              f"The closest is {closest} ")
+    assert f"T_hi/T_lo = {2.2 / math.sqrt(1.2):.3g} ({2.2 / 1.2:.3g} to {2.2:.3g} over 2 seeds, one standard error)" in finding
+    section = _section(html)
+    assert section.startswith('<h2 id="wall-design">Wall designs: which wall agitates the flow as much as the wall opposite?</h2>')
+    # the finding is a cell of the table, spanning the 20 rows of its solid fraction, and no paragraph
+    rows = re.findall(r"<tr[ >].*?</tr>", section, re.S)
+    assert len(rows) == 1 + 20 and rows[0].endswith("<th>finding at this φ̄</th></tr>")
+    assert f'<td class="finding" rowspan="20">{finding}</td></tr>' in rows[1]
+    assert all('class="finding"' not in r for r in rows[2:])
+    assert "<strong>At φ̄" not in section and section.count("<p>") == 1 and finding not in section.split("<table>")[0]
+    # every design's row, its T_hi/T_lo, and the closest one marked
+    for w in designs:
+        (row,) = [r for r in rows[1:] if f"<td><code>{w}</code></td>" in r]
+        assert f'<td class="num">{k(w) / math.sqrt(1.2):.3g}</td>' in row and row.startswith(
+            '<tr class="closest">' if w == closest else "<tr>")
     assert "Near-wall temperature ratio T_hi/T_lo" in html  # fig7's caption
+    assert cwflow.sha256_file(t / "wall_design.csv") in html
+
+
+def test_report_rows_order_the_designs_by_phi_with_one_finding_each(tmp_path):
+    # two solid fractions, the designs listed by walls first in the table: the report groups them by phi
+    cfg = study(**{"wall_hi.spacing": [0.002, 0.003]}, phi=[0.50, 0.35])
+    temps = {("FR-BS_hi.spacing0.002", s): (1.0, 10.0) for s in (1, 2)} | {("FR-BS_hi.spacing0.003", s): (2.0, 2.5) for s in (1, 2)}
+    rows = aggregate.read_csv(_study_with_temperatures(tmp_path, cfg, temps) / "wall_design.csv")
+    out = walldesign.report_rows(rows, 0.002)
+    assert [(r["phi"], r["walls"], r["finding_rows"], r["closest"]) for r in out] == [
+        ("0.35", "FR-BS_hi.spacing0.002", 2, False), ("0.35", "FR-BS_hi.spacing0.003", 0, True),
+        ("0.50", "FR-BS_hi.spacing0.002", 2, False), ("0.50", "FR-BS_hi.spacing0.003", 0, True)]
+    assert [r["finding"] for r in out if r["finding"]] == walldesign.findings(rows, 0.002)
+    assert out[0]["finding"].startswith("At φ̄ = 0.35 ") and out[2]["finding"].startswith("At φ̄ = 0.50 ")
 
 
 # ---- Snakemake itself -----------------------------------------------------------------------

@@ -91,6 +91,9 @@ def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regim
     branch_summary = aggregate.read_csv(branch_summary_csv) if branch_summary_csv else []
     freq = aggregate.read_csv(frequencies_csv)
     design = aggregate.read_csv(wall_design_csv) if wall_design_csv else []
+    # the wall-design question (issue 17) only where the study varies a wall's design (issue 34):
+    # then each solid fraction's finding stands in the table beside its designs' rows
+    design_question = walldesign.question(design) if wall_design_csv else None
     # bumpy-wall readings (issue 22): a section of their own where the grid has more than one
     reading_rows = aggregate.read_csv(readings_csv) if readings_csv else []
     d = float(study_cfg["run"]["particles"]["diameter"])
@@ -131,8 +134,9 @@ def build_context(study_cfg: dict, configfiles, study_yaml, analysis_yaml, regim
         "branch_links": branch_rows or [],
         "branch_summary": branch_summary,
         "n_designs": len({r["walls"] for r in runs}),
-        "wall_design": design,
-        "wall_findings": walldesign.findings(design, d) if design else [],
+        "wall_design_question": design_question,
+        "wall_design": walldesign.report_rows(design, d) if design_question and design_question["asked"] else [],
+        "wall_findings": walldesign.findings(design, d) if design_question and design_question["asked"] else [],
         "readings": reading_rows if len(reading_rows) > 1 else [],
         "reading_claims": ([{"reading": r["reading"], "wall": r["wall"], "claims": readings.reading_claims(runs, freq, r["reading"])}
                             for r in reading_rows] if len(reading_rows) > 1 else []),

@@ -2,7 +2,9 @@
 as much as the wall opposite it?): tables/wall_design.csv holds, per wall design (walls label)
 and solid fraction, the near-wall granular temperatures T_lo and T_hi at the end of the runs
 (metrics.json temperature_lo_final / temperature_hi_final) over seeds and their ratio T_hi/T_lo;
-findings() writes the report's sentence about it.
+question() says whether a study asks that question at all (it varies a wall's design), findings()
+writes the report's finding at each solid fraction and report_rows() puts each in the report's
+table, on the rows of its solid fraction.
 
 The ratio's statistics are taken in log10, since it spans orders of magnitude (the paper: about
 200 m²/s² next to the bumpy wall against almost nothing next to the flat one): for each seed
@@ -174,71 +176,126 @@ def symmetric(r: dict) -> bool:
     return bool(lo[0]) and lo == [param_key(r.get(f"hi_{c}")) for c in WALL_PARAM_COLUMNS.values()]
 
 
+def _has_axis(label: str) -> bool:
+    """Whether a walls label carries a wall axis (grid wall_lo.<key> / wall_hi.<key>), e.g.
+    FR-BS_hi.spacing0.003, as against a plain pair code such as FR-BS."""
+    try:
+        return bool(cwflow.parse_walls_label(label)[1])
+    except cwflow.StudyError:
+        return False
+
+
+def question(rows: list[dict]) -> dict:
+    """Whether the study asks the wall-design question (which wall agitates the flow as much as
+    the wall opposite it?), from its tables/wall_design.csv rows: it does when it varies a wall's
+    design, that is when some design's walls label carries a wall axis (the grid's
+    wall_lo.<key> / wall_hi.<key>), or when two designs with different walls on their two sides
+    differ in a wall parameter (say FR-B1 and FR-B2 of a study's wall_kinds). A study of the
+    paper's pairs alone (FR-FR, BS-BS and FR-BS) does not: it has one design with different walls
+    and nothing to compare it with. {"asked": bool, "why": one sentence where it is not asked}."""
+    labels = list(dict.fromkeys(r["walls"] for r in rows))
+    if not labels:
+        return {"asked": False, "why": "This study's wall_design table has no rows."}
+    asym = [r for r in rows if not symmetric(r)]
+    asym_labels = list(dict.fromkeys(r["walls"] for r in asym))
+    if any(_has_axis(w) for w in labels) or varied(asym):
+        return {"asked": True, "why": ""}
+    if not asym_labels:
+        sides = "every one has the same wall on both sides"
+    elif len(asym_labels) == 1:
+        sides = f"{asym_labels[0]} is the only one with different walls on its two sides"
+    else:
+        sides = f"those with different walls on their two sides ({', '.join(asym_labels)}) have the same walls"
+    return {"asked": False,
+            "why": f"This study varies no wall's design: its wall configurations ({', '.join(labels)}) carry no "
+                   f"wall axis (grid wall_lo.<key>, wall_hi.<key>) and {sides}, so there are no designs to compare; "
+                   "their near-wall temperatures are in tables/wall_design.csv."}
+
+
 def findings(rows: list[dict], d: float) -> list[str]:
-    """One sentence per solid fraction, computed from tables/wall_design.csv rows: the design
-    whose T_hi/T_lo is closest to 1 with its uncertainty, or that none reaches 1 and which way
-    the trend points. Designs with the same wall on both sides are left out: they answer the
-    question by symmetry."""
+    """One sentence per solid fraction (in increasing order), computed from
+    tables/wall_design.csv rows: the design whose T_hi/T_lo is closest to 1 with its
+    uncertainty, or that none reaches 1 and which way the trend points. Designs with the same
+    wall on both sides are left out: they answer the question by symmetry."""
+    return [_finding(rows, phi, d)[0] for phi in _phis(rows)]
+
+
+def _phis(rows: list[dict]) -> list[str]:
+    return sorted({r["phi"] for r in rows}, key=float)
+
+
+def report_rows(rows: list[dict], d: float) -> list[dict]:
+    """The report's wall-design table: the rows ordered by solid fraction (designs in table
+    order within one); the first row of each solid fraction carries its finding (`finding`,
+    spanning `finding_rows` rows), and the design the finding names as closest to
+    T_hi/T_lo = 1 is marked (`closest`)."""
     out = []
-    for phi in sorted({r["phi"] for r in rows}, key=float):
-        sym = [r["walls"] for r in rows if r["phi"] == phi and symmetric(r)]
-        at = [r for r in rows if r["phi"] == phi and not symmetric(r)]
-        pts = [r for r in at if _f(r.get("log10_ratio_mean")) is not None]
-        left = f", leaving out {', '.join(sym)}: the same wall on both sides, T_hi/T_lo = 1 by symmetry" if sym else ""
-        if not at:
-            out.append(f"At φ̄ = {phi} every design has the same wall on both sides ({', '.join(sym)}): "
-                       "there is no design whose wall could agitate the flow like a different wall opposite it.")
-            continue
-        head = f"At φ̄ = {phi} ({len(at)} wall design{'s' if len(at) != 1 else ''}{left})"
-        if not pts:
-            out.append(f"{head}: no design has a positive near-wall temperature on both walls, so T_hi/T_lo is undefined.")
-            continue
-        best = min(pts, key=lambda r: (abs(_f(r["log10_ratio_mean"])), r["walls"]))
-        reach = [r for r in pts if r.get("reaches_1") == "yes"]
-        note = ""
-        if best["regime_counts"] and all(k.split(":")[0] == "accelerated" for k in best["regime_counts"].split()):
-            note = " Its runs are still accelerating at the end, so the flow next to the walls has not settled."
-        if reach:
-            best = min(reach, key=lambda r: (abs(_f(r["log10_ratio_mean"])), r["walls"]))
-            others = f"{len(reach)} of them reach" if len(reach) > 1 else "one of them reaches"
-            out.append(f"{head}, {others} T_hi/T_lo = 1 within one standard error over seeds; the closest to 1 is "
-                       f"{design_text(best)}: T_hi/T_lo = {_f(best['ratio']):.3g} ({_range(best)}).{note}")
-            continue
-        single = sum(1 for r in pts if _f(r.get("ratio_low")) is None)
-        text = (f"{head}, no design reaches T_hi/T_lo = 1 within its uncertainty"
-                + (f" ({single} with a single seed have none)" if single else "")
-                + f". The closest is {design_text(best)}: T_hi/T_lo = {_f(best['ratio']):.3g} ({_range(best)}).{note}")
-        logs = [_f(r["log10_ratio_mean"]) for r in pts]
-        above, below = sum(v > 0 for v in logs), sum(v < 0 for v in logs)
-        if above and below:
-            hi = min((r for r in pts if _f(r["log10_ratio_mean"]) > 0), key=lambda r: _f(r["log10_ratio_mean"]))
-            lo = max((r for r in pts if _f(r["log10_ratio_mean"]) < 0), key=lambda r: _f(r["log10_ratio_mean"]))
-            text += (f" T_hi/T_lo crosses 1 inside the grid (above 1 for {above} designs, below for {below}): "
-                     f"between {hi['walls']} ({_f(hi['ratio']):.3g}) and {lo['walls']} ({_f(lo['ratio']):.3g}).")
-            sign = 0
-        else:
-            sign = 1 if above else -1
-            text += (f" {'Every design leaves' if len(pts) > 1 else 'It leaves'} the hi wall {'hotter' if sign > 0 else 'colder'}"
-                     " than the lo wall.")
-        toward, parts = [], []
-        for t in trends(pts, d):
-            name = param_name(t["param"])
-            if t["kind"] == "slope":
-                s = t["slope"]
-                if s == 0 or not math.isfinite(s):
-                    continue
-                parts.append(f"with {name} log10 T_hi/T_lo {'rises' if s > 0 else 'falls'} by {abs(s):.3g} per {_unit(t['param'])}"
-                             + (" (the other parameters held)" if t["fit"] == "joint" else ""))
-                if sign:
-                    toward.append(f"{'smaller' if s * sign > 0 else 'larger'} {name}")
-            else:
-                means = t["means"]
-                parts.append(f"mean log10 T_hi/T_lo by {name}: " + ", ".join(f"{k} {v:.3g}" for k, v in sorted(means.items())))
-                if sign:
-                    toward.append(f"{name} {min(means, key=lambda k: abs(means[k]))}")
-        if parts:
-            text += " Over the grid, " + "; ".join(parts) + "."
-        if toward:
-            text += " The trend points toward 1 with " + ", ".join(toward) + "."
-        out.append(text)
+    for phi in _phis(rows):
+        text, closest = _finding(rows, phi, d)
+        at = [r for r in rows if r["phi"] == phi]
+        for k, r in enumerate(at):
+            out.append({**r, "finding": text if k == 0 else "", "finding_rows": len(at) if k == 0 else 0,
+                        "closest": r["walls"] == closest})
     return out
+
+
+def _finding(rows: list[dict], phi: str, d: float) -> tuple[str, str | None]:
+    """The finding at one solid fraction and the walls label of the design it names as closest
+    to T_hi/T_lo = 1 (None where it names none)."""
+    sym = [r["walls"] for r in rows if r["phi"] == phi and symmetric(r)]
+    at = [r for r in rows if r["phi"] == phi and not symmetric(r)]
+    pts = [r for r in at if _f(r.get("log10_ratio_mean")) is not None]
+    left = f", leaving out {', '.join(sym)}: the same wall on both sides, T_hi/T_lo = 1 by symmetry" if sym else ""
+    if not at:
+        return (f"At φ̄ = {phi} every design has the same wall on both sides ({', '.join(sym)}): "
+                "there is no design whose wall could agitate the flow like a different wall opposite it."), None
+    head = f"At φ̄ = {phi} ({len(at)} wall design{'s' if len(at) != 1 else ''}{left})"
+    if not pts:
+        return f"{head}: no design has a positive near-wall temperature on both walls, so T_hi/T_lo is undefined.", None
+    best = min(pts, key=lambda r: (abs(_f(r["log10_ratio_mean"])), r["walls"]))
+    reach = [r for r in pts if r.get("reaches_1") == "yes"]
+    note = ""
+    if best["regime_counts"] and all(k.split(":")[0] == "accelerated" for k in best["regime_counts"].split()):
+        note = " Its runs are still accelerating at the end, so the flow next to the walls has not settled."
+    if reach:
+        best = min(reach, key=lambda r: (abs(_f(r["log10_ratio_mean"])), r["walls"]))
+        others = f"{len(reach)} of them reach" if len(reach) > 1 else "one of them reaches"
+        return (f"{head}, {others} T_hi/T_lo = 1 within one standard error over seeds; the closest to 1 is "
+                f"{design_text(best)}: T_hi/T_lo = {_f(best['ratio']):.3g} ({_range(best)}).{note}"), best["walls"]
+    single = sum(1 for r in pts if _f(r.get("ratio_low")) is None)
+    text = (f"{head}, no design reaches T_hi/T_lo = 1 within its uncertainty"
+            + (f" ({single} with a single seed have none)" if single else "")
+            + f". The closest is {design_text(best)}: T_hi/T_lo = {_f(best['ratio']):.3g} ({_range(best)}).{note}")
+    logs = [_f(r["log10_ratio_mean"]) for r in pts]
+    above, below = sum(v > 0 for v in logs), sum(v < 0 for v in logs)
+    if above and below:
+        hi = min((r for r in pts if _f(r["log10_ratio_mean"]) > 0), key=lambda r: _f(r["log10_ratio_mean"]))
+        lo = max((r for r in pts if _f(r["log10_ratio_mean"]) < 0), key=lambda r: _f(r["log10_ratio_mean"]))
+        text += (f" T_hi/T_lo crosses 1 inside the grid (above 1 for {above} designs, below for {below}): "
+                 f"between {hi['walls']} ({_f(hi['ratio']):.3g}) and {lo['walls']} ({_f(lo['ratio']):.3g}).")
+        sign = 0
+    else:
+        sign = 1 if above else -1
+        text += (f" {'Every design leaves' if len(pts) > 1 else 'It leaves'} the hi wall {'hotter' if sign > 0 else 'colder'}"
+                 " than the lo wall.")
+    toward, parts = [], []
+    for t in trends(pts, d):
+        name = param_name(t["param"])
+        if t["kind"] == "slope":
+            s = t["slope"]
+            if s == 0 or not math.isfinite(s):
+                continue
+            parts.append(f"with {name} log10 T_hi/T_lo {'rises' if s > 0 else 'falls'} by {abs(s):.3g} per {_unit(t['param'])}"
+                         + (" (the other parameters held)" if t["fit"] == "joint" else ""))
+            if sign:
+                toward.append(f"{'smaller' if s * sign > 0 else 'larger'} {name}")
+        else:
+            means = t["means"]
+            parts.append(f"mean log10 T_hi/T_lo by {name}: " + ", ".join(f"{k} {v:.3g}" for k, v in sorted(means.items())))
+            if sign:
+                toward.append(f"{name} {min(means, key=lambda k: abs(means[k]))}")
+    if parts:
+        text += " Over the grid, " + "; ".join(parts) + "."
+    if toward:
+        text += " The trend points toward 1 with " + ", ".join(toward) + "."
+    return text, best["walls"]
