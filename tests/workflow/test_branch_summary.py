@@ -125,7 +125,7 @@ def test_table_columns(tmp_path):
     assert list(rows[0]) == bs.COLUMNS and rows[0]["phi_min"] == "0.52" and rows[0]["phi_cr"] == ""
 
 
-# ---- claims bs-wider, frequency-decreases and fr-faster on the branches (claims.py) ----------------
+# ---- claims bs-wider, frequency-decreases and fr-faster on the branches (chutewave_workflow.claims) ----------------
 def _claims(rows, runs=()):
     from chutewave_workflow import claims
 

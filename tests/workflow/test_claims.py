@@ -1,4 +1,4 @@
-"""The paper's claims (claims.py) evaluated from the tables of synthetic studies: supported by a study
+"""The paper's claims (chutewave_workflow.claims) evaluated from the tables of synthetic studies: supported by a study
 that behaves as the paper says, contradicted or not testable where the data say so."""
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ def test_claims_all_supported_by_a_paper_like_study(tmp_path):
     # Ref. [7]'s Hopf fit needs three solid fractions on the band's upper branch; this table has
     # fewer (tests/workflow/test_hopf.py tests the fit itself).
     assert c.pop("hopf")["verdict"] == "not testable"
-    # one seed a cell decides no cell's majority (claims.py; tests/workflow/test_verdicts.py)
+    # one seed a cell decides no cell's majority (chutewave_workflow.claims; tests/workflow/test_verdicts.py)
     order = c.pop("regime-order")
     assert (order["verdict"], order["data"]["decided_verdict"]) == ("undecided", "not testable"), order["finding"]
     assert {k: v["verdict"] for k, v in c.items()} == {k: "supported" for k in c}, {k: v["finding"] for k, v in c.items()}

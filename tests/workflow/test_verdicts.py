@@ -1,4 +1,4 @@
-"""The verdict states of the claims (claims.py): supported, partly supported, contradicted,
+"""The verdict states of the claims (chutewave_workflow.claims): supported, partly supported, contradicted,
 undecided and not testable, each on small hand-built rows of regimes.csv and branches.csv whose
 answer is known, for regime-order by cold release and on the branches, and for the rule that a
 verdict resting on an unsettled run is undecided (symmetric-sustained, bs-wider on branches)."""

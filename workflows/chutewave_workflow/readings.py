@@ -3,7 +3,7 @@ study (BS in the default study; BS, BY, BC, BQ, BD in params/bumpy-readings.yaml
 show beside FR-FR: where X-X holds its flow and where it waves, FR-X's regimes and near-wall
 temperatures at the solid fraction nearest 0.35, and the verdicts of the four claims about the
 bumpy wall (bs-wider, fr-faster, bs-hotter, asymmetric-decays) evaluated with X in the place of
-BS by claims.py's own rules.
+BS by the claims' own rules (chutewave_workflow.claims).
 
 A wall code is a reading when the grid has X-X or FR-X (the walls labels of regimes.csv) and X is
 not FR; its description comes from the study's wall_kinds. "Holds its flow" means a seed ends
