@@ -60,15 +60,13 @@ const char* to_string(WindowFunction w) {
 
 void validate(const AnalysisConfig& c, const std::string& origin) {
   if (!(c.skip >= 0.0)) fail(origin, "skip", range_msg(c.skip, "skip >= 0 (s)"));
-  if (!(c.skip_fraction >= 0.0 && c.skip_fraction < 1.0))
-    fail(origin, "skip_fraction", range_msg(c.skip_fraction, "0 <= skip_fraction < 1"));
   if (c.pad_factor < 1 || c.pad_factor > 64)
     fail(origin, "pad_factor", range_msg(c.pad_factor, "integer 1..64"));
-  if (!(c.final_window > 0.0 && c.final_window <= 1.0))
-    fail(origin, "final_window", range_msg(c.final_window, "0 < final_window <= 1"));
-  if (!(c.accel_window > 0.0 && c.accel_window <= 1.0))
-    fail(origin, "accel_window",
-         range_msg(c.accel_window, "0 < accel_window <= 1 (fraction of the analysis window)"));
+  if (!(c.min_n_eff >= 2.0))
+    fail(origin, "min_n_eff", range_msg(c.min_n_eff, "min_n_eff >= 2 (independent samples)"));
+  if (!(c.block > 0.0)) fail(origin, "block", range_msg(c.block, "block > 0 (s)"));
+  if (c.min_blocks < 3 || c.min_blocks > 10000)
+    fail(origin, "min_blocks", range_msg(c.min_blocks, "integer 3..10000"));
   if (!(c.accel_slope > 0.0))
     fail(origin, "accel_slope", range_msg(c.accel_slope, "accel_slope > 0 (fraction of g)"));
   if (!(c.jammed_speed >= 0.0))
@@ -79,12 +77,8 @@ void validate(const AnalysisConfig& c, const std::string& origin) {
   if (!(c.oscillation_amplitude > 0.0))
     fail(origin, "oscillation_amplitude",
          range_msg(c.oscillation_amplitude, "oscillation_amplitude > 0 (fraction of d)"));
-  if (!(c.decay_ratio > 0.0 && c.decay_ratio <= 1.0))
-    fail(origin, "decay_ratio", range_msg(c.decay_ratio, "0 < decay_ratio <= 1"));
-  if (c.windows < 2 || c.windows > 1000)
-    fail(origin, "windows", range_msg(c.windows, "integer 2..1000"));
-  if (!(c.min_periods > 0.0))
-    fail(origin, "min_periods", range_msg(c.min_periods, "min_periods > 0"));
+  if (!(c.decay_ratio > 0.0 && c.decay_ratio < 1.0))
+    fail(origin, "decay_ratio", range_msg(c.decay_ratio, "0 < decay_ratio < 1"));
 }
 
 AnalysisConfig parse_analysis_config(const std::string& yaml_text, const std::string& origin) {
@@ -110,7 +104,6 @@ AnalysisConfig parse_analysis_config(const std::string& yaml_text, const std::st
   };
   const std::map<std::string, Setter> keys = {
       {"skip", num(c.skip)},
-      {"skip_fraction", num(c.skip_fraction)},
       {"window",
        [&](const YAML::Node& n, const std::string& k) {
          const std::string w = n.IsScalar() ? n.Scalar() : std::string();
@@ -125,15 +118,14 @@ AnalysisConfig parse_analysis_config(const std::string& yaml_text, const std::st
          }
        }},
       {"pad_factor", integer(c.pad_factor)},
-      {"final_window", num(c.final_window)},
-      {"accel_window", num(c.accel_window)},
+      {"min_n_eff", num(c.min_n_eff)},
+      {"block", num(c.block)},
+      {"min_blocks", integer(c.min_blocks)},
       {"accel_slope", num(c.accel_slope)},
       {"jammed_speed", num(c.jammed_speed)},
       {"min_prominence", num(c.min_prominence)},
       {"oscillation_amplitude", num(c.oscillation_amplitude)},
       {"decay_ratio", num(c.decay_ratio)},
-      {"windows", integer(c.windows)},
-      {"min_periods", num(c.min_periods)},
   };
   for (const auto& kv : a) {
     const std::string key = kv.first.as<std::string>();

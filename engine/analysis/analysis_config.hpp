@@ -10,26 +10,27 @@ namespace chutewave::analysis {
 enum class WindowFunction { hann, blackman, rectangular };
 
 struct AnalysisConfig {
-  // Analysis window: from t0 + max(skip, skip_fraction * span) to the last sample, where t0 is
-  // the first sample time and span the recorded duration.
-  double skip = 0.0;           // s of transient left out
-  double skip_fraction = 0.1;  // fraction of the recorded span left out
+  // The analysed span starts at the end of the transient found from the series itself
+  // (span.hpp), never before skip seconds after the first sample.
+  double skip = 0.0;
   WindowFunction window = WindowFunction::hann;
   int pad_factor = 8;  // FFT length >= pad_factor * samples (next power of two)
-  // Classification.
-  double final_window = 0.25;  // fraction of the analysis window at its end (velocity, T)
-  // Accelerated if the mean flow acceleration -d<v_y>/dt over the last accel_window fraction of
-  // the analysis window exceeds accel_slope * g. By momentum balance that is the walls carrying
-  // less than (1 - accel_slope) of the weight; the window is long so that a held flow's wandering
-  // mean speed (which averages out as 1/duration) is not mistaken for it (docs/analysis.md).
-  double accel_window = 1.0;
+  // Estimates (docs/analysis.md, "Estimates with errors"): no criterion is decided from an
+  // estimate over fewer than min_n_eff independent samples, nor from fewer than min_blocks blocks
+  // of `block` seconds (the wave's amplitude, its trend and its frequency are measured block by
+  // block, so that a longer span narrows their intervals without moving their values).
+  double min_n_eff = 50.0;
+  double block = 1.0;  // s
+  int min_blocks = 5;
+  // Classification. Accelerated if the mean flow acceleration -d<v_y>/dt over the span exceeds
+  // accel_slope * g: by momentum balance the walls carry less than (1 - accel_slope) of the weight.
   double accel_slope = 0.05;
-  double jammed_speed = 0.1;     // jammed if |<v_y>| over the final window < this * sqrt(g d)
-  double min_prominence = 50.0;  // peak power / median power around it, for a clear peak
-  double oscillation_amplitude = 0.25;  // z_COM amplitude, in d, for a clear oscillation
-  double decay_ratio = 0.5;  // last-window amplitude / largest earlier one, for sustained
-  int windows = 5;           // successive windows for the amplitude history
-  double min_periods = 2.0;  // periods of the peak frequency each window must hold
+  double jammed_speed = 0.1;     // jammed if |<v_y>| < this * sqrt(g d)
+  double min_prominence = 50.0;  // peak power / median power around it, for a clear line
+  double oscillation_amplitude = 0.25;  // no wave below this z_COM amplitude (in d) without a line
+  // decaying if the amplitude would fall to decay_ratio of itself within the span; a block whose
+  // amplitude is below decay_ratio of the median block's counts as collapsed
+  double decay_ratio = 0.5;
   bool operator==(const AnalysisConfig&) const = default;
 };
 

@@ -2,156 +2,213 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
+
+#include "common/errors.hpp"
 
 namespace chutewave::analysis {
 
 namespace {
 
-double mean(const std::vector<double>& v, std::size_t first, std::size_t n) {
-  double s = 0.0;
-  for (std::size_t i = first; i < first + n; ++i) s += v[i];
-  return s / static_cast<double>(n);
+// The estimate of a constant series (a packing at rest): exact, with every sample independent.
+Estimate exact(double value, std::size_t n, double min_n_eff) {
+  Estimate e = make_estimate(value, 0.0, static_cast<double>(n) - 1.0, n, 1.0, 0.0, min_n_eff);
+  e.half_width = 0.0;
+  return e;
+}
+
+bool constant(std::span<const double> x) {
+  return std::all_of(x.begin(), x.end(), [&](double v) { return v == x.front(); });
+}
+
+Estimate mean_of(std::span<const double> x, double dt, const EstimatorOptions& o) {
+  return constant(x) ? exact(x.front(), x.size(), o.min_n_eff) : mean_estimate(x, dt, o);
+}
+
+Estimate slope_of(std::span<const double> x, double dt, const EstimatorOptions& o) {
+  return constant(x) ? exact(0.0, x.size(), o.min_n_eff) : slope_estimate(x, dt, o);
+}
+
+// An estimate in other units: value and error times k (k > 0).
+Estimate scaled(Estimate e, double k) {
+  e.value *= k;
+  e.standard_error *= k;
+  e.half_width *= k;
+  e.check_standard_error *= k;
+  return e;
+}
+
+// |x| of an estimate of x, its interval folded at zero.
+Estimate magnitude(Estimate e) {
+  e.value = std::abs(e.value);
+  return e;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// A criterion's state: met when its whole interval lies on the met side of the threshold, not met
+// when it lies wholly on the other side, undecided when it straddles the threshold or the
+// estimate rests on too few independent samples. `above`: met means value > threshold.
+Criterion judge(std::string name, const Estimate& e, double threshold, bool above,
+                std::string meaning) {
+  Criterion c;
+  c.name = std::move(name);
+  c.value = e.value;
+  c.lower = e.lower();
+  c.upper = e.upper();
+  c.threshold = threshold;
+  c.rule = above ? "interval above threshold" : "interval below threshold";
+  c.meaning = std::move(meaning);
+  c.best = above ? e.value > threshold : e.value < threshold;
+  const bool lower_clear = c.lower > threshold, upper_clear = c.upper < threshold;
+  if (!e.enough || !std::isfinite(e.value)) {
+    c.state = CriterionState::undecided;
+  } else if (above) {
+    c.state = lower_clear ? CriterionState::met
+                          : (upper_clear ? CriterionState::not_met : CriterionState::undecided);
+  } else {
+    c.state = upper_clear ? CriterionState::met
+                          : (lower_clear ? CriterionState::not_met : CriterionState::undecided);
+  }
+  return c;
+}
+
+bool outcome(const Criterion& c) {
+  return c.state == CriterionState::undecided ? c.best : c.state == CriterionState::met;
 }
 
 }  // namespace
 
-Classification classify(const RunSeries& run, const AnalysisConfig& c, double dominant_hz) {
-  Classification k;
-  k.window = analysis_window(run.t, c, run.path);
-  const std::size_t first = k.window.first, n = k.window.count;
+const char* to_string(CriterionState s) {
+  switch (s) {
+    case CriterionState::met:
+      return "met";
+    case CriterionState::not_met:
+      return "not met";
+    case CriterionState::undecided:
+      return "undecided";
+  }
+  return "undecided";
+}
 
-  // Final window: the last final_window fraction of the analysis window (at least 3 samples,
-  // which analysis_window guarantees).
-  k.final_count = std::max<std::size_t>(
-      3, static_cast<std::size_t>(std::llround(c.final_window * static_cast<double>(n))));
-  k.final_count = std::min(k.final_count, n);
-  k.final_first = first + n - k.final_count;
-  k.final_t_start = run.t[k.final_first];
-  k.mean_vy_final = mean(run.vel_y, k.final_first, k.final_count);
-  k.slope_vy_final =
-      fit_line(run.t.data() + k.final_first, run.vel_y.data() + k.final_first, k.final_count).slope;
-  k.temperature_lo_final = mean(run.temperature_lo, k.final_first, k.final_count);
-  k.temperature_hi_final = mean(run.temperature_hi, k.final_first, k.final_count);
-
-  // Acceleration window: the last accel_window fraction of the analysis window (default all of
-  // it). M d<v_y>/dt = -M g + (wall forces on the flow), so its mean slope is g times the share of
-  // the weight the walls do not carry, integrated over every step (the sampled wall forces are
-  // single steps, 1 ms apart). A held flow's mean speed wanders; over a window of duration T a
-  // wander of size dv shows as a slope of about dv / T, so the window is as long as the run allows.
-  k.accel_count = std::max<std::size_t>(
-      3, static_cast<std::size_t>(std::llround(c.accel_window * static_cast<double>(n))));
-  k.accel_count = std::min(k.accel_count, n);
-  k.accel_first = first + n - k.accel_count;
-  k.accel_t_start = run.t[k.accel_first];
-  k.slope_vy_accel =
-      fit_line(run.t.data() + k.accel_first, run.vel_y.data() + k.accel_first, k.accel_count).slope;
-
+RunEstimates estimate_run(const RunSeries& run, const AnalysisConfig& c, const AnalysisWindow& w) {
+  RunEstimates e;
+  const std::size_t first = w.first, n = w.count;
+  const double dt = (run.t.back() - run.t.front()) / static_cast<double>(run.t.size() - 1);
+  EstimatorOptions o;
+  o.min_n_eff = c.min_n_eff;
+  const std::span<const double> vy(run.vel_y.data() + first, n);
   const double sqrt_gd = std::sqrt(run.g * run.d);
-  // Flow is along -y (docs/design.md §2), so the flow speeds up when v_y decreases.
-  Criterion accel{"accelerated",
-                  -k.slope_vy_accel / run.g,
-                  c.accel_slope,
-                  "value > threshold",
-                  "-d<v_y>/dt over the acceleration window (analysis.accel_window), in g: the "
-                  "share of the weight the walls do not carry (threshold: analysis.accel_slope)",
-                  false};
-  accel.met = accel.value > accel.threshold;
-  Criterion jam{"jammed",
-                std::abs(k.mean_vy_final) / sqrt_gd,
-                c.jammed_speed,
-                "value < threshold",
-                "|<v_y>| over the final window, in sqrt(g d) (threshold: analysis.jammed_speed)",
-                false};
-  jam.met = jam.value < jam.threshold;
+  // The mean flow's acceleration is the slope of <v_y>: M d<v_y>/dt = -M g + (wall forces), so
+  // -slope / g is the share of the weight the walls do not carry, over the whole span after the
+  // transient (a one-second episode inside a held state widens the interval, it is no fall).
+  e.accel_g = scaled(slope_of(vy, dt, o), 1.0 / run.g);
+  e.accel_g.value = -e.accel_g.value;
+  e.mean_vy = mean_of(vy, dt, o);
+  e.speed = scaled(magnitude(e.mean_vy), 1.0 / sqrt_gd);
+  e.temperature_lo =
+      mean_of(std::span<const double>(run.temperature_lo.data() + first, n), dt, o);
+  e.temperature_hi =
+      mean_of(std::span<const double>(run.temperature_hi.data() + first, n), dt, o);
 
-  // Oscillation, from the amplitude history: the dominant peak of each successive window. The
-  // strongest window must show a clear oscillation (prominent peak, enough periods, amplitude);
-  // it is sustained if the last window still shows a clear peak whose amplitude is above the
-  // threshold and has kept decay_ratio of the largest earlier one.
-  // A short record gets fewer parts (down to 2) so that each can still hold min_periods periods
-  // of the dominant frequency of the whole window.
-  const double span = k.window.t_end - k.window.t_start;
-  k.parts = c.windows;
-  if (dominant_hz > 0.0) {
-    const double fit = std::floor(dominant_hz * span / c.min_periods);
-    k.parts = static_cast<int>(std::clamp(fit, 2.0, static_cast<double>(c.windows)));
+  BlockOptions b;
+  b.block_s = c.block;
+  b.min_blocks = c.min_blocks;
+  b.window = c.window;
+  b.pad_factor = c.pad_factor;
+  if (std::llround(c.block / dt) < 4)
+    throw InputError(run.path + ": analysis.block = " + std::to_string(c.block) + " s holds " +
+                     std::to_string(std::llround(c.block / dt)) + " samples of " +
+                     std::to_string(dt) + " s; valid: at least 4 samples a block");
+  const std::span<const double> z(run.com_z.data() + first, n);
+  e.blocks = wave_blocks(z, dt, b);
+  e.amplitude_d = scaled(amplitude_estimate(e.blocks, b), 1.0 / run.d);
+  e.amplitude_trend = log_amplitude_trend(e.blocks, b);
+  e.frequency_hz = frequency_estimate(e.blocks, b);
+  e.scaled_frequency = scaled(e.frequency_hz, std::sqrt(run.d / run.g));
+  if (!e.blocks.amplitude.empty()) {
+    const double cut = c.decay_ratio * median(e.blocks.amplitude);
+    const auto low = std::count_if(e.blocks.amplitude.begin(), e.blocks.amplitude.end(),
+                                   [&](double a) { return a < cut; });
+    e.collapsed_share = static_cast<double>(low) / static_cast<double>(e.blocks.amplitude.size());
   }
-  k.windows = window_peaks(run.t.data() + first, run.com_z.data() + first, n, k.parts, c.window,
-                           c.pad_factor);
-  std::size_t strongest = 0;
-  double a_max_earlier = 0.0;
-  for (std::size_t i = 0; i < k.windows.size(); ++i) {
-    if (k.windows[i].amplitude > k.windows[strongest].amplitude) strongest = i;
-    if (i + 1 < k.windows.size()) a_max_earlier = std::max(a_max_earlier, k.windows[i].amplitude);
-  }
-  k.strongest_window = strongest;
-  const WindowPeak& top = k.windows[strongest];
-  const WindowPeak& end = k.windows.back();
-  const double window_length = span / static_cast<double>(k.parts);
+  return e;
+}
 
-  Criterion prom{"strongest_part_prominence",
-                 top.prominence,
-                 c.min_prominence,
-                 "value >= threshold",
-                 "peak power / median power around it in the strongest part (threshold: "
-                 "analysis.min_prominence)",
-                 false};
-  prom.met = top.peak_found && prom.value >= prom.threshold;
-  Criterion periods{"periods_per_part",
-                    top.frequency_hz * window_length,
-                    c.min_periods,
-                    "value >= threshold",
-                    "periods of the strongest part's peak frequency in one part (threshold: "
-                    "analysis.min_periods)",
-                    false};
-  periods.met = top.peak_found && periods.value >= periods.threshold;
-  Criterion amp{"strongest_part_amplitude",
-                top.amplitude / run.d,
-                c.oscillation_amplitude,
-                "value >= threshold",
-                "z_COM amplitude of the strongest part, in d (threshold: "
-                "analysis.oscillation_amplitude)",
-                false};
-  amp.met = amp.value >= amp.threshold;
-  Criterion end_prom{"last_part_prominence",
-                     end.prominence,
-                     c.min_prominence,
-                     "value >= threshold",
-                     "peak power / median power around it in the last part (threshold: "
-                     "analysis.min_prominence)",
-                     false};
-  end_prom.met = end.peak_found && end_prom.value >= end_prom.threshold;
-  Criterion last{"last_part_amplitude",
-                 end.amplitude / run.d,
-                 c.oscillation_amplitude,
-                 "value >= threshold",
-                 "z_COM amplitude of the last part, in d (threshold: "
-                 "analysis.oscillation_amplitude)",
-                 false};
-  last.met = last.value >= last.threshold;
-  Criterion ratio{"amplitude_ratio",
-                  a_max_earlier > 0.0 ? end.amplitude / a_max_earlier : 0.0,
-                  c.decay_ratio,
-                  "value >= threshold",
-                  "last-part amplitude / largest earlier one (threshold: analysis.decay_ratio)",
-                  false};
-  ratio.met = ratio.value >= ratio.threshold;
+Classification decide(const RunEstimates& e, const Spectrum& line, const AnalysisWindow& w,
+                      const RunSeries& run, const AnalysisConfig& c) {
+  Classification k;
+  k.window = w;
+  k.estimates = e;
+  k.line = line;
+  const Criterion accel =
+      judge("accelerated", e.accel_g, c.accel_slope, true,
+            "-d<v_y>/dt over the analysed span, in g: the share of the weight the walls do not "
+            "carry (threshold: analysis.accel_slope)");
+  const Criterion jam = judge("jammed", e.speed, c.jammed_speed, false,
+                              "|<v_y>| over the analysed span, in sqrt(g d) (threshold: "
+                              "analysis.jammed_speed)");
+  // A wave: a clear line in the whole span's spectrum (prominence >= analysis.min_prominence) at a
+  // frequency the blocks resolve, whatever its amplitude, so that a small sustained wave near the
+  // onset is not forced to `steady` by an absolute amplitude cut. No wave: no such line, and the
+  // block amplitude's interval below analysis.oscillation_amplitude. Anything else (a large
+  // motion without a clear line, or a line the blocks cannot resolve yet) is open.
+  Criterion wave = judge("wave", e.amplitude_d, c.oscillation_amplitude, true,
+                         "a prominent z_COM line (prominence >= analysis.min_prominence) at a "
+                         "frequency the blocks resolve; value: the mean block amplitude, in d "
+                         "(no wave: below analysis.oscillation_amplitude without such a line)");
+  const bool clear_line =
+      line.peak_found && line.prominence >= c.min_prominence && e.frequency_hz.enough;
+  wave.best = clear_line;
+  if (clear_line)
+    wave.state = CriterionState::met;
+  else if (e.amplitude_d.enough && wave.upper < wave.threshold)
+    wave.state = CriterionState::not_met;
+  else
+    wave.state = CriterionState::undecided;
+  // Decay: the amplitude would fall to analysis.decay_ratio of itself within the analysed span.
+  const double span_s = w.t_end - w.t_start;
+  const double rate = span_s > 0.0 ? std::log(c.decay_ratio) / span_s : 0.0;
+  const Criterion decay =
+      judge("decaying", e.amplitude_trend, rate, false,
+            "d ln(block amplitude)/dt, 1/s; threshold ln(analysis.decay_ratio) / the span: the "
+            "wave falls to decay_ratio of itself within the analysed span");
 
-  const bool clear = prom.met && periods.met && amp.met;
-  const bool sustained = end_prom.met && last.met && ratio.met;
-  if (accel.met) {
+  k.criteria = {accel, jam, wave, decay};
+  // The classifier's order; an undecided criterion takes the side of its value and stays open.
+  const auto on_path = [&](const Criterion& cr) {
+    if (cr.state == CriterionState::undecided) k.open.push_back(cr.name);
+    return outcome(cr);
+  };
+  if (on_path(accel)) {
     k.regime = "accelerated";
-  } else if (jam.met) {
+  } else if (on_path(jam)) {
     k.regime = "jammed";
-  } else if (clear && sustained) {
-    k.regime = "oscillatory";
-  } else if (clear) {
-    k.regime = "decaying";
-  } else {
+  } else if (!on_path(wave)) {
     k.regime = "steady";
+  } else {
+    k.regime = on_path(decay) ? "decaying" : "oscillatory";
   }
-  k.criteria = {accel, jam, prom, periods, amp, end_prom, last, ratio};
+  k.decided = k.open.empty();
+  (void)run;
   return k;
+}
+
+Classification classify(const RunSeries& run, const AnalysisConfig& c, const Spectrum& line) {
+  const AnalysisWindow w = analysis_window(run.t, run.vel_y, c, run.path);
+  return decide(estimate_run(run, c, w), line, w, run, c);
+}
+
+Classification classify(const RunSeries& run, const AnalysisConfig& c) {
+  const AnalysisWindow w = analysis_window(run.t, run.vel_y, c, run.path);
+  const double dt = (run.t.back() - run.t.front()) / static_cast<double>(run.t.size() - 1);
+  const Spectrum line =
+      compute_spectrum(run.com_z.data() + w.first, w.count, dt, c.window, c.pad_factor);
+  return decide(estimate_run(run, c, w), line, w, run, c);
 }
 
 }  // namespace chutewave::analysis

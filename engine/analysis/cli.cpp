@@ -58,7 +58,7 @@ int spectrum_cmd(const Args& a, std::ostream& out) {
   if (a.positional.size() != 1)
     throw InputError(std::string("spectrum takes one RUN.h5\n") + usage);
   const RunSeries run = read_run_series(a.positional[0]);
-  const AnalysisConfig c = analysis_for_run(run, config_of(a));
+  const AnalysisConfig c = config_of(a);
   SpectrumRecord r = spectrum_of_run(run, c);
   r.run_sha256 = sha256_file(run.path);
   write_spectrum_file(a.out, r);
@@ -73,7 +73,7 @@ int classify_cmd(const Args& a, const std::vector<std::string>& argv, std::ostre
   if (a.positional.size() != 2)
     throw InputError(std::string("classify takes RUN.h5 and SPECTRUM.h5\n") + usage);
   const RunSeries run = read_run_series(a.positional[0]);
-  const AnalysisConfig c = analysis_for_run(run, config_of(a));
+  const AnalysisConfig c = config_of(a);
   const SpectrumRecord spec = read_spectrum_file(a.positional[1]);
   const std::string run_sha = sha256_file(run.path);
   // The peak must come from this run and this window, or the classification mixes two analyses.
@@ -81,8 +81,7 @@ int classify_cmd(const Args& a, const std::vector<std::string>& argv, std::ostre
     throw InputError(a.positional[1] + ": computed from a run with sha256 " + spec.run_sha256 +
                      ", but " + run.path + " has sha256 " + run_sha +
                      "; rerun `chute-analyze spectrum` on this run");
-  const Classification k =
-      classify(run, c, spec.spectrum.peak_found ? spec.spectrum.frequency_hz : 0.0);
+  const Classification k = classify(run, c, spec.spectrum);
   if (k.window.count != spec.window.count ||
       std::abs(k.window.t_start - spec.window.t_start) > 1e-9 * (1.0 + std::abs(k.window.t_start)))
     throw InputError(

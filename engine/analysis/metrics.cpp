@@ -1,5 +1,7 @@
 #include "analysis/metrics.hpp"
 
+#include <cmath>
+
 #include "analysis/spectrum_file.hpp"
 #include "chutewave_version.hpp"
 #include "common/errors.hpp"
@@ -9,12 +11,37 @@ namespace chutewave::analysis {
 
 namespace {
 
+// A number, or null when it is not finite (an estimate the run has no data for).
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json estimate_json(const Estimate& e) {
+  return {{"value", number(e.value)},
+          {"standard_error", number(e.standard_error)},
+          {"half_width", number(e.half_width)},
+          {"lower", number(e.lower())},
+          {"upper", number(e.upper())},
+          {"n", e.n},
+          {"n_eff", number(e.n_eff)},
+          {"tau_s", number(e.tau_s)},
+          {"enough", e.enough},
+          {"reason", e.reason}};
+}
+
 nlohmann::json criterion_json(const Criterion& c) {
-  return {{"value", c.value},
-          {"threshold", c.threshold},
+  return {{"value", number(c.value)},
+          {"lower", number(c.lower)},
+          {"upper", number(c.upper)},
+          {"threshold", number(c.threshold)},
           {"rule", c.rule},
-          {"met", c.met},
+          {"state", to_string(c.state)},
+          {"best", c.best},
           {"meaning", c.meaning}};
+}
+
+nlohmann::json doubles(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const double x : v) a.push_back(number(x));
+  return a;
 }
 
 // A wall's parameters from its run.h5 attribute (null when the file predates them).
@@ -52,7 +79,7 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
                             const Classification& k) {
   using nlohmann::json;
   json m;
-  m["format"] = "chutewave-metrics/1";
+  m["format"] = "chutewave-metrics/2";
   const json lo = wall_params(run, run.wall_lo_params, "wall_lo_params");
   const json hi = wall_params(run, run.wall_hi_params, "wall_hi_params");
   m["walls"] = wall_class(run.wall_lo, lo) + "-" + wall_class(run.wall_hi, hi);
@@ -66,62 +93,72 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
   // Where the initial state came from (issue 21), so that a chain of runs traces back.
   m["initial_state"] = initial_state_json(run);
   m["regime"] = k.regime;
+  m["decided"] = k.decided;
+  m["open"] = k.open;
   // When the run ended, and whether it settled (null: a run without a settle rule, judged at
-  // its fixed t_end); settle: the engine's record, windows included.
+  // its fixed t_end); settle: the engine's record, checks included.
   m["t_end_s"] = run.t.empty() ? json(nullptr) : json(run.t.back());
   m["settled"] = run.settled ? json(*run.settled) : json(nullptr);
   m["settle"] = run.settle.empty() ? json(nullptr) : json::parse(run.settle);
   m["d"] = run.d;
   m["g"] = run.g;
-  if (peak.peak_found) {
-    m["frequency_hz"] = peak.frequency_hz;
-    m["scaled_frequency"] = scaled_frequency(peak.frequency_hz, run.d, run.g);
-  } else {
-    m["frequency_hz"] = nullptr;
-    m["scaled_frequency"] = nullptr;
-  }
-  m["amplitude_m"] = peak.amplitude;
+  const RunEstimates& e = k.estimates;
+  m["t_eq_s"] = k.window.t_eq_s;
+  m["span"] = {{"t_start", k.window.t_start},
+               {"t_end", k.window.t_end},
+               {"n_samples", k.window.count},
+               {"equilibration",
+                {{"n_eff", k.window.eq_n_eff},
+                 {"tau_samples", k.window.eq_tau},
+                 {"candidate_step_samples", k.window.eq_step},
+                 {"capped_at_half", k.window.eq_capped},
+                 {"constant", k.window.eq_constant}}}};
+  m["estimates"] = {{"accel_g", estimate_json(e.accel_g)},
+                    {"mean_vy", estimate_json(e.mean_vy)},
+                    {"speed", estimate_json(e.speed)},
+                    {"amplitude_d", estimate_json(e.amplitude_d)},
+                    {"amplitude_trend", estimate_json(e.amplitude_trend)},
+                    {"frequency_hz", estimate_json(e.frequency_hz)},
+                    {"scaled_frequency", estimate_json(e.scaled_frequency)},
+                    {"temperature_lo", estimate_json(e.temperature_lo)},
+                    {"temperature_hi", estimate_json(e.temperature_hi)}};
+  m["collapsed_share"] = number(e.collapsed_share);
+  std::vector<double> amp_d;
+  for (const double a : e.blocks.amplitude) amp_d.push_back(a / run.d);
+  std::vector<double> t_mid;
+  for (const double tm : e.blocks.t_mid) t_mid.push_back(k.window.t_start + tm);
+  m["blocks"] = {{"block_s", e.blocks.block_s},
+                 {"t_mid", doubles(t_mid)},
+                 {"amplitude_d", doubles(amp_d)},
+                 {"frequency_hz", doubles(e.blocks.frequency)}};
+  m["line"] = {{"peak_found", peak.peak_found},
+               {"frequency_hz", peak.peak_found ? json(peak.frequency_hz) : json(nullptr)},
+               {"amplitude_m", peak.amplitude},
+               {"prominence", peak.peak_found ? json(peak.prominence) : json(nullptr)}};
+  // The values the tables and figures read, from the estimates: a frequency only for a run with
+  // a wave (oscillatory or decaying), the prominence of the whole span's line.
+  const bool wave = k.regime == "oscillatory" || k.regime == "decaying";
+  const bool f_known = wave && std::isfinite(e.frequency_hz.value);
+  m["frequency_hz"] = f_known ? json(e.frequency_hz.value) : json(nullptr);
+  m["scaled_frequency"] = f_known ? json(e.scaled_frequency.value) : json(nullptr);
+  m["amplitude_m"] = std::isfinite(e.amplitude_d.value) ? e.amplitude_d.value * run.d : 0.0;
   m["prominence"] = peak.peak_found ? json(peak.prominence) : json(nullptr);
-  m["mean_vy_final"] = k.mean_vy_final;
-  m["slope_vy_final"] = k.slope_vy_final;
-  m["slope_vy_accel"] = k.slope_vy_accel;
-  m["temperature_lo_final"] = k.temperature_lo_final;
-  m["temperature_hi_final"] = k.temperature_hi_final;
-
-  json amps = json::array();
-  for (const auto& w : k.windows)
-    amps.push_back({{"t_start", w.t_start},
-                    {"t_end", w.t_end},
-                    {"frequency_hz", w.peak_found ? json(w.frequency_hz) : json(nullptr)},
-                    {"amplitude_m", w.amplitude},
-                    {"prominence", w.prominence}});
-  m["window"] = {
-      {"t_start", k.window.t_start},
-      {"t_end", k.window.t_end},
-      {"skip_used", k.window.skip_used},
-      {"n_samples", k.window.count},
-      {"final",
-       {{"t_start", k.final_t_start}, {"t_end", k.window.t_end}, {"n_samples", k.final_count}}},
-      {"accel",
-       {{"t_start", k.accel_t_start}, {"t_end", k.window.t_end}, {"n_samples", k.accel_count}}},
-      {"parts", amps},
-      {"strongest_part", k.strongest_window},
-      {"n_parts", k.parts},
-  };
+  m["mean_vy_final"] = e.mean_vy.value;
+  m["slope_vy_accel"] = -e.accel_g.value * run.g;
+  m["temperature_lo_final"] = e.temperature_lo.value;
+  m["temperature_hi_final"] = e.temperature_hi.value;
   m["thresholds"] = {
       {"skip", c.skip},
-      {"skip_fraction", c.skip_fraction},
       {"window", to_string(c.window)},
       {"pad_factor", c.pad_factor},
-      {"final_window", c.final_window},
-      {"accel_window", c.accel_window},
+      {"min_n_eff", c.min_n_eff},
+      {"block", c.block},
+      {"min_blocks", c.min_blocks},
       {"accel_slope", c.accel_slope},
       {"jammed_speed", c.jammed_speed},
       {"min_prominence", c.min_prominence},
       {"oscillation_amplitude", c.oscillation_amplitude},
       {"decay_ratio", c.decay_ratio},
-      {"windows", c.windows},
-      {"min_periods", c.min_periods},
   };
   json crit = json::object();
   json order = json::array();
@@ -132,10 +169,11 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
   m["criteria"] = crit;
   m["criteria_order"] = order;
   m["regime_rule"] =
-      "accelerated if criteria.accelerated; else jammed if criteria.jammed; else oscillatory if "
-      "strongest_part_prominence, periods_per_part, strongest_part_amplitude (a clear "
-      "oscillation) and last_part_prominence, last_part_amplitude, amplitude_ratio (it is "
-      "sustained) are all met; else decaying if the first three are met; else steady";
+      "each criterion met, not met or undecided as its 95 % interval lies on one side of its "
+      "threshold or across it (or rests on too few independent samples); accelerated if "
+      "criteria.accelerated; else jammed if criteria.jammed; else steady unless criteria.wave; "
+      "else decaying if criteria.decaying, oscillatory if not. An undecided criterion takes the "
+      "side of its value (best) and is named in open; decided when open is empty";
   m["provenance"] = {{"tool", "chute-analyze"},         {"engine_version", build::version},
                      {"git_commit", build::git_commit}, {"git_dirty", build::git_dirty},
                      {"compiler", build::compiler},     {"flags", build::flags}};

@@ -99,18 +99,15 @@ RunSeries read_run_series(const std::string& path) {
   // Only in runs whose initial state came from a file (issue 21).
   if (h5::has_attribute(f, "initial_state"))
     r.initial_state = h5::read_string_attribute(f, "initial_state", path);
-  // Only in runs with time.settle: the rule, the outcome and every window (docs/output.md).
+  // Only in runs with time.settle: the rule, the outcome and every check (docs/output.md).
   if (h5::has_attribute(f, "settle")) {
     r.settle = h5::read_string_attribute(f, "settle", path);
     const nlohmann::json j = nlohmann::json::parse(r.settle, nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("rule") ||
-        !j["rule"].contains("window_s") || !j["rule"]["window_s"].is_number() ||
-        !(j["rule"]["window_s"].get<double>() > 0.0) || !j.contains("settled") ||
-        !j["settled"].is_boolean())
+    if (j.is_discarded() || !j.is_object() || !j.contains("rule") || !j["rule"].is_object() ||
+        !j.contains("settled") || !j["settled"].is_boolean())
       throw InputError(path +
-                       ": attribute settle is not a JSON object with rule.window_s > 0 "
-                       "and settled (true or false)");
-    r.settle_window_s = j["rule"]["window_s"].get<double>();
+                       ": attribute settle is not a JSON object with a rule and settled (true "
+                       "or false)");
     r.settled = j["settled"].get<bool>();
   }
   if (h5::has_attribute(f, "config_yaml")) {
@@ -159,12 +156,5 @@ RunSeries read_run_series(const std::string& path) {
   return r;
 }
 
-AnalysisConfig analysis_for_run(const RunSeries& run, AnalysisConfig c) {
-  if (!run.settle_window_s || run.t.empty()) return c;
-  // The last two windows: the ones the settle test compared when it stopped the run.
-  c.skip = std::max(0.0, run.t.back() - 2.0 * *run.settle_window_s - run.t.front());
-  c.skip_fraction = 0.0;
-  return c;
-}
 
 }  // namespace chutewave::analysis

@@ -25,8 +25,7 @@ struct RunSeries {
   std::string initial_state;  // JSON object (run.h5 initial_state) of a state from a file, or ""
   // time.settle's record (run.h5 settle, JSON) of a run with a settle rule, or "".
   std::string settle;
-  std::optional<double> settle_window_s;  // its window, s
-  std::optional<bool> settled;            // whether its last two windows agreed
+  std::optional<bool> settled;  // whether its regime was decided before settle.max
   // /series, one value per sample.
   std::vector<double> t;
   std::vector<double> com_z;  // z component of /series/com
@@ -38,11 +37,6 @@ struct RunSeries {
 // uniformly sampled, the other series of matching length, and no NaN or infinity anywhere in
 // what is read. Throws InputError naming the file and what is wrong.
 RunSeries read_run_series(const std::string& path);
-
-// The analysis config for this run: unchanged for a run without a settle rule; for one with it,
-// the window taken from the run's actual end, its last two settle windows (analysis.skip and
-// skip_fraction replaced), whatever t_end the config had and wherever the run stopped.
-AnalysisConfig analysis_for_run(const RunSeries& run, AnalysisConfig c);
 
 // Short wall code of docs/design.md §5: flat-rough -> FR, bumpy-smooth -> BS; other kinds verbatim.
 std::string wall_code(const std::string& kind);

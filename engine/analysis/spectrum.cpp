@@ -84,42 +84,6 @@ double main_lobe_half_width(WindowFunction w) {
   return 2.0;
 }
 
-std::size_t min_analysis_samples(const AnalysisConfig& c) {
-  return std::max({min_window_samples, min_window_samples * static_cast<std::size_t>(c.windows),
-                   static_cast<std::size_t>(std::ceil(3.0 / c.final_window)),
-                   static_cast<std::size_t>(std::ceil(3.0 / c.accel_window))});
-}
-
-AnalysisWindow analysis_window(const std::vector<double>& t, const AnalysisConfig& c,
-                               const std::string& where) {
-  AnalysisWindow w;
-  if (t.size() < 2)
-    throw InputError(where + ": series has " + std::to_string(t.size()) +
-                     " samples, shorter than any analysis window");
-  const double t0 = t.front();
-  const double span = t.back() - t0;
-  w.skip_used = std::max(c.skip, c.skip_fraction * span);
-  // Samples at t0 + skip exactly belong to the window; allow rounding of the sample times.
-  const double start = t0 + w.skip_used - 1e-9 * span;
-  w.first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), start) - t.begin());
-  w.count = t.size() - std::min(w.first, t.size());
-  const std::size_t need = min_analysis_samples(c);
-  if (w.count < need) {
-    throw InputError(
-        where + ": series shorter than the analysis window: /series/t spans " + fmt(t0) + " .. " +
-        fmt(t.back()) + " s (" + std::to_string(t.size()) + " samples); skipping " +
-        fmt(w.skip_used) + " s (analysis.skip = " + fmt(c.skip) + " s, analysis.skip_fraction = " +
-        fmt(c.skip_fraction) + ") leaves " + std::to_string(w.count) + " samples, need at least " +
-        std::to_string(need) + " (" + std::to_string(min_window_samples) +
-        " in each of analysis.windows = " + std::to_string(c.windows) +
-        " parts, 3 in the final window (analysis.final_window = " + fmt(c.final_window) +
-        ") and in the acceleration window (analysis.accel_window = " + fmt(c.accel_window) + "))");
-  }
-  w.t_start = t[w.first];
-  w.t_end = t.back();
-  return w;
-}
-
 Line fit_line(const double* t, const double* y, std::size_t n) {
   // Centred sums keep the normal equations well conditioned at any time origin.
   double tm = 0.0, ym = 0.0;

@@ -7,27 +7,9 @@
 #include <vector>
 
 #include "analysis/analysis_config.hpp"
+#include "analysis/span.hpp"
 
 namespace chutewave::analysis {
-
-// The samples [first, first + count) of a series analysed, and how they were chosen.
-struct AnalysisWindow {
-  std::size_t first = 0, count = 0;
-  double t_start = 0.0, t_end = 0.0;  // times of the first and last sample used, s
-  double skip_used = 0.0;             // s from the first recorded sample
-};
-
-// Fewest samples an analysis window may hold.
-inline constexpr std::size_t min_window_samples = 16;
-
-// Fewest samples an analysis window may hold under config c: min_window_samples in each of
-// c.windows parts, and 3 in the final and acceleration windows.
-std::size_t min_analysis_samples(const AnalysisConfig& c);
-
-// Chooses the window from the sample times and the config; throws InputError (naming `where`)
-// if the series is shorter than the window needs.
-AnalysisWindow analysis_window(const std::vector<double>& t, const AnalysisConfig& c,
-                               const std::string& where);
 
 struct Spectrum {
   // One-sided spectrum on the zero-padded grid. power[k] = (2 |X_k| / sum w)^2, so a sinusoid of

@@ -32,7 +32,7 @@ void commit_temp(const std::string& tmp, const std::string& path) {
 
 SpectrumRecord spectrum_of_run(const RunSeries& run, const AnalysisConfig& c) {
   SpectrumRecord r;
-  r.window = analysis_window(run.t, c, run.path);
+  r.window = analysis_window(run.t, run.vel_y, c, run.path);
   // read_run_series checked the sampling is uniform, so the mean step is the step.
   const double dt = (run.t.back() - run.t.front()) / static_cast<double>(run.t.size() - 1);
   r.spectrum = compute_spectrum(run.com_z.data() + r.window.first, r.window.count, dt, c.window,
@@ -80,7 +80,7 @@ void write_spectrum_file(const std::string& path, const SpectrumRecord& r) {
     h5::write_double_attribute(f, "t_end", r.window.t_end);
     h5::write_double_attribute(f, "skip_used", r.window.skip_used);
     h5::write_double_attribute(f, "skip", r.config.skip);
-    h5::write_double_attribute(f, "skip_fraction", r.config.skip_fraction);
+    h5::write_double_attribute(f, "t_eq_s", r.window.t_eq_s);
     h5::write_int_attribute(f, "n_samples", static_cast<std::int64_t>(s.n_samples));
     h5::write_int_attribute(f, "n_fft", static_cast<std::int64_t>(s.n_fft));
     h5::write_int_attribute(f, "pad_factor", r.config.pad_factor);
@@ -141,6 +141,7 @@ SpectrumRecord read_spectrum_file(const std::string& path) {
   r.window.t_start = h5::read_double_attribute(f, "t_start", path);
   r.window.t_end = h5::read_double_attribute(f, "t_end", path);
   r.window.skip_used = h5::read_double_attribute(f, "skip_used", path);
+  r.window.t_eq_s = r.window.skip_used;
   r.window.count = s.n_samples;
   r.d = h5::read_double_attribute(f, "d", path);
   r.g = h5::read_double_attribute(f, "g", path);

@@ -114,8 +114,8 @@ int cmd_validate(const std::vector<std::string>& args) {
 }
 
 // The settle rule of CONFIG.yaml (time.t_end, time.settle, analysis) replayed over RUN.h5's
-// /series: every window, and where a run under that rule would have stopped (settle/settle.hpp),
-// as the JSON of run.h5's settle attribute plus `decided` (false when the record ends first).
+// /series: every check, and where a run under that rule would have stopped (settle/settle.hpp),
+// as the JSON of run.h5's settle attribute plus `stopped` (false when the record ends first).
 int cmd_settle(const std::vector<std::string>& args) {
   std::string run, config;
   for (std::size_t k = 0; k < args.size(); ++k) {
@@ -140,12 +140,12 @@ int cmd_settle(const std::vector<std::string>& args) {
   cw::RunRecord rec;
   cw::read_run_file(run, info, rec);
   const cw::SettleMonitor m = cw::replay_settle(cfg, rec.series);
-  if (m.windows().empty())
-    throw cw::InputError(run + ": /series ends before the first window of " + config +
+  if (m.checks().empty())
+    throw cw::InputError(run + ": /series ends before the first check of " + config +
                          "'s settle rule");
-  const double t_end = m.stopped() ? m.windows().back().t_end : rec.series.back().t;
+  const double t_end = m.stopped() ? m.checks().back().t_s : rec.series.back().t;
   auto j = nlohmann::json::parse(m.json(t_end));
-  j["decided"] = m.stopped();
+  j["stopped"] = m.stopped();
   j["run"] = run;
   std::cout << j.dump(1) << '\n';
   return cw::exit_code::ok;

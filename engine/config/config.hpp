@@ -89,21 +89,19 @@ struct BumpySpec {
   unsigned long long seed = 1;
 };
 
-// time.settle (docs/engine.md, "Settling"): after t_end the run goes on one window at a time
-// and stops when its last two windows agree, by the analysis classifier's own tests (the run's
-// `analysis:` thresholds) and within these tolerances; a packing jammed in two consecutive
-// windows stops at once, even before t_end; a run that never agrees stops at `max`, unsettled.
-// Window boundaries lie at t_end + k window (k any integer), so the stop step depends on the
-// config alone.
+// time.settle (docs/engine.md, "Settling"): from t_end on, every `window` seconds, the run is
+// classified over its whole span after the transient by the analysis classifier (the run's
+// `analysis:` thresholds), each criterion an estimate with its interval; the run stops when its
+// regime is decided and, for a wave, the intervals of its amplitude and frequency are within
+// `precision` of their values. A packing decided jammed stops at once, even before t_end; a run
+// still open at `max` stops there, unsettled. Checks lie at t_end + k window (k any integer), so
+// the stop step depends on the config alone.
 struct SettleSpec {
-  double window = 1.0;  // s, W (required in a config, as is max: a rule states its own length)
+  double window = 1.0;  // s, W: between checks (required, as is max: a rule states its length)
   double max = 10.0;    // s, T_max: t_end plus a whole number of windows
-  // Two windows agree when |a2 - a1| <= accel_tolerance g (a: the acceleration test's value,
-  // -d<v_y>/dt in g) and, for an oscillation (oscillatory or decaying), the amplitude and the
-  // frequency of the windows' dominant z_COM peaks differ by at most these fractions of the larger.
-  double accel_tolerance = 0.05;
-  double amplitude_tolerance = 0.2;
-  double frequency_tolerance = 0.05;
+  // A wave's amplitude and frequency are precise enough when each 95 % half-width is at most
+  // this fraction of its value.
+  double precision = 0.1;
   bool operator==(const SettleSpec&) const = default;
 };
 

@@ -125,9 +125,7 @@ std::string resolved_yaml(const Config& c) {
   if (const auto& st = c.time.settle) {
     y << "  settle:\n    window: " << yaml_double(st->window)
       << "\n    max: " << yaml_double(st->max)
-      << "\n    accel_tolerance: " << yaml_double(st->accel_tolerance)
-      << "\n    amplitude_tolerance: " << yaml_double(st->amplitude_tolerance)
-      << "\n    frequency_tolerance: " << yaml_double(st->frequency_tolerance) << "\n";
+      << "\n    precision: " << yaml_double(st->precision) << "\n";
   }
   const auto& o = c.output;
   y << "output:\n  sample_every: " << yaml_double(o.sample_every)
@@ -142,16 +140,14 @@ std::string resolved_yaml(const Config& c) {
     << "\n  checkpoint_every: " << yaml_double(o.checkpoint_every) << "\n";
   if (const auto& a = c.analysis) {
     y << "analysis:\n  skip: " << yaml_double(a->skip)
-      << "\n  skip_fraction: " << yaml_double(a->skip_fraction)
       << "\n  window: " << analysis::to_string(a->window) << "\n  pad_factor: " << a->pad_factor
-      << "\n  final_window: " << yaml_double(a->final_window)
-      << "\n  accel_window: " << yaml_double(a->accel_window)
+      << "\n  min_n_eff: " << yaml_double(a->min_n_eff) << "\n  block: " << yaml_double(a->block)
+      << "\n  min_blocks: " << a->min_blocks
       << "\n  accel_slope: " << yaml_double(a->accel_slope)
       << "\n  jammed_speed: " << yaml_double(a->jammed_speed)
       << "\n  min_prominence: " << yaml_double(a->min_prominence)
       << "\n  oscillation_amplitude: " << yaml_double(a->oscillation_amplitude)
-      << "\n  decay_ratio: " << yaml_double(a->decay_ratio) << "\n  windows: " << a->windows
-      << "\n  min_periods: " << yaml_double(a->min_periods) << "\n";
+      << "\n  decay_ratio: " << yaml_double(a->decay_ratio) << "\n";
   }
   return y.str();
 }

@@ -237,19 +237,15 @@ class Reader {
   std::string origin_;
 };
 
-// time.settle: {window, max, accel_tolerance, amplitude_tolerance, frequency_tolerance}.
+// time.settle: {window, max, precision}.
 SettleSpec read_settle(const YAML::Node& node, const Reader& r) {
   SettleSpec s;
   bool given_window = false, given_max = false;
-  for (const auto& [k, v] : r.mapping(
-           node, "time.settle",
-           {"window", "max", "accel_tolerance", "amplitude_tolerance", "frequency_tolerance"})) {
+  for (const auto& [k, v] : r.mapping(node, "time.settle", {"window", "max", "precision"})) {
     const std::string key = "time.settle." + k;
     if (k == "window") s.window = r.number(v, key, "s");
     if (k == "max") s.max = r.number(v, key, "s");
-    if (k == "accel_tolerance") s.accel_tolerance = r.number(v, key, "g");
-    if (k == "amplitude_tolerance") s.amplitude_tolerance = r.number(v, key, "fraction");
-    if (k == "frequency_tolerance") s.frequency_tolerance = r.number(v, key, "fraction");
+    if (k == "precision") s.precision = r.number(v, key, "fraction");
     given_window = given_window || k == "window";
     given_max = given_max || k == "max";
   }

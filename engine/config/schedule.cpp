@@ -56,7 +56,8 @@ Schedule schedule(const Config& c) {
                          key);
       }
     }
-    // The classifier judges each window whole: it must hold the samples an analysis window needs.
+    // The first check, one window in, classifies the run so far: it must hold what the classifier
+    // needs.
     const std::size_t need =
         analysis::min_analysis_samples(c.analysis.value_or(analysis::AnalysisConfig{}));
     const std::uint64_t held = s.window_steps / s.sample_every_steps + 1;
@@ -65,16 +66,8 @@ Schedule schedule(const Config& c) {
           "time.settle.window = " + shortest_text(st->window) + " holds " + std::to_string(held) +
               " samples; valid: at least " + std::to_string(need) +
               " samples of output.sample_every = " + shortest_text(c.output.sample_every) +
-              " (what the classifier needs under analysis.windows)",
+              " (what the classifier needs)",
           "time.settle.window");
-    }
-    // The agreement test compares two windows: the longest run must hold them.
-    if (s.max_steps < 2 * s.window_steps) {
-      throw InputError("time.settle.max = " + shortest_text(st->max) +
-                           " s holds fewer than two windows; valid: time.settle.max >= 2 * "
-                           "time.settle.window = " +
-                           shortest_text(2.0 * st->window) + " s",
-                       "time.settle.max");
     }
     if ((s.max_steps - s.n_steps) % s.window_steps != 0) {
       throw InputError("time.settle.max = " + shortest_text(st->max) +

@@ -203,9 +203,10 @@ void validate(const Config& c) {
   positive("time.t_end", c.time.t_end, "s");
   if (const auto& st = c.time.settle) {
     positive("time.settle.window", st->window, "s");
-    positive("time.settle.accel_tolerance", st->accel_tolerance, "g");
-    positive("time.settle.amplitude_tolerance", st->amplitude_tolerance, "(a fraction)");
-    positive("time.settle.frequency_tolerance", st->frequency_tolerance, "(a fraction)");
+    if (!(st->precision > 0.0 && st->precision <= 1.0)) {
+      out_of_range("time.settle.precision", st->precision,
+                   "0 < time.settle.precision <= 1 (a fraction of the value)");
+    }
     if (!(st->max >= c.time.t_end)) {
       out_of_range("time.settle.max", st->max,
                    "time.settle.max >= time.t_end = " + shortest_text(c.time.t_end) + " s");

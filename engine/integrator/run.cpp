@@ -236,7 +236,7 @@ class Recorder {
   std::size_t next_snap_ = 0;
 };
 
-// time.settle: the windows so far (a resumed run judges them again from its stored series).
+// time.settle: the checks so far (a resumed run makes them again from its stored series).
 std::optional<SettleMonitor> start_settle(const Config& cfg, const Schedule& sch,
                                           std::uint64_t step, bool resumed,
                                           const std::vector<SeriesRow>& series) {
@@ -354,8 +354,9 @@ void finish_run(Checkpoint& cp, const Simulation& s, const std::optional<SettleM
     cp.info.settle = settle->json(s.time());
     if (opt.progress)
       *opt.progress << "chute: " << (settle->settled() ? "settled" : "unsettled") << " ("
-                    << settle->reason() << ") at t = " << s.time() << " s, last window "
-                    << settle->windows().back().regime << "\n";
+                    << settle->reason() << ") at t = " << s.time() << " s, "
+                    << (settle->checks().back().decided ? "decided " : "best estimate ")
+                    << settle->checks().back().regime << "\n";
   }
   cp.info.finished = utc_now_iso8601();
   cp.info.wall_time_s = wall_time_s;

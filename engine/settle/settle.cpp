@@ -1,38 +1,33 @@
 #include "settle/settle.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
-
-#include "analysis/classify.hpp"
-#include "analysis/spectrum.hpp"
-#include "common/errors.hpp"
+#include <stdexcept>
 
 namespace chutewave {
 
 namespace {
 
-// Regimes whose windows also compare amplitude and frequency.
 bool oscillates(const std::string& regime) {
   return regime == "oscillatory" || regime == "decaying";
 }
 
-double relative_difference(double a, double b) {
-  const double top = std::max(std::abs(a), std::abs(b));
-  return top > 0.0 ? std::abs(a - b) / top : 0.0;
+bool within(const analysis::Estimate& e, double precision) {
+  return e.enough && std::isfinite(e.half_width) && e.value != 0.0 &&
+         e.half_width <= precision * std::abs(e.value);
 }
 
 }  // namespace
 
-SettleWindow judge_window(const std::vector<SeriesRow>& series, std::size_t first,
-                          std::size_t count, double d, double g, analysis::AnalysisConfig c) {
-  if (first + count > series.size() || count < 2)
-    throw std::logic_error("judge_window: rows outside the series");
+analysis::Classification classify_rows(const std::vector<SeriesRow>& series, std::size_t count,
+                                       double d, double g, const analysis::AnalysisConfig& c) {
+  if (count > series.size() || count < 2)
+    throw std::logic_error("classify_rows: rows outside the series");
   analysis::RunSeries run;
-  run.path = "settle window";
+  run.path = "settle check";
   run.d = d;
   run.g = g;
-  for (std::size_t i = first; i < first + count; ++i) {
+  for (std::size_t i = 0; i < count; ++i) {
     const SeriesRow& r = series[i];
     run.t.push_back(r.t);
     run.com_z.push_back(r.com[2]);
@@ -40,53 +35,17 @@ SettleWindow judge_window(const std::vector<SeriesRow>& series, std::size_t firs
     run.temperature_lo.push_back(r.temperature_lo);
     run.temperature_hi.push_back(r.temperature_hi);
   }
-  c.skip = 0.0;
-  c.skip_fraction = 0.0;
-  const double dt = (run.t.back() - run.t.front()) / static_cast<double>(count - 1);
-  const analysis::Spectrum peak =
-      analysis::compute_spectrum(run.com_z.data(), count, dt, c.window, c.pad_factor);
-  const analysis::Classification k =
-      analysis::classify(run, c, peak.peak_found ? peak.frequency_hz : 0.0);
-  SettleWindow w;
-  w.t_start = run.t.front();
-  w.t_end = run.t.back();
-  w.regime = k.regime;
-  for (const auto& cr : k.criteria)
-    if (cr.name == "accelerated") w.accel_g = cr.value;
-  double sum = 0.0;
-  for (const double v : run.vel_y) sum += v;
-  w.mean_vy = sum / static_cast<double>(count);
-  w.peak_found = peak.peak_found;
-  w.frequency_hz = peak.peak_found ? peak.frequency_hz : 0.0;
-  w.amplitude_m = peak.amplitude;
-  w.prominence = peak.prominence;
-  return w;
+  return analysis::classify(run, c);
 }
 
-std::vector<SettleCheck> compare_windows(const SettleWindow& a, const SettleWindow& b,
-                                         const SettleSpec& s) {
-  std::vector<SettleCheck> out;
-  const bool same = a.regime == b.regime;
-  out.push_back({"same_regime", same ? 0.0 : 1.0, 0.0, same, a.regime + " then " + b.regime});
-  const double da = std::abs(b.accel_g - a.accel_g);
-  out.push_back(
-      {"accel", da, s.accel_tolerance, da <= s.accel_tolerance, "|difference of -d<v_y>/dt| in g"});
-  if (same && oscillates(a.regime)) {
-    const bool peaks = a.peak_found && b.peak_found;
-    const double dA = peaks ? relative_difference(a.amplitude_m, b.amplitude_m) : 1.0;
-    const double df = peaks ? relative_difference(a.frequency_hz, b.frequency_hz) : 1.0;
-    out.push_back({"amplitude", dA, s.amplitude_tolerance, peaks && dA <= s.amplitude_tolerance,
-                   "|difference of z_COM amplitudes| / the larger"});
-    out.push_back({"frequency", df, s.frequency_tolerance, peaks && df <= s.frequency_tolerance,
-                   "|difference of dominant frequencies| / the larger"});
-  }
-  return out;
+bool precise_enough(const analysis::Classification& k, double precision) {
+  if (!oscillates(k.regime)) return true;
+  return within(k.estimates.amplitude_d, precision) && within(k.estimates.frequency_hz, precision);
 }
 
 SettleMonitor::SettleMonitor(const Config& cfg, const Schedule& sch)
     : spec_(cfg.time.settle.value()),
       analysis_(cfg.analysis.value_or(analysis::AnalysisConfig{})),
-      dt_(cfg.time.dt),
       d_(cfg.particles.diameter),
       g_(std::sqrt(cfg.gravity[0] * cfg.gravity[0] + cfg.gravity[1] * cfg.gravity[1] +
                    cfg.gravity[2] * cfg.gravity[2])),
@@ -109,35 +68,30 @@ std::uint64_t SettleMonitor::next_boundary(std::uint64_t step) const {
 }
 
 bool SettleMonitor::at_boundary(std::uint64_t step, const std::vector<SeriesRow>& series) {
-  const std::size_t last = static_cast<std::size_t>(step / sample_);
-  const std::size_t rows = static_cast<std::size_t>(window_ / sample_) + 1;
-  if (last >= series.size()) throw std::logic_error("settle: the series ends before the window");
-  windows_.push_back(judge_window(series, last + 1 - rows, rows, d_, g_, analysis_));
-  if (windows_.size() >= 2) {
-    const SettleWindow& a = windows_[windows_.size() - 2];
-    const SettleWindow& b = windows_.back();
-    if (a.regime == "jammed" && b.regime == "jammed") {
-      checks_ = compare_windows(a, b, spec_);
-      stop_ = settled_ = true;
-      reason_ = "jammed";
-      return true;
-    }
-    if (step >= n_min_) {
-      checks_ = compare_windows(a, b, spec_);
-      if (std::all_of(checks_.begin(), checks_.end(), [](const SettleCheck& c) { return c.met; })) {
-        stop_ = settled_ = true;
-        reason_ = "agreed";
-        return true;
-      }
-    }
-  }
-  if (step >= max_) {
+  const std::size_t rows = static_cast<std::size_t>(step / sample_) + 1;
+  if (rows > series.size()) throw std::logic_error("settle: the series ends before the check");
+  const analysis::Classification k = classify_rows(series, rows, d_, g_, analysis_);
+  SettleCheck c;
+  c.t_s = series[rows - 1].t;
+  c.t_eq_s = k.window.t_eq_s;
+  c.regime = k.regime;
+  c.decided = k.decided;
+  c.precise = precise_enough(k, spec_.precision);
+  c.open = k.open;
+  if (c.decided && !c.precise) c.open.push_back("precision");
+  checks_.push_back(c);
+  if (c.decided && c.regime == "jammed") {
+    stop_ = settled_ = true;
+    reason_ = "jammed";
+  } else if (step >= n_min_ && c.decided && c.precise) {
+    stop_ = settled_ = true;
+    reason_ = "decided";
+  } else if (step >= max_) {
     stop_ = true;
     settled_ = false;
     reason_ = "max";
-    return true;
   }
-  return false;
+  return stop_;
 }
 
 void SettleMonitor::replay(std::uint64_t step, const std::vector<SeriesRow>& series) {
@@ -152,37 +106,24 @@ std::string SettleMonitor::json(double t_end_s) const {
   using nlohmann::json;
   json j;
   j["rule"] = {{"t_min_s", t_min_},
-               {"window_s", spec_.window},
+               {"check_every_s", spec_.window},
                {"t_max_s", spec_.max},
-               {"accel_tolerance_g", spec_.accel_tolerance},
-               {"amplitude_tolerance", spec_.amplitude_tolerance},
-               {"frequency_tolerance", spec_.frequency_tolerance}};
+               {"precision", spec_.precision}};
   j["settled"] = settled_;
   j["reason"] = reason_;
   j["t_end_s"] = t_end_s;
-  json checks = json::array(), failed = json::array();
+  j["t_eq_s"] = checks_.empty() ? json(nullptr) : json(checks_.back().t_eq_s);
+  j["open"] = checks_.empty() ? json::array() : json(checks_.back().open);
+  json cs = json::array();
   for (const auto& c : checks_) {
-    checks.push_back({{"name", c.name},
-                      {"value", c.value},
-                      {"tolerance", c.tolerance},
-                      {"met", c.met},
-                      {"detail", c.detail}});
-    if (!c.met) failed.push_back(c.name);
+    cs.push_back({{"t_s", c.t_s},
+                  {"t_eq_s", c.t_eq_s},
+                  {"regime", c.regime},
+                  {"decided", c.decided},
+                  {"precise", c.precise},
+                  {"open", c.open}});
   }
-  j["checks"] = checks;
-  j["failed"] = failed;
-  json ws = json::array();
-  for (const auto& w : windows_) {
-    ws.push_back({{"t_start", w.t_start},
-                  {"t_end", w.t_end},
-                  {"regime", w.regime},
-                  {"accel_g", w.accel_g},
-                  {"mean_vy", w.mean_vy},
-                  {"frequency_hz", w.peak_found ? json(w.frequency_hz) : json(nullptr)},
-                  {"amplitude_m", w.amplitude_m},
-                  {"prominence", w.peak_found ? json(w.prominence) : json(nullptr)}});
-  }
-  j["windows"] = ws;
+  j["checks"] = cs;
   return j.dump();
 }
 
