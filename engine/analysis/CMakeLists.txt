@@ -1,9 +1,17 @@
 # Analysis (docs/design.md §4), in two libraries:
-# - chutewave_classify: the thresholds, the spectrum and the regime classifier, on in-memory series.
+# - chutewave_classify: the thresholds, the spectrum and the regime classifier, on in-memory series,
+#   and the estimates with errors (autocorrelation time, mean, slope)
+#   that a classifier with a third answer, "not enough data yet", can build on.
 #   `chute` links it too: its settle test (engine/settle/) judges a run's windows with this one
 #   classifier, so a change here rebuilds both binaries (their fingerprints say whether results moved).
 # - chutewave_analysis: run files, spectrum files, metrics.json and the chute-analyze command line.
-add_library(chutewave_classify STATIC analysis_config.cpp classify.cpp spectrum.cpp)
+add_library(chutewave_classify STATIC
+  analysis_config.cpp
+  autocorrelation.cpp
+  classify.cpp
+  estimators.cpp
+  spectrum.cpp
+  student_t.cpp)
 target_link_libraries(chutewave_classify PUBLIC chutewave_common PRIVATE PkgConfig::FFTW3 yaml-cpp)
 
 add_library(chutewave_analysis

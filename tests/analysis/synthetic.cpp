@@ -3,6 +3,7 @@
 #include <hdf5.h>
 #include <stdlib.h>
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -149,6 +150,15 @@ TempDir::TempDir() {
 TempDir::~TempDir() {
   std::error_code ec;
   std::filesystem::remove_all(path, ec);
+}
+
+std::vector<double> ar1(std::size_t n, double phi, std::mt19937_64& rng) {
+  std::normal_distribution<double> e(0.0, 1.0);
+  std::vector<double> x(n);
+  if (n == 0) return x;
+  x[0] = e(rng) / std::sqrt(1.0 - phi * phi);
+  for (std::size_t i = 1; i < n; ++i) x[i] = phi * x[i - 1] + e(rng);
+  return x;
 }
 
 }  // namespace chutewave::analysis::testing

@@ -57,4 +57,12 @@ class Noise {
   std::normal_distribution<double> dist_{0.0, 1.0};
 };
 
+// AR(1) series x_i = phi x_{i-1} + e_i, e_i ~ N(0, 1), started in its stationary distribution
+// (x_0 ~ N(0, 1 / (1 - phi^2))), |phi| < 1: rho(k) = phi^k, so its integrated autocorrelation
+// time is (1 + phi) / (1 - phi) samples and its variance 1 / (1 - phi^2).
+std::vector<double> ar1(std::size_t n, double phi, std::mt19937_64& rng);
+
+// (1 + phi) / (1 - phi).
+inline double ar1_tau(double phi) { return (1.0 + phi) / (1.0 - phi); }
+
 }  // namespace chutewave::analysis::testing
