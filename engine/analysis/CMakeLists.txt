@@ -1,6 +1,6 @@
 # Analysis (docs/design.md §4), in two libraries:
 # - chutewave_classify: the thresholds, the spectrum and the regime classifier, on in-memory series,
-#   and the estimates with errors (autocorrelation time, mean, slope)
+#   and the estimates with errors (autocorrelation time, mean, slope, wave blocks)
 #   that a classifier with a third answer, "not enough data yet", can build on.
 #   `chute` links it too: its settle test (engine/settle/) judges a run's windows with this one
 #   classifier, so a change here rebuilds both binaries (their fingerprints say whether results moved).
@@ -11,7 +11,8 @@ add_library(chutewave_classify STATIC
   classify.cpp
   estimators.cpp
   spectrum.cpp
-  student_t.cpp)
+  student_t.cpp
+  wave_blocks.cpp)
 target_link_libraries(chutewave_classify PUBLIC chutewave_common PRIVATE PkgConfig::FFTW3 yaml-cpp)
 
 add_library(chutewave_analysis
