@@ -1,6 +1,6 @@
 # Analysis (docs/design.md §4), in two libraries:
 # - chutewave_classify: the thresholds, the spectrum and the regime classifier, on in-memory series,
-#   and the estimates with errors (autocorrelation time, mean, slope, wave blocks)
+#   and the estimates with errors (autocorrelation time, mean, slope, wave blocks, equilibration)
 #   that a classifier with a third answer, "not enough data yet", can build on.
 #   `chute` links it too: its settle test (engine/settle/) judges a run's windows with this one
 #   classifier, so a change here rebuilds both binaries (their fingerprints say whether results moved).
@@ -9,6 +9,7 @@ add_library(chutewave_classify STATIC
   analysis_config.cpp
   autocorrelation.cpp
   classify.cpp
+  equilibration.cpp
   estimators.cpp
   spectrum.cpp
   student_t.cpp

@@ -1,6 +1,6 @@
 # Tests of the analysis (issue 3): spectra and classifications of signals with known answers,
 # the run/spectrum file formats, the study-config section and chute-analyze's exit codes; the
-# estimates with errors (issue 35) on series with known tau, coverage and amplitude.
+# estimates with errors (issue 35) on series with known tau, coverage, amplitude and transient.
 add_executable(analysis_tests
   synthetic.cpp
   spectrum_test.cpp
@@ -10,7 +10,8 @@ add_executable(analysis_tests
   cli_test.cpp
   initial_state_test.cpp
   estimators_test.cpp
-  wave_blocks_test.cpp)
+  wave_blocks_test.cpp
+  equilibration_test.cpp)
 target_link_libraries(analysis_tests PRIVATE chutewave_analysis GTest::gtest_main HDF5::HDF5)
 gtest_discover_tests(analysis_tests)
 

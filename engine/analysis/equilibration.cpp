@@ -1,0 +1,38 @@
+#include "analysis/equilibration.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace chutewave::analysis {
+
+Equilibration detect_equilibration(std::span<const double> x, double dt,
+                                   const EquilibrationOptions& o) {
+  const std::size_t n = x.size();
+  if (n < 2)
+    throw std::invalid_argument("detect_equilibration: needs at least 2 samples, got " +
+                                std::to_string(n));
+  if (o.grid < 1) throw std::invalid_argument("detect_equilibration: grid must be >= 1");
+  Equilibration best;
+  best.step = std::max<std::size_t>(1, (n + o.grid - 1) / o.grid);
+  for (std::size_t t0 = 0; n - t0 >= 2; t0 += best.step) {
+    const AutocorrelationTime a = integrated_autocorrelation_time(x.subspan(t0), o.window_c);
+    const double tau = std::max(a.tau, 1.0);
+    const double n_eff = static_cast<double>(n - t0) / tau;
+    ++best.candidates;
+    // A rest too short for Sokal's window has no tau to speak of; the first start is kept as the
+    // answer of last resort.
+    const bool better = a.window_found && (!best.window_found || n_eff > best.n_eff);
+    if (t0 == 0 || better) {
+      best.window_found = a.window_found;
+      best.start = t0;
+      best.n_eff = n_eff;
+      best.tau = tau;
+    }
+    if (n - t0 < best.step + 2) break;
+  }
+  best.t_eq_s = static_cast<double>(best.start) * dt;
+  return best;
+}
+
+}  // namespace chutewave::analysis
