@@ -4,7 +4,8 @@
 #   that a classifier with a third answer, "not enough data yet", can build on.
 #   `chute` links it too: its settle test (engine/settle/) judges a run's windows with this one
 #   classifier, so a change here rebuilds both binaries (their fingerprints say whether results moved).
-# - chutewave_analysis: run files, spectrum files, metrics.json and the chute-analyze command line.
+# - chutewave_analysis: run files, spectrum files, metrics.json, the series that `estimate` reads
+#   and the JSON it prints, and the chute-analyze command line.
 add_library(chutewave_classify STATIC
   analysis_config.cpp
   autocorrelation.cpp
@@ -18,9 +19,11 @@ target_link_libraries(chutewave_classify PUBLIC chutewave_common PRIVATE PkgConf
 
 add_library(chutewave_analysis
   cli.cpp
+  estimate_report.cpp
   h5io.cpp
   metrics.cpp
   run_series.cpp
+  series_input.cpp
   spectrum_file.cpp)
 target_link_libraries(chutewave_analysis
   PUBLIC chutewave_classify chutewave_common chutewave_hash HDF5::HDF5 nlohmann_json::nlohmann_json

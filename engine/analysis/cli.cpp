@@ -1,9 +1,11 @@
 #include "analysis/cli.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <ctime>
 #include <optional>
 
+#include "analysis/estimate_report.hpp"
 #include "analysis/metrics.hpp"
 #include "analysis/run_series.hpp"
 #include "analysis/spectrum_file.hpp"
@@ -19,8 +21,12 @@ constexpr const char* usage =
     "usage:\n"
     "  chute-analyze spectrum RUN.h5 --out SPECTRUM.h5 [--config STUDY.yaml]\n"
     "  chute-analyze classify RUN.h5 SPECTRUM.h5 --out METRICS.json [--config STUDY.yaml]\n"
+    "  chute-analyze estimate SERIES [--key K] [--time K | --dt S] [--first I] [--count N]\n"
+    "                [--block S] [--min-blocks N] [--min-neff N] [--grid N] [--out EST.json]\n"
     "  chute-analyze --version\n"
-    "Thresholds come from the `analysis:` section of STUDY.yaml (defaults in docs/analysis.md).\n";
+    "Thresholds come from the `analysis:` section of STUDY.yaml (defaults in docs/analysis.md).\n"
+    "estimate: SERIES is an HDF5 file (--key DATASET[:COMPONENT], e.g. /series/vel:1; times from\n"
+    "/series/t) or a text file of columns (--key COLUMN, an index or a header name; default 0).\n";
 
 struct Args {
   std::vector<std::string> positional;
@@ -116,6 +122,88 @@ int classify_cmd(const Args& a, const std::vector<std::string>& argv, std::ostre
   return exit_code::ok;
 }
 
+double number_option(const std::string& opt, const std::string& v) {
+  double d = 0.0;
+  const auto r = std::from_chars(v.data(), v.data() + v.size(), d);
+  if (r.ec != std::errc() || r.ptr != v.data() + v.size() || !std::isfinite(d))
+    throw InputError("option " + opt + " needs a number, got '" + v + "'");
+  return d;
+}
+
+std::size_t count_option(const std::string& opt, const std::string& v) {
+  std::size_t n = 0;
+  const auto r = std::from_chars(v.data(), v.data() + v.size(), n);
+  if (r.ec != std::errc() || r.ptr != v.data() + v.size())
+    throw InputError("option " + opt + " needs a non-negative integer, got '" + v + "'");
+  return n;
+}
+
+// --key DATASET:COMPONENT: the component is the part after the last ':' when it is all digits.
+void split_key(const std::string& key, SeriesRequest& r) {
+  const std::size_t colon = key.rfind(':');
+  if (colon != std::string::npos && colon + 1 < key.size() &&
+      key.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
+    r.key = key.substr(0, colon);
+    r.component = count_option("--key", key.substr(colon + 1));
+  } else {
+    r.key = key;
+  }
+}
+
+int estimate_cmd(const std::vector<std::string>& a, std::ostream& out) {
+  SeriesRequest sr;
+  EstimateRequest er;
+  std::string path, out_path;
+  for (std::size_t i = 1; i < a.size(); ++i) {
+    const std::string& opt = a[i];
+    if (opt.rfind("--", 0) != 0) {
+      if (!path.empty()) throw InputError(std::string("estimate takes one SERIES\n") + usage);
+      path = opt;
+      continue;
+    }
+    if (i + 1 >= a.size()) throw InputError("option " + opt + " needs a value\n" + usage);
+    const std::string& v = a[++i];
+    if (opt == "--key") {
+      split_key(v, sr);
+    } else if (opt == "--time") {
+      sr.time_key = v;
+    } else if (opt == "--dt") {
+      sr.dt = number_option(opt, v);
+    } else if (opt == "--first") {
+      er.first = count_option(opt, v);
+    } else if (opt == "--count") {
+      er.count = count_option(opt, v);
+    } else if (opt == "--block") {
+      er.blocks.block_s = number_option(opt, v);
+      if (!(er.blocks.block_s > 0.0)) throw InputError("option --block must be > 0 s");
+    } else if (opt == "--min-blocks") {
+      er.blocks.min_blocks = count_option(opt, v);
+    } else if (opt == "--min-neff") {
+      er.estimators.min_n_eff = number_option(opt, v);
+    } else if (opt == "--grid") {
+      er.equilibration.grid = count_option(opt, v);
+      if (er.equilibration.grid < 1) throw InputError("option --grid must be >= 1");
+    } else if (opt == "--out") {
+      out_path = v;
+    } else {
+      throw InputError("unknown option " + opt + "\n" + usage);
+    }
+  }
+  if (path.empty()) throw InputError(std::string("estimate takes one SERIES\n") + usage);
+  const SeriesInput s = read_series_input(path, sr);
+  nlohmann::json j = estimate_report(s, er);
+  j["tool"] = std::string("chute-analyze ") + build::version;
+  const std::string text = j.dump(2) + "\n";
+  if (out_path.empty()) {
+    out << text;
+  } else {
+    write_file_atomic(out_path, text);
+    out << out_path << ": tau = " << j["autocorrelation"]["tau"]
+        << " samples, t_eq = " << j["equilibration"]["t_eq_s"] << " s\n";
+  }
+  return exit_code::ok;
+}
+
 }  // namespace
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -133,7 +221,9 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     }
     if (cmd == "spectrum") return spectrum_cmd(parse_args(args, 1), out);
     if (cmd == "classify") return classify_cmd(parse_args(args, 1), args, out);
-    throw InputError("unknown command '" + cmd + "'; valid: spectrum, classify\n" + usage);
+    if (cmd == "estimate") return estimate_cmd(args, out);
+    throw InputError("unknown command '" + cmd + "'; valid: spectrum, classify, estimate\n" +
+                     usage);
   } catch (const InputError& e) {
     err << "chute-analyze: error: " << e.what() << "\n";
     return exit_code::bad_input;

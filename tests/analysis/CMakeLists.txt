@@ -11,7 +11,8 @@ add_executable(analysis_tests
   initial_state_test.cpp
   estimators_test.cpp
   wave_blocks_test.cpp
-  equilibration_test.cpp)
+  equilibration_test.cpp
+  estimate_cli_test.cpp)
 target_link_libraries(analysis_tests PRIVATE chutewave_analysis GTest::gtest_main HDF5::HDF5)
 gtest_discover_tests(analysis_tests)
 
