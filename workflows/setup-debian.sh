@@ -13,6 +13,8 @@ packages=(
   snakemake python3-matplotlib python3-h5py python3-numpy python3-jinja2 python3-pytest python3-yaml
   python3-pil  # fig12's GIF animation (Pillow; ffmpeg for an MP4 would install 86 packages)
   python3-meshio  # independent XDMF reader for the run.xdmf check (tests/output/check_run_h5.py)
+  python3-pymbar python3-emcee  # independent estimators for `chute-analyze estimate`'s cross-check
+                                # (tests/analysis/test_estimators_crosscheck.py)
   # cluster test and benchmark comparison
   slurm-wlm munge liggghts
   slurmdbd mariadb-server   # sacct in the cluster test: slurmdbd keeps accounting in MariaDB
