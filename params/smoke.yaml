@@ -46,3 +46,5 @@ run:
     checkpoint_every: 60
 analysis:
   skip: 0.05
+  # the wave's amplitude and frequency block by block: 20 ms blocks (20 samples), ten in 0.2 s
+  block: 0.02

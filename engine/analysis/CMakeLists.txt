@@ -11,6 +11,7 @@ add_library(chutewave_classify STATIC
   autocorrelation.cpp
   classify.cpp
   equilibration.cpp
+  span.cpp
   estimators.cpp
   spectrum.cpp
   student_t.cpp

@@ -44,6 +44,27 @@ Estimate magnitude(Estimate e) {
   return e;
 }
 
+// The mean of the least-squares slopes of x over 2 analysis.min_blocks equal batches of the span,
+// with its error from their scatter: for a flow whose residuals about one line are no stationary
+// noise (a fall whose speed curves as the walls' drag changes), where the slope's error from the
+// residuals' autocorrelation finds no window.
+Estimate batch_slope(std::span<const double> x, double dt, const AnalysisConfig& c) {
+  const std::size_t b = 2 * static_cast<std::size_t>(c.min_blocks);
+  const std::size_t len = x.size() / b;
+  if (len < 4) return Estimate{};
+  std::vector<double> slopes, t(len);
+  for (std::size_t i = 0; i < len; ++i) t[i] = static_cast<double>(i) * dt;
+  for (std::size_t k = 0; k < b; ++k)
+    slopes.push_back(fit_line(t.data(), x.data() + k * len, len).slope);
+  double mean = 0.0, ss = 0.0;
+  for (const double s : slopes) mean += s;
+  mean /= static_cast<double>(b);
+  for (const double s : slopes) ss += (s - mean) * (s - mean);
+  const double se = std::sqrt(ss / static_cast<double>(b - 1) / static_cast<double>(b));
+  return make_estimate(mean, se, static_cast<double>(b - 1), b, 1.0, static_cast<double>(len) * dt,
+                       static_cast<double>(b));
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t m = v.size() / 2;
@@ -99,6 +120,10 @@ RunEstimates estimate_run(const RunSeries& run, const AnalysisConfig& c, const A
   RunEstimates e;
   const std::size_t first = w.first, n = w.count;
   const double dt = (run.t.back() - run.t.front()) / static_cast<double>(run.t.size() - 1);
+  if (std::llround(c.block / dt) < 4)
+    throw InputError(run.path + ": analysis.block = " + std::to_string(c.block) + " s holds " +
+                     std::to_string(std::llround(c.block / dt)) + " samples of " +
+                     std::to_string(dt) + " s; valid: at least 4 samples a block");
   EstimatorOptions o;
   o.min_n_eff = c.min_n_eff;
   const std::span<const double> vy(run.vel_y.data() + first, n);
@@ -106,7 +131,12 @@ RunEstimates estimate_run(const RunSeries& run, const AnalysisConfig& c, const A
   // The mean flow's acceleration is the slope of <v_y>: M d<v_y>/dt = -M g + (wall forces), so
   // -slope / g is the share of the weight the walls do not carry, over the whole span after the
   // transient (a one-second episode inside a held state widens the interval, it is no fall).
-  e.accel_g = scaled(slope_of(vy, dt, o), 1.0 / run.g);
+  Estimate slope = slope_of(vy, dt, o);
+  if (!slope.enough) {
+    const Estimate by_batches = batch_slope(vy, dt, c);
+    if (by_batches.enough) slope = by_batches;
+  }
+  e.accel_g = scaled(slope, 1.0 / run.g);
   e.accel_g.value = -e.accel_g.value;
   e.mean_vy = mean_of(vy, dt, o);
   e.speed = scaled(magnitude(e.mean_vy), 1.0 / sqrt_gd);
@@ -120,10 +150,6 @@ RunEstimates estimate_run(const RunSeries& run, const AnalysisConfig& c, const A
   b.min_blocks = c.min_blocks;
   b.window = c.window;
   b.pad_factor = c.pad_factor;
-  if (std::llround(c.block / dt) < 4)
-    throw InputError(run.path + ": analysis.block = " + std::to_string(c.block) + " s holds " +
-                     std::to_string(std::llround(c.block / dt)) + " samples of " +
-                     std::to_string(dt) + " s; valid: at least 4 samples a block");
   const std::span<const double> z(run.com_z.data() + first, n);
   e.blocks = wave_blocks(z, dt, b);
   e.amplitude_d = scaled(amplitude_estimate(e.blocks, b), 1.0 / run.d);

@@ -18,13 +18,6 @@ namespace {
 
 constexpr double two_pi = 2.0 * std::numbers::pi;
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
-}
-
 std::vector<double> window_weights(WindowFunction w, std::size_t n) {
   std::vector<double> out(n, 1.0);
   if (n < 2) return out;

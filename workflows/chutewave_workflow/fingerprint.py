@@ -200,6 +200,11 @@ def write_series(path: str, s: dict) -> None:
     com[:, 2] += s["amp_m"] * np.exp(-s["decay_per_s"] * t) * np.sin(2 * np.pi * s["freq_hz"] * t)
     vel = np.zeros((len(t), 3))
     vel[:, 1] = s["vy_final"] * (1 - np.exp(-t / s["vy_tau_s"]))
+    # white noise of known deviation (a flow's z_COM and <v_y> fluctuate; the estimates' errors
+    # rest on it), seeded per series so that the files are the same every time
+    noise = np.random.default_rng(sum(map(ord, s["name"])))
+    com[:, 2] += s.get("z_noise_m", 0.0) * noise.standard_normal(len(t))
+    vel[:, 1] += s.get("vy_noise", 0.0) * noise.standard_normal(len(t))
     tlo, thi = (s[k] * (1 - np.exp(-t / 0.3)) for k in ("t_lo", "t_hi"))
     config = f"seed: 1\nparticles:\n  phi: {s['phi']}\n"
     with h5py.File(path, "w") as f:
@@ -246,9 +251,10 @@ def analyze_fingerprint(analyze: str, set_dir: str) -> dict:
             _run([analyze, "classify", h5, spec, "--out", met, "--config", cfg], work, f"classify of {s['name']}")
             with open(met) as f:
                 m = json.load(f)
-            if m["regime"] != s["regime"]:
-                raise FingerprintError(f"reference series {s['name']}: chute-analyze classifies it {m['regime']}, "
-                                       f"known answer {s['regime']} ({os.path.join(set_dir, 'series.yaml')})")
+            if m["regime"] != s["regime"] or not m.get("decided"):
+                raise FingerprintError(f"reference series {s['name']}: chute-analyze classifies it {m['regime']} "
+                                       f"({'decided' if m.get('decided') else 'undecided: ' + ' '.join(m.get('open', []))}), "
+                                       f"known answer {s['regime']}, decided ({os.path.join(set_dir, 'series.yaml')})")
             if s["regime"] in ("oscillatory", "decaying") and abs(m["frequency_hz"] - s["freq_hz"]) > s["freq_tol_hz"]:
                 raise FingerprintError(f"reference series {s['name']}: frequency {m['frequency_hz']} Hz, "
                                        f"known answer {s['freq_hz']} +- {s['freq_tol_hz']} Hz")
