@@ -154,14 +154,24 @@ RunEstimates estimate_run(const RunSeries& run, const AnalysisConfig& c, const A
   e.blocks = wave_blocks(z, dt, b);
   e.amplitude_d = scaled(amplitude_estimate(e.blocks, b), 1.0 / run.d);
   e.amplitude_trend = log_amplitude_trend(e.blocks, b);
-  e.frequency_hz = frequency_estimate(e.blocks, b);
-  e.scaled_frequency = scaled(e.frequency_hz, std::sqrt(run.d / run.g));
+  // The wave's frequency where it waves: a block in which it had collapsed shows the noise's.
+  Blocks waving = e.blocks;
   if (!e.blocks.amplitude.empty()) {
     const double cut = c.decay_ratio * median(e.blocks.amplitude);
-    const auto low = std::count_if(e.blocks.amplitude.begin(), e.blocks.amplitude.end(),
-                                   [&](double a) { return a < cut; });
-    e.collapsed_share = static_cast<double>(low) / static_cast<double>(e.blocks.amplitude.size());
+    waving.t_mid.clear();
+    waving.amplitude.clear();
+    waving.frequency.clear();
+    for (std::size_t i = 0; i < e.blocks.amplitude.size(); ++i) {
+      if (e.blocks.amplitude[i] < cut) continue;
+      waving.t_mid.push_back(e.blocks.t_mid[i]);
+      waving.amplitude.push_back(e.blocks.amplitude[i]);
+      waving.frequency.push_back(e.blocks.frequency[i]);
+    }
+    e.collapsed_share = 1.0 - static_cast<double>(waving.amplitude.size()) /
+                                  static_cast<double>(e.blocks.amplitude.size());
   }
+  e.frequency_hz = frequency_estimate(waving, b);
+  e.scaled_frequency = scaled(e.frequency_hz, std::sqrt(run.d / run.g));
   return e;
 }
 
@@ -187,8 +197,13 @@ Classification decide(const RunEstimates& e, const Spectrum& line, const Analysi
                          "a prominent z_COM line (prominence >= analysis.min_prominence) at a "
                          "frequency the blocks resolve; value: the mean block amplitude, in d "
                          "(no wave: below analysis.oscillation_amplitude without such a line)");
-  const bool clear_line =
-      line.peak_found && line.prominence >= c.min_prominence && e.frequency_hz.enough;
+  // The blocks resolve the line: it gives each block main-lobe + 1 periods (a line closer to zero
+  // frequency lies in a detrended block's DC lobe), and the blocks' mean frequency is its own.
+  const bool resolved = line.peak_found &&
+                        line.frequency_hz * c.block >= main_lobe_half_width(c.window) + 1.0 &&
+                        e.frequency_hz.enough &&
+                        std::abs(e.frequency_hz.value - line.frequency_hz) <= 0.25 * line.frequency_hz;
+  const bool clear_line = resolved && line.prominence >= c.min_prominence;
   wave.best = clear_line;
   if (clear_line)
     wave.state = CriterionState::met;

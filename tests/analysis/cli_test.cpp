@@ -46,7 +46,7 @@ class Cli : public ::testing::Test {
               metrics = dir.file("metrics.json"), study = dir.file("study.yaml");
   void SetUp() override {
     write_run(run, wave());
-    std::ofstream(study) << "study: t\ngrid: {walls: [FR-BS]}\nanalysis:\n  skip: 8\n";
+    std::ofstream(study) << "study: t\ngrid: {walls: [FR-BS]}\nanalysis:\n  skip: 8\n  block: 5\n";
   }
 };
 
@@ -63,9 +63,11 @@ TEST_F(Cli, SpectrumThenClassifyWritesTheMetrics) {
   EXPECT_NEAR(m["frequency_hz"].get<double>(), 0.9, 0.0045);
   EXPECT_NEAR(m["amplitude_m"].get<double>(), 2.4e-3, 0.05 * 2.4e-3);
   EXPECT_DOUBLE_EQ(m["mean_vy_final"].get<double>(), -4.0);
-  // skip = 8 s from the first sample at 5 s.
-  EXPECT_DOUBLE_EQ(m["window"]["t_start"].get<double>(), 13.0);
-  EXPECT_DOUBLE_EQ(m["window"]["t_end"].get<double>(), 45.0);
+  EXPECT_EQ(m["decided"], true);
+  // skip = 8 s from the first sample at 5 s; a constant <v_y> has no transient past it
+  EXPECT_DOUBLE_EQ(m["span"]["t_start"].get<double>(), 13.0);
+  EXPECT_DOUBLE_EQ(m["span"]["t_end"].get<double>(), 45.0);
+  EXPECT_DOUBLE_EQ(m["t_eq_s"].get<double>(), 8.0);
   EXPECT_DOUBLE_EQ(m["thresholds"]["skip"].get<double>(), 8.0);
   EXPECT_EQ(m["inputs"]["run"]["sha256"].get<std::string>().size(), 64u);
   EXPECT_FALSE(std::filesystem::exists(metrics + ".tmp-" + std::to_string(::getpid())));
@@ -77,7 +79,8 @@ TEST_F(Cli, DefaultsApplyWithoutConfig) {
   ASSERT_EQ(c.code, 0) << c.err;
   std::ifstream in(metrics);
   const auto m = nlohmann::json::parse(in);
-  EXPECT_DOUBLE_EQ(m["window"]["t_start"].get<double>(), 9.0);  // skip_fraction 0.1 of 40 s
+  EXPECT_DOUBLE_EQ(m["span"]["t_start"].get<double>(), 5.0);  // no skip, no transient
+  EXPECT_DOUBLE_EQ(m["thresholds"]["block"].get<double>(), 1.0);
   EXPECT_TRUE(m["inputs"]["config"].is_null());
 }
 
@@ -110,7 +113,7 @@ TEST_F(Cli, SeriesShorterThanTheWindowExitsTwo) {
   std::ofstream(study) << "analysis: {skip: 100}\n";
   const Result r = cli({"spectrum", run, "--out", spec, "--config", study});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("series shorter than the analysis window"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("series shorter than the analysis needs"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, NanInTheSeriesExitsTwo) {

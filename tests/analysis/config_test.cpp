@@ -20,18 +20,16 @@ std::string error_of(const std::string& yaml) {
 TEST(AnalysisConfig, NoSectionGivesTheDocumentedDefaults) {
   const AnalysisConfig c = parse_analysis_config("study: quick\ngrid: {phi: [0.3]}\n", "s.yaml");
   EXPECT_EQ(c.skip, 0.0);
-  EXPECT_EQ(c.skip_fraction, 0.1);
   EXPECT_EQ(c.window, WindowFunction::hann);
   EXPECT_EQ(c.pad_factor, 8);
-  EXPECT_EQ(c.final_window, 0.25);
-  EXPECT_EQ(c.accel_window, 1.0);
+  EXPECT_EQ(c.min_n_eff, 50.0);
+  EXPECT_EQ(c.block, 1.0);
+  EXPECT_EQ(c.min_blocks, 5);
   EXPECT_EQ(c.accel_slope, 0.05);
   EXPECT_EQ(c.jammed_speed, 0.1);
   EXPECT_EQ(c.min_prominence, 50.0);
   EXPECT_EQ(c.oscillation_amplitude, 0.25);
   EXPECT_EQ(c.decay_ratio, 0.5);
-  EXPECT_EQ(c.windows, 5);
-  EXPECT_EQ(c.min_periods, 2.0);
 }
 
 TEST(AnalysisConfig, ReadsEveryKeyAndIgnoresOtherSections) {
@@ -41,45 +39,44 @@ run: {time: {t_end: 400}}
 figures: {fig4: {times: [0, 20]}}
 analysis:
   skip: 20
-  skip_fraction: 0.05
   window: blackman
   pad_factor: 4
-  final_window: 0.2
-  accel_window: 0.6
+  min_n_eff: 30
+  block: 2.5
+  min_blocks: 8
   accel_slope: 0.02
   jammed_speed: 0.05
   min_prominence: 30
   oscillation_amplitude: 0.5
   decay_ratio: 0.3
-  windows: 8
-  min_periods: 3
 )",
                                                  "paper.yaml");
   EXPECT_EQ(c.skip, 20.0);
-  EXPECT_EQ(c.skip_fraction, 0.05);
   EXPECT_EQ(c.window, WindowFunction::blackman);
   EXPECT_EQ(c.pad_factor, 4);
-  EXPECT_EQ(c.final_window, 0.2);
-  EXPECT_EQ(c.accel_window, 0.6);
+  EXPECT_EQ(c.min_n_eff, 30.0);
+  EXPECT_EQ(c.block, 2.5);
+  EXPECT_EQ(c.min_blocks, 8);
   EXPECT_EQ(c.accel_slope, 0.02);
   EXPECT_EQ(c.jammed_speed, 0.05);
   EXPECT_EQ(c.min_prominence, 30.0);
   EXPECT_EQ(c.oscillation_amplitude, 0.5);
   EXPECT_EQ(c.decay_ratio, 0.3);
-  EXPECT_EQ(c.windows, 8);
-  EXPECT_EQ(c.min_periods, 3.0);
 }
 
 TEST(AnalysisConfig, UnknownKeyInsideAnalysisIsAnError) {
   const std::string msg = error_of("analysis:\n  skipp: 3\n");
   EXPECT_NE(msg.find("study.yaml: analysis.skipp: unknown key"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("skip_fraction"), std::string::npos) << "valid keys not listed: " << msg;
+  EXPECT_NE(msg.find("min_n_eff"), std::string::npos) << "valid keys not listed: " << msg;
+  // the keys of the rule before issue 35 are gone, and say so
+  EXPECT_NE(error_of("analysis: {skip_fraction: 0.1}").find("analysis.skip_fraction: unknown key"),
+            std::string::npos);
 }
 
 TEST(AnalysisConfig, WrongTypesAreErrors) {
   EXPECT_NE(error_of("analysis: {skip: soon}").find("analysis.skip: must be a number"),
             std::string::npos);
-  EXPECT_NE(error_of("analysis: {windows: 2.5}").find("analysis.windows: must be an integer"),
+  EXPECT_NE(error_of("analysis: {min_blocks: 2.5}").find("analysis.min_blocks: must be an integer"),
             std::string::npos);
   EXPECT_NE(error_of("analysis: {window: kaiser}").find("valid: hann, blackman, rectangular"),
             std::string::npos);
@@ -88,18 +85,12 @@ TEST(AnalysisConfig, WrongTypesAreErrors) {
 }
 
 TEST(AnalysisConfig, OutOfRangeValuesNameTheValidRange) {
-  EXPECT_NE(error_of("analysis: {decay_ratio: 1.5}").find("0 < decay_ratio <= 1"),
+  EXPECT_NE(error_of("analysis: {decay_ratio: 1.5}").find("0 < decay_ratio < 1"),
             std::string::npos);
   EXPECT_NE(error_of("analysis: {skip: -1}").find("skip >= 0"), std::string::npos);
-  EXPECT_NE(error_of("analysis: {skip_fraction: 1}").find("0 <= skip_fraction < 1"),
-            std::string::npos);
-  EXPECT_NE(error_of("analysis: {windows: 1}").find("integer 2..1000"), std::string::npos);
-  EXPECT_NE(error_of("analysis: {final_window: 0}").find("0 < final_window <= 1"),
-            std::string::npos);
-  EXPECT_NE(error_of("analysis: {accel_window: 0}").find("analysis.accel_window: value 0"),
-            std::string::npos);
-  EXPECT_NE(error_of("analysis: {accel_window: 1.5}").find("0 < accel_window <= 1"),
-            std::string::npos);
+  EXPECT_NE(error_of("analysis: {min_blocks: 2}").find("integer 3..10000"), std::string::npos);
+  EXPECT_NE(error_of("analysis: {block: 0}").find("analysis.block: value 0"), std::string::npos);
+  EXPECT_NE(error_of("analysis: {min_n_eff: 1}").find("min_n_eff >= 2"), std::string::npos);
   EXPECT_NE(error_of("analysis: {min_prominence: 0.5}").find("min_prominence >= 1"),
             std::string::npos);
   EXPECT_NE(error_of("analysis: {jammed_speed: .nan}").find("finite"), std::string::npos);

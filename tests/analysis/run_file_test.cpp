@@ -1,6 +1,9 @@
 // Reading the run format of docs/design.md §3, and every bad-input case of issue 3 with its
 // message.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
 #include <hdf5.h>
 
 #include <cmath>
@@ -167,38 +170,59 @@ TEST(RunFile, MissingDatasetIsNamed) {
   EXPECT_NE(msg.find("dataset 'series/vel' missing"), std::string::npos) << msg;
 }
 
-TEST(AnalysisWindow, SkipCountsFromTheFirstSample) {
-  std::vector<double> t;
-  for (int i = 0; i <= 1000; ++i) t.push_back(100.0 + 0.1 * i);  // 100 .. 200 s
+TEST(AnalysisWindow, SkipCountsFromTheFirstSampleAndAConstantFlowHasNoTransient) {
+  std::vector<double> t, v;
+  for (int i = 0; i <= 1000; ++i) {
+    t.push_back(100.0 + 0.1 * i);  // 100 .. 200 s
+    v.push_back(-2.0);
+  }
   AnalysisConfig c;
-  c.skip = 30.0;  // beats skip_fraction (10 s)
-  const auto w = analysis_window(t, c, "x");
+  c.skip = 30.0;
+  const auto w = analysis_window(t, v, c, "x");
   EXPECT_DOUBLE_EQ(w.t_start, 130.0);
   EXPECT_EQ(w.first, 300u);
   EXPECT_EQ(w.count, 701u);
-  c.skip = 0.0;
-  c.skip_fraction = 0.25;
-  const auto v = analysis_window(t, c, "x");
-  EXPECT_NEAR(v.t_start, 125.0, 1e-9);
-  EXPECT_EQ(v.count, 751u);
+  EXPECT_TRUE(w.eq_constant);
+  EXPECT_DOUBLE_EQ(w.t_eq_s, 30.0);
 }
 
-TEST(AnalysisWindow, SeriesShorterThanTheWindowIsRejected) {
-  std::vector<double> t;
-  for (int i = 0; i <= 100; ++i) t.push_back(0.01 * i);  // 1 s
+TEST(AnalysisWindow, TheTransientEndsWhereTheSeriesSaysAndNeverPastHalfway) {
+  // <v_y> relaxes to -3 m/s with a time constant of 2 s, then holds with noise
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> z(0.0, 0.05);
+  std::vector<double> t, v, ramp;
+  for (int i = 0; i <= 6000; ++i) {
+    t.push_back(0.01 * i);
+    v.push_back(-3.0 * (1.0 - std::exp(-t.back() / 2.0)) + z(rng));
+    ramp.push_back(-9.81 * t.back() + z(rng));  // a free fall never settles
+  }
+  const auto w = analysis_window(t, v, AnalysisConfig{}, "x");
+  EXPECT_GT(w.t_eq_s, 4.0);  // exp(-2) of the step is still 0.4 m/s, eight times the noise
+  EXPECT_LT(w.t_eq_s, 20.0);
+  EXPECT_FALSE(w.eq_capped);
+  const auto f = analysis_window(t, ramp, AnalysisConfig{}, "x");
+  EXPECT_LE(f.t_eq_s, 30.0 + 1e-9);
+  EXPECT_GE(f.count, 3000u);
+}
+
+TEST(AnalysisWindow, SeriesShorterThanTheSpanNeedsIsRejected) {
+  std::vector<double> t, v;
+  for (int i = 0; i <= 100; ++i) {
+    t.push_back(0.01 * i);  // 1 s
+    v.push_back(-1.0);
+  }
   AnalysisConfig c;
   c.skip = 2.0;
-  const std::string msg = input_error([&] { analysis_window(t, c, "run.h5"); });
-  EXPECT_NE(msg.find("run.h5: series shorter than the analysis window"), std::string::npos) << msg;
+  const std::string msg = input_error([&] { analysis_window(t, v, c, "run.h5"); });
+  EXPECT_NE(msg.find("run.h5: series shorter than the analysis needs"), std::string::npos) << msg;
   EXPECT_NE(msg.find("analysis.skip = 2 s"), std::string::npos) << msg;
-  // The default 5 windows of at least 16 samples need 80.
-  c.skip = 0.3;
+  c.skip = 0.8;  // leaves 21 samples of the 32 a span needs
   EXPECT_NE(input_error([&] {
-              analysis_window(t, c, "run.h5");
-            }).find("leaves 71 samples, need at least 80"),
+              analysis_window(t, v, c, "run.h5");
+            }).find("leaves 21 samples, need at least 32"),
             std::string::npos);
-  c.skip = 0.2;
-  EXPECT_EQ(analysis_window(t, c, "run.h5").count, 81u);
+  c.skip = 0.68;
+  EXPECT_EQ(analysis_window(t, v, c, "run.h5").count, 33u);
 }
 
 TEST(SpectrumFile, RoundTripsPeakWindowAndArrays) {

@@ -267,11 +267,13 @@ TEST(ConfigResolved, RoundTripIsExactForAwkwardValues) {
   c.contact = {1.57e6, 2.06e6, 0.285, 1.0 / 7.0, 0.5};
   c.bumpy = {0.0021, 0.0022};
   c.gravity = {-0.0, -9.81, 1e-300};
-  // settle: windows of 81 samples (the classifier's 4 parts need 64), max = t_end + 2 windows
-  c.time = {1.0e-7, 0.001, cw::SettleSpec{0.008, 0.017, 0.07, 0.3, 0.04}};
+  // settle: checks every 81 samples (the classifier needs 32), max = t_end + 2 windows
+  c.time = {1.0e-7, 0.001, cw::SettleSpec{0.008, 0.017, 0.15}};
   c.analysis = cw::analysis::AnalysisConfig{};
   c.analysis->accel_slope = 0.07;
-  c.analysis->windows = 4;
+  c.analysis->block = 0.002;
+  c.analysis->min_blocks = 4;
+  c.analysis->min_n_eff = 12.5;
   c.analysis->window = cw::analysis::WindowFunction::blackman;
   c.output.sample_every = 1.0e-4;
   c.output.profile_every = 5.0e-4;
@@ -480,9 +482,7 @@ TEST(ConfigSettle, ParsesTheRuleAndItsSchedule) {
   ASSERT_TRUE(c.time.settle.has_value());
   EXPECT_EQ(c.time.settle->window, 0.5);
   EXPECT_EQ(c.time.settle->max, 4.0);
-  EXPECT_EQ(c.time.settle->accel_tolerance, 0.05);  // the defaults
-  EXPECT_EQ(c.time.settle->amplitude_tolerance, 0.2);
-  EXPECT_EQ(c.time.settle->frequency_tolerance, 0.05);
+  EXPECT_EQ(c.time.settle->precision, 0.1);  // the default
   ASSERT_TRUE(c.analysis.has_value());
   EXPECT_EQ(c.analysis->accel_slope, 0.07);
   EXPECT_EQ(c.time.t_last(), 4.0);
@@ -511,14 +511,13 @@ TEST(ConfigSettle, BadRulesNameTheKeyAndWhatIsValid) {
   EXPECT_MENTIONS(half_sample,
                   "is not a whole number of samples; valid with time.settle: a "
                   "multiple of output.sample_every = 0.001");
-  EXPECT_MENTIONS(error_of(t + "{window: 0.05, max: 3.0}}\n"),
-                  "time.settle.window = 0.05 holds 51 samples; valid: at least 80");
-  EXPECT_MENTIONS(
-      error_of(base + "time: {dt: 1.0e-6, t_end: 0.2, settle: {window: 0.2, max: 0.2}}\n"),
-      "time.settle.max = 0.2 s holds fewer than two windows");
+  EXPECT_MENTIONS(error_of(t + "{window: 0.02, max: 3.0}}\n"),
+                  "time.settle.window = 0.02 holds 21 samples; valid: at least 32");
   EXPECT_MENTIONS(error_of(t + "{window: 0.5}}\n"), "time.settle.max");
-  EXPECT_MENTIONS(error_of(t + "{window: 0.5, max: 3.0, accel_tolerance: -1}}\n"),
-                  "time.settle.accel_tolerance = -1 is out of range");
+  EXPECT_MENTIONS(error_of(t + "{window: 0.5, max: 3.0, precision: 0}}\n"),
+                  "time.settle.precision = 0 is out of range");
+  EXPECT_MENTIONS(error_of(t + "{window: 0.5, max: 3.0, accel_tolerance: 0.05}}\n"),
+                  "time.settle.accel_tolerance");
   EXPECT_MENTIONS(error_of(t + "{windw: 0.5, max: 3.0}}\n"), "time.settle.windw");
   EXPECT_MENTIONS(error_of(base + "analysis: {accel_slope: 0.07}\n"),
                   "analysis: the thresholds of a run config are read only by time.settle");

@@ -1,15 +1,17 @@
-// time.settle (issue 28): a run ends when its last two windows agree. Synthetic series with
-// known answers through the shared classifier (judge_window, compare_windows), then real runs: a
-// jammed packing stops at its second jammed window, a free fall at t_end, a flow whose windows
-// never agree within the tolerances at settle.max, and the stop step is the same on 1 and 2
-// threads and after a resume.
+// time.settle (issues 28, 35): a run ends when its regime is decided. Synthetic series with known
+// answers through the shared classifier (classify_rows, precise_enough), then real runs: a jammed
+// packing stops at its first decided check, even before t_end; a free fall at t_end; a run whose
+// criteria stay open at settle.max, unsettled, naming them; and the stop step is the same on 1 and
+// 2 threads and after a resume.
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -27,95 +29,59 @@ namespace {
 
 constexpr double d = 0.002, g = 9.81, pi = std::numbers::pi;
 
-// /series rows every 1 ms over [t0, t1]: z_COM = z0 + a sin(2 pi f t), v_y = v(t).
+// /series rows every 1 ms over [0, t1]: z_COM = z0 + a sin(2 pi f t) + noise, v_y = v(t) + noise.
 template <class V>
-std::vector<cw::SeriesRow> rows(double t0, double t1, double a, double f, V v) {
+std::vector<cw::SeriesRow> rows(double t1, double a, double f, V v, double z_noise = 0.02 * d,
+                                double v_noise = 0.05) {
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> z(0.0, 1.0);
   std::vector<cw::SeriesRow> out;
-  const auto n = static_cast<std::size_t>(std::llround((t1 - t0) / 1e-3));
+  const auto n = static_cast<std::size_t>(std::llround(t1 / 1e-3));
   for (std::size_t i = 0; i <= n; ++i) {
     cw::SeriesRow r;
-    r.t = t0 + 1e-3 * static_cast<double>(i);
-    r.com = {0.005, 0.01, 0.025 + a * std::sin(2.0 * pi * f * r.t)};
-    r.vel = {0.0, v(r.t), 0.0};
+    r.t = 1e-3 * static_cast<double>(i);
+    r.com = {0.005, 0.01, 0.025 + a * std::sin(2.0 * pi * f * r.t) + z_noise * z(rng)};
+    r.vel = {0.0, v(r.t) + v_noise * z(rng), 0.0};
     out.push_back(r);
   }
   return out;
 }
 
-cw::SettleWindow judge(const std::vector<cw::SeriesRow>& s) {
-  return cw::judge_window(s, 0, s.size(), d, g, cw::analysis::AnalysisConfig{});
+cw::analysis::AnalysisConfig blocks_of(double block_s) {
+  cw::analysis::AnalysisConfig c;
+  c.block = block_s;
+  return c;
 }
 
-const cw::SettleCheck& check(const std::vector<cw::SettleCheck>& cs, const std::string& name) {
-  for (const auto& c : cs)
-    if (c.name == name) return c;
-  throw std::runtime_error("no check " + name);
-}
-
-bool all_met(const std::vector<cw::SettleCheck>& cs) {
-  for (const auto& c : cs)
-    if (!c.met) return false;
-  return true;
+cw::analysis::Classification classify(const std::vector<cw::SeriesRow>& s,
+                                      const cw::analysis::AnalysisConfig& c) {
+  return cw::classify_rows(s, s.size(), d, g, c);
 }
 
 }  // namespace
 
-TEST(SettleWindows, FreeFallIsAcceleratedAtOneG) {
-  const auto a = judge(rows(0.0, 1.0, 0.0, 0.0, [](double t) { return -g * t; }));
-  const auto b = judge(rows(1.0, 2.0, 0.0, 0.0, [](double t) { return -g * t; }));
-  EXPECT_EQ(a.regime, "accelerated");
-  EXPECT_NEAR(a.accel_g, 1.0, 1e-9);
-  EXPECT_NEAR(b.accel_g, 1.0, 1e-9);
-  const auto cs = cw::compare_windows(a, b, cw::SettleSpec{});
-  EXPECT_TRUE(all_met(cs)) << "a free fall at g is a settled state";
-  EXPECT_EQ(cs.size(), 2u) << "no amplitude or frequency test without an oscillation";
+TEST(SettleChecks, FreeFallIsDecidedAcceleratedAtOneG) {
+  const auto k = classify(rows(1.0, 0.0, 0.0, [](double t) { return -g * t; }), blocks_of(0.1));
+  EXPECT_EQ(k.regime, "accelerated");
+  EXPECT_TRUE(k.decided);
+  EXPECT_NEAR(k.estimates.accel_g.value, 1.0, 1e-3);
+  EXPECT_TRUE(cw::precise_enough(k, 1e-6)) << "no wave: nothing to be precise about";
 }
 
-TEST(SettleWindows, SteadyWaveAgreesAndAChangedAmplitudeOrFrequencyDoesNot) {
-  auto flow = [](double) { return -15.0; };
-  const auto a = judge(rows(0.0, 1.0, 1.4 * d, 20.0, flow));
-  const auto b = judge(rows(1.0, 2.0, 1.4 * d, 20.0, flow));
-  ASSERT_EQ(a.regime, "oscillatory");
-  ASSERT_EQ(b.regime, "oscillatory");
-  EXPECT_NEAR(a.frequency_hz, 20.0, 0.05);
-  EXPECT_NEAR(a.amplitude_m, 1.4 * d, 0.02 * d);
-  EXPECT_TRUE(all_met(cw::compare_windows(a, b, cw::SettleSpec{})));
-
-  // 30 % larger: the amplitude test fails at a tolerance of 0.2 and holds at 0.35.
-  const auto big = judge(rows(1.0, 2.0, 1.82 * d, 20.0, flow));
-  const auto cs = cw::compare_windows(a, big, cw::SettleSpec{});
-  EXPECT_FALSE(check(cs, "amplitude").met);
-  EXPECT_NEAR(check(cs, "amplitude").value, 0.3 / 1.3, 0.01);
-  EXPECT_TRUE(check(cs, "frequency").met);
-  cw::SettleSpec loose;
-  loose.amplitude_tolerance = 0.35;
-  EXPECT_TRUE(all_met(cw::compare_windows(a, big, loose)));
-
-  // 20 -> 22 Hz: 9 % apart, beyond the 5 % frequency tolerance.
-  const auto fast = judge(rows(1.0, 2.0, 1.4 * d, 22.0, flow));
-  const auto cf = cw::compare_windows(a, fast, cw::SettleSpec{});
-  EXPECT_FALSE(check(cf, "frequency").met);
-  EXPECT_NEAR(check(cf, "frequency").value, 2.0 / 22.0, 0.01);
-}
-
-TEST(SettleWindows, AWanderingMeanFlowDoesNotSettle) {
-  // v_y wanders by 1 m/s over 4 s (the slopes of two 1 s windows differ by ~0.2 g), with a wave.
-  auto wander = [](double t) { return -15.0 + 1.0 * std::sin(2.0 * pi * t / 4.0); };
-  const auto a = judge(rows(0.0, 1.0, 1.4 * d, 20.0, wander));
-  const auto b = judge(rows(1.0, 2.0, 1.4 * d, 20.0, wander));
-  const auto cs = cw::compare_windows(a, b, cw::SettleSpec{});
-  EXPECT_FALSE(check(cs, "accel").met);
-  EXPECT_GT(check(cs, "accel").value, 0.1);
-  EXPECT_FALSE(all_met(cs));
-}
-
-TEST(SettleWindows, JammedAndDifferentRegimesDisagree) {
-  const auto jam = judge(rows(0.0, 1.0, 0.0, 0.0, [](double) { return 0.0; }));
-  EXPECT_EQ(jam.regime, "jammed");
-  const auto fall = judge(rows(1.0, 2.0, 0.0, 0.0, [](double t) { return -g * (t - 1.0); }));
-  const auto cs = cw::compare_windows(jam, fall, cw::SettleSpec{});
-  EXPECT_FALSE(check(cs, "same_regime").met);
-  EXPECT_EQ(check(cs, "same_regime").detail, "jammed then accelerated");
+TEST(SettleChecks, ASteadyWaveIsDecidedAndPreciseOverSecondsButNotOverAFewBlocks) {
+  const auto flow = [](double) { return -15.0; };
+  const auto c = blocks_of(0.25);  // 5 periods of the 20 Hz wave a block
+  const auto k = classify(rows(4.0, 1.4 * d, 20.0, flow), c);
+  ASSERT_EQ(k.regime, "oscillatory");
+  EXPECT_TRUE(k.decided);
+  EXPECT_NEAR(k.estimates.frequency_hz.value, 20.0, 0.05);
+  EXPECT_NEAR(k.estimates.amplitude_d.value, 1.4, 0.03);
+  EXPECT_TRUE(cw::precise_enough(k, 0.1));
+  EXPECT_FALSE(cw::precise_enough(k, 1e-6)) << "no interval is that narrow";
+  // 0.9 s: three blocks, fewer than analysis.min_blocks = 5: the wave is not decided yet
+  const auto short_k = classify(rows(0.9, 1.4 * d, 20.0, flow), c);
+  EXPECT_FALSE(short_k.decided);
+  EXPECT_NE(std::find(short_k.open.begin(), short_k.open.end(), "wave"), short_k.open.end());
 }
 
 namespace {
@@ -125,11 +91,12 @@ struct TempDir : cw::testing::TempDir {
 };
 
 std::string config(const std::string& walls, double phi, const std::string& time,
-                   const std::string& snapshots = "[0.0, 0.1, 0.15]") {
+                   const std::string& snapshots = "[0.0, 0.1, 0.15]",
+                   const std::string& analysis = "{block: 0.02}") {
   return "seed: 1\nbox: {lx: 0.012, ly: 0.012, lz: 0.012}\nwalls: " + walls +
          "\nparticles: {phi: " + std::to_string(phi) + "}\ntime: " + time +
          "\noutput: {sample_every: 1.0e-3, profile_every: 0.01, profile_bins: 6, snapshots: " +
-         snapshots + "}\n";
+         snapshots + "}\nanalysis: " + analysis + "\n";
 }
 
 struct Ran {
@@ -151,24 +118,29 @@ Ran run(const cw::Config& c, const fs::path& out, std::uint64_t stop_after = 0,
 
 }  // namespace
 
-TEST(SettleRun, JammedPackingStopsAtItsSecondJammedWindowBeforeTMin) {
+TEST(SettleRun, JammedPackingStopsAtItsFirstDecidedCheckBeforeTMin) {
   TempDir tmp;
   const cw::Config c = cw::parse_config(
       config("{lo: flat-rough, hi: flat-rough}", 0.6,
-             "{dt: 2.0e-6, t_end: 0.5, settle: {window: 0.1, max: 1.0}}", "[0.0, 0.1, 0.3]"),
+             "{dt: 2.0e-6, t_end: 0.5, settle: {window: 0.1, max: 1.0}}", "[0.0, 0.1, 0.4]"),
       "jam.yaml");
   const Ran r = run(c, tmp.path / "jam.h5");
   EXPECT_TRUE(r.settle["settled"]);
   EXPECT_EQ(r.settle["reason"], "jammed");
-  EXPECT_NEAR(r.rec.series.back().t, 0.2, 1e-12) << "boundaries at 0.1, 0.2: stops at the second";
-  EXPECT_EQ(r.rec.series.size(), 201u);
-  ASSERT_EQ(r.settle["windows"].size(), 2u);
-  for (const auto& w : r.settle["windows"]) EXPECT_EQ(w["regime"], "jammed");
-  ASSERT_EQ(r.rec.snapshots.size(), 2u) << "the snapshot at 0.3 s lies past the end: not written";
-  EXPECT_NEAR(r.rec.snapshots.back().t, 0.1, 1e-12);
+  const double t = r.rec.series.back().t;
+  EXPECT_LT(t, 0.5 - 1e-9) << "a jammed packing stops before t_end";
+  const auto& cs = r.settle["checks"];
+  ASSERT_FALSE(cs.empty());
+  EXPECT_NEAR(cs.back()["t_s"].get<double>(), t, 1e-12);
+  EXPECT_EQ(cs.back()["regime"], "jammed");
+  EXPECT_TRUE(cs.back()["decided"].get<bool>());
+  for (std::size_t i = 0; i + 1 < cs.size(); ++i)
+    EXPECT_FALSE(cs[i]["decided"].get<bool>() && cs[i]["regime"] == "jammed")
+        << "it would have stopped at the check at " << cs[i]["t_s"];
+  EXPECT_NEAR(r.rec.snapshots.back().t, 0.1, 1e-12) << "the snapshot at 0.4 s lies past the end";
 }
 
-TEST(SettleRun, FreeFallStopsAtTMin) {
+TEST(SettleRun, FreeFallStopsAtTMinDecided) {
   TempDir tmp;
   const cw::Config c =
       cw::parse_config(config("{lo: flat-rough, hi: flat-rough}", 0.25,
@@ -176,47 +148,37 @@ TEST(SettleRun, FreeFallStopsAtTMin) {
                        "fall.yaml");
   const Ran r = run(c, tmp.path / "fall.h5");
   EXPECT_TRUE(r.settle["settled"]);
-  EXPECT_EQ(r.settle["reason"], "agreed");
+  EXPECT_EQ(r.settle["reason"], "decided");
   EXPECT_NEAR(r.settle["t_end_s"].get<double>(), 0.3, 1e-12);
   EXPECT_NEAR(r.rec.series.back().t, 0.3, 1e-12);
-  const auto& ws = r.settle["windows"];
-  ASSERT_EQ(ws.size(), 3u) << "windows ending at 0.1, 0.2, 0.3";
-  EXPECT_EQ(ws.back()["regime"], "accelerated");
-  EXPECT_NEAR(ws.back()["accel_g"].get<double>(), 1.0, 0.01);
+  const auto& cs = r.settle["checks"];
+  ASSERT_EQ(cs.size(), 3u) << "checks at 0.1, 0.2, 0.3";
+  EXPECT_EQ(cs.back()["regime"], "accelerated");
+  EXPECT_TRUE(r.settle["open"].empty());
 }
 
-TEST(SettleRun, FlowWhoseWindowsNeverAgreeStopsUnsettledAtTMax) {
+TEST(SettleRun, RunWhoseCriteriaStayOpenStopsUnsettledAtTMaxNamingThem) {
   TempDir tmp;
-  // A cold release between a flat-rough and a bumpy-smooth wall: its mean flow changes by far
-  // more than 1e-4 g from one 80 ms window to the next while it develops.
+  // no estimate rests on a million independent samples: every criterion stays open
   const cw::Config c = cw::parse_config(
-      config(
-          "{lo: flat-rough, hi: bumpy-smooth}", 0.45,
-          "{dt: 2.0e-6, t_end: 0.16, settle: {window: 0.08, max: 0.4, accel_tolerance: 1.0e-4}}"),
-      "wander.yaml");
-  const Ran r = run(c, tmp.path / "wander.h5");
+      config("{lo: flat-rough, hi: bumpy-smooth}", 0.45,
+             "{dt: 2.0e-6, t_end: 0.16, settle: {window: 0.08, max: 0.4}}", "[0.0, 0.1, 0.15]",
+             "{block: 0.02, min_n_eff: 1.0e6, min_blocks: 10000}"),
+      "open.yaml");
+  const Ran r = run(c, tmp.path / "open.h5");
   EXPECT_FALSE(r.settle["settled"]);
   EXPECT_EQ(r.settle["reason"], "max");
   EXPECT_NEAR(r.rec.series.back().t, 0.4, 1e-12);
-  EXPECT_EQ(r.settle["windows"].size(), 5u) << "windows ending at 0.08, 0.16, ..., 0.4";
-  bool accel_failed = false;
-  for (const auto& ch : r.settle["checks"]) {
-    if (ch["name"] == "accel") {
-      accel_failed = !ch["met"].get<bool>();
-      EXPECT_GT(ch["value"].get<double>(), 1.0e-4);
-      EXPECT_EQ(ch["tolerance"].get<double>(), 1.0e-4);
-    }
-  }
-  EXPECT_TRUE(accel_failed) << r.info.settle;
-  EXPECT_NE(std::find(r.settle["failed"].begin(), r.settle["failed"].end(), "accel"),
-            r.settle["failed"].end());
+  EXPECT_EQ(r.settle["checks"].size(), 5u) << "checks at 0.08, 0.16, ..., 0.4";
+  ASSERT_FALSE(r.settle["open"].empty()) << r.info.settle;
+  EXPECT_EQ(r.settle["open"].front(), "accelerated");
 }
 
 TEST(SettleRun, StopStepIsTheSameOnTwoThreadsAndAfterAResume) {
   TempDir tmp;
   const cw::Config c = cw::parse_config(
       config("{lo: flat-rough, hi: bumpy-smooth}", 0.45,
-             "{dt: 2.0e-6, t_end: 0.16, settle: {window: 0.08, max: 0.8, accel_tolerance: 0.5}}"),
+             "{dt: 2.0e-6, t_end: 0.16, settle: {window: 0.04, max: 0.8}}"),
       "threads.yaml");
   Ran one, two;
   {
@@ -226,8 +188,9 @@ TEST(SettleRun, StopStepIsTheSameOnTwoThreadsAndAfterAResume) {
     omp_set_num_threads(2);
     two = run(c, tmp.path / "two.h5");
   }
-  // stopped between two boundaries after t_end (step 100 001 = 0.200002 s), then resumed
-  ASSERT_EQ(cw::testing::run_until(c, tmp.path / "resumed.h5", 100001), cw::RunStatus::signalled);
+  // stopped between two checks before t_end (step 50 001 = 0.100002 s: the checks at 0.04 and
+  // 0.08 are made again from the stored series), then resumed
+  ASSERT_EQ(cw::testing::run_until(c, tmp.path / "resumed.h5", 50001), cw::RunStatus::signalled);
   const Ran resumed = run(c, tmp.path / "resumed.h5", 0, true);
 
   ASSERT_GT(one.rec.series.size(), 0u);
@@ -240,6 +203,5 @@ TEST(SettleRun, StopStepIsTheSameOnTwoThreadsAndAfterAResume) {
   EXPECT_EQ(one.rec.series.back().com, two.rec.series.back().com);
   EXPECT_EQ(one.rec.series.back().com, resumed.rec.series.back().com);
   EXPECT_EQ(one.rec.series.back().vel, resumed.rec.series.back().vel);
-  EXPECT_GT(one.rec.series.back().t, 0.2)
-      << "the resume must fall before the stop: " << one.info.settle;
+  EXPECT_GE(one.rec.series.back().t, 0.16 - 1e-12) << one.info.settle;
 }
