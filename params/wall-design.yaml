@@ -42,9 +42,9 @@ run:
     snapshots: [0.0, 0.3, 0.525, 0.675, 0.75, 0.9, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
     checkpoint_every: 300
 analysis:
+  # T_lo, T_hi and v_y are averaged over the whole developed span (from its transient's end, no
+  # earlier than 2 s), each with its error
   skip: 2.0
-  # T_lo, T_hi (and v_y) averaged over the whole developed window, 2-6 s, not its last quarter
-  final_window: 1.0
 figures:
   fig3_phi: 0.35
   fig4_phi: 0.35
