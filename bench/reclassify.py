@@ -63,7 +63,9 @@ def analyse(tool, run, config, work, tag):
 def row(run, old, new):
     import h5py
 
-    acc = new["window"].get("accel", new["window"]["final"])
+    # the span the acceleration was judged over: metrics v2's analysed span (issue 35), or v1's
+    # acceleration (or final) window
+    acc = new["span"] if "span" in new else new["window"].get("accel", new["window"]["final"])
     with h5py.File(run, "r") as f:
         s = f["series"]
         t, vy = s["t"][:], s["vel"][:, 1]

@@ -34,7 +34,7 @@ def main():
         ax2.set_ylabel("z_COM − mean (d)", color="#1f78b4")
         title = label or path
         if settle:
-            for w in settle["windows"]:
+            for w in settle.get("windows", []):  # the two-window rule's record (before issue 35)
                 ax.axvspan(w["t_start"], w["t_end"], color=COLOURS.get(w["regime"], "white"), alpha=0.15, lw=0)
                 ax.text(0.5 * (w["t_start"] + w["t_end"]), 0.04, f"{w['regime']}\n{w['accel_g']:+.2f} g",
                         transform=ax.get_xaxis_transform(), ha="center", fontsize=8)

@@ -70,15 +70,26 @@ std::uint64_t SettleMonitor::next_boundary(std::uint64_t step) const {
 bool SettleMonitor::at_boundary(std::uint64_t step, const std::vector<SeriesRow>& series) {
   const std::size_t rows = static_cast<std::size_t>(step / sample_) + 1;
   if (rows > series.size()) throw std::logic_error("settle: the series ends before the check");
-  const analysis::Classification k = classify_rows(series, rows, d_, g_, analysis_);
   SettleCheck c;
   c.t_s = series[rows - 1].t;
-  c.t_eq_s = k.window.t_eq_s;
-  c.regime = k.regime;
-  c.decided = k.decided;
-  c.precise = precise_enough(k, spec_.precision);
-  c.open = k.open;
-  if (c.decided && !c.precise) c.open.push_back("precision");
+  // A check before the span after analysis.skip holds what the classifier needs decides nothing.
+  const double earliest = series.front().t + analysis_.skip - 1e-9 * (c.t_s - series.front().t);
+  std::size_t after_skip = 0;
+  for (std::size_t i = 0; i < rows; ++i) after_skip += series[i].t >= earliest ? 1 : 0;
+  if (after_skip < analysis::min_analysis_samples(analysis_)) {
+    c.t_eq_s = analysis_.skip;
+    c.regime = "none";
+    c.decided = false;
+    c.open = {"span"};
+  } else {
+    const analysis::Classification k = classify_rows(series, rows, d_, g_, analysis_);
+    c.t_eq_s = k.window.t_eq_s;
+    c.regime = k.regime;
+    c.decided = k.decided;
+    c.precise = precise_enough(k, spec_.precision);
+    c.open = k.open;
+    if (c.decided && !c.precise) c.open.push_back("precision");
+  }
   checks_.push_back(c);
   if (c.decided && c.regime == "jammed") {
     stop_ = settled_ = true;

@@ -27,10 +27,11 @@ namespace chutewave {
 struct SettleCheck {
   double t_s = 0.0;   // time of the check (the last row classified)
   double t_eq_s = 0.0;
-  std::string regime;
+  std::string regime;  // "none" while the span after analysis.skip is too short to classify
   bool decided = false;
   bool precise = true;  // a wave's amplitude and frequency within the precision (true otherwise)
-  std::vector<std::string> open;  // undecided criteria, then "precision" if that alone fails
+  // undecided criteria, then "precision" if that alone fails; "span" before the span is long enough
+  std::vector<std::string> open;
 };
 
 // The classifier's verdict on rows [0, count) of a series (the run so far), d and g the run's.

@@ -88,7 +88,7 @@ def test_a_run_with_time_settle_carries_the_study_analysis_and_one_without_does_
     from chutewave_workflow import tables
 
     run = {"particles": {}, "time": {"dt": 2e-6, "t_end": 4.0, "settle": {"window": 1.0, "max": 8.0}}}
-    analysis = {"skip": 2.0, "accel_slope": 0.05, "windows": 5}
+    analysis = {"skip": 2.0, "accel_slope": 0.05, "block": 1.0}
     cfg = cwflow.with_analysis(cwflow.run_config(run, "flat-rough", "flat-rough", 0.5, 1), analysis)
     assert cfg["analysis"] == analysis
     assert cfg["time"]["settle"] == {"window": 1.0, "max": 8.0}

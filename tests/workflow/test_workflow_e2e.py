@@ -418,7 +418,7 @@ def test_branch_runs_and_its_links_are_in_the_tables_the_report_and_the_archive(
     assert [r["source"] for r in rows] == ["runs/FR-FR/phi0.45/seed1", "branches/FR-FR/from0.45/seed1/phi0.40"]
     regimes = {"accelerated", "jammed", "oscillatory", "decaying", "steady"}
     assert all(r["regime"] in regimes and r["mean_vy_final"] != "" for r in rows), rows
-    # the links run with time.settle (issue 28): each ends at a window boundary between t_end and
+    # the links run with time.settle (issues 28, 35): each ends at a check between t_end and
     # settle.max, its record in metrics.json and the tables; the grid runs have no settle rule
     for r in rows:
         m = json.load(open(repo / "results/smoke" / f"branches/FR-FR/from0.45/seed1/phi{r['phi']}/metrics.json"))
@@ -427,10 +427,13 @@ def test_branch_runs_and_its_links_are_in_the_tables_the_report_and_the_archive(
         assert r["settled"] in ("true", "false") and r["settled"] == str(m["settled"]).lower(), (r, m["settled"])
         assert float(r["t_end_s"]) == pytest.approx(m["t_end_s"]) == pytest.approx(t_last)
         assert min(abs(m["t_end_s"] - b) for b in (0.16, 0.24, 0.32)) < 1e-9, m["t_end_s"]
-        assert m["settle"]["rule"] == {"t_min_s": 0.16, "window_s": 0.08, "t_max_s": 0.32, "accel_tolerance_g": 0.05,
-                                       "amplitude_tolerance": 0.2, "frequency_tolerance": 0.05}
-        assert len(m["settle"]["windows"]) == round(m["t_end_s"] / 0.08), m["settle"]["windows"]
-        assert m["window"]["t_start"] == pytest.approx(m["t_end_s"] - 0.16), "analysed over its last two windows"
+        assert m["settle"]["rule"] == {"t_min_s": 0.16, "check_every_s": 0.08, "t_max_s": 0.32, "precision": 0.1}
+        assert len(m["settle"]["checks"]) == round(m["t_end_s"] / 0.08), m["settle"]["checks"]
+        last = m["settle"]["checks"][-1]
+        assert (last["regime"], last["decided"]) == (m["regime"], m["decided"]), "the run's answer is its last check's"
+        assert m["settled"] == (m["decided"] and last["precise"]) and m["settle"]["open"] == last["open"]
+        # analysed over its whole span after the transient, no earlier than analysis.skip
+        assert m["span"]["t_start"] == pytest.approx(m["t_eq_s"]) and m["t_eq_s"] >= 0.05 - 1e-9
         config = yaml.safe_load(open(repo / BRANCH / f"phi{r['phi']}/config.yaml"))
         study_analysis = yaml.safe_load(open(repo / "results/smoke/analysis.yaml"))["analysis"]
         assert config["analysis"] == study_analysis and config["time"]["settle"] == {"window": 0.08, "max": 0.32}
