@@ -85,13 +85,51 @@ def write_run_h5(path, walls="FR-BS", phi=0.35, seed=1, t_end=2.0, dt_sample=1e-
     return path
 
 
-def write_metrics(path, walls, phi, seed, regime, f_hz=None, d=0.002, t_lo=0.5, t_hi=20.0, vy=-1.5, amp=1e-3):
+def estimate(value, se=None, n_eff=100.0, enough=True, t=1.96):
+    """One estimate of metrics.json format 2 (/work/spec35.md): value with standard error se and the
+    95 % interval value -+ t se (None: the run has no such quantity, every field null)."""
+    if value is None:
+        return {k: None for k in ("value", "standard_error", "half_width", "lower", "upper", "n", "n_eff", "tau_s",
+                                  "enough", "reason")}
+    se = 0.0 if se is None else float(se)
+    return {"value": float(value), "standard_error": se, "half_width": t * se, "lower": value - t * se,
+            "upper": value + t * se, "n": int(4 * n_eff), "n_eff": float(n_eff), "tau_s": 0.01, "enough": bool(enough),
+            "reason": None if enough else f"n_eff {n_eff} below analysis.min_n_eff"}
+
+
+def write_metrics(path, walls, phi, seed, regime, f_hz=None, d=0.002, t_lo=0.5, t_hi=20.0, vy=-1.5, amp=1e-3,
+                  version=1, decided=True, open_=(), rel_se=0.05, accel=None, settled=None, estimates=None, **more):
+    """metrics.json of one run. version 1: the fields the tables read before issue 35. version 2
+    (chutewave-metrics/2): also `decided`, `open`, `t_eq_s`, `span`, `collapsed_share` and every
+    quantity as an estimate with standard error rel_se x |value| (accel_g: `accel`, by default 1 for
+    an accelerated run and 0 else, with se 0.01); `estimates` replaces single estimates (key ->
+    dict, or (value, se)); `more` adds or replaces top-level keys."""
+    g = 9.81
     m = {
         "format": "chutewave-metrics/1", "walls": walls, "phi": phi + 0.001, "phi_target": phi, "seed": seed,
-        "regime": regime, "frequency_hz": f_hz, "scaled_frequency": None if f_hz is None else f_hz * (d / 9.81) ** 0.5,
+        "regime": regime, "frequency_hz": f_hz, "scaled_frequency": None if f_hz is None else f_hz * (d / g) ** 0.5,
         "amplitude_m": amp, "mean_vy_final": vy, "temperature_lo_final": t_lo, "temperature_hi_final": t_hi,
-        "window": {"t_start": 0.2, "t_end": 2.0},
+        "window": {"t_start": 0.2, "t_end": 2.0}, "d": d, "g": g,
     }
+    if settled is not None:
+        m["settled"] = settled
+    if version == 2:
+        a = (1.0 if regime == "accelerated" else 0.0) if accel is None else float(accel)
+        sf = m["scaled_frequency"]
+        est = {"accel_g": estimate(a, 0.01), "mean_vy": estimate(vy, rel_se * abs(vy)),
+               "speed": estimate(abs(vy) / (g * d) ** 0.5, rel_se * abs(vy) / (g * d) ** 0.5),
+               "amplitude_d": estimate(None if amp is None else amp / d, None if amp is None else rel_se * amp / d),
+               "amplitude_trend": estimate(0.0, 0.01),
+               "frequency_hz": estimate(f_hz, None if f_hz is None else rel_se * f_hz),
+               "scaled_frequency": estimate(sf, None if sf is None else rel_se * sf),
+               "temperature_lo": estimate(t_lo, rel_se * abs(t_lo)), "temperature_hi": estimate(t_hi, rel_se * abs(t_hi))}
+        for k, v in (estimates or {}).items():
+            est[k] = v if isinstance(v, dict) else estimate(*v)
+        m.update({"format": "chutewave-metrics/2", "decided": bool(decided), "open": [] if decided else list(open_),
+                  "t_eq_s": 0.4, "span": {"t_start": 0.4, "t_end": 2.0, "n_samples": 1601}, "estimates": est,
+                  "collapsed_share": 0.0 if regime in ("oscillatory", "decaying") else None,
+                  "slope_vy_accel": -a * g})
+    m.update(more)
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     Path(path).write_text(json.dumps(m))
     return m

@@ -94,3 +94,44 @@ def test_source_is_relative_to_the_study_directory():
     assert branches.study_dir("results/b/branches/FR-FR/from0.54/seed1/phi0.52") == "results/b"
     with pytest.raises(ValueError, match="not a branch link directory"):
         branches.study_dir("results/b/runs/FR-FR/phi0.54/seed1")
+
+
+def test_branches_table_appends_the_regimes_confidence_and_intervals(tmp_path):
+    """tables/branches.csv (issue 35): the columns it had, then decided, open, t_eq_s and each
+    estimate's interval; accel_g and amplitude_d keep their place, from the estimates."""
+    import csv
+    import json
+
+    from conftest import write_metrics
+
+    from chutewave_workflow import tables
+
+    old = branches.BRANCH_COLUMNS[:branches.BRANCH_COLUMNS.index("decided")]
+    assert old[-2:] == ["t_end_s", "settled"] and old.index("accel_g") == 11
+    # the values of accel_g, amplitude_d and scaled_frequency stay in the columns the table had
+    assert branches.BRANCH_COLUMNS[len(old):] == [
+        "decided", "open", "t_eq_s", "accel_g_lo", "accel_g_hi", "amplitude_d_se", "amplitude_d_lo", "amplitude_d_hi",
+        "scaled_frequency_se", "scaled_frequency_lo", "scaled_frequency_hi", "mean_vy_lo", "mean_vy_hi",
+        "temperature_lo_lo", "temperature_lo_hi", "temperature_hi_lo", "temperature_hi_hi", "amplitude_trend",
+        "amplitude_trend_lo", "amplitude_trend_hi", "n_eff_accel", "collapsed_share"]
+    assert tables.estimate_columns(old, "branches") == branches.BRANCH_COLUMNS[len(old):]
+    base = "results/b/branches/FR-FR/from0.54/seed1"
+    recs = [write_metrics(tmp_path / "m1.json", "FR-FR", 0.52, 1, "oscillatory", 20.0, amp=1e-3, version=2,
+                          accel=0.02, estimates={"amplitude_d": (0.5, 0.03)}),
+            write_metrics(tmp_path / "m2.json", "FR-FR", 0.50, 1, "accelerated", version=2, decided=False,
+                          open_=["accelerated"], accel=0.3)]
+    chain = {"links": [{"walls": "FR-FR", "src": "0.54", "seed": 1, "phi": p, "index": k, "dir": f"{base}/phi{p}",
+                        "source_dir": "results/b/runs/FR-FR/phi0.54/seed1", "regime": r["regime"], "record": r}
+                       for k, (p, r) in enumerate(zip(("0.52", "0.50"), recs))]
+             + [{"walls": "FR-FR", "src": "0.54", "seed": 1, "phi": "0.48", "index": 2, "dir": f"{base}/phi0.48",
+                 "source_dir": f"{base}/phi0.50", "regime": "not run", "record": {}}]}
+    (tmp_path / "chain.json").write_text(json.dumps(chain))
+    branches.branches_table([str(tmp_path / "chain.json")], str(tmp_path / "b.csv"), 0.002)
+    rows = list(csv.DictReader(open(tmp_path / "b.csv")))
+    assert list(rows[0]) == branches.BRANCH_COLUMNS
+    one, two, three = rows
+    assert float(one["accel_g"]) == 0.02 and float(one["accel_g_hi"]) == pytest.approx(0.02 + 1.96 * 0.01)
+    assert float(one["amplitude_d"]) == pytest.approx(0.5) and float(one["amplitude_d_se"]) == 0.03
+    assert (one["decided"], two["decided"], two["open"]) == ("true", "false", "accelerated")
+    assert float(two["accel_g"]) == 0.3 and two["scaled_frequency_se"] == ""
+    assert three["regime"] == "not run" and all(three[c] == "" for c in branches.BRANCH_COLUMNS[len(old):])

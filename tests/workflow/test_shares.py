@@ -75,7 +75,9 @@ def test_tables_carry_the_counts_and_the_engaged_share_of_each_cell(tmp_path):
     runs, mf, pf = _files(tmp_path / "runs", BAND)
     rows, freq = aggregate.aggregate(runs, mf, pf, tmp_path / "r.csv", tmp_path / "f.csv")
     table = aggregate.read_csv(tmp_path / "r.csv")
-    assert list(table[0])[-len(shares.COLUMNS):] == shares.COLUMNS
+    # the cell's columns, then the estimates' (issue 35)
+    cols = list(table[0])
+    assert cols[cols.index("cell_seeds"):cols.index("decided")] == shares.COLUMNS
     at50 = [r for r in table if r["walls"] == "FR-FR" and r["phi"] == "0.50"]
     assert len(at50) == 5 and all(r["n_accelerated"] == "4" and r["n_oscillatory"] == "1" and r["n_engaged"] == "1" for r in at50)
     lo, hi = _wilson_by_roots(1, 5)

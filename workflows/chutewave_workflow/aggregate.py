@@ -13,6 +13,7 @@ from chutewave_workflow import cwflow
 from chutewave_workflow import shares
 from chutewave_workflow import walldesign
 from chutewave_workflow.tables import OSCILLATING, OUTCOMES, REGIMES, SETTLE_COLUMNS, WALL_PARAM_COLUMNS, majority, parse_regime_counts, read_csv, regime_counts_text, settle_cells, to_csv  # noqa: F401 - re-exported
+from chutewave_workflow.tables import estimate_cells, estimate_columns
 
 # Each wall's parameters: the design's (cwflow.wall_params: defaults filled, spacing before the
 # engine stretches it to the box) and, from chute-analyze's wall_<side>_params, the spacings the
@@ -33,6 +34,9 @@ FREQ_COLUMNS = ["walls", "phi", "n_runs", "regime", "regime_counts", "n_oscillat
 # its 95 % Wilson interval (shares.py); regimes.csv repeats them on every run of the cell.
 RUN_COLUMNS += shares.COLUMNS
 FREQ_COLUMNS += shares.COLUMNS[1:]
+# The regime with its confidence and each quantity with its 95 % interval (issue 35,
+# tables.estimate_cells), appended after every column above.
+RUN_COLUMNS += estimate_columns(RUN_COLUMNS, "regimes")
 
 
 def _same(a, b) -> bool:
@@ -92,6 +96,7 @@ def run_rows(runs, metrics_files, provenance_files, designs: dict | None = None)
             "temperature_lo_final": m.get("temperature_lo_final"), "temperature_hi_final": m.get("temperature_hi_final"),
             **wall_columns(walls, (designs or {}).get(walls), m, mf),
             **{k: m.get(k) for k in UNRESOLVED_COLUMNS},
+            **estimate_cells(m, "regimes"),
         })
     return rows
 

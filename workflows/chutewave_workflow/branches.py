@@ -159,6 +159,8 @@ def make_link_config(study, link: dict) -> dict:
 # ---- records and tables ---------------------------------------------------------------------
 BRANCH_COLUMNS = ["walls", "from", "seed", "link", "phi", "source", "regime", "frequency_hz", "scaled_frequency",
                   "amplitude_d", "mean_vy_final", "accel_g", "temperature_lo_final", "temperature_hi_final", "t_stop_s", "place", "t_end_s", "settled"]
+# the regime's confidence and each quantity's 95 % interval (issue 35, tables.estimate_cells)
+BRANCH_COLUMNS += tables.estimate_columns(BRANCH_COLUMNS, "branches")
 
 
 def chain_record(links: list[dict], results: list[str]) -> dict:
@@ -193,25 +195,24 @@ def branch_rows(chain_files: list[str], d: float) -> list[dict]:
         for link in chain["links"]:
             m = link.get("record", {})
             amp = m.get("amplitude_m")
-            # the mean acceleration the acceleration test judged (analysis.accel_window), in units
-            # of g: 1 is free fall, 0 a flow whose walls carry its weight
-            slope = m.get("slope_vy_accel")
-            accel_g = -float(slope) / float(m["g"]) if slope is not None and m.get("g") else None
+            est = tables.estimate_cells(m, "branches", d)
             rows.append({
+                **est,  # the columns after the existing ones; those the table had keep their source below
                 "walls": link["walls"], "from": link["src"], "seed": link["seed"], "link": link["index"] + 1,
                 "phi": link["phi"], "source": os.path.relpath(link["source_dir"], study_dir(link["dir"])),
                 "regime": link["regime"], **tables.settle_cells(m),
                 "frequency_hz": m.get("frequency_hz"), "scaled_frequency": m.get("scaled_frequency"),
                 "amplitude_d": float(amp) / d if amp is not None else None, "mean_vy_final": m.get("mean_vy_final"),
-                "accel_g": accel_g, "temperature_lo_final": m.get("temperature_lo_final"), "temperature_hi_final": m.get("temperature_hi_final"),
+                # the mean acceleration the accelerated criterion judged (its estimate over the
+                # analysed span; format 1: -slope_vy_accel / g), in units of g: 1 is free fall, 0 a
+                # flow whose walls carry its weight
+                "accel_g": est["accel_g"], "temperature_lo_final": m.get("temperature_lo_final"), "temperature_hi_final": m.get("temperature_hi_final"),
                 "t_stop_s": m.get("t_stop_s"), "place": m.get("place"),
             })
     return rows
 
 
 def branches_table(chain_files: list[str], out: str, d: float) -> list[dict]:
-    from chutewave_workflow import tables
-
     rows = branch_rows(chain_files, d)
     cwflow.write_text_atomic(out, tables.to_csv(rows, BRANCH_COLUMNS))
     return rows
