@@ -99,7 +99,9 @@ def test_report_shows_the_branch_tables_and_each_claims_protocol(in_tmp):
     html = out.read_text()
     assert 'id="branches"' in html and html.count('<td class="r-not-run">not run</td>') == 1
     row = tables.read_csv(summary)[0]
-    assert row["phi_min"] == "0.50" and row["end"] == "unresolved" and row["phi_cr"] == ""
+    # held down to the decaying 0.48, stopped before any link falls: phi_min <= 0.48
+    assert row["phi_min_hi"] == "0.48" and row["phi_min_lo"] == "" and row["end"] == "unresolved" and row["phi_cr"] == ""
+    assert '<td class="num">≤ 0.48</td>' in html
     assert row["phi_min_note"] in html and row["phi_cr_note"] in html
     assert [(c["id"], c["protocol"]) for c in ctx["claims"] if c["protocol"] == "branch"] == [
         ("regime-order", "branch"), ("bs-wider", "branch"), ("frequency-decreases", "branch"), ("fr-faster", "branch")]

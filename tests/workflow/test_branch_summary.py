@@ -1,23 +1,36 @@
-"""phi_min and phi_cr of a continuation branch (workflows/scripts/branch_summary.py) on synthetic
-branch tables whose answers are known by construction or by hand."""
+"""phi_min, the seeds' agreement and phi_cr of the continuation branches (branch_summary.py) on
+synthetic branch tables whose answers are known by construction or by hand (issue 21, item 4;
+with the links' confidence, issue 35)."""
 
 import math
 
+import numpy as np
 import pytest
 
 from chutewave_workflow import branch_summary as bs
+from chutewave_workflow import hopf
 
 D = 0.002
 
 
-def link(k, phi, regime, a2=None, f=None, walls="FR-FR", src="0.54", seed=1):
-    """One row of tables/branches.csv; a2 is A² in units of d² (amplitude_d = sqrt(a2))."""
+def link(k, phi, regime, a2=None, f=None, walls="FR-FR", src="0.54", seed=1, rel=0.05, se=None, decided="true",
+         open_="", f_se=None):
+    """One row of tables/branches.csv; a2 is A² in units of d² (amplitude_d = sqrt(a2)) with standard
+    error se (default rel x A); decided/open_ the regime's confidence (issue 35)."""
+    a = None if a2 is None else math.sqrt(a2)
+    se = se if se is not None else (None if a is None else rel * a)
     return {"walls": walls, "from": src, "seed": str(seed), "link": str(k), "phi": f"{phi:.2f}", "regime": regime,
-            "amplitude_d": "" if a2 is None else str(math.sqrt(a2)), "scaled_frequency": "" if f is None else str(f)}
+            "amplitude_d": "" if a is None else repr(a), "amplitude_d_se": "" if se is None else repr(se),
+            "scaled_frequency": "" if f is None else str(f), "scaled_frequency_se": "" if f_se is None else str(f_se),
+            "decided": decided, "open": open_}
 
 
-def grid(walls, phi, seed, regime):
-    return {"walls": walls, "phi": f"{phi:.2f}", "seed": str(seed), "regime": regime}
+def grid(walls, phi, seed, regime, decided=""):
+    return {"walls": walls, "phi": f"{phi:.2f}", "seed": str(seed), "regime": regime, "decided": decided}
+
+
+def summary(rows, runs=(), d=D):
+    return {(r["walls"], r["from"], r["seed"]): r for r in bs.summary_rows(rows, list(runs), d)}
 
 
 def one(rows, runs=(), d=D):
@@ -26,80 +39,154 @@ def one(rows, runs=(), d=D):
     return out[0]
 
 
-def test_falls_into_free_fall_phi_min_is_the_last_wave_and_hopf_finds_the_line():
-    # A² = 50 (0.55 - phi) exactly on the links 0.52..0.48: phi_cr 0.55, zero residual
-    rows = [link(1, 0.52, "oscillatory", 50 * 0.03, 0.10), link(2, 0.50, "oscillatory", 50 * 0.05, 0.11),
-            link(3, 0.48, "oscillatory", 50 * 0.07, 0.12), link(4, 0.46, "accelerated", 0.01), link(5, 0.44, "accelerated", 0.01)]
-    s = one(rows, [grid("FR-FR", 0.54, 1, "oscillatory")])
-    assert (s["phi_min"], s["phi_fall"], s["end"]) == (0.48, 0.46, "free fall")
-    assert s["phi_min_note"] == "falls into free fall at 0.46: phi_min lies in (0.46, 0.48]"
-    assert s["phi_cr"] == pytest.approx(0.55, abs=1e-9) and s["phi_cr_se"] == pytest.approx(0.0, abs=1e-6)
-    assert s["hopf_n"] == 3 and s["hopf_r2"] == pytest.approx(1.0)
-    assert (s["source_regime"], s["n_links"], s["phi_last"]) == ("oscillatory", 5, "0.44")
+# ---- phi_min as an interval: (the first link decided accelerated, the lowest state decided held] ---------
+
+def test_a_fall_brackets_phi_min_and_names_the_undecided_link_between():
+    rows = [link(1, 0.52, "oscillatory", 1.0), link(2, 0.50, "decaying", 0.5),
+            link(3, 0.49, "accelerated", decided="false", open_="accelerated"),   # neither held nor fallen
+            link(4, 0.48, "accelerated"), link(5, 0.46, "oscillatory", 0.3)]      # held again past the fall
+    rows[3]["accel_g"] = "0.41"
+    s = one(rows, [grid("FR-FR", 0.54, 1, "oscillatory", "true")])
+    assert (s["phi_min_lo"], s["phi_min_hi"], s["end"]) == (0.48, 0.50, "free fall")
+    assert s["phi_min_note"] == ("falls (decided accelerated) at 0.48: phi_min lies in (0.48, 0.50]; undecided whether "
+                                 "held: 0.49 (accelerated, accelerated open); but the branch is held again below it, at "
+                                 "0.46: the link at 0.48 accelerated at 0.41 g over its span")
+    assert (s["source_regime"], s["n_links"], s["phi_last"]) == ("oscillatory", 5, "0.46")
 
 
-def test_phi_cr_and_its_standard_error_match_the_hand_computed_x_intercept():
-    # A² = 3, 2, 1.5 at 0.48, 0.50, 0.52: b = -37.5, a = 20.9167, phi_cr = xbar - ybar/b = 0.55778;
-    # var(phi_cr) = s²/b² (1/n + (phi_cr - xbar)²/Sxx) with s² = 1/24 (one degree of freedom), Sxx = 0.0008
-    rows = [link(1, 0.52, "oscillatory", 1.5), link(2, 0.50, "oscillatory", 2.0), link(3, 0.48, "oscillatory", 3.0),
-            link(4, 0.46, "accelerated")]
+def test_no_fall_gives_an_upper_bound_and_an_undecided_fall_is_no_fall():
+    rows = [link(1, 0.52, "oscillatory", 1.0), link(2, 0.50, "steady"),
+            link(3, 0.48, "accelerated", decided="false", open_="accelerated")]
     s = one(rows)
-    b, xbar, ybar, sxx, s2 = -37.5, 0.50, 6.5 / 3, 0.0008, 1 / 24
-    phi_cr = xbar - ybar / b
-    se = math.sqrt(s2 / b ** 2 * (1 / 3 + (phi_cr - xbar) ** 2 / sxx))
-    assert s["phi_cr"] == pytest.approx(phi_cr, rel=1e-9) == pytest.approx(0.557778, abs=1e-6)
-    assert s["phi_cr_se"] == pytest.approx(se, rel=1e-6) == pytest.approx(0.01156, abs=1e-5)
-    assert s["hopf_r2"] == pytest.approx(1 - (1 / 24) / (0.03 ** 2 / 0.0008 + 1 / 24), rel=1e-9)  # 1 - SSR/SST
+    assert (s["phi_min_lo"], s["phi_min_hi"], s["end"]) == (None, 0.50, "last link accelerated")
+    assert s["phi_min_note"] == ("phi_min ≤ 0.50: no link falls (decided accelerated); the branch ends at 0.48 "
+                                 "(accelerated); undecided whether held: 0.48 (accelerated, accelerated open)")
+    # the same link decided: a fall
+    rows[2].update(decided="true", open="")
+    assert (one(rows)["phi_min_lo"], one(rows)["phi_min_hi"]) == (0.48, 0.50)
 
 
-def test_a_decaying_link_does_not_wave_and_only_the_source_does():
-    rows = [link(1, 0.52, "decaying", 0.5), link(2, 0.50, "accelerated")]
-    s = one(rows, [grid("FR-FR", 0.54, 1, "oscillatory")])
-    assert (s["phi_min"], s["phi_fall"]) == (0.54, 0.50)
-    assert s["phi_min_note"].endswith("; only the source waves, no link")
-    # without a waving source the branch has no phi_min at all
-    s = one(rows, [grid("FR-FR", 0.54, 1, "accelerated")])
-    assert s["phi_min"] is None and s["phi_min_note"] == "no state of the branch sustains a wave before it falls into free fall at 0.50"
-
-
-def test_a_branch_that_still_waves_at_its_end_gives_an_upper_bound():
-    rows = [link(1, 0.52, "oscillatory", 1.0), link(2, 0.50, "steady"), link(3, 0.48, "oscillatory", 2.0)]
-    s = one(rows)
-    assert (s["phi_min"], s["phi_fall"], s["end"]) == (0.48, None, "last link oscillatory")
-    assert s["phi_min_note"] == "upper bound: the branch ends at 0.48 (oscillatory) without falling into free fall"
-
-
-def test_an_unresolved_link_stops_the_branch_and_later_links_are_ignored():
+def test_a_stop_and_a_branch_held_only_at_its_source():
     rows = [link(1, 0.52, "oscillatory", 1.0), link(2, 0.50, "oscillatory", 2.0), link(3, 0.48, "unresolved"),
             link(4, 0.46, "not run")]
     s = one(rows)
-    assert (s["phi_min"], s["phi_fall"], s["end"]) == (0.50, None, "unresolved")
-    assert s["phi_min_note"] == "upper bound: the branch stops at 0.48 (unresolved) before it falls into free fall"
-    assert s["phi_cr"] is None and s["phi_cr_note"].startswith("not determined: 2 solid fraction(s) with an oscillating link (0.50, 0.52)")
+    assert (s["phi_min_lo"], s["phi_min_hi"], s["end"]) == (None, 0.50, "unresolved")
+    assert s["phi_min_note"] == "phi_min ≤ 0.50: the branch stops at 0.48 (unresolved) before a link falls"
+    rows = [link(1, 0.52, "steady", decided="false", open_="accelerated"), link(2, 0.50, "accelerated")]
+    s = one(rows, [grid("FR-FR", 0.54, 1, "steady", "true")])
+    assert (s["phi_min_lo"], s["phi_min_hi"]) == (0.50, 0.54)
+    assert s["phi_min_note"].startswith("falls (decided accelerated) at 0.50: phi_min lies in (0.50, 0.54]; only the "
+                                        "source is held, no link; undecided whether held: 0.52"), s["phi_min_note"]
+    s = one(rows, [grid("FR-FR", 0.54, 1, "accelerated", "true")])
+    assert s["phi_min_hi"] is None
+    assert s["phi_min_note"] == ("no state of the branch is decided held before it falls (decided accelerated) at 0.50; "
+                                 "undecided whether held: 0.52 (steady, accelerated open)")
 
 
-def test_links_past_the_fall_are_not_on_the_branch():
+def test_links_made_before_issue_35_are_walked_by_their_settled_column():
+    # no decided column: every criterion decided, but an unsettled link's are open
+    rows = [link(1, 0.52, "oscillatory", 1.0, decided=""), link(2, 0.50, "accelerated", decided=""),
+            link(3, 0.48, "accelerated", decided="")]
+    rows[1]["settled"] = "false"
+    s = one(rows)
+    assert (s["phi_min_lo"], s["phi_min_hi"]) == (0.48, 0.52)
+    rows[1]["settled"] = "true"
+    assert (one(rows)["phi_min_lo"], one(rows)["phi_min_hi"]) == (0.50, 0.52)
+
+
+# ---- phi_cr: the weighted fit of A² over the wave points, seeds pooled ----------------------------------
+
+def _line(phis, phi_cr=0.55, b=50.0, seed=1, rel=0.05, k0=1):
+    return [link(k0 + k, p, "oscillatory", b * (phi_cr - p), seed=seed, rel=rel) for k, p in enumerate(phis)]
+
+
+def test_an_exact_line_with_errors_gives_phi_cr_and_its_hand_computed_error():
+    # A² = 50 (0.55 - phi) exactly on both seeds' links 0.53..0.48, sigma_A = 5 % of A
+    phis = (0.53, 0.52, 0.50, 0.48)
+    rows = _line(phis) + [link(5, 0.46, "accelerated")] + _line(phis, seed=2) + [link(5, 0.46, "accelerated", seed=2)]
+    out = summary(rows, [grid("FR-FR", 0.54, 1, "oscillatory", "true"), grid("FR-FR", 0.54, 2, "oscillatory", "true")])
+    s1, s2 = out[("FR-FR", "0.54", 1)], out[("FR-FR", "0.54", 2)]
+    assert (s1["seeds_agree"], s1["pooled"], s1["fit_seeds"], s1["seeds_z_max"]) == ("true", "true", "1 2", 0.0)
+    assert s1["fit_n"] == 8 and s1["fit_points"] == "0.48/1 0.48/2 0.50/1 0.50/2 0.52/1 0.52/2 0.53/1 0.53/2"
+    assert s1["phi_cr"] == pytest.approx(0.55, abs=1e-12) and s1["chi2_dof"] == pytest.approx(0.0, abs=1e-18)
+    # sigma(phi_cr) by hand: numpy's weighted polyfit (weights 1/sigma(A²), sigma(A²) = 2 A sigma_A =
+    # 0.1 A²) with its unscaled covariance, then the delta method for -a/b
+    x = np.array([float(p) for p in phis] * 2)
+    y = 50 * (0.55 - x)
+    (b, a), cov = np.polyfit(x, y, 1, w=1 / (0.1 * y), cov="unscaled")
+    grad = np.array([a / b ** 2, -1 / b])  # d(-a/b)/db, d(-a/b)/da (polyfit orders b, a)
+    assert s1["phi_cr_se"] == pytest.approx(math.sqrt(grad @ cov @ grad), rel=1e-9) and s1["phi_cr_se"] > 0
+    assert (s2["phi_cr"], s2["phi_cr_se"], s2["fit_seeds"]) == (s1["phi_cr"], s1["phi_cr_se"], "1 2")
+    assert s1["phi_cr_note"].startswith("seeds 1 2 pooled; weighted fit of A² over 0.48..0.53 (8 points)")
+
+
+def test_noisy_lines_hold_phi_cr_within_two_of_their_sigmas_about_95_percent_of_the_time():
+    rng = np.random.default_rng(35)
+    phis, hits, n = (0.54, 0.53, 0.52, 0.51, 0.50, 0.48), 0, 200
+    for _ in range(n):
+        pts = []
+        for p in phis:
+            a = math.sqrt(50 * (0.555 - p))
+            sigma = 0.04 * a + 0.01
+            pts.append((p, a + rng.normal(0, sigma), sigma, 1))
+        res = hopf.weighted_fit(pts)
+        hits += abs(res["phi_cr"] - 0.555) <= 2 * res["phi_cr_se"]
+    assert 0.88 * n <= hits <= 0.995 * n, hits
+
+
+def test_a_small_undecided_wave_near_phi_cr_counts_and_a_decided_steady_link_does_not():
+    # A² = 5 (0.545 - phi): at 0.54 A = 0.16 d, below the old 0.25 d cut: steady, its wave open
+    rows = [link(1, 0.54, "steady", 5 * 0.005, decided="false", open_="wave", src="0.56"),
+            link(2, 0.52, "oscillatory", 5 * 0.025, src="0.56"), link(3, 0.50, "oscillatory", 5 * 0.045, src="0.56"),
+            link(4, 0.48, "oscillatory", 5 * 0.065, src="0.56")]
+    above = link(0, 0.55, "steady", 0.0025, se=0.0005, src="0.56")  # the noise floor above the edge, decided wave-less
+    s = one([above] + rows)
+    assert s["fit_points"] == "0.48/1 0.50/1 0.52/1 0.54/1" and s["phi_cr"] == pytest.approx(0.545, abs=1e-12)
+    # the noise floor, if it were a wave point, would pull phi_cr off the line
+    above.update(decided="false", open="wave")
+    assert one([above] + rows)["phi_cr"] != pytest.approx(0.545, abs=1e-3)
+    # an amplitude without its error (or a link in free fall, or undecided about it) is no wave point
+    rows[0]["amplitude_d_se"] = ""
+    assert bs.wave_point(rows[0]) is None and bs.wave_point(link(1, 0.5, "accelerated", 1.0)) is None
+    assert bs.wave_point(link(1, 0.5, "oscillatory", 1.0, decided="false", open_="accelerated")) is None
+    assert bs.wave_point(link(1, 0.5, "decaying", 1.0, decided="false", open_="decaying")) == (0.5, 1.0, 0.05)
+
+
+def test_two_seeds_that_disagree_are_flagged_and_fitted_alone():
+    phis = (0.53, 0.52, 0.50, 0.48)
+    one_ = _line(phis)
+    two = _line(phis, phi_cr=0.55, seed=2)
+    # seed 2 at 0.50: A = 1.8 d against seed 1's 1.58 ± 0.079: z = 0.219 / hypot(0.079, 0.09) = 1.83, agree;
+    # at 0.48: 2.4 against 1.87 ± 0.094: z = 0.529 / hypot(0.094, 0.12) = 3.47, disagree
+    two[2].update(amplitude_d="1.8", amplitude_d_se="0.09")
+    two[3].update(amplitude_d="2.4", amplitude_d_se="0.12")
+    out = summary(one_ + two)
+    s1, s2 = out[("FR-FR", "0.54", 1)], out[("FR-FR", "0.54", 2)]
+    a48 = math.sqrt(50 * 0.07)
+    z48 = (2.4 - a48) / math.hypot(0.05 * a48, 0.12)
+    assert (s1["seeds_compared"], s1["seeds_agree"], s1["pooled"], s1["seeds_disagree"]) == (4, "false", "false", "0.48")
+    assert s1["seeds_z_max"] == pytest.approx(z48) and s1["seeds_z_max_phi"] == pytest.approx(0.48)
+    assert (s1["fit_seeds"], s2["fit_seeds"]) == ("1", "2") and s1["phi_cr"] == pytest.approx(0.55, abs=1e-12)
+    assert s2["phi_cr"] != pytest.approx(0.55, abs=1e-3)
+    assert s1["phi_cr_note"].startswith("fitted alone: the seeds disagree at 0.48 (largest |z| = 3.4")
+    # within their errors they agree: pooled, the largest |z| reported
+    two[3].update(amplitude_d=repr(a48 + 0.1), amplitude_d_se="0.12")
+    s1 = summary(one_ + two)[("FR-FR", "0.54", 1)]
+    assert (s1["seeds_agree"], s1["pooled"], s1["fit_seeds"]) == ("true", "true", "1 2")
+    assert s1["seeds_z_max"] == pytest.approx((1.8 - math.sqrt(2.5)) / math.hypot(0.05 * math.sqrt(2.5), 0.09))
+
+
+def test_phi_cr_not_determined_with_too_few_points_or_an_amplitude_peaking_at_the_top():
+    s = one([link(1, 0.52, "oscillatory", 1.0), link(2, 0.50, "oscillatory", 2.0), link(3, 0.48, "accelerated")])
+    assert s["phi_cr"] is None and s["phi_cr_note"] == ("not determined: 2 solid fraction(s) with a wave amplitude and "
+                                                        "its error, the fit needs 3")
+    s = one([link(1, 0.52, "oscillatory", 3.0), link(2, 0.50, "oscillatory", 2.0), link(3, 0.48, "oscillatory", 1.0)])
+    assert s["phi_cr"] is None and s["phi_cr_note"] == ("not determined: the amplitude peaks at phi 0.52, leaving 1 "
+                                                        "solid fraction(s) on the upper branch (0.52), the fit needs 3")
+    # links past the fall are not on the wave branch
     rows = [link(1, 0.52, "oscillatory", 3.0), link(2, 0.50, "oscillatory", 2.0), link(3, 0.48, "accelerated"),
             link(4, 0.46, "oscillatory", 1.0), link(5, 0.44, "oscillatory", 0.5)]
-    s = one(rows)
-    assert (s["phi_min"], s["phi_fall"]) == (0.50, 0.48)
-    assert s["phi_cr"] is None and "2 solid fraction(s)" in s["phi_cr_note"]
-    # the waves past the fall are named: the accelerated link was no free fall
-    assert s["phi_min_note"].endswith("; but the branch waves again below it, at 0.46, 0.44: the link at 0.48 accelerated "
-                                      "over its analysis window without falling freely, so phi_min is an upper bound"), s["phi_min_note"]
-    rows[2]["accel_g"] = "0.52"
-    assert "the link at 0.48 accelerated at 0.52 g over" in one(rows)["phi_min_note"]
-    # a branch that never waves after its fall says nothing more
-    assert "waves again" not in one(rows[:3] + [link(4, 0.46, "accelerated")])["phi_min_note"]
-
-
-def test_amplitude_peaking_at_the_top_leaves_too_few_points_on_the_upper_branch():
-    # A grows with phi: the largest amplitude is the first link's, so the upper branch is one point
-    rows = [link(1, 0.52, "oscillatory", 3.0), link(2, 0.50, "oscillatory", 2.0), link(3, 0.48, "oscillatory", 1.0)]
-    s = one(rows)
-    assert s["phi_cr"] is None
-    assert s["phi_cr_note"] == ("not determined: the amplitude peaks at phi 0.52, leaving 1 solid fraction(s) on the "
-                                "upper branch (0.52), the fit needs 3")
+    assert "2 solid fraction(s)" in one(rows)["phi_cr_note"]
 
 
 def test_cold_release_band_and_paper_band_beside_each_branch():
@@ -111,18 +198,19 @@ def test_cold_release_band_and_paper_band_beside_each_branch():
     assert (out["BS-BS"]["cold_phi_lo"], out["BS-BS"]["cold_phi_hi"]) == (0.46, 0.46)
     assert (out["FR-FR"]["paper_phi_lo"], out["FR-FR"]["paper_phi_hi"]) == (0.47, 0.53)
     assert out["BS-BS"]["seed"] == 2 and out["BS-BS"]["source_regime"] is None
+    assert out["BS-BS"]["pooled"] == "false" and out["BS-BS"]["seeds_agree"] == ""  # one seed: nothing to pool
 
 
 def test_table_columns(tmp_path):
     from chutewave_workflow import tables
 
     b, r = tmp_path / "branches.csv", tmp_path / "regimes.csv"
-    b.write_text(tables.to_csv([link(1, 0.52, "oscillatory", 1.0)], ["walls", "from", "seed", "link", "phi", "regime",
-                                                                      "amplitude_d", "scaled_frequency"]))
+    row = link(1, 0.52, "oscillatory", 1.0)
+    b.write_text(tables.to_csv([row], list(row)))
     r.write_text(tables.to_csv([grid("FR-FR", 0.54, 1, "oscillatory")], ["walls", "phi", "seed", "regime"]))
     bs.write(str(b), str(r), str(tmp_path / "s.csv"), D)
     rows = tables.read_csv(tmp_path / "s.csv")
-    assert list(rows[0]) == bs.COLUMNS and rows[0]["phi_min"] == "0.52" and rows[0]["phi_cr"] == ""
+    assert list(rows[0]) == bs.COLUMNS and rows[0]["phi_min_hi"] == "0.52" and rows[0]["phi_cr"] == ""
 
 
 # ---- claims bs-wider, frequency-decreases and fr-faster on the branches (chutewave_workflow.claims) ----------------
@@ -169,52 +257,3 @@ def test_branch_claims_with_both_symmetric_pairs():
     assert _claims(fr_up + bs_up, runs)[1]["frequency-decreases"]["verdict"] == "contradicted"
 
 
-# ---- time.settle (issue 28): an unsettled link ends the walk, settled links count as before ------
-def test_an_unsettled_link_ends_the_walk_as_an_upper_bound_and_stays_out_of_the_hopf_fit():
-    rows = [link(1, 0.52, "oscillatory", 50 * 0.03), link(2, 0.50, "oscillatory", 50 * 0.05),
-            link(3, 0.48, "oscillatory", 50 * 0.07), link(4, 0.46, "accelerated"), link(5, 0.44, "accelerated")]
-    for r in rows:
-        r.update(settled="true", t_end_s="4.0")
-    rows[2].update(settled="false", t_end_s="10.0")  # 0.48 never agreed: its "oscillatory" is no verdict
-    s = one(rows, [grid("FR-FR", 0.54, 1, "oscillatory")])
-    assert (s["phi_min"], s["phi_fall"], s["end"]) == (0.50, None, "unsettled")
-    assert s["phi_min_note"] == ("upper bound: the branch stops at 0.48 (unsettled at t = 10.0 s, last judged "
-                                 "oscillatory) before it falls into free fall")
-    # the fit leaves 0.48 out: only 0.52 and 0.50 are settled oscillations before the free fall
-    # at 0.46, not determined, where all three links gave 0.55
-    assert s["phi_cr"] is None and s["hopf_n"] == 2
-    # the same table with 0.48 settled walks on to the free fall at 0.46
-    rows[2].update(settled="true")
-    s = one(rows, [grid("FR-FR", 0.54, 1, "oscillatory")])
-    assert (s["phi_min"], s["phi_fall"], s["end"]) == (0.48, 0.46, "free fall")
-    assert s["phi_cr"] == pytest.approx(0.55, abs=1e-9)
-
-
-def test_links_without_a_settle_rule_are_walked_as_before():
-    rows = [link(1, 0.52, "oscillatory", 1.0), link(2, 0.50, "accelerated")]
-    rows[0].update(settled="", t_end_s="3.0")
-    s = one(rows, [grid("FR-FR", 0.54, 1, "oscillatory")])
-    assert (s["phi_min"], s["phi_fall"], s["end"]) == (0.52, 0.50, "free fall")
-
-
-def test_a_branch_that_stops_at_an_unsettled_link_before_any_wave_says_so():
-    rows = [link(1, 0.55, "steady"), link(2, 0.54, "oscillatory", 0.02)]
-    rows[0].update(settled="true", t_end_s="6.0")
-    rows[1].update(settled="false", t_end_s="8.0")
-    s = one(rows, [grid("FR-FR", 0.56, 1, "steady")])
-    assert (s["phi_min"], s["end"]) == (None, "unsettled")
-    assert s["phi_min_note"] == ("no state of the branch sustains a wave before it stops at 0.54 "
-                                 "(unsettled at t = 8.0 s, last judged oscillatory)")
-
-
-def test_the_hopf_fit_takes_the_settled_links_on_both_sides_of_an_unsettled_one():
-    # A² = 50 (0.55 - phi) at 0.53, 0.52, 0.50; 0.51 unsettled (its amplitude off the line): phi_min
-    # stops at 0.51, the fit goes on through it and finds 0.55 from the other three
-    rows = [link(1, 0.53, "oscillatory", 50 * 0.02), link(2, 0.52, "oscillatory", 50 * 0.03),
-            link(3, 0.51, "oscillatory", 9.0), link(4, 0.50, "oscillatory", 50 * 0.05), link(5, 0.48, "accelerated")]
-    for r in rows:
-        r.update(settled="true", t_end_s="6.0")
-    rows[2].update(settled="false", t_end_s="8.0")
-    s = one(rows, [grid("FR-FR", 0.54, 1, "steady")])
-    assert (s["phi_min"], s["end"]) == (0.52, "unsettled")
-    assert s["phi_cr"] == pytest.approx(0.55, abs=1e-9) and s["hopf_n"] == 3

@@ -83,3 +83,75 @@ def claim_verdict(result, last_oscillating, first_after):
     hi = (first_after if first_after is not None else math.inf) + 2 * result["phi_cr_se"]
     inside = lo <= result["phi_cr"] <= hi
     return "supported" if inside and result["r2"] >= 0.8 else "partly supported"
+
+
+# ---- weighted fits (issue 35): points with their standard errors -------------------------------------
+Z95 = 1.959964
+# Student's t, two-sided 95 % (0.975 quantile), 1..30 degrees of freedom
+_T95 = [12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646, 2.3060, 2.2622, 2.2281, 2.2010, 2.1788, 2.1604,
+        2.1448, 2.1314, 2.1199, 2.1098, 2.1009, 2.0930, 2.0860, 2.0796, 2.0739, 2.0687, 2.0639, 2.0595, 2.0555,
+        2.0518, 2.0484, 2.0452, 2.0423]
+
+
+def t95(dof: int) -> float:
+    """The 0.975 quantile of Student's t with dof degrees of freedom (beyond 30 the Cornish-Fisher
+    expansion about the normal's, within 1e-4)."""
+    if dof < 1:
+        return math.inf
+    if dof <= len(_T95):
+        return _T95[dof - 1]
+    z = Z95
+    return z + (z ** 3 + z) / (4 * dof) + (5 * z ** 5 + 16 * z ** 3 + 3 * z) / (96 * dof ** 2)
+
+
+def weighted_line(x, y, s) -> dict | None:
+    """Weighted least squares y = a + b x with the points' standard errors s (all > 0). The errors
+    are taken as known: the covariance of (a, b) is (X^T W X)^-1, and where the points scatter more
+    than their errors say (chi^2/dof > 1) it is scaled by chi^2/dof (the Birge ratio squared), and
+    the 95 % intervals then use Student's t with n - 2 degrees of freedom instead of the normal's
+    1.96 (`k95`). None for fewer than two distinct x. Returns a, b, cov, chi2, dof, chi2_dof,
+    scaled (whether the errors were scaled), k95 and b_se."""
+    x, y, s = (np.asarray(v, float) for v in (x, y, s))
+    if len(set(x.tolist())) < 2 or not np.all(s > 0):
+        return None
+    w = 1.0 / s ** 2
+    X = np.column_stack([np.ones_like(x), x])
+    cov = np.linalg.inv(X.T @ (X * w[:, None]))
+    a, b = cov @ (X.T @ (w * y))
+    chi2 = float((w * (y - a - b * x) ** 2).sum())
+    dof = len(x) - 2
+    chi2_dof = chi2 / dof if dof > 0 else None
+    scaled = chi2_dof is not None and chi2_dof > 1
+    if scaled:
+        cov = cov * chi2_dof
+    return {"a": float(a), "b": float(b), "cov": cov, "chi2": chi2, "dof": dof, "chi2_dof": chi2_dof, "scaled": scaled,
+            "k95": t95(dof) if scaled else Z95, "b_se": math.sqrt(float(cov[1, 1]))}
+
+
+def weighted_fit(points) -> dict:
+    """phi_cr from A^2 = b (phi_cr - phi) weighted by the amplitudes' standard errors (issue 35):
+    points (phi, A, sigma_A, label), sigma(A^2) = 2 A sigma_A, over the upper branch (upper_branch:
+    from the phi of largest mean amplitude upwards). Returns phi_cr, phi_cr_se (delta method on
+    -a/b with the fit's covariance, scaled as weighted_line says), slope, chi2_dof, n and the
+    points used; or phi_cr None and `why` (fewer than three solid fractions on the upper branch, an
+    A^2 that does not change with phi)."""
+    pts = [p for p in points if p[1] is not None and p[2] is not None and p[1] > 0 and p[2] > 0]
+    phis = sorted({p[0] for p in pts})
+    none = {"phi_cr": None, "phi_cr_se": None, "slope": None, "chi2_dof": None, "n": 0, "points": []}
+    if len(phis) < 3:
+        return {**none, "why": f"{len(phis)} solid fraction(s) with a wave amplitude and its error, the fit needs 3",
+                "phis": phis}
+    peak = set(p for p, _ in upper_branch([(p[0], p[1]) for p in pts]))
+    branch = sorted((p for p in pts if p[0] in peak), key=lambda p: (p[0], str(p[3])))
+    upper = sorted({p[0] for p in branch})
+    if len(upper) < 3:
+        return {**none, "why": f"the amplitude peaks at phi {upper[0]:.2f}, leaving {len(upper)} solid fraction(s) on the "
+                               f"upper branch ({', '.join(f'{p:.2f}' for p in upper)}), the fit needs 3", "phis": upper}
+    res = weighted_line([p[0] for p in branch], [p[1] ** 2 for p in branch], [2 * p[1] * p[2] for p in branch])
+    if res is None or res["b"] == 0:
+        return {**none, "why": "A² does not change with phi on the upper branch", "phis": upper}
+    a, b = res["a"], res["b"]
+    g = np.array([-1.0 / b, a / (b * b)])
+    var = float(g @ res["cov"] @ g)
+    return {"phi_cr": -a / b, "phi_cr_se": math.sqrt(var) if var >= 0 else None, "slope": b, "chi2_dof": res["chi2_dof"],
+            "scaled": res["scaled"], "n": len(branch), "points": branch, "phis": upper, "why": None}

@@ -172,10 +172,35 @@ def _one(x):
     return x if isinstance(x, str) else (str(x[0]) if len(x) else None)
 
 
+def interval_text(row: dict, key: str, fmt: str = "{:.3g}") -> str:
+    """A table row's estimate as 'value [lo, hi]' (its 95 % interval, issue 35), the value alone
+    where the row has no interval, '' without a value."""
+    value = row.get(key)
+    if value in (None, ""):
+        return ""
+    lo, hi = row.get(f"{key}_lo"), row.get(f"{key}_hi")
+    text = fmt.format(float(value))
+    if lo in (None, "") or hi in (None, ""):
+        return text
+    return f"{text} [{fmt.format(float(lo))}, {fmt.format(float(hi))}]"
+
+
+def confidence_text(row: dict) -> str:
+    """'yes', 'no (open: wave decaying)', or '' for a row made before issue 35 or without a regime."""
+    d = row.get("decided") or ""
+    if d == "true":
+        return "yes"
+    if d == "false":
+        return f"no (open: {row.get('open') or '?'})"
+    return ""
+
+
 def render(template: str, ctx: dict) -> str:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(os.path.dirname(os.path.abspath(template))),
                              autoescape=True, undefined=jinja2.StrictUndefined)
     env.filters["num"] = lambda x, fmt="{:.4g}": "" if x in (None, "") else fmt.format(float(x))
+    env.filters["interval"] = interval_text
+    env.filters["confidence"] = confidence_text
     return env.get_template(os.path.basename(template)).render(**ctx)
 
 
