@@ -183,3 +183,131 @@ def test_bs_wider_on_branches_undecided_when_a_link_it_walks_did_not_settle():
     c = on_branches(fr + bs, runs)["bs-wider"]
     assert c["verdict"] == "undecided" and "FR-FR link 2 at 0.50 (from 0.54, seed 1)" in c["finding"], c["finding"]
     assert c["data"]["verdict_as_ended"] == "supported"
+
+
+# ---- issue 35: verdicts from intervals; an undecided regime decides nothing ------------------------
+
+import math  # noqa: E402
+
+import pytest  # noqa: E402
+
+
+def wlink(k, phi, f, se, walls="FR-FR", seed=1, src="0.56", regime="oscillatory", decided="true", open_=""):
+    """A link of branches.csv with its frequency's standard error and the regime's confidence."""
+    return {"walls": walls, "from": src, "seed": str(seed), "link": str(k), "phi": f"{phi:.2f}", "regime": regime,
+            "amplitude_d": "0.5", "amplitude_d_se": "0.02", "scaled_frequency": repr(f), "scaled_frequency_se": repr(se),
+            "decided": decided, "open": open_, "settled": "true"}
+
+
+def falling(walls, se, slope=-0.5, phis=(0.54, 0.52, 0.50), seed=1, src="0.56"):
+    return [wlink(k + 1, p, 0.3 + slope * (p - 0.5), se, walls, seed, src) for k, p in enumerate(phis)]
+
+
+BOTH = [run(0.56, "steady", settled="true"), run(0.56, "steady", walls="BS-BS", settled="true")]
+
+
+def test_frequency_decreases_on_branches_supported_from_the_weighted_slopes_intervals():
+    # exact lines, slope -0.5, se 0.005: sigma_b = 0.005 / sqrt(sum (phi - mean)²) = 0.005 / sqrt(0.0008)
+    c = on_branches(falling("FR-FR", 0.005) + falling("BS-BS", 0.005, slope=-0.4), BOTH)["frequency-decreases"]
+    sb = 0.005 / math.sqrt(0.0008)
+    assert c["verdict"] == "supported", c["finding"]
+    assert c["data"]["slopes"] == pytest.approx({"FR-FR": -0.5, "BS-BS": -0.4})
+    lo, hi = -0.5 - 1.959964 * sb, -0.5 + 1.959964 * sb
+    assert c["deciding"].startswith(f"FR-FR slope -0.5 [{lo:.3g}, {hi:.3g}]"), c["deciding"]
+    assert "not testable" not in c["finding"] and "falls" in c["finding"]
+    # the evidence: one row per link with its interval
+    assert c["evidence"]["columns"][2] == "f·sqrt(d/g) [95 %]" and len(c["evidence"]["rows"]) == 6
+    # rising on both: contradicted
+    up = on_branches(falling("FR-FR", 0.005, slope=0.5) + falling("BS-BS", 0.005, slope=0.4), BOTH)
+    assert up["frequency-decreases"]["verdict"] == "contradicted"
+
+
+def test_frequency_decreases_undecided_when_a_slopes_interval_holds_zero():
+    # BS-BS's errors four times larger: sigma_b = 0.707, the interval [-1.9, 0.89] holds 0
+    c = on_branches(falling("FR-FR", 0.005) + falling("BS-BS", 0.02, slope=-0.5), BOTH)["frequency-decreases"]
+    assert c["verdict"] == "undecided", c["finding"]
+    assert "the BS-BS slope's interval holds 0" in c["finding"]
+    assert "the verdicts it allows: partly supported, supported" in c["finding"]
+    assert "narrower frequency intervals (longer links)" in c["finding"]
+    # one pair alone, decided: partly supported, as before issue 35
+    assert on_branches(falling("FR-FR", 0.005), BOTH)["frequency-decreases"]["verdict"] == "partly supported"
+
+
+def test_an_undecided_wave_that_would_change_the_trend_leaves_it_undecided():
+    fr = falling("FR-FR", 0.005) + falling("BS-BS", 0.005, slope=-0.4)
+    # a fourth FR-FR link whose wave is undecided, far above the line: counted, the slope rises
+    odd = wlink(4, 0.48, 0.9, 0.005, regime="steady", decided="false", open_="wave")
+    c = on_branches(fr + [odd], BOTH)["frequency-decreases"]
+    assert c["verdict"] == "undecided", c["finding"]
+    assert "with the 1 undecided wave(s) counted (FR-FR link 4 at 0.48 (from 0.56, seed 1): undecided (open: wave))" in c["finding"]
+    assert "the undecided waves change it" in c["finding"] and "and the undecided waves decided" in c["finding"]
+    # on the line it changes nothing: supported
+    odd["scaled_frequency"] = repr(0.3 - 0.5 * (0.48 - 0.5))
+    assert on_branches(fr + [odd], BOTH)["frequency-decreases"]["verdict"] == "supported"
+    # a link decided in free fall is no point at all
+    fallen = wlink(4, 0.48, 0.9, 0.005, regime="accelerated")
+    assert on_branches(fr + [fallen], BOTH)["frequency-decreases"]["verdict"] == "supported"
+
+
+def test_fr_faster_on_branches_from_the_difference_and_its_interval():
+    fr = falling("FR-FR", 0.005)
+    bs = [dict(r, scaled_frequency=repr(float(r["scaled_frequency"]) - 0.05)) for r in falling("BS-BS", 0.005)]
+    c = on_branches(fr + bs, BOTH)["fr-faster"]
+    # FR-FR 0.05 higher at each phi, se hypot(0.005, 0.005): [0.036, 0.064]
+    assert c["verdict"] == "supported", c["finding"]
+    half = 1.959964 * math.hypot(0.005, 0.005)
+    assert f"FR-FR−BS-BS at 0.50: 0.05 [{0.05 - half:.3g}, {0.05 + half:.3g}]" in c["deciding"], c["deciding"]
+    close = [dict(r, scaled_frequency=repr(float(r["scaled_frequency"]) - 0.005)) for r in falling("BS-BS", 0.005)]
+    c = on_branches(fr + close, BOTH)["fr-faster"]
+    assert c["verdict"] == "undecided" and "the difference's interval holds 0 at φ̄ 0.50, 0.52, 0.54" in c["finding"], c["finding"]
+
+
+def test_an_undecided_regime_counts_as_an_unsettled_run_and_is_named():
+    def sustained(rows):
+        return claims.symmetric_sustained(rows, tables.Walls(rows))
+    both = [run(0.50, "oscillatory", 1), run(0.50, "oscillatory", 1, "BS-BS")]
+    for r in both:
+        r.update(decided="true", open="")
+    open_ = dict(run(0.52, "oscillatory", 2), decided="false", open="decaying")
+    c = sustained(both + [open_])
+    assert c["verdict"] == "undecided" and c["data"]["verdict_as_ended"] == "supported", c
+    assert ("Undecided: 1 of the 3 runs it rests on decide nothing (FR-FR 0.52 seed 2: undecided (open: decaying)); "
+            "with their best estimates it would be supported.") in c["finding"], c["finding"]
+    assert c["n_undecided"] == 1 and c["runs_text"] == "3, no settle rule; 1 undecided"
+    # decided but unsettled (only its precision failed): it decides
+    assert sustained(both + [dict(open_, decided="true", open="", settled="false")])["verdict"] == "supported"
+
+
+def test_an_undecided_seed_counts_against_its_cells_decision():
+    runs = cell(0.35, "oscillatory", 4) + cell(0.50, "steady", 4)
+    for r in runs:
+        r.update(decided="true")
+    runs[-1].update(decided="false", open="wave")
+    c = order(runs)
+    assert c["verdict"] == "undecided", c["finding"]
+    assert "0.50: steady in 4 of 4 seeds (1 undecided), 95 % interval [0.30, 0.95]" in c["finding"], c["finding"]
+    assert c["deciding"] == "1 of 2 cells decided (Wilson 95 % lower bound > 0.5), they give not testable"
+    assert c["evidence"]["rows"][1] == ["0.50", "steady", "4 of 4", "3", "[0.30, 0.95]", "no"]
+
+
+def test_cold_release_frequency_and_temperature_claims_from_the_runs_intervals():
+    def wave(walls, phi, seed, f, se, t_lo=1.0, t_hi=100.0, t_se=1.0):
+        r = run(phi, "oscillatory", seed, walls)
+        r.update(decided="true", open="", scaled_frequency=repr(f), scaled_frequency_se=repr(se),
+                 temperature_lo_final=repr(t_lo), temperature_hi_final=repr(t_hi),
+                 temperature_lo_lo=repr(t_lo - 2 * t_se), temperature_lo_hi=repr(t_lo + 2 * t_se),
+                 temperature_hi_lo=repr(t_hi - 2 * t_se), temperature_hi_hi=repr(t_hi + 2 * t_se))
+        return r
+    runs = [wave(w, p, s, 0.3 - 0.5 * (p - 0.5) - (0.05 if w == "BS-BS" else 0), 0.005)
+            for w in ("FR-FR", "BS-BS") for p in (0.46, 0.50, 0.54) for s in (1, 2)]
+    c = claims.frequency_decreases([], tables.Walls(runs), runs)
+    assert c["verdict"] == "supported" and c["data"]["slopes"] == pytest.approx({"FR-FR": -0.5, "BS-BS": -0.5}), c["finding"]
+    assert "over 6 decided waves (runs)" in c["finding"] and c["protocol"] == "cold release"
+    f = claims.flat_rough_faster([], tables.Walls(runs), runs)
+    assert f["verdict"] == "supported" and f["data"]["common"] == pytest.approx([0.46, 0.50, 0.54]), f["finding"]
+    # bs-hotter: FR-BS at 0.35, the bumpy wall's interval above the flat one's, then overlapping
+    mixed = [wave("FR-BS", 0.35, 1, 0.2, 0.01, t_lo=1.0, t_hi=100.0)]
+    assert claims.bumpy_hotter(mixed)["verdict"] == "supported"
+    mixed = [wave("FR-BS", 0.35, 1, 0.2, 0.01, t_lo=10.0, t_hi=11.0, t_se=1.0)]
+    h = claims.bumpy_hotter(mixed)
+    assert h["verdict"] == "undecided" and "intervals overlap for seed(s) 1" in h["finding"], h["finding"]

@@ -151,7 +151,7 @@ def critical(points: list) -> dict:
     if res["phi_cr"] is None:
         return {**out, "note": f"not determined: {res['why']}"}
     span = f"{_p(res['phis'][0])}..{_p(res['phis'][-1])}"
-    chi = f"chi²/dof = {res['chi2_dof']:.2g}" if res["chi2_dof"] is not None else "no degree of freedom left"
+    chi = f"chi²/dof {hopf.chi2_text(res['chi2_dof'])}" if res["chi2_dof"] is not None else "no degree of freedom left"
     if res["slope"] >= 0:
         return {**out, "note": f"A² grows with phi over {span} (slope {res['slope']:.3g} d²): no Hopf onset above the "
                                "branch, phi_cr is not an edge"}

@@ -104,6 +104,11 @@ def t95(dof: int) -> float:
     return z + (z ** 3 + z) / (4 * dof) + (5 * z ** 5 + 16 * z ** 3 + 3 * z) / (96 * dof ** 2)
 
 
+def chi2_text(x) -> str:
+    """chi^2/dof in a few characters ('< 0.01' for a fit that goes through its points)."""
+    return "< 0.01" if x < 0.01 else f"{x:.2g}"
+
+
 def weighted_line(x, y, s) -> dict | None:
     """Weighted least squares y = a + b x with the points' standard errors s (all > 0). The errors
     are taken as known: the covariance of (a, b) is (X^T W X)^-1, and where the points scatter more

@@ -48,7 +48,7 @@ from chutewave_workflow.claims.branches import (bumpy_wider_branches, flat_rough
 from chutewave_workflow.claims.cold_release import (_cells, asymmetric_decays, bumpy_hotter, bumpy_wider,  # noqa: F401
                                                     flat_rough_faster, frequency_decreases, hopf_onset, regime_order,
                                                     symmetric_sustained)
-from chutewave_workflow.claims.verdicts import DECIDED, ORDER_RANK, seed_share, settled_state, settled_text  # noqa: F401
+from chutewave_workflow.claims.verdicts import DECIDED, ORDER_RANK, blocking, seed_share, settled_state, settled_text  # noqa: F401
 from chutewave_workflow.tables import BUMPY, FLAT, MIXED, Walls  # noqa: F401 - readings.py and the tests build Walls here
 
 

@@ -6,8 +6,8 @@ from chutewave_workflow import branch_summary
 from chutewave_workflow.tables import Walls
 from chutewave_workflow.tables import optional_float as _f
 from chutewave_workflow.claims.verdicts import (ORDER_RANK, PAPER_BS_WIDER, PAPER_FREQ_DECREASES, PAPER_FR_FASTER,
-                                                PAPER_REGIME_ORDER, claim, order_verdict, run_name, settled_state,
-                                                slope, slope_verdict)
+                                                PAPER_REGIME_ORDER, blocking, claim, faster_claim, has_intervals,
+                                                order_verdict, run_name, slope, slope_verdict, trend_claim)
 
 
 # Each reads the branches of the symmetric pairs Walls(runs) picks (their walls labels are grid runs').
@@ -43,7 +43,7 @@ def _waving_links(branch_rows, walls, source_regimes) -> list[dict]:
     out = []
     for (src, seed), links in _branches_of(branch_rows, walls).items():
         source_regime = source_regimes.get((walls, src, seed))
-        if source_regime == "oscillatory":
+        if (source_regime or {}).get("regime") == "oscillatory":
             out.append({"phi": src, "seed": seed, "grid_run": True})
         e = branch_summary.edge(source_regime, links)
         out += [{**l, "grid_run": False} for l in e["on_branch"] if l["regime"] == "oscillatory"]
@@ -51,7 +51,16 @@ def _waving_links(branch_rows, walls, source_regimes) -> list[dict]:
 
 
 def _source_regimes(runs) -> dict:
-    return {(r["walls"], f"{float(r['phi']):.2f}", int(r["seed"])): r["regime"] for r in runs}
+    """Each grid run's row by (walls, phi, seed): a branch's source (branch_summary.edge reads its
+    accelerated criterion, .get('regime') its regime)."""
+    return {(r["walls"], f"{float(r['phi']):.2f}", int(r["seed"])): r for r in runs}
+
+
+def _on_branch(branch_rows, walls, runs) -> list[dict]:
+    """The links of every branch of `walls` on its wave branch (before its fall or a stop)."""
+    src = _source_regimes(runs)
+    return [l for (p, seed), links in _branches_of(branch_rows, walls).items()
+            for l in branch_summary.edge(src.get((walls, p, seed)), links)["on_branch"]]
 
 
 def _walked(branch_rows, labels, runs) -> list[dict]:
@@ -91,25 +100,36 @@ def regime_order_branches(branch_rows, runs):
     branches = _branch_states(branch_rows, fr, runs)
     basis = [row for states in branches.values() for _, _, row in states]
     every = [[(p, r) for p, r, _ in states] for states in branches.values()]
-    settled = [[(p, r) for p, r, row in states if settled_state(row) != "false"] for states in branches.values()]
+    settled = [[(p, r) for p, r, row in states if blocking(row) is None] for states in branches.values()]
     observed, decided = order_verdict(every), order_verdict(settled)
     text = "; ".join(f"from {p} seed {seed}: " + (", ".join(
-        f"{q:.2f} {r}" + (" (unsettled)" if settled_state(row) == "false" else "") for q, r, row in states) or "no state")
+        f"{q:.2f} {r}" + (f" ({blocking(row)})" if blocking(row) else "") for q, r, row in states) or "no state")
         for (p, seed), states in sorted(branches.items()))
     found = f"{fr} branch states in the order followed (source first): {text}. "
     if observed == "not testable":
         return claim("regime-order", PAPER_REGIME_ORDER, found + "Only one regime class along the branches.", "not testable",
-                      protocol="branch", basis=basis, judge_settled=False)
+                      protocol="branch", basis=basis, judge_settled=False, deciding="one regime class")
     found += ("They do not follow the paper's order." if observed == "contradicted" else "They follow the paper's order.")
     verdict = observed
+    open_ = [row for row in basis if blocking(row)]
     if decided != observed:
         verdict = "undecided"
-        open_ = [row for row in basis if settled_state(row) == "false"]
-        found += (f" Undecided: {len(open_)} of the {len(basis)} states did not settle "
-                  f"({', '.join(run_name(r) for r in open_)}); the settled states alone give {decided}. "
-                  "Deciding it needs them settled (a longer time.settle.max).")
+        if all(blocking(r) == "unsettled" for r in open_):
+            found += (f" Undecided: {len(open_)} of the {len(basis)} states did not settle "
+                      f"({', '.join(run_name(r) for r in open_)}); the settled states alone give {decided}. "
+                      "Deciding it needs them settled (a longer time.settle.max).")
+        else:
+            found += (f" Undecided: {len(open_)} of the {len(basis)} states decide nothing "
+                      f"({', '.join(f'{run_name(r)}: {blocking(r)}' for r in open_)}); the decided states alone give "
+                      f"{decided}. Deciding it needs their open criteria decided (longer links: narrower intervals).")
+    n_states = sum(len(v) for v in branches.values())
+    evidence = {"columns": ["branch", "φ̄", "regime", "decides?"],
+                "rows": [[f"from {p} seed {seed}", f"{q:.2f}", r, blocking(row) or "decides"]
+                         for (p, seed), states in sorted(branches.items()) for q, r, row in states],
+                "caption": "Each branch's states in the order followed, its source first."}
     return claim("regime-order", PAPER_REGIME_ORDER, found, verdict, protocol="branch", basis=basis, judge_settled=False,
-                  decided_verdict=decided)
+                  decided_verdict=decided, evidence=evidence,
+                  deciding=f"{n_states - len(open_)} of {n_states} states decide; they give {decided}")
 
 
 def bumpy_wider_branches(branch_rows, runs):
@@ -136,7 +156,8 @@ def bumpy_wider_branches(branch_rows, runs):
         verdict = "not testable"
     else:
         verdict = "supported" if (spans[bb] or 0) > (spans[fr] or 0) else "contradicted"
-    return claim("bs-wider", PAPER_BS_WIDER, found, verdict, protocol="branch", basis=basis, spans=spans)
+    deciding = "; ".join(f"{w} span {spans[w]:.2f}" if spans[w] is not None else f"{w} no wave" for w in (bb, fr))
+    return claim("bs-wider", PAPER_BS_WIDER, found, verdict, protocol="branch", basis=basis, spans=spans, deciding=deciding)
 
 
 def _branch_frequency_points(branch_rows, walls, runs) -> dict:
@@ -150,6 +171,20 @@ def _branch_frequency_points(branch_rows, walls, runs) -> dict:
 
 
 def frequency_decreases_branches(branch_rows, runs):
+    """frequency-decreases along the branches: from the links' intervals where branches.csv has
+    them (issue 35; verdicts.trend_claim over the links on each pair's wave branch, the sources
+    left out: their frequency belongs to the cold-release protocol), else the least-squares slope
+    over the oscillatory links, decided by its sign."""
+    if has_intervals(branch_rows):
+        pairs = [w for w in Walls(runs).symmetric() if any(r["walls"] == w for r in branch_rows)]
+        absent = [w for w in Walls(runs).symmetric() if w not in pairs]
+        verdict, found, deciding, evidence, slopes, pts = trend_claim(
+            {w: _on_branch(branch_rows, w, runs) for w in pairs}, "branch", "links", "fig11")
+        if absent:
+            found = f"{' and '.join(absent)}: no branch in this study. " + found
+        basis = [p[3] for dec, opn in pts.values() for p in dec + opn]
+        return claim("frequency-decreases", PAPER_FREQ_DECREASES, found, verdict, protocol="branch", basis=basis,
+                      judge_settled=False, slopes=slopes, deciding=deciding, evidence=evidence)
     parts, slopes = [], {}
     for w in Walls(runs).symmetric():
         if not any(r["walls"] == w for r in branch_rows):
@@ -167,7 +202,8 @@ def frequency_decreases_branches(branch_rows, runs):
     found = "; ".join(parts) + "."
     verdict = slope_verdict(slopes)
     return claim("frequency-decreases", PAPER_FREQ_DECREASES, found, verdict, protocol="branch",
-                  basis=_walked(branch_rows, tuple(slopes), runs), slopes=slopes)
+                  basis=_walked(branch_rows, tuple(slopes), runs), slopes=slopes,
+                  deciding="; ".join(f"{w} slope {b:.3g} (no interval)" for w, b in slopes.items()) or "no trend")
 
 
 def flat_rough_faster_branches(branch_rows, runs):
@@ -175,6 +211,15 @@ def flat_rough_faster_branches(branch_rows, runs):
     missing = _missing(branch_rows, (fr, bb))
     if missing:
         return claim("fr-faster", PAPER_FR_FASTER, missing, "not testable", protocol="branch")
+    if has_intervals(branch_rows):
+        verdict, found, deciding, evidence, common = faster_claim(_on_branch(branch_rows, fr, runs),
+                                                                  _on_branch(branch_rows, bb, runs), fr, bb, "links")
+        if verdict is None:
+            return claim("fr-faster", PAPER_FR_FASTER, found, "not testable", protocol="branch", deciding="no common φ̄")
+        at = {f"{p:.2f}" for p in common}
+        basis = [l for w in (fr, bb) for l in _on_branch(branch_rows, w, runs) if f"{float(l['phi']):.2f}" in at]
+        return claim("fr-faster", PAPER_FR_FASTER, found, verdict, protocol="branch", basis=basis, judge_settled=False,
+                      common=common, deciding=deciding, evidence=evidence)
     mean = {w: {p: (sum(fs) / len(fs), len(fs)) for p, fs in _branch_frequency_points(branch_rows, w, runs).items()}
             for w in (fr, bb)}
     common = sorted(set(mean[fr]) & set(mean[bb]))
@@ -186,4 +231,4 @@ def flat_rough_faster_branches(branch_rows, runs):
                       f"{bb} {mean[bb][p][0]:.3g} ({mean[bb][p][1]} link(s))" for p in common) + "."
     verdict = "supported" if len(higher) == len(common) else ("contradicted" if not higher else "partly supported")
     return claim("fr-faster", PAPER_FR_FASTER, found, verdict, protocol="branch", basis=_walked(branch_rows, (fr, bb), runs),
-                  common=common)
+                  common=common, deciding=f"{fr} higher at {len(higher)} of {len(common)} common φ̄ (no interval)")

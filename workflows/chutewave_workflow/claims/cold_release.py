@@ -9,8 +9,8 @@ from chutewave_workflow.tables import MIXED, Walls
 from chutewave_workflow.tables import OSCILLATING as OSC
 from chutewave_workflow.tables import optional_float as _f
 from chutewave_workflow.claims.verdicts import (ORDER_RANK, PAPER_BS_WIDER, PAPER_FREQ_DECREASES, PAPER_FR_FASTER,
-                                                PAPER_REGIME_ORDER, claim, order_verdict, runs_of, seed_share,
-                                                settled_state, slope, slope_verdict)
+                                                PAPER_REGIME_ORDER, blocking, claim, every_way, faster_claim, has_intervals,
+                                                order_verdict, runs_of, seed_share, slope, slope_verdict, trend_claim)
 
 
 def _cells(runs, walls) -> list[dict]:
@@ -25,19 +25,22 @@ def _cells(runs, walls) -> list[dict]:
         rs = groups[phi]
         regime = aggregate.majority([r["regime"] for r in rs])
         in_class = [r for r in rs if ORDER_RANK[r["regime"]] == ORDER_RANK[regime]]
-        k = sum(settled_state(r) != "false" for r in in_class)
+        k = sum(blocking(r) is None for r in in_class)  # settled (or no rule), and decided since issue 35
         _, lo, hi = shares.wilson(k, len(rs))
         eng = shares.cell_stats([r["regime"] for r in rs])
         out.append({"phi": phi, "regime": regime, "n": len(rs), "k": k, "k_class": len(in_class), "low": lo, "high": hi,
                     "decided": lo > 0.5, "n_engaged": eng["n_engaged"], "engaged_low": eng["engaged_low"],
-                    "engaged_high": eng["engaged_high"], "runs": rs})
+                    "engaged_high": eng["engaged_high"], "runs": rs,
+                    "undecided": sum(blocking(r) not in (None, "unsettled") for r in in_class)})
     return out
 
 
 def _cell_text(c) -> str:
-    unsettled = c["k_class"] - c["k"]
+    undecided = c.get("undecided", 0)
+    unsettled = c["k_class"] - c["k"] - undecided
+    why = ", ".join(x for x in (f"{unsettled} unsettled" if unsettled else "", f"{undecided} undecided" if undecided else "") if x)
     t = (f"{c['phi']:.2f}: {c['regime']} in {seed_share(c['k_class'], c['n'])}"
-         + (f" ({unsettled} unsettled)" if unsettled else "") + f", 95 % interval [{c['low']:.2f}, {c['high']:.2f}]")
+         + (f" ({why})" if why else "") + f", 95 % interval [{c['low']:.2f}, {c['high']:.2f}]")
     if ORDER_RANK[c["regime"]] in (0, 3):  # not engaged: the share fig9 draws says the same from the other side
         t += f" (walls engaged in {c['n_engaged']} of {c['n']}, [{c['engaged_low']:.2f}, {c['engaged_high']:.2f}])"
     return t
@@ -56,7 +59,7 @@ def regime_order(runs, walls: Walls):
     observed = order_verdict([seq])
     if observed == "not testable":
         return claim("regime-order", paper, f"Only one regime class over the grid ({text}).", "not testable",
-                      basis=basis, judge_settled=False, sequence=seq)
+                      basis=basis, judge_settled=False, sequence=seq, deciding="one regime class")
     found = f"{fr} majority regime by phi: {text}. " + (
         "The regimes do not follow the paper's order with increasing phi." if observed == "contradicted" else
         "The regimes follow the paper's order with increasing phi.")
@@ -72,8 +75,16 @@ def regime_order(runs, walls: Walls):
                   f"of the cell's seeds, settled ones only, with a 95 % Wilson interval wholly above 0.5): "
                   f"{'; '.join(_cell_text(c) for c in open_cells)}; {alone}. Deciding it needs more seeds in those "
                   "cells (at least 4, settled and agreeing) or the branch verdict.")
+    deciding = (f"{len(cells) - len(open_cells)} of {len(cells)} cells decided (Wilson 95 % lower bound > 0.5)"
+                + (f", they give {decided}" if decided_seq else ""))
+    evidence = {"columns": ["φ̄", "majority regime", "seeds in its class", "deciding seeds", "95 % interval", "decided"],
+                "rows": [[f"{c['phi']:.2f}", c["regime"], f"{c['k_class']} of {c['n']}", str(c["k"]),
+                          f"[{c['low']:.2f}, {c['high']:.2f}]", "yes" if c["decided"] else "no"] for c in cells],
+                "caption": "A cell's majority is decided when the Wilson interval of its deciding seeds' share (settled, "
+                           "their regime decided) lies wholly above 0.5."}
     return claim("regime-order", paper, found, verdict, basis=basis, judge_settled=False, sequence=seq,
-                  undecided_cells=[c["phi"] for c in open_cells], decided_verdict=decided)
+                  undecided_cells=[c["phi"] for c in open_cells], decided_verdict=decided, deciding=deciding,
+                  evidence=evidence)
 
 
 def bumpy_wider(freq, walls: Walls, runs=None):
@@ -101,7 +112,8 @@ def bumpy_wider(freq, walls: Walls, runs=None):
         verdict = "not testable"
     else:
         verdict = "supported" if n_bs > n_fr else "contradicted"
-    return claim("bs-wider", paper, found, verdict, basis=basis, fr=osc[fr], bs=osc[bb])
+    return claim("bs-wider", paper, found, verdict, basis=basis, fr=osc[fr], bs=osc[bb],
+                  deciding=f"sustained waves at {n_bs} grid φ̄ ({bb}) against {n_fr} ({fr})")
 
 
 def symmetric_sustained(runs, walls: Walls | None = None):
@@ -114,7 +126,8 @@ def symmetric_sustained(runs, walls: Walls | None = None):
     if not rs:
         return claim("symmetric-sustained", paper, f"No {fr} or {bb} run oscillates.", "not testable")
     verdict = "supported" if n_dec == 0 else ("contradicted" if n_sus == 0 else "partly supported")
-    return claim("symmetric-sustained", paper, found, verdict, basis=rs, sustained=n_sus, decaying=n_dec)
+    return claim("symmetric-sustained", paper, found, verdict, basis=rs, sustained=n_sus, decaying=n_dec,
+                  deciding=f"{n_sus} of {len(rs)} waves sustained")
 
 
 def asymmetric_decays(runs, bumpy: str | None = None, walls: Walls | None = None):
@@ -131,11 +144,25 @@ def asymmetric_decays(runs, bumpy: str | None = None, walls: Walls | None = None
                       f"{aggregate.regime_counts_text([r['regime'] for r in runs if r['walls'] == fb])}).", "not testable")
     found = f"Of the {fb} runs that oscillate, {n_dec} decay and {n_sus} sustain the oscillation to the end."
     verdict = "supported" if n_sus == 0 else ("contradicted" if n_dec == 0 else "partly supported")
-    return claim("asymmetric-decays", paper, found, verdict, basis=rs, decaying=n_dec, sustained=n_sus)
+    return claim("asymmetric-decays", paper, found, verdict, basis=rs, decaying=n_dec, sustained=n_sus,
+                  deciding=f"{n_dec} of {len(rs)} waves decay")
 
 
 def frequency_decreases(freq, walls: Walls, runs=None):
+    """frequency-decreases by cold release: from the runs' intervals where regimes.csv has them
+    (issue 35; verdicts.trend_claim, one point per seed), else the least-squares slope over the
+    cells' mean frequencies, decided by its sign."""
     paper = PAPER_FREQ_DECREASES
+    pairs = walls.symmetric()
+    if runs and has_intervals(runs):
+        by_pair = {w: [r for r in runs if r["walls"] == w] for w in pairs if any(r["walls"] == w for r in runs)}
+        verdict, found, deciding, evidence, slopes, pts = trend_claim(by_pair, "cold release", "runs", "fig11")
+        missing = [w for w in pairs if w not in by_pair]
+        if missing:
+            found = f"{' and '.join(missing)}: not in this study's grid. " + found
+        basis = [p[3] for dec, opn in pts.values() for p in dec + opn]
+        return claim("frequency-decreases", paper, found, verdict, basis=basis, judge_settled=False, slopes=slopes,
+                      deciding=deciding, evidence=evidence)
     parts, slopes = [], {}
     for w in walls.symmetric():
         cells = sorted((float(r["phi"]), float(r["scaled_frequency_mean"]), int(r["n_oscillating"]), int(r["n_runs"]))
@@ -151,12 +178,24 @@ def frequency_decreases(freq, walls: Walls, runs=None):
     found = "; ".join(parts) + "."
     verdict = slope_verdict(slopes)
     basis = runs_of(runs, tuple(slopes), OSC)  # the oscillating runs of the pairs with a trend
-    return claim("frequency-decreases", paper, found, verdict, basis=basis, slopes=slopes)
+    return claim("frequency-decreases", paper, found, verdict, basis=basis, slopes=slopes,
+                  deciding="; ".join(f"{w} slope {b:.3g} (no interval)" for w, b in slopes.items()) or "no trend")
 
 
 def flat_rough_faster(freq, walls: Walls, runs=None):
+    """fr-faster by cold release: from the runs' intervals where regimes.csv has them (issue 35;
+    verdicts.faster_claim), else the cells' mean frequencies compared."""
     paper = PAPER_FR_FASTER
     ff, bb = walls.symmetric()
+    if runs and has_intervals(runs):
+        verdict, found, deciding, evidence, common = faster_claim([r for r in runs if r["walls"] == ff],
+                                                                  [r for r in runs if r["walls"] == bb], ff, bb, "runs")
+        if verdict is None:
+            return claim("fr-faster", paper, found, "not testable", deciding="no common φ̄")
+        at = {f"{p:.2f}" for p in common}
+        basis = [r for r in runs_of(runs, (ff, bb), OSC) if f"{float(r['phi']):.2f}" in at]
+        return claim("fr-faster", paper, found, verdict, basis=basis, judge_settled=False, common=common,
+                      deciding=deciding, evidence=evidence)
     fr = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == ff and _f(r["scaled_frequency_mean"]) is not None}
     bs = {r["phi"]: float(r["scaled_frequency_mean"]) for r in freq if r["walls"] == bb and _f(r["scaled_frequency_mean"]) is not None}
     n = {(r["walls"], r["phi"]): seed_share(int(r["n_oscillating"]), int(r["n_runs"])) for r in freq}
@@ -169,7 +208,8 @@ def flat_rough_faster(freq, walls: Walls, runs=None):
     verdict = "supported" if len(higher) == len(common) else ("contradicted" if not higher else "partly supported")
     at = {f"{float(p):.2f}" for p in common}
     basis = [r for r in runs_of(runs, (ff, bb), OSC) if f"{float(r['phi']):.2f}" in at]
-    return claim("fr-faster", paper, found, verdict, basis=basis, common=common)
+    return claim("fr-faster", paper, found, verdict, basis=basis, common=common,
+                  deciding=f"{ff} higher at {len(higher)} of {len(common)} common φ̄ (no interval)")
 
 
 def bumpy_hotter(runs, phi_target=0.35, bumpy: str | None = None, walls: Walls | None = None):
@@ -194,10 +234,31 @@ def bumpy_hotter(runs, phi_target=0.35, bumpy: str | None = None, walls: Walls |
     if not settled:
         return claim("bs-hotter", paper, found + " Every run is still accelerating at the end.", "not testable",
                       phi=phi, pairs=[p[:3] for p in pairs])
-    hotter = [s for s, lo, hi in settled if hi > lo]
-    verdict = "supported" if len(hotter) == len(settled) else ("contradicted" if not hotter else "partly supported")
-    return claim("bs-hotter", paper, found, verdict, basis=[r for r in at if r["regime"] != "accelerated"], phi=phi,
-                  pairs=settled)
+    held = [r for r in at if r["regime"] != "accelerated"]
+    # issue 35: with the temperatures' intervals a seed is hotter at the bumpy wall where the two
+    # intervals are apart, colder where they are apart the other way, open where they overlap
+    iv = {int(r["seed"]): tuple(_f(r.get(k)) for k in ("temperature_lo_lo", "temperature_lo_hi", "temperature_hi_lo",
+                                                        "temperature_hi_hi")) for r in held}
+    states = {}
+    for s, lo, hi in settled:
+        b = iv.get(s, (None,) * 4)
+        if None in b:
+            states[s] = "hotter" if hi > lo else "colder"
+        else:
+            states[s] = "hotter" if b[2] > b[1] else "colder" if b[3] < b[0] else "open"
+
+    def rule(st):
+        hot = [k for k, v in st.items() if v == "hotter"]
+        return "supported" if len(hot) == len(st) else ("contradicted" if not hot else "partly supported")
+    verdicts = every_way(states, rule, ways=("hotter", "colder"))
+    verdict = verdicts.pop() if len(verdicts) == 1 else "undecided"
+    ratios = [f"{hi / lo:.3g}" if lo > 0 else "∞" for _, lo, hi in settled]
+    if verdict == "undecided":
+        found += (" Undecided: the near-wall temperatures' 95 % intervals overlap for seed(s) "
+                  f"{', '.join(str(k) for k, v in states.items() if v == 'open')}; deciding it needs longer runs "
+                  "(narrower intervals).")
+    return claim("bs-hotter", paper, found, verdict, basis=held, phi=phi, pairs=settled,
+                  deciding=f"T_{name.split()[0]}/T_flat-rough = {', '.join(ratios)} at φ̄ {phi}")
 
 
 def hopf_onset(runs, freq, walls: Walls | None = None):
@@ -229,4 +290,6 @@ def hopf_onset(runs, freq, walls: Walls | None = None):
         found = "; ".join(parts) + "." if parts else f"No {pairs[0]} or {pairs[1]} run oscillates."
         return claim("hopf", paper, found, "not testable", fits=fits)
     verdict = (verdicts[0] if len(set(verdicts)) == 1 else "partly supported")
-    return claim("hopf", paper, "; ".join(parts) + ".", verdict, basis=runs_of(runs, tuple(fits), OSC), fits=fits)
+    return claim("hopf", paper, "; ".join(parts) + ".", verdict, basis=runs_of(runs, tuple(fits), OSC), fits=fits,
+                  deciding="; ".join(f"{w} φ̄_cr = {f['phi_cr']:.3f} ± {f['phi_cr_se']:.3f}, R² {f['r2']:.2f}"
+                                     for w, f in fits.items()))
