@@ -105,8 +105,10 @@ def test_report_shows_the_branch_tables_and_each_claims_protocol(in_tmp):
     assert row["phi_min_note"] in html and row["phi_cr_note"] in html
     assert [(c["id"], c["protocol"]) for c in ctx["claims"] if c["protocol"] == "branch"] == [
         ("regime-order", "branch"), ("bs-wider", "branch"), ("frequency-decreases", "branch"), ("fr-faster", "branch")]
-    assert "<td>bs-wider</td><td>branch</td>" in html and "No BS-BS branch in this study" in html
+    assert '<td><a href="#claim-bs-wider-branch">bs-wider</a></td><td>branch</td>' in html
+    assert 'id="claim-bs-wider-branch"' in html and "No BS-BS branch in this study" in html
     # each verdict with the runs it rests on and how many settled (tables without a settle column: none did)
     order = next(c for c in ctx["claims"] if c["id"] == "regime-order" and c["protocol"] == "branch")
     assert order["n_runs"] > 0 and order["runs_text"] == f"{order['n_runs']}, no settle rule", order
-    assert f"<td>regime-order</td><td>branch</td><td>{order['runs_text']}</td>" in html
+    assert (f'<td><a href="#claim-regime-order-branch">regime-order</a></td><td>branch</td><td>{order["verdict"]}</td>'
+            f'<td>{order["deciding"]}</td><td>{order["runs_text"]}</td></tr>') in html

@@ -36,3 +36,35 @@ def test_report_is_self_contained_and_shows_runs_claims_and_provenance(in_tmp):
     for p in [*s["tables"], *s["metrics"], "results/unit/analysis.yaml", "params/unit.yaml"]:
         assert cwflow.sha256_file(p) in html, f"sha256 of {p} missing from the report"
     assert "0123456789abcdef0123456789abcdef01234567" in html and "GNU-12.2.0" in html
+
+
+def test_the_claims_table_has_one_short_line_per_verdict_linked_to_its_evidence(in_tmp):
+    """Issue 35, item 5: the claims table reads at a glance, one line per verdict (claim, protocol,
+    verdict, the number that decides it, runs); the finding and its numbers are in the evidence
+    below, which each line links to."""
+    import html as htmllib
+    import re
+
+    s = _mini_study(in_tmp)
+    out = in_tmp / "index.html"
+    ctx = report.build_report(str(REPO / "reports/index.html.j2"), out, study_cfg=s["cfg"], configfiles=[],
+                              study_yaml="results/unit/study.yaml", analysis_yaml="results/unit/analysis.yaml",
+                              regimes_csv=s["tables"][0], frequencies_csv=s["tables"][1], figure_files=s["figures"],
+                              provenance_files=s["provenance"], chute="/bin/true", analyze="/bin/true",
+                              metrics_files=s["metrics"])
+    page = out.read_text()
+    table = page[page.index('<table class="claims">'):]
+    table = table[:table.index("</table>")]
+    lines = [l for l in table.split("\n") if l.startswith("<tr class=")]
+    assert len(lines) == len(ctx["claims"]) == table.count("<tr class=")
+    for line, c in zip(lines, ctx["claims"]):
+        cells = [htmllib.unescape(re.sub("<[^>]+>", "", x)) for x in re.findall(r"<td>(.*?)</td>", line)]
+        assert cells == [c["id"], c["protocol"], c["verdict"], c["deciding"], c["runs_text"]], (cells, c)
+        assert len(" ".join(cells)) <= 200, f"{c['id']}: a claims line of {len(' '.join(cells))} characters: {cells}"
+        anchor = re.search(r'href="#([^"]+)"', line).group(1)
+        assert anchor == c["anchor"] and page.count(f'id="{anchor}"') == 1
+        # the finding is in the claim's evidence, not in its line
+        ev = page[page.index(f'id="{anchor}"'):]
+        assert c["finding"] in htmllib.unescape(ev[:ev.index("</div>")]) and c["finding"] not in htmllib.unescape(line)
+    ids = [c["anchor"] for c in ctx["claims"]]
+    assert len(ids) == len(set(ids))

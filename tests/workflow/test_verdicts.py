@@ -71,6 +71,10 @@ def test_one_cold_release_seed_in_a_coin_flip_cell_leaves_regime_order_undecided
             in c["finding"]), c["finding"]
     assert "the decided cells alone (0.50, 0.54) give partly supported" in c["finding"]
     assert "more seeds in those cells" in c["finding"] and "or the branch verdict" in c["finding"]
+    # the claims table's line: one number, not the cells' intervals (those are in the evidence table)
+    assert c["deciding"] == "2 of 3 cells decided (Wilson 95 % lower bound > 0.5), they give partly supported"
+    assert [r[0] for r in c["evidence"]["rows"]] == ["0.50", "0.52", "0.54"]
+    assert c["evidence"]["rows"][1][3:] == ["1", "[0.21, 1.00]", "no"]
     # four seeds at 0.52 that fall freely decide it: contradicted
     decided = order(cell(0.50, "oscillatory", 4) + cell(0.52, "accelerated", 4) + cell(0.54, "steady", 4))
     assert decided["verdict"] == "contradicted"
@@ -256,10 +260,14 @@ def test_fr_faster_on_branches_from_the_difference_and_its_interval():
     # FR-FR 0.05 higher at each phi, se hypot(0.005, 0.005): [0.036, 0.064]
     assert c["verdict"] == "supported", c["finding"]
     half = 1.959964 * math.hypot(0.005, 0.005)
-    assert f"FR-FR−BS-BS at 0.50: 0.05 [{0.05 - half:.3g}, {0.05 + half:.3g}]" in c["deciding"], c["deciding"]
+    assert c["deciding"].startswith("FR-FR−BS-BS at 0.5"), c["deciding"]
+    assert c["deciding"].endswith(f": 0.05 [{0.05 - half:.3g}, {0.05 + half:.3g}] (nearest 0 of 3 φ̄)"), c["deciding"]
     close = [dict(r, scaled_frequency=repr(float(r["scaled_frequency"]) - 0.005)) for r in falling("BS-BS", 0.005)]
+    close[0]["scaled_frequency"] = repr(float(close[0]["scaled_frequency"]) - 0.045)  # 0.54 decided higher
     c = on_branches(fr + close, BOTH)["fr-faster"]
-    assert c["verdict"] == "undecided" and "the difference's interval holds 0 at φ̄ 0.50, 0.52, 0.54" in c["finding"], c["finding"]
+    # the deciding number is the open one at 0.50 or 0.52, not the decided 0.54
+    assert c["deciding"].startswith(("FR-FR−BS-BS at 0.50: 0.005 [", "FR-FR−BS-BS at 0.52: 0.005 [")), c["deciding"]
+    assert c["verdict"] == "undecided" and "the difference's interval holds 0 at φ̄ 0.50, 0.52 (" in c["finding"], c["finding"]
 
 
 def test_an_undecided_regime_counts_as_an_unsettled_run_and_is_named():

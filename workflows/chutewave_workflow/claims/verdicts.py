@@ -332,7 +332,11 @@ def faster_claim(fr_rows, bs_rows, fr: str, bb: str, what: str):
     if fo or bo:
         found += (f" With the {len(fo) + len(bo)} undecided wave(s) counted: "
                   + ("; ".join(line(p, x) for p, x in more["diffs"].items()) or "none") + ".")
-    deciding = "; ".join(f"{fr}−{bb} at {p:.2f}: {interval_text(x['diff'], x['lo'], x['hi'])}" for p, x in base["diffs"].items())
+    # the deciding number: the difference whose interval lies nearest 0 (the least decided one)
+    near = min(base["diffs"].items(), key=lambda px: min(abs(px[1]["lo"]), abs(px[1]["hi"])) *
+               (1 if px[1]["state"] != "open" else -1), default=None)
+    deciding = (f"{fr}−{bb} at {near[0]:.2f}: {interval_text(near[1]['diff'], near[1]['lo'], near[1]['hi'])}"
+                + (f" (nearest 0 of {len(base['diffs'])} φ̄)" if len(base["diffs"]) > 1 else "") if near else "")
     if len(verdicts) == 1:
         verdict = verdicts.pop()
     else:
