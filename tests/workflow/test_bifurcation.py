@@ -112,3 +112,39 @@ def test_report_shows_the_branch_tables_and_each_claims_protocol(in_tmp):
     assert order["n_runs"] > 0 and order["runs_text"] == f"{order['n_runs']}, no settle rule", order
     assert (f'<td><a href="#claim-regime-order-branch">regime-order</a></td><td>branch</td><td>{order["verdict"]}</td>'
             f'<td>{order["deciding"]}</td><td>{order["runs_text"]}</td></tr>') in html
+
+
+def test_every_point_with_an_interval_gets_its_bar_and_a_pooled_phi_cr_is_drawn_once(tmp_path, monkeypatch):
+    """Issue 35: amplitude and frequency bars per run, link and seed; two pooled seeds share one
+    phi_cr triangle."""
+    import math
+
+    from matplotlib.collections import LineCollection
+
+    def est(a, f, rel=0.1):
+        return {"amplitude_d_lo": a * (1 - rel), "amplitude_d_hi": a * (1 + rel), "amplitude_d_se": a * rel / 1.96,
+                "scaled_frequency_lo": f - 0.01, "scaled_frequency_hi": f + 0.01, "scaled_frequency_se": 0.01 / 1.96}
+    runs = [{"walls": "FR-FR", "phi": "0.56", "seed": s, "regime": "oscillatory", "amplitude_m": 0.2 * D,
+             "scaled_frequency": 0.09, "decided": "true", **est(0.2, 0.09)} for s in (1, 2)]
+    links = [{"walls": "FR-FR", "from": "0.56", "seed": s, "link": k + 1, "phi": p, "regime": "oscillatory",
+              "amplitude_d": math.sqrt(50 * (0.55 - float(p))), "scaled_frequency": 0.1 + k / 100, "source": "x",
+              "decided": "true", **est(math.sqrt(50 * (0.55 - float(p))), 0.1 + k / 100)}
+             for s in (1, 2) for k, p in enumerate(("0.54", "0.52", "0.50"))]
+    cols = ["walls", "phi", "seed", "regime", "amplitude_m", "scaled_frequency", "decided", *est(1, 1)]
+    (tmp_path / "regimes.csv").write_text(tables.to_csv(runs, cols))
+    (tmp_path / "branches.csv").write_text(tables.to_csv(links, branches.BRANCH_COLUMNS))
+    branch_summary.write(str(tmp_path / "branches.csv"), str(tmp_path / "regimes.csv"), str(tmp_path / "summary.csv"), D)
+    summary = tables.read_csv(tmp_path / "summary.csv")
+    assert {r["pooled"] for r in summary} == {"true"} and summary[0]["phi_cr"] == summary[1]["phi_cr"] != ""
+    seen = _capture(monkeypatch)
+    fig11.fig11_bifurcation(*(str(tmp_path / n) for n in ("regimes.csv", "branches.csv", "summary.csv")), D,
+                            "x.png", "x.pdf", {"command": ""})
+    amp, freq = seen["fig"].axes[:2]  # one wall pair: amplitude over frequency
+    for ax, key in ((amp, "amplitude_d"), (freq, "scaled_frequency")):
+        bars = [c for c in ax.collections if isinstance(c, LineCollection) and c.get_gid() == fig11.INTERVAL_GID]
+        assert len(bars) == 8, (key, len(bars))  # 2 cold-release runs and 6 links
+        spans = sorted((round(float(b.get_segments()[0][0][1]), 6), round(float(b.get_segments()[0][1][1]), 6)) for b in bars)
+        want = sorted((round(float(r[f"{key}_lo"]), 6), round(float(r[f"{key}_hi"]), 6)) for r in runs + links)
+        assert spans == want
+    # one triangle for the pooled pair of seeds
+    assert len([l for l in amp.lines if l.get_marker() == "v"]) == 1

@@ -34,8 +34,10 @@ CAPTIONS = {
                          "pair. Circles: cold-release runs in their regime's colour, filled where the wave is sustained "
                          "(oscillatory). Lines: continuation branches, from the grid run each starts at through its links, "
                          "arrows in the order followed; squares filled where a link sustains a wave, hollow where it does not "
-                         "(at its own amplitude); black X: link unresolved, grey bar: link not run; triangle: the branch's "
-                         "φ̄_cr ± 1 s.e. (Hopf fit over its links); grey band: the paper's 0.47 < φ̄ < 0.53.",
+                         "(at its own amplitude); thin bars: each point's 95 % interval (amplitude and frequency, per run, link "
+                         "and seed); black X: link unresolved, grey bar: link not run; triangle: φ̄_cr ± 1 s.e. (the "
+                         "weighted Hopf fit over the branches' wave links, the seeds of a start pooled where they agree); "
+                         "grey band: the paper's 0.47 < φ̄ < 0.53.",
     "fig12_animation": "The wave as it moves: a cross-section of the snapshots of the oscillating run fig10 shows, over at "
                        "least two periods of its wave, as an animation (below) and here one period as a strip of frames. "
                        "The section is a slab across x (|x − L_x/2| < w/2, w = min(L_x/2, 4 d) as in fig4), drawn to size in "

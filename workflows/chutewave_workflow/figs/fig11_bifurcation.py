@@ -2,7 +2,8 @@
 fraction per wall pair, the cold-release runs of the grid as points and each continuation branch
 as a line with arrows in the direction it was followed (tables/branches.csv), beside the paper's
 band 0.47 < phi < 0.53 and the branch's phi_cr (tables/branch_summary.csv); runs and links that
-ended unsettled (settled == "false", issue 28) ringed as in fig2."""
+ended unsettled (settled == "false", issue 28) ringed as in fig2; every point with its 95 %
+interval as a bar where the tables have one (issue 35: amplitude and frequency per run and link)."""
 
 
 import matplotlib
@@ -30,6 +31,22 @@ def _arrows(ax, pts, colour):
         ax.annotate("", xy=(x1, y1), xytext=(x0, y0),
                     arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.2, "shrinkA": 3, "shrinkB": 3,
                                 "mutation_scale": 10})
+
+
+INTERVAL_GID = "interval"  # the error bars' artists carry it, so that a test can find them
+
+
+def _bar(ax, x, y, row, key, colour, scale=1.0):
+    """The 95 % interval of the estimate `key` of a table row (its <key>_lo, <key>_hi columns,
+    issue 35) as a vertical bar through (x, y); nothing where the row has no interval."""
+    lo, hi = _f(row.get(f"{key}_lo")), _f(row.get(f"{key}_hi"))
+    if lo is None or hi is None:
+        return
+    lo, hi = lo * scale, hi * scale
+    bars = ax.errorbar([x], [y], yerr=[[max(0.0, y - lo)], [max(0.0, hi - y)]], fmt="none", ecolor=colour,
+                       elinewidth=0.8, capsize=2, alpha=0.8, zorder=1.5)
+    for artist in bars.lines[2]:
+        artist.set_gid(INTERVAL_GID)
 
 
 def _walls_shown(runs, links):
@@ -83,11 +100,13 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
             loose = status(r) == "false"
             if amp is not None:
                 ax_a.plot(float(r["phi"]), amp / d, "o", ms=5, mec=colour, mfc=colour if filled else "none", alpha=0.8, zorder=2)
+                _bar(ax_a, float(r["phi"]), amp / d, r, "amplitude_d", colour)
                 if loose:
                     ring(ax_a, float(r["phi"]), amp / d, ms=11)
             if r["regime"] in tables.OSCILLATING and _f(r["scaled_frequency"]) is not None:
                 ax_f.plot(float(r["phi"]), float(r["scaled_frequency"]), "o", ms=5, mec=colour,
                           mfc=colour if filled else "none", alpha=0.8, zorder=2)
+                _bar(ax_f, float(r["phi"]), float(r["scaled_frequency"]), r, "scaled_frequency", colour)
                 if loose:
                     ring(ax_f, float(r["phi"]), float(r["scaled_frequency"]), ms=11)
         source = {(r["phi"], int(r["seed"])): r for r in runs if r["walls"] == walls}
@@ -95,6 +114,7 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
         for l in links:
             if l["walls"] == walls:
                 chains.setdefault((l["from"], int(l["seed"])), []).append(l)
+        drawn_fits = set()
         for k, ((src, seed), chain) in enumerate(sorted(chains.items())):
             chain.sort(key=lambda l: int(l["link"]))
             colour = BRANCH_COLOURS[k % len(BRANCH_COLOURS)]
@@ -114,6 +134,7 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
                     if not s.get("grid_run"):  # drawn as a cold-release point
                         ax.plot(float(s["phi"]), float(s[key]), "s", ms=5, mec=colour,
                                 mfc=colour if s["regime"] == branch_summary.WAVING else "none", zorder=3)
+                        _bar(ax, float(s["phi"]), float(s[key]), s, key, colour)
                         if status(s) == "false":
                             ring(ax, float(s["phi"]), float(s[key]), ms=11)
             for l in chain:
@@ -121,7 +142,11 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
                     m, c = STOP_MARKS[l["regime"]]
                     ax_a.plot(float(l["phi"]), 0.03, m, ms=8, color=c, mew=2, transform=ax_a.get_xaxis_transform(), zorder=4)
             s = summary.get((walls, f"{float(src):.2f}", str(seed)))
-            if s and _f(s["phi_cr"]) is not None:
+            # phi_cr of the fit this branch belongs to: its seeds pooled (drawn once, in the colour of
+            # the group's first branch), or the branch alone where the seeds disagree
+            fit = (walls, f"{float(src):.2f}", s.get("fit_seeds", str(seed))) if s else None
+            if s and _f(s["phi_cr"]) is not None and fit not in drawn_fits:
+                drawn_fits.add(fit)
                 ax_a.errorbar([float(s["phi_cr"])], [0.0], xerr=[_f(s["phi_cr_se"]) or 0.0], marker="v", color=colour,
                               capsize=3, zorder=4)
             ax_a.plot([], [], "-", color=colour, label=f"branch from {float(src):.2f}, seed {seed}")
@@ -143,7 +168,8 @@ def fig11_bifurcation(regimes_csv, branches_csv, summary_csv, d, png, pdf, prov)
                Line2D([], [], ls="", marker="s", mec="0.3", mfc="none", label="branch link, no sustained wave"),
                Line2D([], [], ls="", marker="X", color="k", label="link unresolved"),
                Line2D([], [], ls="", marker="|", color="#888888", mew=2, label="link not run"),
-               Line2D([], [], ls="", marker="v", color="0.3", label="branch φ̄_cr ± 1 s.e."),
+               Line2D([], [], ls="", marker="v", color="0.3", label="φ̄_cr ± 1 s.e. (seeds pooled where they agree)"),
+               Line2D([], [], ls="-", marker="", color="0.3", lw=0.8, label="bar: 95 % interval of the point"),
                plt.Rectangle((0, 0), 1, 1, color="0.85", label="paper: 0.47 < φ̄ < 0.53")]
     if prov["settle"]["unsettled_runs"] or prov["settle"]["unsettled_links"]:
         handles.append(legend_handle())
