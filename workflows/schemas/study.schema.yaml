@@ -125,17 +125,16 @@ properties:
             additionalProperties: false
             required: [window, max]
             description: >
-              the run ends when its state has settled (docs/engine.md, "Settling"): after t_end it goes on one
-              window at a time and stops when its last two windows agree (the classifier's regime under the
-              study's analysis: thresholds, the acceleration, and for an oscillation its amplitude and
-              frequency, within the tolerances); two jammed windows stop it at once; at max it stops unsettled.
-              The run's config.yaml then carries the study's analysis: section.
+              the run ends when its state has settled (docs/engine.md, "Settling"; issue 35): from t_end on it
+              checks every window seconds whether the classifier's regime under the study's analysis: thresholds
+              is decided (every criterion on its path decided from the 95 % intervals) and, for a wave, whether
+              its amplitude and frequency are known to a relative half-width of precision; a decided jammed
+              packing stops at once, even before t_end; at max it stops unsettled. The run's config.yaml then
+              carries the study's analysis: section.
             properties:
-              window: {type: number, exclusiveMinimum: 0, description: "s, the window W (a whole number of samples, holding what the classifier needs)"}
+              window: {type: number, exclusiveMinimum: 0, description: "s, how often the run checks whether it has settled (a whole number of samples)"}
               max: {type: number, exclusiveMinimum: 0, description: "s, the longest run T_max: t_end plus a whole number of windows"}
-              accel_tolerance: {type: number, exclusiveMinimum: 0, default: 0.05, description: "g: the largest difference of the two windows' -d<v_y>/dt"}
-              amplitude_tolerance: {type: number, exclusiveMinimum: 0, default: 0.2, description: "the largest difference of the two windows' z_COM amplitudes, as a fraction of the larger"}
-              frequency_tolerance: {type: number, exclusiveMinimum: 0, default: 0.05, description: "the largest difference of the two windows' frequencies, as a fraction of the larger"}
+              precision: {type: number, exclusiveMinimum: 0, default: 0.1, description: "the largest relative half-width (95 % interval / value) of a wave's amplitude and frequency for the run to settle"}
       output:
         type: object
         additionalProperties: false
@@ -207,19 +206,17 @@ properties:
       docs/analysis.md), so that the tool alone gives the same answer; every value used is
       recorded in each run's metrics.json.
     properties:
-      skip: {type: number, minimum: 0, description: "s of transient left out before the analysis window"}
-      skip_fraction: {type: number, minimum: 0, exclusiveMaximum: 1, description: "fraction of the recorded span left out (the larger of the two applies)"}
+      skip: {type: number, minimum: 0, description: "s from the first sample, the earliest start of the analysed span (default 0): the span runs from the later of skip and the transient's end t_eq (found from <v_y>(t)) to the end of the run"}
       window: {enum: [hann, blackman, rectangular], description: "window function of the spectrum"}
       pad_factor: {type: integer, minimum: 1, description: "zero padding: FFT length >= pad_factor x samples"}
-      final_window: {type: number, exclusiveMinimum: 0, maximum: 1, description: "fraction of the analysis window at its end used for v_y and T"}
-      accel_window: {type: number, exclusiveMinimum: 0, maximum: 1, description: "fraction of the analysis window at its end over which the mean flow acceleration is measured (default 1: all of it; the final_window value gives the test used before issue 21)"}
       accel_slope: {type: number, minimum: 0, description: "accelerated if -d<v_y>/dt over the acceleration window > accel_slope g, i.e. the walls carry less than 1 - accel_slope of the weight"}
       jammed_speed: {type: number, minimum: 0, description: "jammed if |<v_y>| over the final window < jammed_speed sqrt(g d)"}
       min_prominence: {type: number, minimum: 1, description: "peak power / median power around it for a clear peak"}
       oscillation_amplitude: {type: number, minimum: 0, description: "z_COM amplitude, in d, for a clear oscillation"}
       decay_ratio: {type: number, minimum: 0, description: "last-window amplitude / largest earlier one for a sustained oscillation"}
-      windows: {type: integer, minimum: 2, description: "successive windows of the amplitude history"}
-      min_periods: {type: number, minimum: 0, description: "periods of the peak frequency each window must hold"}
+      block: {type: number, exclusiveMinimum: 0, description: "s, the fixed blocks of the analysed span in which the wave's amplitude and frequency are measured (default 1.0)"}
+      min_n_eff: {type: number, exclusiveMinimum: 0, description: "the fewest effective independent samples an estimate needs to decide a criterion (default 50)"}
+      min_blocks: {type: integer, minimum: 2, description: "the fewest blocks the wave's estimates need to decide a criterion (default 5)"}
   figures:
     type: object
     additionalProperties: false

@@ -19,8 +19,7 @@ def merge(base: dict, over: dict) -> dict:
 
 # Run settings that have no default, so config["run"] lacks them unless the study sets them:
 # an override or a branch may still add them.
-OPTIONAL_RUN_KEYS = {"time": {"settle": {"window": None, "max": None, "accel_tolerance": None,
-                                         "amplitude_tolerance": None, "frequency_tolerance": None}}}
+OPTIONAL_RUN_KEYS = {"time": {"settle": {"window": None, "max": None, "precision": None}}}
 
 
 def check_run_keys(where: str, over, known) -> None:
