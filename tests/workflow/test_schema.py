@@ -69,3 +69,22 @@ def test_snakemake_refuses_a_bad_study_config_naming_the_key(tmp_path, edit, mes
     assert res.returncode != 0, "snakemake accepted a bad study config"
     assert message in res.stdout + res.stderr, res.stdout[-2000:] + res.stderr[-2000:]
     assert not (tmp_path / "results").exists(), "a refused config must not produce outputs"
+
+
+def test_schema_takes_the_settle_precision_and_the_block_analysis_keys_and_refuses_the_old_ones():
+    """Issue 35: time.settle {window, max, precision}; analysis block, min_n_eff, min_blocks; the
+    settle tolerances and the windowed analysis keys are gone."""
+    from snakemake.exceptions import WorkflowError
+
+    base = {"study": "s", "grid": {"walls": ["FR-BS"], "phi": [0.35], "seeds": [1]}}
+    cfg = validated({**base, "run": {"time": {"settle": {"window": 1.0, "max": 4.0}}},
+                     "analysis": {"skip": 0.5, "block": 1.0, "min_n_eff": 50, "min_blocks": 5}})
+    assert cfg["run"]["time"]["settle"] == {"window": 1.0, "max": 4.0, "precision": 0.1}
+    assert cfg["analysis"] == {"skip": 0.5, "block": 1.0, "min_n_eff": 50, "min_blocks": 5}
+    for bad in ({"run": {"time": {"settle": {"window": 1.0, "max": 4.0, "frequency_tolerance": 0.2}}}},
+                {"analysis": {"skip_fraction": 0.1}}, {"analysis": {"final_window": 1.0}},
+                {"analysis": {"accel_window": 1.0}}, {"analysis": {"windows": 5}}, {"analysis": {"min_periods": 2}}):
+        key = next(iter(bad["analysis"])) if "analysis" in bad else "frequency_tolerance"
+        with pytest.raises(WorkflowError) as e:
+            validated({**base, **bad})
+        assert key in str(e.value), str(e.value)[-400:]
