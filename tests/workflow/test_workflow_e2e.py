@@ -427,10 +427,13 @@ def test_branch_runs_and_its_links_are_in_the_tables_the_report_and_the_archive(
         assert r["settled"] in ("true", "false") and r["settled"] == str(m["settled"]).lower(), (r, m["settled"])
         assert float(r["t_end_s"]) == pytest.approx(m["t_end_s"]) == pytest.approx(t_last)
         assert min(abs(m["t_end_s"] - b) for b in (0.16, 0.24, 0.32)) < 1e-9, m["t_end_s"]
-        assert m["settle"]["rule"] == {"t_min_s": 0.16, "window_s": 0.08, "t_max_s": 0.32, "accel_tolerance_g": 0.05,
-                                       "amplitude_tolerance": 0.2, "frequency_tolerance": 0.05}
-        assert len(m["settle"]["windows"]) == round(m["t_end_s"] / 0.08), m["settle"]["windows"]
-        assert m["window"]["t_start"] == pytest.approx(m["t_end_s"] - 0.16), "analysed over its last two windows"
+        # the settle record and metrics.json of issue 35 (format 2): checked every window from t_end,
+        # the regime decided or not, analysed over [t_eq, end of run]
+        assert m["format"] == "chutewave-metrics/2", m["format"]
+        assert m["settle"]["rule"] == {"t_min_s": 0.16, "check_every_s": 0.08, "t_max_s": 0.32, "precision": 0.1}
+        assert m["settle"]["checks"] and m["settle"]["checks"][-1]["t_s"] == pytest.approx(m["t_end_s"]), m["settle"]
+        assert m["span"]["t_end"] == pytest.approx(m["t_end_s"]) and m["span"]["t_start"] == pytest.approx(m["t_eq_s"])
+        assert r["decided"] == str(m["decided"]).lower() and r["open"] == " ".join(m["open"]), (r, m["decided"], m["open"])
         config = yaml.safe_load(open(repo / BRANCH / f"phi{r['phi']}/config.yaml"))
         study_analysis = yaml.safe_load(open(repo / "results/smoke/analysis.yaml"))["analysis"]
         assert config["analysis"] == study_analysis and config["time"]["settle"] == {"window": 0.08, "max": 0.32}
@@ -447,7 +450,8 @@ def test_branch_runs_and_its_links_are_in_the_tables_the_report_and_the_archive(
     assert len(summary) == 1 and summary[0]["n_links"] == "2" and summary[0]["phi_min_note"], summary
     assert summary[0]["phi_cr"] == "" and summary[0]["phi_cr_note"].startswith("not determined"), summary
     html = (repo / "reports/smoke/index.html").read_text()
-    assert 'id="branches"' in html and summary[0]["phi_min_note"] in html and "<td>fr-faster</td><td>branch</td>" in html
+    assert 'id="branches"' in html and summary[0]["phi_min_note"] in html
+    assert '<td><a href="#claim-fr-faster-branch">fr-faster</a></td><td>branch</td>' in html
     assert "No BS-BS branch in this study (its branches: FR-FR from 0.45 seed 1)." in html
     sums = (repo / "reports/smoke/SHA256SUMS").read_text()
     assert "  tables/branches.csv\n" in sums and "  tables/branch_summary.csv\n" in sums

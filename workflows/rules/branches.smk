@@ -167,9 +167,10 @@ rule branches_table:
         "../scripts/branch_jobs.py"
 
 
-# tables/branch_summary.csv: per branch phi_min (the lowest phi with a sustained wave before the
-# branch falls into free fall) and phi_cr (hopf.fit over its links), beside the cold-release band
-# and the paper's 0.47 < phi < 0.53 (workflows/scripts/branch_summary.py).
+# tables/branch_summary.csv: per branch phi_min as an interval (the first link decided accelerated, the
+# lowest state decided held] and phi_cr (the weighted Hopf fit over the wave links of the branches with
+# its walls and from, pooled where their seeds agree), beside the cold-release band and the paper's
+# 0.47 < phi < 0.53 (workflows/scripts/branch_summary.py).
 rule branch_summary:
     input:
         branches=R + "/tables/branches.csv",
