@@ -8,11 +8,22 @@ Verdicts (docs/design.md §5.7):
 - "not testable": the data the claim is about are absent (the grid lacks the wall configurations
   or the regimes the claim is about).
 
-Settled runs. A run made with a settle rule (time.settle) records `settled` ("true" or "false");
-a run made without one has "" (or no column) and is judged at its fixed t_end, as a settled run
-is. A verdict that rests on an unsettled run (settled "false") is undecided. Every claim says how
-many runs it rests on (`n_runs`), how many of them settled (`n_settled`) and how many did not
-(`n_unsettled`); the rest ran without a settle rule.
+Settled runs and decided regimes. A run made with a settle rule (time.settle) records `settled`
+("true" or "false"); a run made without one has "" (or no column) and is judged at its fixed
+t_end, as a settled run is. Since issue 35 a run's regime is the best estimate, `decided` when
+every criterion on its path is decided from the 95 % intervals (`open` names the others). A
+verdict that rests on a run that may not decide (verdicts.blocking: its regime undecided, or,
+for a table made before issue 35, the run unsettled) is undecided, and the finding names it.
+Every claim says how many runs it rests on (`n_runs`), how many of them settled (`n_settled`),
+how many did not (`n_unsettled`) and how many have an undecided regime (`n_undecided`).
+
+Verdicts from intervals (issue 35, verdicts.trend_claim, faster_claim): where the tables carry
+the estimates' standard errors, frequency-decreases (the weighted slope of f sqrt(d/g) against
+phi per symmetric pair, with its 95 % interval), fr-faster (the pairs' frequency difference at
+each common phi) and bs-hotter (the near-wall temperatures' intervals) are decided only where
+every way the open items could fall gives the same verdict; the finding says what would decide
+them. Each claim carries `deciding` (the number that decides it, for the report's one-line
+table) and `evidence` (a small table of what it rests on).
 
 regime-order, by cold release, is decided cell by cell. A cell (walls label x phi) is a set of
 seeds, each a Bernoulli trial (shares.py); its majority regime counts by its class in the paper's
