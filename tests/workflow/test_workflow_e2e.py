@@ -434,6 +434,9 @@ def test_branch_runs_and_its_links_are_in_the_tables_the_report_and_the_archive(
         assert m["settled"] == (m["decided"] and last["precise"]) and m["settle"]["open"] == last["open"]
         # analysed over its whole span after the transient, no earlier than analysis.skip
         assert m["span"]["t_start"] == pytest.approx(m["t_eq_s"]) and m["t_eq_s"] >= 0.05 - 1e-9
+        assert m["format"] == "chutewave-metrics/2", m["format"]
+        assert m["settle"]["checks"] and m["settle"]["checks"][-1]["t_s"] == pytest.approx(m["t_end_s"]), m["settle"]
+        assert r["decided"] == str(m["decided"]).lower() and r["open"] == " ".join(m["open"]), (r, m["decided"], m["open"])
         config = yaml.safe_load(open(repo / BRANCH / f"phi{r['phi']}/config.yaml"))
         study_analysis = yaml.safe_load(open(repo / "results/smoke/analysis.yaml"))["analysis"]
         assert config["analysis"] == study_analysis and config["time"]["settle"] == {"window": 0.08, "max": 0.32}
@@ -450,7 +453,8 @@ def test_branch_runs_and_its_links_are_in_the_tables_the_report_and_the_archive(
     assert len(summary) == 1 and summary[0]["n_links"] == "2" and summary[0]["phi_min_note"], summary
     assert summary[0]["phi_cr"] == "" and summary[0]["phi_cr_note"].startswith("not determined"), summary
     html = (repo / "reports/smoke/index.html").read_text()
-    assert 'id="branches"' in html and summary[0]["phi_min_note"] in html and "<td>fr-faster</td><td>branch</td>" in html
+    assert 'id="branches"' in html and summary[0]["phi_min_note"] in html
+    assert '<td><a href="#claim-fr-faster-branch">fr-faster</a></td><td>branch</td>' in html
     assert "No BS-BS branch in this study (its branches: FR-FR from 0.45 seed 1)." in html
     sums = (repo / "reports/smoke/SHA256SUMS").read_text()
     assert "  tables/branches.csv\n" in sums and "  tables/branch_summary.csv\n" in sums

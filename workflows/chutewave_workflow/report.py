@@ -34,8 +34,10 @@ CAPTIONS = {
                          "pair. Circles: cold-release runs in their regime's colour, filled where the wave is sustained "
                          "(oscillatory). Lines: continuation branches, from the grid run each starts at through its links, "
                          "arrows in the order followed; squares filled where a link sustains a wave, hollow where it does not "
-                         "(at its own amplitude); black X: link unresolved, grey bar: link not run; triangle: the branch's "
-                         "φ̄_cr ± 1 s.e. (Hopf fit over its links); grey band: the paper's 0.47 < φ̄ < 0.53.",
+                         "(at its own amplitude); thin bars: each point's 95 % interval (amplitude and frequency, per run, link "
+                         "and seed); black X: link unresolved, grey bar: link not run; triangle: φ̄_cr ± 1 s.e. (the "
+                         "weighted Hopf fit over the branches' wave links, the seeds of a start pooled where they agree); "
+                         "grey band: the paper's 0.47 < φ̄ < 0.53.",
     "fig12_animation": "The wave as it moves: a cross-section of the snapshots of the oscillating run fig10 shows, over at "
                        "least two periods of its wave, as an animation (below) and here one period as a strip of frames. "
                        "The section is a slab across x (|x − L_x/2| < w/2, w = min(L_x/2, 4 d) as in fig4), drawn to size in "
@@ -172,10 +174,35 @@ def _one(x):
     return x if isinstance(x, str) else (str(x[0]) if len(x) else None)
 
 
+def interval_text(row: dict, key: str, fmt: str = "{:.3g}") -> str:
+    """A table row's estimate as 'value [lo, hi]' (its 95 % interval, issue 35), the value alone
+    where the row has no interval, '' without a value."""
+    value = row.get(key)
+    if value in (None, ""):
+        return ""
+    lo, hi = row.get(f"{key}_lo"), row.get(f"{key}_hi")
+    text = fmt.format(float(value))
+    if lo in (None, "") or hi in (None, ""):
+        return text
+    return f"{text} [{fmt.format(float(lo))}, {fmt.format(float(hi))}]"
+
+
+def confidence_text(row: dict) -> str:
+    """'yes', 'no (open: wave decaying)', or '' for a row made before issue 35 or without a regime."""
+    d = row.get("decided") or ""
+    if d == "true":
+        return "yes"
+    if d == "false":
+        return f"no (open: {row.get('open') or '?'})"
+    return ""
+
+
 def render(template: str, ctx: dict) -> str:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(os.path.dirname(os.path.abspath(template))),
                              autoescape=True, undefined=jinja2.StrictUndefined)
     env.filters["num"] = lambda x, fmt="{:.4g}": "" if x in (None, "") else fmt.format(float(x))
+    env.filters["interval"] = interval_text
+    env.filters["confidence"] = confidence_text
     return env.get_template(os.path.basename(template)).render(**ctx)
 
 
