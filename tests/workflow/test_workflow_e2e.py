@@ -222,7 +222,9 @@ def _edit(path, old, new):
 COULOMB = ("const double fmax = p.mu * fn;", "const double fmax = 0.999 * p.mu * fn;")
 SQUARE_SPHERE = ("  lat.radius = 0.5 * spec.diameter;",
                  "  lat.radius = (spec.lattice == WallLattice::square ? 0.4995 : 0.5) * spec.diameter;")
-HANN = ("out[i] = 0.5 - 0.5 * std::cos(x);", "out[i] = 0.5 - 0.4995 * std::cos(x);")
+# A change only chute-analyze compiles (metrics.json's text of the regime rule): chute, which links
+# the classifier library but not metrics.cpp, neither rebuilds nor reruns a simulation.
+REGIME_RULE = ('m["regime_rule"] =\n', 'm["regime_rule"] = "(edited by the e2e test) "\n')
 
 
 def test_comment_in_engine_source_rebuilds_chute_and_reruns_no_simulation(smoke):
@@ -290,13 +292,13 @@ def test_physics_changes_rerun_every_simulation(smoke, tmp_path):
 
 
 def test_analysis_change_reruns_every_analysis_job_and_no_simulation(smoke):
-    """The Hann window's cosine weight scaled by 0.9990: chute-analyze's fingerprint changes and
-    every spectrum and classify job runs again, no simulation; undone, they run once more."""
+    """metrics.json's regime rule reworded: chute-analyze's fingerprint changes and every spectrum
+    and classify job runs again, no simulation; undone, they run once more."""
     repo = smoke["repo"]
     before = _run_files(repo)
-    src = repo / "engine/analysis/spectrum.cpp"
+    src = repo / "engine/analysis/metrics.cpp"
     for step in ("change", "undo"):
-        _edit(src, *(HANN if step == "change" else reversed(HANN)))
+        _edit(src, *(REGIME_RULE if step == "change" else reversed(REGIME_RULE)))
         res = snakemake(repo, "--configfile", SMOKE)
         assert res.returncode == 0, res.text[-3000:]
         jobs = job_counts(res.text)
