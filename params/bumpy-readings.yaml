@@ -13,9 +13,9 @@ description: >
   seed). Each is run as BS-BS over phi 0.44 to 0.60 in steps of 0.04 (4 s) and FR-BS at 0.35
   (60 s), with FR-FR over the same phi as the reference; seeds 1 and 2; the 10 x 20 mm thin
   chute with the paper's 50 mm wall gap, dt = 2 us, released cold. Each reading's symmetric pair
-  is also followed down from its jammed state at 0.60 (0.56, 0.52; seed 1, each link until two 2 s windows agree, 4 to 8 s). Every run ends when it
-  has settled: a cold release is judged at 4 s on its last two 1 s windows, and a packing jammed
-  in two of them stops at 2 s.
+  is also followed down from its jammed state at 0.60 (0.56, 0.52; seed 1, each link until its
+  regime is decided, 8 to 20 s). A cold release is judged at 4 s over its span after the
+  transient, and a packing decided jammed stops earlier.
 wall_kinds:
   FR: flat-rough
   BS: bumpy-smooth
@@ -34,10 +34,10 @@ grid:
     seeds: [1, 2]
 # Continuation (docs/branches.md): each reading's symmetric pair thinned from its jammed state
 # at 0.60, where a bumpy wall holds the packing, to see whether any state of it holds a flow
-# Links end when they have settled (issue 28), as the default study's do: two 2 s windows that
-# agree, judged from 4 s to 8 s (docs/branches.md, "Settled links").
+# Links end when their regime is decided (issue 35), as the default study's do: checked every 2 s
+# from 8 s to 20 s (docs/analysis.md, "Regimes decided with their confidence").
 branches:
-  - {walls: BS-BS, seeds: [1], from: 0.60, phi: [0.56, 0.52], run: &link {time: {t_end: 4.0, settle: {window: 2.0, max: 8.0, frequency_tolerance: 0.2}}, output: {snapshots: [0.0, 2.0, 4.0]}}}
+  - {walls: BS-BS, seeds: [1], from: 0.60, phi: [0.56, 0.52], run: &link {time: {t_end: 8.0, settle: {window: 2.0, max: 20.0}}, output: {snapshots: [0.0, 2.0, 4.0]}}}
   - {walls: BY-BY, seeds: [1], from: 0.60, phi: [0.56, 0.52], run: *link}
   - {walls: BC-BC, seeds: [1], from: 0.60, phi: [0.56, 0.52], run: *link}
   - {walls: BQ-BQ, seeds: [1], from: 0.60, phi: [0.56, 0.52], run: *link}
@@ -45,8 +45,8 @@ branches:
 threads: 1
 run:
   box: {lx: 0.01, ly: 0.02, lz: 0.05}
-  # judged at 4 s on its last two 1 s windows; a packing jammed in two windows stops at 2 s
-  time: {dt: 2.0e-6, t_end: 4.0, settle: {window: 1.0, max: 4.0, frequency_tolerance: 0.2}}
+  # judged at 4 s over its span after the transient; a packing decided jammed stops earlier
+  time: {dt: 2.0e-6, t_end: 4.0, settle: {window: 1.0, max: 4.0}}
   output:
     sample_every: 1.0e-3
     profile_bins: 25
@@ -60,7 +60,8 @@ overrides:
       time: {t_end: 60.0, settle: {max: 60.0}}
       output: {profile_every: 1.0, snapshots: [0.0, 20.0, 35.0, 45.0, 50.0, 60.0]}
 analysis:
-  skip: 2.0
+  # the span starts where the transient ends, found from <v_y>(t) (docs/analysis.md)
+  skip: 0.0
 figures:
   fig3_phi: 0.50
   # the FR-X pair of every reading at 0.35, one panel each

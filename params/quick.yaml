@@ -1,7 +1,7 @@
 # Quick study (the default): the paper's wall gap, its three wall configurations and its phi
 # range in a thin chute, by cold release (33 runs) and by continuation (4 branches, 22 links).
-# Every run ends when its state has settled (time.settle; docs/branches.md, "Settled links",
-# gives the measurements the windows are chosen from).
+# Every run ends when its answer is decided (time.settle; docs/analysis.md, "Regimes decided with
+# their confidence", gives the rule and the measured correlation times its lengths come from).
 # docs/reductions.md gives the evidence for the thin chute (onset of wall contact, the wave
 # against lx, ly, dt and LIGGGHTS) and what it cannot show; README.md gives the measured cost,
 # docs/studies.md the regimes found.
@@ -11,11 +11,11 @@ description: >
   the flow, both periodic, instead of 50 x 50 mm. Walls FR-FR, BS-BS and FR-BS; solid fractions
   0.20 to 0.62 with steps of 0.02 from 0.48 to 0.62, seed 1, released cold (0.01 m/s random
   velocities) as the paper's text says; 4 s of flow at dt = 2 us (60 s for FR-BS at 0.35, the
-  paper's decay time) instead of 400 s at 1 us, judged on its last two 1 s windows (a packing
-  jammed in two 1 s windows stops at once). Continuation branches, two seeds each, follow FR-FR
+  paper's decay time) instead of 400 s at 1 us, judged over its span after the transient, each
+  criterion an estimate with its interval (a packing decided jammed stops at once). Continuation branches, two seeds each, follow FR-FR
   down from its steady flow at 0.56 in steps of 0.01 to 0.50 and of 0.02 below, and BS-BS down
   from its jammed state at 0.60 in steps of 0.02, each link starting from the developed state of
-  the one before and running until two consecutive 2 s windows agree (4 to 8 s).
+  the one before and running until its regime is decided (8 to 20 s).
 grid:
   # Three sub-grids; the study is their union (`/usr/bin/python3 workflows/scripts/cwflow.py plan` prints it).
   # The cold release, the paper's own protocol: seed 1 everywhere for the symmetric walls
@@ -38,11 +38,12 @@ grid:
     phi: [0.60]
     seeds: [2]
 # Continuation (issue 21; docs/branches.md): each link thins the developed state of the one
-# before and runs until it has settled (issue 28): 2 s windows, long against the wander of the
-# mean flow (over 1 s windows a held wave's acceleration wanders by +-0.4 g, over 2 s by 0.04 g;
-# docs/branches.md, "Settled links"), judged from 4 s (two windows) to 8 s. A branch follows one
-# branch of states down in phi until it falls into free fall. FR-FR steps by 0.01 from its source
-# to the band's middle (0.50), so that the Hopf fit has points on the upper branch, then by 0.02.
+# before and runs until its regime is decided (issue 35): checked every 2 s from 8 s on, at most
+# 20 s. The band's held waves wander: <v_y> by 1.3 m/s with a correlation time of 1 s, its
+# residuals about their line 0.4 s (FR-FR 0.50, docs/analysis.md), so the mean acceleration's
+# interval (Sokal's window of 5 tau, 2 s) has 3 degrees of freedom at about 20 s. A branch follows
+# one branch of states down in phi until it falls into free fall. FR-FR steps by 0.01 from its
+# source to the band's middle (0.50), so that the Hopf fit has points on the upper branch, then 0.02.
 branches:
   - walls: FR-FR
     seeds: [1, 2]
@@ -52,8 +53,8 @@ branches:
     # settle window after the transient
     run: &link
       time:
-        t_end: 4.0
-        settle: {window: 2.0, max: 8.0, frequency_tolerance: 0.2}
+        t_end: 8.0
+        settle: {window: 2.0, max: 20.0}
       output: {profile_window: [2.0, 4.0], snapshots: [0.0, 2.0, 4.0]}
   # BS-BS never holds a cold-released flow at this wall gap: follow it down from jammed (two
   # links: a branch that lets go into free fall needs no more; one that holds is extended by
@@ -66,9 +67,9 @@ branches:
 threads: 1
 run:
   box: {lx: 0.01, ly: 0.02, lz: 0.05}
-  # judged at 4 s on its last two 1 s windows (the analysis window after analysis.skip, 2-4 s):
-  # settled or not, it stops there (max = t_end), but a packing jammed in two windows stops at 2 s
-  time: {dt: 2.0e-6, t_end: 4.0, settle: {window: 1.0, max: 4.0, frequency_tolerance: 0.2}}
+  # a cold release is judged at 4 s over its span after the transient, decided or not (max =
+  # t_end); a packing decided jammed at an earlier check (every 1 s) stops there
+  time: {dt: 2.0e-6, t_end: 4.0, settle: {window: 1.0, max: 4.0}}
   output:
     sample_every: 1.0e-3
     profile_bins: 25
@@ -97,7 +98,9 @@ overrides:
       # decay): 45-50 s, the end of the paper's decay, about 100 periods of a 20 Hz wave
       output: {profile_every: 1.0, snapshots: [0.0, 20.0, 35.0, 45.0, 50.0, 60.0], profile_window: [45.0, 50.0]}
 analysis:
-  # the packing engages the walls after 0.5-1.8 s when it does (docs/reductions.md)
-  skip: 2.0
+  # the span starts where the transient ends, found from <v_y>(t) itself (a cold-released packing
+  # engages the walls after 0.5-1.8 s when it does, docs/reductions.md); no fixed skip, so that a
+  # link, which starts from a developed state, keeps its whole record
+  skip: 0.0
 figures:
   fig3_phi: 0.50

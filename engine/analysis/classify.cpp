@@ -44,25 +44,69 @@ Estimate magnitude(Estimate e) {
   return e;
 }
 
-// The mean of the least-squares slopes of x over 2 analysis.min_blocks equal batches of the span,
-// with its error from their scatter: for a flow whose residuals about one line are no stationary
-// noise (a fall whose speed curves as the walls' drag changes), where the slope's error from the
-// residuals' autocorrelation finds no window.
-Estimate batch_slope(std::span<const double> x, double dt, const AnalysisConfig& c) {
-  const std::size_t b = 2 * static_cast<std::size_t>(c.min_blocks);
-  const std::size_t len = x.size() / b;
-  if (len < 4) return Estimate{};
-  std::vector<double> slopes, t(len);
+// Batch estimates, for spans too short for the lag-window error (a few tau: Sokal's window then
+// holds more than the series allows, or no window at all when the residuals about one line are
+// no stationary noise, as in a fall whose speed curves while the walls' drag changes): the span in
+// 2 analysis.min_blocks equal batches, the mean of the batches' slopes (or means) with its error
+// from their scatter on B - 1 degrees of freedom. They are decided only when the samples about
+// each batch's own line are min_n_eff times their correlation time: n / tau of those residuals.
+struct Batches {
+  std::vector<double> slopes, means, residuals;
+  double batch_s = 0.0;
+};
+
+Batches batches(std::span<const double> x, double dt, const AnalysisConfig& c) {
+  Batches b;
+  const std::size_t nb = 2 * static_cast<std::size_t>(c.min_blocks);
+  const std::size_t len = x.size() / nb;
+  if (len < 4) return b;
+  b.batch_s = static_cast<double>(len) * dt;
+  std::vector<double> t(len);
   for (std::size_t i = 0; i < len; ++i) t[i] = static_cast<double>(i) * dt;
-  for (std::size_t k = 0; k < b; ++k)
-    slopes.push_back(fit_line(t.data(), x.data() + k * len, len).slope);
+  for (std::size_t k = 0; k < nb; ++k) {
+    const double* y = x.data() + k * len;
+    const Line l = fit_line(t.data(), y, len);
+    b.slopes.push_back(l.slope);
+    double m = 0.0;
+    for (std::size_t i = 0; i < len; ++i) {
+      m += y[i];
+      b.residuals.push_back(y[i] - l.intercept - l.slope * t[i]);
+    }
+    b.means.push_back(m / static_cast<double>(len));
+  }
+  return b;
+}
+
+Estimate batch_estimate(const std::vector<double>& values, const Batches& b, std::size_t n,
+                        const AnalysisConfig& c) {
+  const std::size_t nb = values.size();
+  if (nb < 2) return Estimate{};
   double mean = 0.0, ss = 0.0;
-  for (const double s : slopes) mean += s;
-  mean /= static_cast<double>(b);
-  for (const double s : slopes) ss += (s - mean) * (s - mean);
-  const double se = std::sqrt(ss / static_cast<double>(b - 1) / static_cast<double>(b));
-  return make_estimate(mean, se, static_cast<double>(b - 1), b, 1.0, static_cast<double>(len) * dt,
-                       static_cast<double>(b));
+  for (const double v : values) mean += v;
+  mean /= static_cast<double>(nb);
+  for (const double v : values) ss += (v - mean) * (v - mean);
+  const double se = std::sqrt(ss / static_cast<double>(nb - 1) / static_cast<double>(nb));
+  const bool quiet = std::all_of(b.residuals.begin(), b.residuals.end(),
+                                 [&](double r) { return r == b.residuals.front(); });
+  const double tau =
+      quiet ? 1.0 : std::max(1.0, integrated_autocorrelation_time(b.residuals).tau);
+  Estimate e = make_estimate(mean, se, static_cast<double>(nb - 1), n, tau, Estimate::nan,
+                             c.min_n_eff);
+  if (!e.enough && e.reason.empty())
+    e.reason = "n_eff = " + std::to_string(e.n_eff) + " < analysis.min_n_eff = " +
+               std::to_string(c.min_n_eff) + " about the " + std::to_string(nb) +
+               " batches' own lines";
+  return e;
+}
+
+// The lag-window estimate, or the batch one where the span is too short for it.
+Estimate with_batches(Estimate lag, const std::vector<double>& values, const Batches& b,
+                      std::size_t n, double dt, const AnalysisConfig& c) {
+  if (lag.enough) return lag;
+  Estimate e = batch_estimate(values, b, n, c);
+  if (!std::isfinite(e.half_width)) return lag;
+  e.tau_s = e.tau * dt;
+  return e;
 }
 
 double median(std::vector<double> v) {
@@ -131,19 +175,17 @@ RunEstimates estimate_run(const RunSeries& run, const AnalysisConfig& c, const A
   // The mean flow's acceleration is the slope of <v_y>: M d<v_y>/dt = -M g + (wall forces), so
   // -slope / g is the share of the weight the walls do not carry, over the whole span after the
   // transient (a one-second episode inside a held state widens the interval, it is no fall).
-  Estimate slope = slope_of(vy, dt, o);
-  if (!slope.enough) {
-    const Estimate by_batches = batch_slope(vy, dt, c);
-    if (by_batches.enough) slope = by_batches;
-  }
-  e.accel_g = scaled(slope, 1.0 / run.g);
+  const Batches bv = batches(vy, dt, c);
+  e.accel_g = scaled(with_batches(slope_of(vy, dt, o), bv.slopes, bv, n, dt, c), 1.0 / run.g);
   e.accel_g.value = -e.accel_g.value;
-  e.mean_vy = mean_of(vy, dt, o);
+  e.mean_vy = with_batches(mean_of(vy, dt, o), bv.means, bv, n, dt, c);
   e.speed = scaled(magnitude(e.mean_vy), 1.0 / sqrt_gd);
-  e.temperature_lo =
-      mean_of(std::span<const double>(run.temperature_lo.data() + first, n), dt, o);
-  e.temperature_hi =
-      mean_of(std::span<const double>(run.temperature_hi.data() + first, n), dt, o);
+  for (auto [series, out] : {std::pair{&run.temperature_lo, &e.temperature_lo},
+                             std::pair{&run.temperature_hi, &e.temperature_hi}}) {
+    const std::span<const double> x(series->data() + first, n);
+    const Batches bt = batches(x, dt, c);
+    *out = with_batches(mean_of(x, dt, o), bt.means, bt, n, dt, c);
+  }
 
   BlockOptions b;
   b.block_s = c.block;

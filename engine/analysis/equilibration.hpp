@@ -17,6 +17,11 @@ struct EquilibrationOptions {
   // coarse stride; each candidate costs one FFT of the rest of the series).
   std::size_t grid = 100;
   double window_c = sokal_window_c;
+  // With `earliest`, the start is the earliest candidate whose n_eff lies within the error of the
+  // largest one, n_eff >= max / (1 + its tau's relative standard error): for a series of a few tau
+  // that error is of order one, and the largest n_eff of a stationary series falls anywhere; the
+  // earliest start as good as the best keeps the samples a later one would throw away.
+  bool earliest = false;
 };
 
 struct Equilibration {

@@ -48,7 +48,9 @@ AnalysisWindow analysis_window(const std::vector<double>& t, const std::vector<d
     w.eq_constant = true;  // nothing relaxes: a packing at rest
   } else {
     const double dt = span / static_cast<double>(t.size() - 1);
-    const Equilibration eq = detect_equilibration(v, dt);
+    EquilibrationOptions eo;
+    eo.earliest = true;  // the earliest start as good as the best (equilibration.hpp)
+    const Equilibration eq = detect_equilibration(v, dt, eo);
     start = eq.start;
     w.eq_n_eff = eq.n_eff;
     w.eq_tau = eq.tau;

@@ -24,7 +24,7 @@ def test_plan_table_shows_the_seeds_of_each_cell():
         "FR-BR           .  1,2*     .     2\n"
         "* overrides change the run settings of some runs of that cell\n"
         "branches: 1 entries, 2 links; each link starts from the final state of the one before\n"
-        "  FR-FR from 0.45, seeds 1: 0.40 > 0.35 (0.16 to 0.32 s a link, until two 0.08 s windows agree)\n")
+        "  FR-FR from 0.45, seeds 1: 0.40 > 0.35 (0.16 to 0.32 s a link, until its regime is decided, checked every 0.08 s)\n")
     assert cwflow.seeds_text([5, 1, 2, 3, 7, 8]) == "1-3,5,7,8"
 
 
@@ -39,7 +39,7 @@ def test_plan_command_prints_the_table_and_refuses_a_bad_config(tmp_path):
     assert lines[3].split() == ["BS-BS", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1", "1,2", ".", "13"]
     assert "branches: 2 entries, 22 links; each link starts from the final state of the one before" in lines
     assert ("  FR-FR from 0.56, seeds 1,2: 0.55 > 0.54 > 0.53 > 0.52 > 0.51 > 0.50 > 0.48 > 0.46 > 0.44 "
-            "(4 to 8 s a link, until two 2 s windows agree)") in lines
+            "(8 to 20 s a link, until its regime is decided, checked every 2 s)") in lines
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({"study": "b", "grid": [_sub(["FR-FR"], [0.35], [1]), _sub(["FR-YY"], [0.35], [1])]}))
     res = subprocess.run(["/usr/bin/python3", script, "plan", "--configfile", str(bad)], capture_output=True, text=True, timeout=120)

@@ -61,7 +61,7 @@ def branch_plan_lines(config: dict) -> list[str]:
     for b in entries:
         time = b.get("run", {}).get("time", {})
         t_end, settle = time.get("t_end"), time.get("settle")
-        length = (f" ({t_end:g} to {settle['max']:g} s a link, until two {settle['window']:g} s windows agree)"
+        length = (f" ({t_end:g} to {settle['max']:g} s a link, until its regime is decided, checked every {settle['window']:g} s)"
                   if t_end is not None and settle else f" ({t_end:g} s a link)" if t_end is not None else "")
         out.append(f"  {b['walls']} from {float(b['from']):.2f}, seeds {seeds_text(b['seeds'])}: "
                    + " > ".join(f"{float(p):.2f}" for p in b["phi"]) + length)
