@@ -25,8 +25,8 @@ struct AnalysisConfig {
   // Classification. Accelerated if the mean flow acceleration -d<v_y>/dt over the span exceeds
   // accel_slope * g: by momentum balance the walls carry less than (1 - accel_slope) of the weight.
   double accel_slope = 0.05;
-  double jammed_speed = 0.1;     // jammed if |<v_y>| < this * sqrt(g d)
-  double min_prominence = 50.0;  // peak power / median power around it, for a clear line
+  double jammed_speed = 0.1;            // jammed if |<v_y>| < this * sqrt(g d)
+  double min_prominence = 50.0;         // peak power / median power around it, for a clear line
   double oscillation_amplitude = 0.25;  // no wave below this z_COM amplitude (in d) without a line
   // decaying if the amplitude would fall to decay_ratio of itself within the span; a block whose
   // amplitude is below decay_ratio of the median block's counts as collapsed

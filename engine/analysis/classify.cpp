@@ -88,14 +88,13 @@ Estimate batch_estimate(const std::vector<double>& values, const Batches& b, std
   const double se = std::sqrt(ss / static_cast<double>(nb - 1) / static_cast<double>(nb));
   const bool quiet = std::all_of(b.residuals.begin(), b.residuals.end(),
                                  [&](double r) { return r == b.residuals.front(); });
-  const double tau =
-      quiet ? 1.0 : std::max(1.0, integrated_autocorrelation_time(b.residuals).tau);
-  Estimate e = make_estimate(mean, se, static_cast<double>(nb - 1), n, tau, Estimate::nan,
-                             c.min_n_eff);
+  const double tau = quiet ? 1.0 : std::max(1.0, integrated_autocorrelation_time(b.residuals).tau);
+  Estimate e =
+      make_estimate(mean, se, static_cast<double>(nb - 1), n, tau, Estimate::nan, c.min_n_eff);
   if (!e.enough && e.reason.empty())
-    e.reason = "n_eff = " + std::to_string(e.n_eff) + " < analysis.min_n_eff = " +
-               std::to_string(c.min_n_eff) + " about the " + std::to_string(nb) +
-               " batches' own lines";
+    e.reason = "n_eff = " + std::to_string(e.n_eff) +
+               " < analysis.min_n_eff = " + std::to_string(c.min_n_eff) + " about the " +
+               std::to_string(nb) + " batches' own lines";
   return e;
 }
 
@@ -241,10 +240,10 @@ Classification decide(const RunEstimates& e, const Spectrum& line, const Analysi
                          "(no wave: below analysis.oscillation_amplitude without such a line)");
   // The blocks resolve the line: it gives each block main-lobe + 1 periods (a line closer to zero
   // frequency lies in a detrended block's DC lobe), and the blocks' mean frequency is its own.
-  const bool resolved = line.peak_found &&
-                        line.frequency_hz * c.block >= main_lobe_half_width(c.window) + 1.0 &&
-                        e.frequency_hz.enough &&
-                        std::abs(e.frequency_hz.value - line.frequency_hz) <= 0.25 * line.frequency_hz;
+  const bool resolved =
+      line.peak_found && line.frequency_hz * c.block >= main_lobe_half_width(c.window) + 1.0 &&
+      e.frequency_hz.enough &&
+      std::abs(e.frequency_hz.value - line.frequency_hz) <= 0.25 * line.frequency_hz;
   const bool clear_line = resolved && line.prominence >= c.min_prominence;
   wave.best = clear_line;
   if (clear_line)

@@ -35,13 +35,13 @@ struct Criterion {
 
 // The quantities of a run over its analysed span, each with its error.
 struct RunEstimates {
-  Estimate accel_g;          // -d<v_y>/dt / g (flow along -y: positive when the flow speeds up)
-  Estimate mean_vy;          // m/s
-  Estimate speed;            // |<v_y>| / sqrt(g d)
-  Estimate amplitude_d;      // mean block amplitude of z_COM, in d
-  Estimate amplitude_trend;  // d ln(block amplitude) / dt, 1/s
-  Estimate frequency_hz;     // mean of the blocks' dominant frequencies
-  Estimate scaled_frequency; // frequency_hz sqrt(d / g)
+  Estimate accel_g;           // -d<v_y>/dt / g (flow along -y: positive when the flow speeds up)
+  Estimate mean_vy;           // m/s
+  Estimate speed;             // |<v_y>| / sqrt(g d)
+  Estimate amplitude_d;       // mean block amplitude of z_COM, in d
+  Estimate amplitude_trend;   // d ln(block amplitude) / dt, 1/s
+  Estimate frequency_hz;      // mean of the blocks' dominant frequencies
+  Estimate scaled_frequency;  // frequency_hz sqrt(d / g)
   Estimate temperature_lo, temperature_hi;  // m^2/s^2
   Blocks blocks;
   // Share of the blocks in which the wave had collapsed: block amplitude below
@@ -55,7 +55,7 @@ struct Classification {
   std::vector<std::string> open;  // criteria on the regime's path still undecided
   AnalysisWindow window;          // the analysed span
   RunEstimates estimates;
-  Spectrum line;                  // the whole span's dominant z_COM line
+  Spectrum line;                    // the whole span's dominant z_COM line
   std::vector<Criterion> criteria;  // in the order they were tested
 };
 

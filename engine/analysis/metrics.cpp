@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "analysis/estimate_report.hpp"
 #include "analysis/spectrum_file.hpp"
 #include "chutewave_version.hpp"
 #include "common/errors.hpp"
@@ -12,30 +13,15 @@ namespace chutewave::analysis {
 namespace {
 
 // A number, or null when it is not finite (an estimate the run has no data for).
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-nlohmann::json estimate_json(const Estimate& e) {
-  return {{"value", number(e.value)},
-          {"standard_error", number(e.standard_error)},
-          {"half_width", number(e.half_width)},
-          {"lower", number(e.lower())},
-          {"upper", number(e.upper())},
-          {"n", e.n},
-          {"n_eff", number(e.n_eff)},
-          {"tau_s", number(e.tau_s)},
-          {"enough", e.enough},
-          {"reason", e.reason}};
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
 nlohmann::json criterion_json(const Criterion& c) {
-  return {{"value", number(c.value)},
-          {"lower", number(c.lower)},
-          {"upper", number(c.upper)},
-          {"threshold", number(c.threshold)},
-          {"rule", c.rule},
-          {"state", to_string(c.state)},
-          {"best", c.best},
-          {"meaning", c.meaning}};
+  return {{"value", number(c.value)}, {"lower", number(c.lower)},
+          {"upper", number(c.upper)}, {"threshold", number(c.threshold)},
+          {"rule", c.rule},           {"state", to_string(c.state)},
+          {"best", c.best},           {"meaning", c.meaning}};
 }
 
 nlohmann::json doubles(const std::vector<double>& v) {

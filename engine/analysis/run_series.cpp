@@ -156,5 +156,4 @@ RunSeries read_run_series(const std::string& path) {
   return r;
 }
 
-
 }  // namespace chutewave::analysis

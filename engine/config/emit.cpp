@@ -124,8 +124,8 @@ std::string resolved_yaml(const Config& c) {
   // settle and analysis only where set, so that a config without them resolves as before
   if (const auto& st = c.time.settle) {
     y << "  settle:\n    window: " << yaml_double(st->window)
-      << "\n    max: " << yaml_double(st->max)
-      << "\n    precision: " << yaml_double(st->precision) << "\n";
+      << "\n    max: " << yaml_double(st->max) << "\n    precision: " << yaml_double(st->precision)
+      << "\n";
   }
   const auto& o = c.output;
   y << "output:\n  sample_every: " << yaml_double(o.sample_every)
@@ -142,8 +142,7 @@ std::string resolved_yaml(const Config& c) {
     y << "analysis:\n  skip: " << yaml_double(a->skip)
       << "\n  window: " << analysis::to_string(a->window) << "\n  pad_factor: " << a->pad_factor
       << "\n  min_n_eff: " << yaml_double(a->min_n_eff) << "\n  block: " << yaml_double(a->block)
-      << "\n  min_blocks: " << a->min_blocks
-      << "\n  accel_slope: " << yaml_double(a->accel_slope)
+      << "\n  min_blocks: " << a->min_blocks << "\n  accel_slope: " << yaml_double(a->accel_slope)
       << "\n  jammed_speed: " << yaml_double(a->jammed_speed)
       << "\n  min_prominence: " << yaml_double(a->min_prominence)
       << "\n  oscillation_amplitude: " << yaml_double(a->oscillation_amplitude)

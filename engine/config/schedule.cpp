@@ -62,12 +62,11 @@ Schedule schedule(const Config& c) {
         analysis::min_analysis_samples(c.analysis.value_or(analysis::AnalysisConfig{}));
     const std::uint64_t held = s.window_steps / s.sample_every_steps + 1;
     if (held < need) {
-      throw InputError(
-          "time.settle.window = " + shortest_text(st->window) + " holds " + std::to_string(held) +
-              " samples; valid: at least " + std::to_string(need) +
-              " samples of output.sample_every = " + shortest_text(c.output.sample_every) +
-              " (what the classifier needs)",
-          "time.settle.window");
+      throw InputError("time.settle.window = " + shortest_text(st->window) + " holds " +
+                           std::to_string(held) + " samples; valid: at least " +
+                           std::to_string(need) + " samples of output.sample_every = " +
+                           shortest_text(c.output.sample_every) + " (what the classifier needs)",
+                       "time.settle.window");
     }
     if ((s.max_steps - s.n_steps) % s.window_steps != 0) {
       throw InputError("time.settle.max = " + shortest_text(st->max) +

@@ -25,7 +25,7 @@ namespace chutewave {
 
 // One check: the regime of the run so far and what is still open.
 struct SettleCheck {
-  double t_s = 0.0;   // time of the check (the last row classified)
+  double t_s = 0.0;  // time of the check (the last row classified)
   double t_eq_s = 0.0;
   std::string regime;  // "none" while the span after analysis.skip is too short to classify
   bool decided = false;

@@ -2,7 +2,6 @@
 // an estimate with its interval, met, not met or undecided, and the regime decided only when
 // every criterion on its path is.
 #include "analysis/classify.hpp"
-#include "analysis/metrics.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +11,7 @@
 #include <numbers>
 #include <random>
 
+#include "analysis/metrics.hpp"
 #include "analysis/spectrum_file.hpp"
 #include "common/errors.hpp"
 #include "synthetic.hpp"
@@ -99,7 +99,8 @@ TEST(Classify, ConstantAmplitudeWaveIsDecidedOscillatoryWithItsIntervals) {
 TEST(Classify, ExponentiallyDecayingEnvelopeIsDecidedDecayingAtItsRate) {
   // little noise, so that the block amplitude (sqrt(A^2 + 2 s^2)) follows the envelope to its end
   const auto k = run_classify(
-      wave_run(0.75 * d, [](double t) { return std::exp(-t / 20.0); }, steady_flow, 0.002 * d),
+      wave_run(
+          0.75 * d, [](double t) { return std::exp(-t / 20.0); }, steady_flow, 0.002 * d),
       config());
   EXPECT_EQ(k.regime, "decaying");
   EXPECT_TRUE(k.decided);
@@ -127,7 +128,8 @@ TEST(Classify, SlowGainOfSpeedAtATenthOfGIsDecidedAccelerated) {
 }
 
 TEST(Classify, NoFlowIsDecidedJammed) {
-  const auto k = run_classify(wave_run(0.0, constant, [](double) { return 0.0; }, 0.0, 0.0),
+  const auto k = run_classify(wave_run(
+                                  0.0, constant, [](double) { return 0.0; }, 0.0, 0.0),
                               config());
   EXPECT_EQ(k.regime, "jammed");
   EXPECT_TRUE(k.decided);
@@ -160,8 +162,8 @@ TEST(Classify, WanderingMeanSpeedOfAHeldFlowIsNoAcceleration) {
       << k.estimates.accel_g.value << " +- " << k.estimates.accel_g.half_width;
   EXPECT_EQ(k.regime, "oscillatory");
 
-  const auto short_k = run_classify(wave_run(0.75 * d, constant, vy, 0.05 * d, 0.05, 401),
-                                    config());
+  const auto short_k =
+      run_classify(wave_run(0.75 * d, constant, vy, 0.05 * d, 0.05, 401), config());
   EXPECT_FALSE(short_k.decided);
   EXPECT_NE(std::find(short_k.open.begin(), short_k.open.end(), "accelerated"), short_k.open.end());
 }
@@ -169,8 +171,10 @@ TEST(Classify, WanderingMeanSpeedOfAHeldFlowIsNoAcceleration) {
 TEST(Classify, AccelerationAtItsThresholdIsUndecidedWithItsBestEstimate) {
   AnalysisConfig c = config();
   c.accel_slope = 0.1;  // the flow gains speed at exactly 0.1 g
-  const auto k = run_classify(
-      wave_run(0.0, constant, [](double t) { return -3.0 - 0.1 * g * t; }, 0.05 * d, 2.0), c);
+  const auto k =
+      run_classify(wave_run(
+                       0.0, constant, [](double t) { return -3.0 - 0.1 * g * t; }, 0.05 * d, 2.0),
+                   c);
   EXPECT_EQ(criterion(k, "accelerated").state, CriterionState::undecided);
   EXPECT_FALSE(k.decided);
   ASSERT_FALSE(k.open.empty());
@@ -194,8 +198,8 @@ TEST(Classify, CollapsesOfAWaveAreItsShareAndNoReasonToCallItUnsettled) {
   const auto env = [](double t) { return t >= 20.0 && t < 30.0 ? 0.02 : 1.0; };
   const auto k = run_classify(wave_run(0.75 * d, env, steady_flow), config());
   EXPECT_EQ(k.regime, "oscillatory");
-  EXPECT_NEAR(k.estimates.collapsed_share, 2.0 / static_cast<double>(k.estimates.blocks.amplitude.size()),
-              1e-12);
+  EXPECT_NEAR(k.estimates.collapsed_share,
+              2.0 / static_cast<double>(k.estimates.blocks.amplitude.size()), 1e-12);
 }
 
 TEST(Classify, TooShortABlockIsAnErrorNamingTheKey) {
@@ -240,19 +244,37 @@ TEST(Classify, MetricsHoldTheEstimatesAndTheDecision) {
   const SpectrumRecord spec = spectrum_of_run(s, c);
   const auto k = classify(s, c, spec.spectrum);
   const auto m = metrics_json(s, spec.spectrum, c, k);
-  for (const char* key :
-       {"walls", "phi", "phi_target", "seed", "regime", "decided", "open", "t_eq_s", "span",
-        "estimates", "blocks", "collapsed_share", "line", "frequency_hz", "scaled_frequency",
-        "amplitude_m", "mean_vy_final", "temperature_lo_final", "temperature_hi_final",
-        "thresholds", "criteria", "criteria_order"})
+  for (const char* key : {"walls",
+                          "phi",
+                          "phi_target",
+                          "seed",
+                          "regime",
+                          "decided",
+                          "open",
+                          "t_eq_s",
+                          "span",
+                          "estimates",
+                          "blocks",
+                          "collapsed_share",
+                          "line",
+                          "frequency_hz",
+                          "scaled_frequency",
+                          "amplitude_m",
+                          "mean_vy_final",
+                          "temperature_lo_final",
+                          "temperature_hi_final",
+                          "thresholds",
+                          "criteria",
+                          "criteria_order"})
     EXPECT_TRUE(m.contains(key)) << "metrics.json lacks " << key;
   EXPECT_EQ(m["format"], "chutewave-metrics/2");
   EXPECT_EQ(m["regime"], "oscillatory");
   EXPECT_EQ(m["decided"], true);
   EXPECT_TRUE(m["open"].empty());
   EXPECT_DOUBLE_EQ(m["phi_target"].get<double>(), 0.35);
-  for (const char* name : {"accel_g", "mean_vy", "speed", "amplitude_d", "amplitude_trend",
-                           "frequency_hz", "scaled_frequency", "temperature_lo", "temperature_hi"}) {
+  for (const char* name :
+       {"accel_g", "mean_vy", "speed", "amplitude_d", "amplitude_trend", "frequency_hz",
+        "scaled_frequency", "temperature_lo", "temperature_hi"}) {
     ASSERT_TRUE(m["estimates"].contains(name)) << name;
     for (const char* f : {"value", "half_width", "lower", "upper", "n_eff", "tau_s", "enough"})
       EXPECT_TRUE(m["estimates"][name].contains(f)) << name << "." << f;

@@ -1,14 +1,12 @@
 // Reading the run format of docs/design.md §3, and every bad-input case of issue 3 with its
 // message.
 #include <gtest/gtest.h>
-
-#include <cmath>
-#include <random>
 #include <hdf5.h>
 
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <random>
 
 #include "analysis/run_series.hpp"
 #include "analysis/spectrum.hpp"

@@ -176,10 +176,10 @@ TEST(SettleRun, RunWhoseCriteriaStayOpenStopsUnsettledAtTMaxNamingThem) {
 
 TEST(SettleRun, StopStepIsTheSameOnTwoThreadsAndAfterAResume) {
   TempDir tmp;
-  const cw::Config c = cw::parse_config(
-      config("{lo: flat-rough, hi: bumpy-smooth}", 0.45,
-             "{dt: 2.0e-6, t_end: 0.16, settle: {window: 0.04, max: 0.8}}"),
-      "threads.yaml");
+  const cw::Config c =
+      cw::parse_config(config("{lo: flat-rough, hi: bumpy-smooth}", 0.45,
+                              "{dt: 2.0e-6, t_end: 0.16, settle: {window: 0.04, max: 0.8}}"),
+                       "threads.yaml");
   Ran one, two;
   {
     const cw::testing::ThreadGuard threads;
