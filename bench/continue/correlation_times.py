@@ -29,7 +29,8 @@ def iat(x) -> float:
 
 def main(path: str, t0: float = 1.0) -> None:
     with h5py.File(path, "r") as f:
-        t, vy, z, d = f["series/t"][:], f["series/vel"][:, 1], f["series/com"][:, 2], float(f.attrs["d"])
+        t, vy, z = f["series/t"][:], f["series/vel"][:, 1], f["series/com"][:, 2]
+        d, g = float(f.attrs["d"]), float(f.attrs["g"])
     sel = t >= t0
     t, vy, z = t[sel], vy[sel], z[sel]
     dt = t[1] - t[0]
@@ -39,7 +40,7 @@ def main(path: str, t0: float = 1.0) -> None:
     line = np.polyfit(t, vy, 1)
     r = vy - np.polyval(line, t)
     tau = iat(r)
-    print(f"residuals: slope {-line[0] / 9.81:+.4f} g (-d<v_y>/dt), tau {tau * dt:.3f} s, n_eff {len(r) / tau:.1f}")
+    print(f"residuals: slope {-line[0] / g:+.4f} g (-d<v_y>/dt), tau {tau * dt:.3f} s, n_eff {len(r) / tau:.1f}")
     for block in (0.5, 1.0, 2.0):
         n = int(round(block / dt))
         amps = []
