@@ -38,7 +38,8 @@ Estimate scaled(Estimate e, double k) {
   return e;
 }
 
-// |x| of an estimate of x, its interval folded at zero.
+// |x| of an estimate of x, with the same error (a lower bound below zero is harmless: the jammed
+// test reads the upper bound, and the lower one only against a positive threshold).
 Estimate magnitude(Estimate e) {
   e.value = std::abs(e.value);
   return e;
