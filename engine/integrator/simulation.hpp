@@ -46,8 +46,12 @@ namespace chutewave {
 // rebuilt with a smaller skin. Measured (bench/ states, 2026-12-17, in-process A/B): 1.11-1.16x
 // faster than a fixed 0.1 d on 1 thread, 1.09-1.14x on 2, builds included; a target of 100
 // steps beat 200 by 3-8 % and 400 by 17 %; a smallest skin of 0.01 d gained nothing. Results do
-// not depend on the skin (forces are bit-identical whatever the list's build history).
-inline constexpr double skin_fraction = 0.1;
+// not depend on the skin (forces are bit-identical whatever the list's build history). The
+// largest skin was 0.1 d until issue 36: in the thin chute's sheared band (FR-FR 0.50) the skin
+// sat at that cap and list builds took 31 % of a run's samples (perf, dt = 2 us); with 0.3 d they
+// take 20 %, and a run 1.2x less CPU time at 2 us, 1.4x at 4 us; 0.5 d gained no more
+// (docs/benchmarks.md, 2026-12-25).
+inline constexpr double skin_fraction = 0.3;
 inline constexpr double smallest_skin_fraction = 0.02;
 inline constexpr std::uint64_t target_list_steps = 100;
 // Numerical guard (docs/design.md §3): overlap beyond this fraction of d stops the run; above the

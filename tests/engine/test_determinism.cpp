@@ -345,8 +345,8 @@ TEST(Integrator, MassEditedBetweenStepsTakesEffect) {
 // The rebuild test compares displacements with a mean predicted before each drift
 // (NeighborList::predicted_mean). A packing falling as a whole, even accelerating, must not
 // rebuild however far it falls; one particle moving against the others must, once it has moved
-// half the skin relative to them (0.1 mm at the skin of 0.1 d). At 120 m/s the packing moves
-// 0.12 mm a step: a prediction that lagged by a step would rebuild every step.
+// half the skin relative to them (0.3 mm at the first skin, skin_fraction d = 0.3 d). At 120 m/s
+// the packing moves 0.12 mm a step: a prediction that lagged by a step would rebuild every step.
 TEST(Integrator, RebuildsOnMotionRelativeToTheMeanFlowOnly) {
   cw::Config c = cw::testing::free_space();
   c.box = {0.016, 0.016, 0.016};
@@ -363,19 +363,21 @@ TEST(Integrator, RebuildsOnMotionRelativeToTheMeanFlowOnly) {
   EXPECT_EQ(falling.neighbors().builds(), after_first)
       << "a uniformly falling packing rebuilt its list";
   EXPECT_NEAR(falling.particles().vy[0], -120.0 - 9.81 * 2001e-6, 1e-9);
-  init.vx[0] = 0.5;  // 0.5 mm/ms across the others: half the skin after about 200 steps
+  init.vx[0] = 0.5;  // 0.5 mm/ms across the others: half the skin after 600 steps
+  const double half_skin_steps = 0.5 * cw::skin_fraction * c.particles.diameter / 0.5 / c.time.dt;
+  ASSERT_GT(half_skin_steps, 200.0) << "test written for a first skin of several steps' motion";
   cw::Simulation drifting(c, init);
-  drifting.advance(150);
+  drifting.advance(static_cast<std::uint64_t>(0.9 * half_skin_steps));
   EXPECT_EQ(drifting.neighbors().builds(), after_first) << "rebuilt before the skin was used up";
-  drifting.advance(100);
+  drifting.advance(static_cast<std::uint64_t>(0.2 * half_skin_steps));
   EXPECT_EQ(drifting.neighbors().builds(), after_first + 1)
       << "no rebuild after half the skin of relative motion";
 }
 
 // One particle drifts across resting ones at 0.5 m/s, so that a list lasts skin / (2 * 0.5 m/s)
-// = 200 steps at the first skin of 0.1 d = 0.2 mm. Each rebuild moves the skin by the square root
-// of (target_list_steps / steps lasted): 0.141 mm, 0.119 mm, ... converging on the 0.1 mm that
-// lasts 100 steps.
+// = 600 steps at the first skin of 0.3 d = 0.6 mm. Each rebuild moves the skin by the square root
+// of (target_list_steps / steps lasted), at most a factor 2: 0.3 mm, 0.173 mm, 0.132 mm, ...
+// converging on the 0.1 mm that lasts 100 steps (within 3 % after 1630 steps).
 TEST(Integrator, AdaptiveSkinSettlesWhereAListLastsTheTargetSteps) {
   cw::Config c = cw::testing::free_space();
   c.box = {0.016, 0.016, 0.016};
@@ -385,7 +387,7 @@ TEST(Integrator, AdaptiveSkinSettlesWhereAListLastsTheTargetSteps) {
   const double d = c.particles.diameter;
   ASSERT_EQ(cw::target_list_steps, 100u) << "test written for a target of 100 steps";
   cw::Simulation drifting(c, init);
-  drifting.advance(1200);
+  drifting.advance(2000);
   // Half the skin used up after target_list_steps: skin = 2 v dt target_list_steps.
   const double settled = 2.0 * v * static_cast<double>(cw::target_list_steps) * c.time.dt;
   EXPECT_NEAR(drifting.neighbors().skin, settled, 0.03 * settled)
@@ -399,9 +401,9 @@ TEST(Integrator, AdaptiveSkinSettlesWhereAListLastsTheTargetSteps) {
 
 // A packing at rest with gaps of 0.01 d: every neighbour pair is listed and none touches, and
 // no displacement ever uses up the skin. After twice target_list_steps the list is rebuilt with
-// half the skin, and again: 0.05 d, 0.025 d. The smallest, 0.02 d, is not worth a build (less
-// than 30 % smaller). A packing whose pairs are few (the lattice 2 d apart) keeps its list and
-// skin.
+// half the skin, and again each twice target_list_steps: 0.15 d, 0.075 d, 0.0375 d, then the
+// smallest, 0.02 d (a build is worth it while the next skin is 30 % smaller), where it stays. A
+// packing whose pairs are few (the lattice 2 d apart) keeps its list and skin.
 TEST(Integrator, AdaptiveSkinShrinksForAPackingAtRest) {
   cw::Config c = cw::testing::free_space();
   c.box = {0.016, 0.016, 0.016};
@@ -414,9 +416,13 @@ TEST(Integrator, AdaptiveSkinShrinksForAPackingAtRest) {
   still.advance(1);
   EXPECT_EQ(still.neighbors().builds(), first + 1);
   EXPECT_DOUBLE_EQ(still.neighbors().skin, 0.5 * cw::skin_fraction * d);
-  still.advance(8 * cw::target_list_steps);
+  still.advance(2 * cw::target_list_steps);
   EXPECT_EQ(still.neighbors().builds(), first + 2);
   EXPECT_DOUBLE_EQ(still.neighbors().skin, 0.25 * cw::skin_fraction * d);
+  still.advance(10 * cw::target_list_steps);
+  EXPECT_EQ(still.neighbors().builds(), first + 4)
+      << "the skin halves down to the smallest, then stays";
+  EXPECT_DOUBLE_EQ(still.neighbors().skin, cw::smallest_skin_fraction * d);
   EXPECT_EQ(still.contacts(), 0);
   cw::Simulation sparse(c, cw::testing::lattice(c.box, 2.0 * d, 0.0, 1, 0.0));
   sparse.advance(4 * cw::target_list_steps);
