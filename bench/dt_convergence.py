@@ -14,7 +14,7 @@ config's seed, a different thinning and a 0.01 m/s random kick, so the same stat
 another realisation (a single trajectory per dt compares two noisy numbers).
 
 usage: /usr/bin/python3 bench/dt_convergence.py OUT_DIR --state NAME=RUN.h5[@PHI][%SEED]:SECONDS | NAME=CONFIG.yaml:SECONDS ...
-                                                [--dt 1 2 4 5] [--jobs 2] [--table-only]
+                                                [--dt 1 2 4 5] [--jobs 2] [--table-only] [--pool NAME=S1,S2]
 Prints the table (Markdown) and writes OUT_DIR/table.md and OUT_DIR/table.json."""
 
 import argparse
@@ -179,6 +179,39 @@ def table(out_dir: str, states: list[dict], dts: list[float]) -> tuple[str, list
     return "\n".join(lines), rows
 
 
+def pooled(rows: list[dict], pools: list[str], dts: list[float]) -> str:
+    """Realisations of one state pooled at each dt: the mean of their values, its 95 % half-width
+    sqrt(sum hw^2) / n, compared with the smallest dt's pool as a single run is."""
+    lines = ["| pool | dt (µs) | " + " | ".join(n for _, n in OBSERVABLES) + " |",
+             "|" + "---|" * (len(OBSERVABLES) + 2)]
+    for spec in pools:
+        name, members = spec.split("=", 1)
+        names = members.split(",")
+        pool = {}
+        for dt in sorted(dts):
+            got = [r for r in rows if r["dt_us"] == dt and r["state"] in names]
+            if len(got) != len(names):
+                continue
+            pool[dt] = {}
+            for k, _ in OBSERVABLES:
+                cs = [r["cells"][k] for r in got]
+                if any(c.get("value") is None for c in cs):
+                    pool[dt][k] = {"value": None}
+                    continue
+                pool[dt][k] = {"value": sum(c["value"] for c in cs) / len(cs),
+                               "half_width": math.sqrt(sum(c["half_width"] ** 2 for c in cs)) / len(cs)}
+        if not pool:
+            continue
+        ref = pool[min(pool)]
+        for dt, cells in pool.items():
+            for k, c in cells.items():
+                r = ref[k]
+                if c.get("value") is not None and r.get("value") is not None:
+                    c["agrees"] = abs(c["value"] - r["value"]) <= math.hypot(c["half_width"], r["half_width"])
+            lines.append(f"| {name} | {dt:g} | " + " | ".join(cell(cells[k]) for k, _ in OBSERVABLES) + " |")
+    return "\n".join(lines)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out_dir")
@@ -187,6 +220,7 @@ def main():
     ap.add_argument("--dt", type=float, nargs="+", default=[1.0, 2.0, 4.0, 5.0], help="time steps, µs")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--table-only", action="store_true")
+    ap.add_argument("--pool", action="append", default=[], help="NAME=STATE1,STATE2: realisations pooled")
     a = ap.parse_args()
     for dt in a.dt:
         if abs(1000.0 / dt - round(1000.0 / dt)) > 1e-9:
@@ -206,6 +240,11 @@ def main():
         f.write(text + "\n")
     with open(os.path.join(a.out_dir, "table.json"), "w") as f:
         json.dump(rows, f, indent=1)
+    if a.pool:
+        pool_text = pooled(rows, a.pool, a.dt)
+        text += "\n\nPooled realisations:\n\n" + pool_text
+        with open(os.path.join(a.out_dir, "table.md"), "w") as f:
+            f.write(text + "\n")
     print(text)
     for dt in sorted(a.dt):
         bad = [r["state"] for r in rows if r["dt_us"] == dt and not r["agrees"]]

@@ -1,6 +1,6 @@
 # Bumpy-wall readings (issue 22, item 3): the paper's bumpy-smooth wall read five ways, each run
 # as BS-BS over phi 0.44-0.60 and as FR-BS at 0.35 for 60 s, with FR-FR as the reference, in the
-# default study's thin chute (10 x 20 mm, the paper's 50 mm wall gap, dt 2 us).
+# default study's thin chute (10 x 20 mm, the paper's 50 mm wall gap, dt 4 us).
 # 60 runs of 4 s (phi 0.44-0.60 in steps of 0.04), 10 of 60 s (FR-X at 0.35) and 10 branch
 # links of 3 s; cost: README.md ("The studies"), findings: docs/studies.md and docs/walls.md ("The readings study").
 study: bumpy-readings
@@ -12,7 +12,7 @@ description: >
   monolayer of spheres as polydisperse as the particles (82 % coverage, a new layer for each
   seed). Each is run as BS-BS over phi 0.44 to 0.60 in steps of 0.04 (4 s) and FR-BS at 0.35
   (60 s), with FR-FR over the same phi as the reference; seeds 1 and 2; the 10 x 20 mm thin
-  chute with the paper's 50 mm wall gap, dt = 2 us, released cold. Each reading's symmetric pair
+  chute with the paper's 50 mm wall gap, dt = 4 us, released cold. Each reading's symmetric pair
   is also followed down from its jammed state at 0.60 (0.56, 0.52; seed 1, each link until its
   regime is decided, 8 to 20 s). A cold release is judged at 4 s over its span after the
   transient, and a packing decided jammed stops earlier.
@@ -46,7 +46,7 @@ threads: 1
 run:
   box: {lx: 0.01, ly: 0.02, lz: 0.05}
   # judged at 4 s over its span after the transient; a packing decided jammed stops earlier
-  time: {dt: 2.0e-6, t_end: 4.0, settle: {window: 1.0, max: 4.0}}
+  time: {dt: 4.0e-6, t_end: 4.0, settle: {window: 1.0, max: 4.0}}
   output:
     sample_every: 1.0e-3
     profile_bins: 25

@@ -1,5 +1,6 @@
 # Quick study (the default): the paper's wall gap, its three wall configurations and its phi
-# range in a thin chute, by cold release (33 runs) and by continuation (4 branches, 22 links).
+# range in a thin chute, by cold release (33 runs) and by continuation (4 branches, 22 links), at
+# dt = 4 us (the largest step the dt study supports with margin: docs/engine.md, "The time step").
 # Every run ends when its answer is decided (time.settle; docs/analysis.md, "Regimes decided with
 # their confidence", gives the rule and the measured correlation times its lengths come from).
 # docs/reductions.md gives the evidence for the thin chute (onset of wall contact, the wave
@@ -10,7 +11,7 @@ description: >
   The paper's 50 mm wall gap in a thin chute: 10 mm (5 d) across in x and 20 mm (10 d) along
   the flow, both periodic, instead of 50 x 50 mm. Walls FR-FR, BS-BS and FR-BS; solid fractions
   0.20 to 0.62 with steps of 0.02 from 0.48 to 0.62, seed 1, released cold (0.01 m/s random
-  velocities) as the paper's text says; 4 s of flow at dt = 2 us (60 s for FR-BS at 0.35, the
+  velocities) as the paper's text says; 4 s of flow at dt = 4 us (60 s for FR-BS at 0.35, the
   paper's decay time) instead of 400 s at 1 us, judged over its span after the transient, each
   criterion an estimate with its interval (a packing decided jammed stops at once). Continuation branches, two seeds each, follow FR-FR
   down from its steady flow at 0.56 in steps of 0.01 to 0.50 and of 0.02 below, and BS-BS down
@@ -69,7 +70,7 @@ run:
   box: {lx: 0.01, ly: 0.02, lz: 0.05}
   # a cold release is judged at 4 s over its span after the transient, decided or not (max =
   # t_end); a packing decided jammed at an earlier check (every 1 s) stops there
-  time: {dt: 2.0e-6, t_end: 4.0, settle: {window: 1.0, max: 4.0}}
+  time: {dt: 4.0e-6, t_end: 4.0, settle: {window: 1.0, max: 4.0}}
   output:
     sample_every: 1.0e-3
     profile_bins: 25

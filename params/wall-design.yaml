@@ -33,7 +33,7 @@ threads: 1
 # flow is developed from about 2 s, and the near-wall temperatures are averaged over 2-6 s.
 run:
   box: {lx: 0.02, ly: 0.02, lz: 0.02}
-  time: {dt: 2.0e-6, t_end: 6.0}
+  time: {dt: 4.0e-6, t_end: 6.0}
   output:
     sample_every: 1.0e-3
     profile_bins: 10

@@ -86,7 +86,7 @@ def _quick_run_config(walls, phi, seed):
         "contact": {"kappa_n": 1.57e6, "kappa_t": 2.06e6, "gamma_n": 0.285, "gamma_t": 0.326, "mu": 0.5},
         "bumpy": {"diameter": 0.002, "spacing": 0.002}, "gravity": [0.0, -9.81, 0.0],
         # judged at 4 s over its span after the transient, a packing decided jammed stopping earlier (issue 35)
-        "time": {"dt": 2.0e-6, "t_end": 4.0, "settle": {"window": 1.0, "max": 4.0, "precision": 0.1}},
+        "time": {"dt": 4.0e-6, "t_end": 4.0, "settle": {"window": 1.0, "max": 4.0, "precision": 0.1}},
         "output": {"sample_every": 0.001, "profile_bins": 25, "profile_every": 0.2, "profile_window": [3.0, 4.0],
                    "profile_window_every": 0.004, "snapshots": QUICK_SNAPSHOTS, "checkpoint_every": 300,
                    "wall_layer": 0.004},
