@@ -109,8 +109,8 @@ INSTANTIATE_TEST_SUITE_P(Grid, StudyTimeStep,
 namespace {
 
 // A closed packing (walls in z, periodic in x and y, no gravity) of ~700 spheres colliding at
-// about 1 m/s, elastic and frictionless: kinetic plus elastic energy is conserved by the law, so
-// what changes over 20 ms (about 2500 contacts) is the integrator's error.
+// up to 1 m/s, elastic and frictionless: kinetic plus elastic energy is conserved by the law, so
+// what changes over 20 ms is the integrator's error.
 double energy_drift(double dt) {
   cw::Config c = cw::testing::free_space(dt);
   c.box = {0.02, 0.02, 0.02};
