@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "contact/head_on_collision.hpp"
 #include "helpers.hpp"
 #include "integrator/simulation.hpp"
 
@@ -20,30 +21,11 @@ struct Collision {
   double restitution = 0.0, duration = 0.0;
 };
 
-// m_eff delta'' = -max(0, kn delta^1.5 + gn delta^0.25 delta'), RK4 at 1 ns: the law's own
-// restitution and contact time (the engine's steps do not enter).
+// The law's own restitution and contact time: contact/head_on_collision.hpp integrates the
+// contact ODE with RK4 at ~2e4 steps a contact (the engine's steps do not enter).
 Collision contact_ode(double m_eff, const cw::ContactParams& law, double v0) {
-  auto acc = [&](double d, double v) {
-    if (d <= 0.0) return 0.0;
-    return -std::max(0.0,
-                     law.kappa_n * d * std::sqrt(d) + law.gamma_n * std::sqrt(std::sqrt(d)) * v) /
-           m_eff;
-  };
-  const double h = 1e-9;
-  double d = 0.0, v = v0, t = 0.0;
-  while (t < 1e-3) {
-    const double k1d = v, k1v = acc(d, v);
-    const double k2d = v + 0.5 * h * k1v, k2v = acc(d + 0.5 * h * k1d, v + 0.5 * h * k1v);
-    const double k3d = v + 0.5 * h * k2v, k3v = acc(d + 0.5 * h * k2d, v + 0.5 * h * k2v);
-    const double k4d = v + h * k3v, k4v = acc(d + h * k3d, v + h * k3v);
-    const double dn = d + h / 6.0 * (k1d + 2 * k2d + 2 * k3d + k4d);
-    const double vn = v + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
-    if (dn <= 0.0 && t > 0.0) return {-vn / v0, t + h * d / (d - dn)};
-    d = dn;
-    v = vn;
-    t += h;
-  }
-  return {};
+  const cw::HeadOnCollision h = cw::head_on_collision(m_eff, law.kappa_n, law.gamma_n, v0);
+  return {h.restitution, h.duration};
 }
 
 // Two nominal spheres meeting head-on at v0 through the whole engine at step dt. The contact
