@@ -48,11 +48,16 @@ Estimate magnitude(Estimate e) {
 // Batch estimates, for spans too short for the lag-window error (a few tau: Sokal's window then
 // holds more than the series allows, or no window at all when the residuals about one line are
 // no stationary noise, as in a fall whose speed curves while the walls' drag changes): the span in
-// 2 analysis.min_blocks equal batches, the mean of the batches' slopes (or means) with its error
-// from their scatter on B - 1 degrees of freedom. They are decided only when the samples about
-// each batch's own line are min_n_eff times their correlation time: n / tau of those residuals.
+// 2 analysis.min_blocks equal batches (nonoverlapping batch means, Schmeiser 1982). The mean is
+// the mean of the batch means with the error of their scatter on B - 1 degrees of freedom; the
+// slope the least-squares line through the batch means against the batches' centres, with the
+// error of their residuals on B - 2 (the slope of each batch's own line, averaged, would rest on
+// within-batch slopes whose error grows as batch^-3/2: B times the error of the line through the
+// means). They are decided only when the samples about each batch's own line are min_n_eff times
+// their correlation time (n / tau of those residuals), so that a batch spans at least
+// min_n_eff / B of its tau and the means' scatter is short by at most about B / (2 min_n_eff).
 struct Batches {
-  std::vector<double> slopes, means, residuals;
+  std::vector<double> centres, means, residuals;  // centres: seconds from the span's start
   double batch_s = 0.0;
 };
 
@@ -67,7 +72,7 @@ Batches batches(std::span<const double> x, double dt, const AnalysisConfig& c) {
   for (std::size_t k = 0; k < nb; ++k) {
     const double* y = x.data() + k * len;
     const Line l = fit_line(t.data(), y, len);
-    b.slopes.push_back(l.slope);
+    b.centres.push_back((static_cast<double>(k * len) + 0.5 * static_cast<double>(len - 1)) * dt);
     double m = 0.0;
     for (std::size_t i = 0; i < len; ++i) {
       m += y[i];
@@ -78,35 +83,55 @@ Batches batches(std::span<const double> x, double dt, const AnalysisConfig& c) {
   return b;
 }
 
-Estimate batch_estimate(const std::vector<double>& values, const Batches& b, std::size_t n,
-                        const AnalysisConfig& c) {
-  const std::size_t nb = values.size();
-  if (nb < 2) return Estimate{};
-  double mean = 0.0, ss = 0.0;
-  for (const double v : values) mean += v;
-  mean /= static_cast<double>(nb);
-  for (const double v : values) ss += (v - mean) * (v - mean);
-  const double se = std::sqrt(ss / static_cast<double>(nb - 1) / static_cast<double>(nb));
+// An estimate from the batches: `value` and its standard error on `dof`, gated by the n_eff of
+// the samples about the batches' own lines.
+Estimate gated_batch_estimate(double value, double se, double dof, const Batches& b, std::size_t n,
+                              const AnalysisConfig& c) {
   const bool quiet = std::all_of(b.residuals.begin(), b.residuals.end(),
                                  [&](double r) { return r == b.residuals.front(); });
   const double tau = quiet ? 1.0 : std::max(1.0, integrated_autocorrelation_time(b.residuals).tau);
-  Estimate e =
-      make_estimate(mean, se, static_cast<double>(nb - 1), n, tau, Estimate::nan, c.min_n_eff);
+  Estimate e = make_estimate(value, se, dof, n, tau, Estimate::nan, c.min_n_eff);
   if (!e.enough && e.reason.empty())
     e.reason = "n_eff = " + std::to_string(e.n_eff) +
                " < analysis.min_n_eff = " + std::to_string(c.min_n_eff) + " about the " +
-               std::to_string(nb) + " batches' own lines";
+               std::to_string(b.means.size()) + " batches' own lines";
   return e;
 }
 
+Estimate batch_mean_estimate(const Batches& b, std::size_t n, const AnalysisConfig& c) {
+  const std::size_t nb = b.means.size();
+  if (nb < 2) return Estimate{};
+  double mean = 0.0, ss = 0.0;
+  for (const double v : b.means) mean += v;
+  mean /= static_cast<double>(nb);
+  for (const double v : b.means) ss += (v - mean) * (v - mean);
+  const double se = std::sqrt(ss / static_cast<double>(nb - 1) / static_cast<double>(nb));
+  return gated_batch_estimate(mean, se, static_cast<double>(nb - 1), b, n, c);
+}
+
+Estimate batch_slope_estimate(const Batches& b, std::size_t n, const AnalysisConfig& c) {
+  const std::size_t nb = b.means.size();
+  if (nb < 3) return Estimate{};
+  const Line l = fit_line(b.centres.data(), b.means.data(), nb);
+  double tm = 0.0;
+  for (const double t : b.centres) tm += t;
+  tm /= static_cast<double>(nb);
+  double ss = 0.0, stt = 0.0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    const double r = b.means[k] - l.intercept - l.slope * b.centres[k];
+    ss += r * r;
+    stt += (b.centres[k] - tm) * (b.centres[k] - tm);
+  }
+  const double se = std::sqrt(ss / static_cast<double>(nb - 2) / stt);
+  return gated_batch_estimate(l.slope, se, static_cast<double>(nb - 2), b, n, c);
+}
+
 // The lag-window estimate, or the batch one where the span is too short for it.
-Estimate with_batches(Estimate lag, const std::vector<double>& values, const Batches& b,
-                      std::size_t n, double dt, const AnalysisConfig& c) {
+Estimate with_batches(Estimate lag, Estimate batch, double dt) {
   if (lag.enough) return lag;
-  Estimate e = batch_estimate(values, b, n, c);
-  if (!std::isfinite(e.half_width)) return lag;
-  e.tau_s = e.tau * dt;
-  return e;
+  if (!std::isfinite(batch.half_width)) return lag;
+  batch.tau_s = batch.tau * dt;
+  return batch;
 }
 
 double median(std::vector<double> v) {
@@ -175,16 +200,23 @@ RunEstimates estimate_run(const RunSeries& run, const AnalysisConfig& c, const A
   // The mean flow's acceleration is the slope of <v_y>: M d<v_y>/dt = -M g + (wall forces), so
   // -slope / g is the share of the weight the walls do not carry, over the whole span after the
   // transient (a one-second episode inside a held state widens the interval, it is no fall).
+  const auto accel_of = [&](std::span<const double> x) {
+    Estimate a = scaled(
+        with_batches(slope_of(x, dt, o), batch_slope_estimate(batches(x, dt, c), x.size(), c), dt),
+        1.0 / run.g);
+    a.value = -a.value;
+    return a;
+  };
   const Batches bv = batches(vy, dt, c);
-  e.accel_g = scaled(with_batches(slope_of(vy, dt, o), bv.slopes, bv, n, dt, c), 1.0 / run.g);
-  e.accel_g.value = -e.accel_g.value;
-  e.mean_vy = with_batches(mean_of(vy, dt, o), bv.means, bv, n, dt, c);
+  e.accel_g = accel_of(vy);
+  e.accel_g_halves = {accel_of(vy.first(n / 2)), accel_of(vy.subspan(n / 2))};
+  e.mean_vy = with_batches(mean_of(vy, dt, o), batch_mean_estimate(bv, n, c), dt);
   e.speed = scaled(magnitude(e.mean_vy), 1.0 / sqrt_gd);
   for (auto [series, out] : {std::pair{&run.temperature_lo, &e.temperature_lo},
                              std::pair{&run.temperature_hi, &e.temperature_hi}}) {
     const std::span<const double> x(series->data() + first, n);
     const Batches bt = batches(x, dt, c);
-    *out = with_batches(mean_of(x, dt, o), bt.means, bt, n, dt, c);
+    *out = with_batches(mean_of(x, dt, o), batch_mean_estimate(bt, n, c), dt);
   }
 
   BlockOptions b;
@@ -223,10 +255,17 @@ Classification decide(const RunEstimates& e, const Spectrum& line, const Analysi
   k.window = w;
   k.estimates = e;
   k.line = line;
-  const Criterion accel =
+  Criterion accel =
       judge("accelerated", e.accel_g, c.accel_slope, true,
             "-d<v_y>/dt over the analysed span, in g: the share of the weight the walls do not "
-            "carry (threshold: analysis.accel_slope)");
+            "carry (threshold: analysis.accel_slope); met only when each half of the span falls "
+            "too (a collapse of a few seconds inside a held state is no sustained fall)");
+  // A sustained fall falls throughout: the span's interval above the threshold and each half's.
+  // A held state's collapse into free fall for a few seconds, which the wave then brakes, lifts
+  // a short span's slope clear of the threshold while the half before it is held.
+  if (accel.state == CriterionState::met)
+    for (const Estimate& h : e.accel_g_halves)
+      if (!(h.enough && h.lower() > c.accel_slope)) accel.state = CriterionState::undecided;
   const Criterion jam = judge("jammed", e.speed, c.jammed_speed, false,
                               "|<v_y>| over the analysed span, in sqrt(g d) (threshold: "
                               "analysis.jammed_speed)");

@@ -7,6 +7,7 @@
 // classifier's order: accelerated, jammed, then (wave or steady) decaying or oscillatory. A regime
 // is decided when every criterion on its path is; otherwise the run carries the regime of the
 // criteria's values (its best estimate) and names the criteria still open.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -35,13 +36,15 @@ struct Criterion {
 
 // The quantities of a run over its analysed span, each with its error.
 struct RunEstimates {
-  Estimate accel_g;           // -d<v_y>/dt / g (flow along -y: positive when the flow speeds up)
-  Estimate mean_vy;           // m/s
-  Estimate speed;             // |<v_y>| / sqrt(g d)
-  Estimate amplitude_d;       // mean block amplitude of z_COM, in d
-  Estimate amplitude_trend;   // d ln(block amplitude) / dt, 1/s
-  Estimate frequency_hz;      // mean of the blocks' dominant frequencies
-  Estimate scaled_frequency;  // frequency_hz sqrt(d / g)
+  Estimate accel_g;  // -d<v_y>/dt / g (flow along -y: positive when the flow speeds up)
+  // the same over the span's first and second halves: a sustained fall is a fall in both
+  std::array<Estimate, 2> accel_g_halves;
+  Estimate mean_vy;                         // m/s
+  Estimate speed;                           // |<v_y>| / sqrt(g d)
+  Estimate amplitude_d;                     // mean block amplitude of z_COM, in d
+  Estimate amplitude_trend;                 // d ln(block amplitude) / dt, 1/s
+  Estimate frequency_hz;                    // mean of the blocks' dominant frequencies
+  Estimate scaled_frequency;                // frequency_hz sqrt(d / g)
   Estimate temperature_lo, temperature_hi;  // m^2/s^2
   Blocks blocks;
   // Share of the blocks in which the wave had collapsed: block amplitude below

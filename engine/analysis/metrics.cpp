@@ -100,6 +100,8 @@ nlohmann::json metrics_json(const RunSeries& run, const Spectrum& peak, const An
                  {"capped_at_half", k.window.eq_capped},
                  {"constant", k.window.eq_constant}}}};
   m["estimates"] = {{"accel_g", estimate_json(e.accel_g)},
+                    {"accel_g_first_half", estimate_json(e.accel_g_halves[0])},
+                    {"accel_g_second_half", estimate_json(e.accel_g_halves[1])},
                     {"mean_vy", estimate_json(e.mean_vy)},
                     {"speed", estimate_json(e.speed)},
                     {"amplitude_d", estimate_json(e.amplitude_d)},

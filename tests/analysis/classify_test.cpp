@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -168,6 +169,61 @@ TEST(Classify, WanderingMeanSpeedOfAHeldFlowIsNoAcceleration) {
   EXPECT_NE(std::find(short_k.open.begin(), short_k.open.end(), "accelerated"), short_k.open.end());
 }
 
+// The mean acceleration of a span too short for the lag window (n_eff < min_n_eff) is the line
+// through its batch means: over 1000 spans of 20 s of a held flow whose <v_y> wanders as an
+// Ornstein-Uhlenbeck process (1 m/s, correlation time 0.5 s, so tau = 1 + 2 sum rho = 1 s and
+// n_eff = 20), its 95 % interval covers the true zero as batch means of batches 2 tau long allow
+// (their variance is short by about tau / (2 L) = 25 %: measured 93 %), and it is as narrow as
+// the series allows:
+// the ordinary least-squares error of such a series is sigma sqrt(12 tau / T^3).
+TEST(Classify, BatchLineOfAShortHeldSpanCoversZeroAndIsAsNarrowAsTheSeriesAllows) {
+  AnalysisConfig c = config();
+  c.min_n_eff = 1e9;  // never enough for the lag window: every replicate takes the batch line
+  constexpr std::size_t samples = 2001, replicates = 1000;
+  constexpr double sigma = 1.0, tau_ou = 0.5, span = 20.0;
+  int covered = 0, batch_path = 0;
+  double width = 0.0;
+  for (std::size_t r = 0; r < replicates; ++r) {
+    const auto vy = wander(-14.0, sigma, tau_ou, samples, 1000 + r);
+    const RunSeries s = testing::to_series(wave_run(0.0, constant, vy, 0.05 * d, 0.0, samples));
+    AnalysisWindow w;
+    w.count = samples;
+    w.t_end = span;
+    const Estimate a = estimate_run(s, c, w).accel_g;
+    if (a.dof == 8.0) ++batch_path;  // 10 batches, 2 parameters
+    if (a.contains(0.0)) ++covered;
+    width += a.half_width / replicates;
+  }
+  EXPECT_EQ(batch_path, static_cast<int>(replicates));
+  const double coverage = static_cast<double>(covered) / replicates;
+  EXPECT_GE(coverage, 0.90) << "batch-line interval of the mean acceleration too narrow";
+  EXPECT_LE(coverage, 0.98) << "batch-line interval of the mean acceleration too wide";
+  const double ols_se = sigma * std::sqrt(12.0 * 2.0 * tau_ou / (span * span * span)) / g;
+  EXPECT_LT(width, 1.5 * 2.306 * ols_se) << "mean half-width " << width << " g";
+  EXPECT_GT(width, 0.6 * 2.306 * ols_se) << "mean half-width " << width << " g";
+  std::cout << "coverage " << coverage << ", mean half-width " << width << " g against "
+            << 2.306 * ols_se << " g\n";
+}
+
+// A held flow that collapses into free fall for its last few seconds (as the band's edge at 0.44
+// does for 4-5 s before its wave brakes it again) has a span's slope clear of the threshold, but
+// its first half is held: no sustained fall, so `accelerated` stays open.
+TEST(Classify, CollapseIntoFreeFallForTheSecondHalfIsNoSustainedFall) {
+  const auto held = wander(-16.0, 1.0, 0.5, n, 7);
+  const auto vy = [held](double t) { return t < 30.0 ? held(t) : held(t) - g * (t - 30.0); };
+  AnalysisConfig c = config();
+  const RunSeries s = testing::to_series(wave_run(0.75 * d, constant, vy));
+  AnalysisWindow w;
+  w.count = n;
+  w.t_end = 60.0;
+  const Classification k = decide(estimate_run(s, c, w), spectrum_of_run(s, c).spectrum, w, s, c);
+  EXPECT_GT(k.estimates.accel_g.lower(), c.accel_slope) << "the whole span's slope";
+  EXPECT_LT(k.estimates.accel_g_halves[0].upper(), c.accel_slope) << "the held first half";
+  EXPECT_GT(k.estimates.accel_g_halves[1].lower(), c.accel_slope) << "the falling second half";
+  EXPECT_EQ(criterion(k, "accelerated").state, CriterionState::undecided);
+  EXPECT_FALSE(k.decided);
+}
+
 TEST(Classify, AccelerationAtItsThresholdIsUndecidedWithItsBestEstimate) {
   AnalysisConfig c = config();
   c.accel_slope = 0.1;  // the flow gains speed at exactly 0.1 g
@@ -272,9 +328,9 @@ TEST(Classify, MetricsHoldTheEstimatesAndTheDecision) {
   EXPECT_EQ(m["decided"], true);
   EXPECT_TRUE(m["open"].empty());
   EXPECT_DOUBLE_EQ(m["phi_target"].get<double>(), 0.35);
-  for (const char* name :
-       {"accel_g", "mean_vy", "speed", "amplitude_d", "amplitude_trend", "frequency_hz",
-        "scaled_frequency", "temperature_lo", "temperature_hi"}) {
+  for (const char* name : {"accel_g", "accel_g_first_half", "accel_g_second_half", "mean_vy",
+                           "speed", "amplitude_d", "amplitude_trend", "frequency_hz",
+                           "scaled_frequency", "temperature_lo", "temperature_hi"}) {
     ASSERT_TRUE(m["estimates"].contains(name)) << name;
     for (const char* f : {"value", "half_width", "lower", "upper", "n_eff", "tau_s", "enough"})
       EXPECT_TRUE(m["estimates"][name].contains(f)) << name << "." << f;
