@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "common/errors.hpp"
@@ -194,7 +195,7 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
   drift_results.assign(static_cast<std::size_t>(nt), DriftResult{});
   force_results.assign(static_cast<std::size_t>(nt), ForceResult{});
   view_valid = false;
-  nl.predicted_mean(drift_ref);
+  nl.predicted_reference(drift_ref);
   barrier.reset(nt);
   std::uint64_t done = 0;
   bool holds = true;
@@ -215,10 +216,21 @@ std::uint64_t Simulation::run_steps(std::uint64_t max_steps) {
       barrier.wait();
       const bool ok = list_holds(n, list_age + k + 1);
       if (t == 0) {  // read by the others only after the next barrier
-        nl.advance_mean(disp_sums.data(), nt);
-        nl.predicted_mean(drift_ref);
+        double lo[3], hi[3];
+        for (int c = 0; c < 3; ++c) {
+          lo[c] = drift_results[0].lo[c];
+          hi[c] = drift_results[0].hi[c];
+        }
         list_dev2 = 0.0;
-        for (const DriftResult& r : drift_results) list_dev2 = std::max(list_dev2, r.max_dev2);
+        for (const DriftResult& r : drift_results) {
+          list_dev2 = std::max(list_dev2, r.max_dev2);
+          for (int c = 0; c < 3; ++c) {
+            lo[c] = std::min(lo[c], r.lo[c]);
+            hi[c] = std::max(hi[c], r.hi[c]);
+          }
+        }
+        nl.advance_reference(disp_sums.data(), nt, lo, hi);
+        nl.predicted_reference(drift_ref);
         done = k + 1;
         holds = ok;
       }
@@ -267,9 +279,11 @@ void Simulation::drift_block(int t, std::size_t b, std::size_t e, Pending pendin
   mine.bad = p.size();
   double* sum = &disp_sums[3 * static_cast<std::size_t>(t)];
   bool ok = true;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) mine.lo[k] = inf, mine.hi[k] = -inf;
   if (pending == Pending::none) {
     ok = kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, b, e, drift_ref,
-                    sum, &mine.max_dev2);
+                    sum, mine.lo, mine.hi, &mine.max_dev2);
   } else {
     // What the last step left (the free particles' forces and kick, or every particle's kick),
     // then the drift, a cache-sized chunk at a time: the drift finds the arrays the first pass
@@ -287,7 +301,7 @@ void Simulation::drift_block(int t, std::size_t b, std::size_t e, Pending pendin
         half_kick(p, inv_mass.data(), inv_inertia.data(), h, c, ce);
       double part[3], dev2 = 0.0;
       ok = kick_drift(p, nl, inv_mass.data(), inv_inertia.data(), h, dt, cfg.box, c, ce, drift_ref,
-                      part, &dev2) &&
+                      part, mine.lo, mine.hi, &dev2) &&
            ok;
       for (int k = 0; k < 3; ++k) sum[k] += part[k];
       mine.max_dev2 = std::max(mine.max_dev2, dev2);

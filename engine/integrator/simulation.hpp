@@ -174,6 +174,7 @@ class Simulation {
   struct alignas(64) DriftResult {             // step(): per thread, one cache line each
     double max_dev2 = 0.0;                     // rebuild test of its block
     std::size_t bad = 0;                       // smallest original index of a bad particle, or N
+    double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {0.0, 0.0, 0.0};  // its displacements' bounding box
   };
   std::vector<DriftResult> drift_results;
   struct alignas(64) ForceResult {  // run_steps(): per thread, this step's pass 1
@@ -181,7 +182,7 @@ class Simulation {
     double worst = 0.0;             // largest overlap
   };
   std::vector<ForceResult> force_results;
-  double drift_ref[3] = {0.0, 0.0, 0.0};  // the next drift's NeighborList::predicted_mean
+  double drift_ref[3] = {0.0, 0.0, 0.0};  // the next drift's NeighborList::predicted_reference
   // Per slot, per side: the wall's force and torque on the particle in this step (wall_forces),
   // read by the gather where near_wall is set.
   std::vector<double> wall_push[2][6];

@@ -20,7 +20,7 @@ using In = const double* __restrict;
 CHUTEWAVE_CLONES bool kick_drift(Particles& p, NeighborList& nl, const double* __restrict inv_m,
                                  const double* __restrict inv_i, double h, double dt,
                                  const Box& box, std::size_t b, std::size_t e, const double ref[3],
-                                 double sum[3], double* max_dev2) {
+                                 double sum[3], double lo[3], double hi[3], double* max_dev2) {
   const double lx = box.lx, ly = box.ly, lz = box.lz;
   Out x = p.x.data(), y = p.y.data(), z = p.z.data();
   Out vx = p.vx.data(), vy = p.vy.data(), vz = p.vz.data();
@@ -30,8 +30,10 @@ CHUTEWAVE_CLONES bool kick_drift(Particles& p, NeighborList& nl, const double* _
   Out sx = nl.disp_x.data(), sy = nl.disp_y.data(), sz = nl.disp_z.data();
   double bad = 0.0;  // a count in a double: mixed int/double lanes would not vectorise
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, dev = 0.0;
+  double l0 = lo[0], l1 = lo[1], l2 = lo[2], h0 = hi[0], h1 = hi[1], h2 = hi[2];
   const double r0 = ref[0], r1 = ref[1], r2 = ref[2];
-#pragma omp simd reduction(+ : bad, s0, s1, s2) reduction(max : dev)
+#pragma omp simd reduction(+ : bad, s0, s1, s2) reduction(max : dev, h0, h1, h2) \
+    reduction(min : l0, l1, l2)
   for (std::size_t i = b; i < e; ++i) {
     const double im = inv_m[i], ii = inv_i[i];
     const double vxn = vx[i] + h * fx[i] * im, vyn = vy[i] + h * fy[i] * im,
@@ -55,11 +57,15 @@ CHUTEWAVE_CLONES bool kick_drift(Particles& p, NeighborList& nl, const double* _
     const double dsx = sx[i] + ddx, dsy = sy[i] + ddy, dsz = sz[i] + ddz;
     sx[i] = dsx, sy[i] = dsy, sz[i] = dsz;
     s0 += dsx, s1 += dsy, s2 += dsz;
+    l0 = std::min(l0, dsx), l1 = std::min(l1, dsy), l2 = std::min(l2, dsz);
+    h0 = std::max(h0, dsx), h1 = std::max(h1, dsy), h2 = std::max(h2, dsz);
     const double ex = dsx - r0, ey = dsy - r1, ez = dsz - r2;
     dev = std::max(dev, ex * ex + ey * ey + ez * ez);
     bad += sound(xn, yn, zn, wxn + wyn + wzn, lx, ly, lz) ? 0.0 : 1.0;
   }
   sum[0] = s0, sum[1] = s1, sum[2] = s2;
+  lo[0] = l0, lo[1] = l1, lo[2] = l2;
+  hi[0] = h0, hi[1] = h1, hi[2] = h2;
   *max_dev2 = dev;
   return bad == 0.0;
 }

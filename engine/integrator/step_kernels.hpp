@@ -34,12 +34,14 @@ struct PairArrays {
 // bound by memory traffic, not arithmetic): half kick v += h F/m, w += h tau/I with the stored
 // inverses (divisions were its costliest instructions; 1/m is the same number however often it
 // is computed), then the drift by dt v, wrapped into [0, L) in x and y, the displacements since
-// the last neighbour build accumulated and summed into sum[3], and the largest squared distance
-// of a displacement from ref[3] (the rebuild criterion, NeighborList::predicted_mean) into
+// the last neighbour build accumulated and summed into sum[3], their bounding box widened into
+// lo[3], hi[3] (which hold the box so far on entry), and the largest squared distance of a
+// displacement from ref[3] (the rebuild criterion, NeighborList::predicted_reference) into
 // *max_dev2. False when a particle is not sound().
 bool kick_drift(Particles& p, NeighborList& nl, const double* __restrict inv_m,
                 const double* __restrict inv_i, double h, double dt, const Box& box, std::size_t b,
-                std::size_t e, const double ref[3], double sum[3], double* max_dev2);
+                std::size_t e, const double ref[3], double sum[3], double lo[3], double hi[3],
+                double* max_dev2);
 
 // The second half kick of the particles in [b, e) with their stored forces: v += h F/m,
 // w += h tau/I, in the bits of the gather's.

@@ -228,6 +228,7 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   disp_y.assign(n, 0.0);
   disp_z.assign(n, 0.0);
   for (double& m : mean_disp) m = 0.0;  // mean_step, the flow's pace, carries on
+  for (double& m : centre) m = 0.0;
   ++n_builds;
 }
 
@@ -267,16 +268,18 @@ void NeighborList::displacement_sum(std::size_t b, std::size_t e, double sum[3])
   sum[2] = s2;
 }
 
-void NeighborList::predicted_mean(double m[3]) const {
-  for (int k = 0; k < 3; ++k) m[k] = mean_disp[k] + mean_step[k];
+void NeighborList::predicted_reference(double m[3]) const {
+  for (int k = 0; k < 3; ++k) m[k] = centre[k] + mean_step[k];
 }
 
-void NeighborList::advance_mean(const double* block_sums, int blocks) {
+void NeighborList::advance_reference(const double* block_sums, int blocks, const double lo[3],
+                                     const double hi[3]) {
   double m[3];
   mean_displacement(block_sums, blocks, m);
   for (int k = 0; k < 3; ++k) {
     mean_step[k] = m[k] - mean_disp[k];
     mean_disp[k] = m[k];
+    centre[k] = lo[k] <= hi[k] ? 0.5 * (lo[k] + hi[k]) : m[k];  // no particles: no box
   }
 }
 

@@ -62,13 +62,18 @@ class NeighborList {
   // The same test as the integrator runs it, inside its drift (integrator/step_kernels.hpp):
   // against a reference vector predicted before the drift instead of the mean of the drifted
   // displacements. The bound above holds for any common vector m, and a prediction needs no
-  // barrier between summing the displacements and testing them. The prediction is the last
-  // mean plus the last step's change of it; it misses the mean by the change of the mean flow's
-  // velocity times dt per step (about 10 nm at 10 m/s^2 and dt = 1 us, against a skin of
-  // 0.2 mm).
-  void predicted_mean(double m[3]) const;
-  // After a drift: the mean from the per-block displacement sums (added in block order).
-  void advance_mean(const double* block_sums, int blocks);
+  // barrier between summing the displacements and testing them. The reference is the centre of
+  // the displacements' bounding box, where the largest distance is smallest: a sheared flow's
+  // displacements are skewed (the plug far from the slow wall layers, most particles in the
+  // plug), and the mean, near the plug, leaves the slow layers twice as far as the centre
+  // (in the thin chute's wave, measured: 4.6 m/s from the mean, 2.8 m/s from the centre). The
+  // prediction is the last step's centre plus the last step's change of the mean; it misses the
+  // centre by its change of pace times dt per step.
+  void predicted_reference(double m[3]) const;
+  // After a drift: the mean from the per-block displacement sums (added in block order), and the
+  // centre of the displacements' bounding box lo, hi.
+  void advance_reference(const double* block_sums, int blocks, const double lo[3],
+                         const double hi[3]);
   bool skin_exceeded(double max_dev2) const { return 4.0 * max_dev2 >= skin * skin; }
   // The skin of the next build (m), between 0 and the constructor's: the cells shrink with it
   // (d_max + skin wide), and the box check made for the larger skin still holds.
@@ -136,6 +141,7 @@ class NeighborList {
  private:
   double mean_disp[3] = {0.0, 0.0, 0.0};  // mean displacement since the build, last step
   double mean_step[3] = {0.0, 0.0, 0.0};  // its change over the last step
+  double centre[3] = {0.0, 0.0, 0.0};     // centre of the displacements' bounding box, last step
   void displacement_sum(std::size_t b, std::size_t e, double sum[3]) const;
   void mean_displacement(const double* block_sums, int blocks, double mean[3]) const;
   double max_deviation2(std::size_t b, std::size_t e, const double mean[3]) const;

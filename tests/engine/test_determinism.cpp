@@ -342,11 +342,14 @@ TEST(Integrator, MassEditedBetweenStepsTakesEffect) {
       << " m/s without: the integrator used a stale 1/m";
 }
 
-// The rebuild test compares displacements with a mean predicted before each drift
-// (NeighborList::predicted_mean). A packing falling as a whole, even accelerating, must not
-// rebuild however far it falls; one particle moving against the others must, once it has moved
-// half the skin relative to them (0.3 mm at the first skin, skin_fraction d = 0.3 d). At 120 m/s
-// the packing moves 0.12 mm a step: a prediction that lagged by a step would rebuild every step.
+// The rebuild test compares displacements with a reference predicted before each drift, the
+// centre of their bounding box (NeighborList::predicted_reference). A packing falling as a
+// whole, even accelerating, must not rebuild however far it falls; one particle moving against
+// the others must, once it has moved the skin relative to them (0.6 mm at the first skin,
+// skin_fraction d = 0.3 d): the centre lies halfway between it and the others, so the test's
+// bound, twice the largest distance from the centre, is their relative displacement itself. At
+// 120 m/s the packing moves 0.12 mm a step: a prediction that lagged by a step would rebuild
+// every step.
 TEST(Integrator, RebuildsOnMotionRelativeToTheMeanFlowOnly) {
   cw::Config c = cw::testing::free_space();
   c.box = {0.016, 0.016, 0.016};
@@ -363,21 +366,21 @@ TEST(Integrator, RebuildsOnMotionRelativeToTheMeanFlowOnly) {
   EXPECT_EQ(falling.neighbors().builds(), after_first)
       << "a uniformly falling packing rebuilt its list";
   EXPECT_NEAR(falling.particles().vy[0], -120.0 - 9.81 * 2001e-6, 1e-9);
-  init.vx[0] = 0.5;  // 0.5 mm/ms across the others: half the skin after 600 steps
-  const double half_skin_steps = 0.5 * cw::skin_fraction * c.particles.diameter / 0.5 / c.time.dt;
-  ASSERT_GT(half_skin_steps, 200.0) << "test written for a first skin of several steps' motion";
+  init.vx[0] = 0.5;  // 0.5 mm/ms across the others: the skin after 1200 steps
+  const double skin_steps = cw::skin_fraction * c.particles.diameter / 0.5 / c.time.dt;
+  ASSERT_GT(skin_steps, 200.0) << "test written for a first skin of several steps' motion";
   cw::Simulation drifting(c, init);
-  drifting.advance(static_cast<std::uint64_t>(0.9 * half_skin_steps));
+  drifting.advance(static_cast<std::uint64_t>(0.9 * skin_steps));
   EXPECT_EQ(drifting.neighbors().builds(), after_first) << "rebuilt before the skin was used up";
-  drifting.advance(static_cast<std::uint64_t>(0.2 * half_skin_steps));
+  drifting.advance(static_cast<std::uint64_t>(0.2 * skin_steps));
   EXPECT_EQ(drifting.neighbors().builds(), after_first + 1)
-      << "no rebuild after half the skin of relative motion";
+      << "no rebuild after the skin of relative motion";
 }
 
-// One particle drifts across resting ones at 0.5 m/s, so that a list lasts skin / (2 * 0.5 m/s)
-// = 600 steps at the first skin of 0.3 d = 0.6 mm. Each rebuild moves the skin by the square root
-// of (target_list_steps / steps lasted), at most a factor 2: 0.3 mm, 0.173 mm, 0.132 mm, ...
-// converging on the 0.1 mm that lasts 100 steps (within 3 % after 1630 steps).
+// One particle drifts across resting ones at 0.5 m/s, so that a list lasts skin / 0.5 m/s
+// = 1200 steps at the first skin of 0.3 d = 0.6 mm. Each rebuild moves the skin by the square root
+// of (target_list_steps / steps lasted), at most a factor 2: 0.3 mm, 0.15 mm, 0.087 mm, ...
+// converging on the 0.05 mm that lasts 100 steps (within 3 % after about 2800 steps).
 TEST(Integrator, AdaptiveSkinSettlesWhereAListLastsTheTargetSteps) {
   cw::Config c = cw::testing::free_space();
   c.box = {0.016, 0.016, 0.016};
@@ -387,9 +390,9 @@ TEST(Integrator, AdaptiveSkinSettlesWhereAListLastsTheTargetSteps) {
   const double d = c.particles.diameter;
   ASSERT_EQ(cw::target_list_steps, 100u) << "test written for a target of 100 steps";
   cw::Simulation drifting(c, init);
-  drifting.advance(2000);
-  // Half the skin used up after target_list_steps: skin = 2 v dt target_list_steps.
-  const double settled = 2.0 * v * static_cast<double>(cw::target_list_steps) * c.time.dt;
+  drifting.advance(4000);
+  // The skin used up after target_list_steps: skin = v dt target_list_steps.
+  const double settled = v * static_cast<double>(cw::target_list_steps) * c.time.dt;
   EXPECT_NEAR(drifting.neighbors().skin, settled, 0.03 * settled)
       << "skin " << drifting.neighbors().skin / d << " d after " << drifting.neighbors().builds()
       << " builds";
