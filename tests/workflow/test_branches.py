@@ -30,6 +30,18 @@ def test_links_chain_from_the_grid_run_then_each_other():
     assert [len(c) for c in branches.chains(BASE)] == [2, 2]
 
 
+def test_source_pattern_matches_the_branch_sources_run_directories_only():
+    """The walls pattern of simulate_branch_source (workflows/rules/simulate.smk), as Snakemake
+    builds a wildcard's group into the path's regex: the sources' run directories, no other."""
+    import re
+    pattern = re.compile(r"results/b/runs/(?P<walls>" + branches.source_walls_pattern(BASE) + r")/phi(?P<phi>[0-9.]+)/seed(?P<seed>[0-9]+)/outcome\.json$")
+    assert pattern.match("results/b/runs/FR-FR/phi0.54/seed1/outcome.json")
+    assert pattern.match("results/b/runs/FR-FR/phi0.54/seed2/outcome.json")
+    for other in ("FR-FR/phi0.50/seed1", "BS-BS/phi0.54/seed1", "FR-FR/phi0.54/seed3", "FR-FR/phi0.54/seed12"):
+        assert not pattern.match(f"results/b/runs/{other}/outcome.json"), other
+    assert branches.source_walls_pattern({**BASE, "branches": []}) == ""
+
+
 def test_link_config_starts_from_the_source_and_takes_matching_overrides():
     link = branches.find_link(BASE, "FR-FR", "0.54", 2, "0.50")
     run = branches.make_link_config(BASE, link)

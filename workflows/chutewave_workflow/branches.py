@@ -17,6 +17,7 @@ not run."""
 import copy
 import json
 import os
+import re
 
 from chutewave_workflow import cwflow
 from chutewave_workflow import tables
@@ -120,6 +121,15 @@ def branch_links(study) -> list[dict]:
                             **({"perturb": perturbs[k]} if perturbs[k] else {})})
                 source = d
     return out
+
+
+def source_walls_pattern(study) -> str:
+    """A regex for the `walls` wildcard of a grid run's path runs/{walls}/phi{phi}/seed{seed} that
+    matches the run directories of the branches' sources only (the grid runs their first links
+    start from): each source's walls label, looking ahead to its own phi and seed. Empty without
+    branches."""
+    sources = sorted({(link["walls"], link["src"], link["seed"]) for link in branch_links(study) if link["index"] == 0})
+    return "|".join(f"{re.escape(w)}(?=/phi{re.escape(phi)}/seed{seed}/)" for w, phi, seed in sources)
 
 
 def chains(study) -> list[list[dict]]:

@@ -72,6 +72,42 @@ checkpoint simulate:
         SIMULATE_SHELL
 
 
+# The branches' sources (each branch's `from` state, a grid run) head the study's longest paths,
+# the chains of links. The same job as simulate, chosen before the other grid runs (priority 10,
+# as the links): Snakemake's priority belongs to a rule, so the sources have this one, which
+# ruleorder prefers for exactly their run directories (a walls pattern that looks ahead to each
+# source's phi and seed). A copy and not `use rule`, which would not keep it a checkpoint. In the
+# default study the seed-2 FR-FR source waited 14 min behind cold releases without it, and its
+# chain then set the study's wall time.
+BRANCH_SOURCES = branch_chain.source_walls_pattern(CHECKED_STUDY)
+if BRANCH_SOURCES:
+
+    checkpoint simulate_branch_source:
+        input:
+            config=RUN + "/config.yaml",
+            fingerprint=lambda w: fingerprint_file("chute"),
+        output:
+            outcome=RUN + "/outcome.json",
+        log:
+            RUN + "/simulate.log",
+        benchmark:
+            RUN + "/benchmark.tsv"
+        wildcard_constraints:
+            walls=BRANCH_SOURCES,
+        params:
+            h5=RUN + "/run.h5",
+            tool=OUTCOME_TOOL,
+            chute=CHUTE,
+            source="",
+        threads: config["threads"]
+        priority: 10
+        retries: 2
+        shell:
+            SIMULATE_SHELL
+
+    ruleorder: simulate_branch_source > simulate
+
+
 # An unresolved run's record, read by the tables in place of metrics.json: regime `unresolved`,
 # the time, overlap and place of the engine's diagnostic (workflows/scripts/outcome.py).
 rule unresolved:
