@@ -54,8 +54,9 @@ Estimate magnitude(Estimate e) {
 // error of their residuals on B - 2 (the slope of each batch's own line, averaged, would rest on
 // within-batch slopes whose error grows as batch^-3/2: B times the error of the line through the
 // means). They are decided only when the samples about each batch's own line are min_n_eff times
-// their correlation time (n / tau of those residuals), so that a batch spans at least
-// min_n_eff / B of its tau and the means' scatter is short by at most about B / (2 min_n_eff).
+// their correlation time (n / tau of those residuals): a batch then spans at least min_n_eff / B
+// of that tau, which a wander slower than a batch lowers, so the means' scatter may still be
+// short (measured: 93 % coverage at batches of 2 tau, classify_test.cpp).
 struct Batches {
   std::vector<double> centres, means, residuals;  // centres: seconds from the span's start
   double batch_s = 0.0;
@@ -200,16 +201,17 @@ RunEstimates estimate_run(const RunSeries& run, const AnalysisConfig& c, const A
   // The mean flow's acceleration is the slope of <v_y>: M d<v_y>/dt = -M g + (wall forces), so
   // -slope / g is the share of the weight the walls do not carry, over the whole span after the
   // transient (a one-second episode inside a held state widens the interval, it is no fall).
-  const auto accel_of = [&](std::span<const double> x) {
-    Estimate a = scaled(
-        with_batches(slope_of(x, dt, o), batch_slope_estimate(batches(x, dt, c), x.size(), c), dt),
-        1.0 / run.g);
+  const auto accel_of = [&](std::span<const double> x, const Batches& bx) {
+    Estimate a = scaled(with_batches(slope_of(x, dt, o), batch_slope_estimate(bx, x.size(), c), dt),
+                        1.0 / run.g);
     a.value = -a.value;
     return a;
   };
   const Batches bv = batches(vy, dt, c);
-  e.accel_g = accel_of(vy);
-  e.accel_g_halves = {accel_of(vy.first(n / 2)), accel_of(vy.subspan(n / 2))};
+  e.accel_g = accel_of(vy, bv);
+  const std::span<const double> first_half = vy.first(n / 2), second_half = vy.subspan(n / 2);
+  e.accel_g_halves = {accel_of(first_half, batches(first_half, dt, c)),
+                      accel_of(second_half, batches(second_half, dt, c))};
   e.mean_vy = with_batches(mean_of(vy, dt, o), batch_mean_estimate(bv, n, c), dt);
   e.speed = scaled(magnitude(e.mean_vy), 1.0 / sqrt_gd);
   for (auto [series, out] : {std::pair{&run.temperature_lo, &e.temperature_lo},

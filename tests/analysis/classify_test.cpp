@@ -14,6 +14,7 @@
 
 #include "analysis/metrics.hpp"
 #include "analysis/spectrum_file.hpp"
+#include "analysis/student_t.hpp"
 #include "common/errors.hpp"
 #include "synthetic.hpp"
 
@@ -198,11 +199,13 @@ TEST(Classify, BatchLineOfAShortHeldSpanCoversZeroAndIsAsNarrowAsTheSeriesAllows
   const double coverage = static_cast<double>(covered) / replicates;
   EXPECT_GE(coverage, 0.90) << "batch-line interval of the mean acceleration too narrow";
   EXPECT_LE(coverage, 0.98) << "batch-line interval of the mean acceleration too wide";
-  const double ols_se = sigma * std::sqrt(12.0 * 2.0 * tau_ou / (span * span * span)) / g;
-  EXPECT_LT(width, 1.5 * 2.306 * ols_se) << "mean half-width " << width << " g";
-  EXPECT_GT(width, 0.6 * 2.306 * ols_se) << "mean half-width " << width << " g";
-  std::cout << "coverage " << coverage << ", mean half-width " << width << " g against "
-            << 2.306 * ols_se << " g\n";
+  // t on the batch line's 8 degrees of freedom times the series' least-squares error
+  const double ideal = student_t_quantile(0.975, 8.0) * sigma *
+                       std::sqrt(12.0 * 2.0 * tau_ou / (span * span * span)) / g;
+  EXPECT_LT(width, 1.5 * ideal) << "mean half-width " << width << " g";
+  EXPECT_GT(width, 0.6 * ideal) << "mean half-width " << width << " g";
+  std::cout << "coverage " << coverage << ", mean half-width " << width << " g against " << ideal
+            << " g\n";
 }
 
 // A held flow that collapses into free fall for its last few seconds (as the band's edge at 0.44
