@@ -65,8 +65,8 @@ class NeighborList {
   // barrier between summing the displacements and testing them. The reference is the centre of
   // the displacements' bounding box, where the largest distance is smallest: a sheared flow's
   // displacements are skewed (the plug far from the slow wall layers, most particles in the
-  // plug), and the mean, near the plug, leaves the slow layers twice as far as the centre
-  // (in the thin chute's wave, measured: 4.6 m/s from the mean, 2.8 m/s from the centre). The
+  // plug), and the mean, near the plug, leaves the slow layers up to twice as far as the centre
+  // (in the thin chute's wave, measured: 3.6-4.6 m/s from the mean, 2.3-2.9 m/s from it). The
   // prediction is the last step's centre plus the last step's change of the mean; it misses the
   // centre by its change of pace times dt per step.
   void predicted_reference(double m[3]) const;
