@@ -539,17 +539,10 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
       for_each_flagged(flag, n, [&](std::size_t u) { gather_one(ch + u); });
     }
   } else {
-    // Dense packings: the pairs in which a particle is second member lie in other rows, and
-    // their loads missed the cache. They are requested this many particles ahead.
-    constexpr std::size_t ahead = 4;
-    for (std::size_t i = b; i < e; ++i) {
-      if (i + ahead < e)
-        for (std::size_t k = rev[i + ahead], ke = rev[i + ahead + 1]; k < ke; ++k) {
-          const auto q = static_cast<std::size_t>(rev_pair[k]);
-          for (const double* a : {fx, fy, fz, cx, cy, cz}) __builtin_prefetch(a + q);
-        }
-      gather_one(i);
-    }
+    // Dense packings: every particle. (Requesting the second-member terms of the particle four
+    // ahead, __builtin_prefetch, paid 5-9 % on the Intel host at phi = 0.62; on the AMD one it
+    // cost 14 % there and 9 % in the thin chute's wave: docs/benchmarks.md.)
+    for (std::size_t i = b; i < e; ++i) gather_one(i);
   }
   if (drift_thread >= 0)
     drift_block(drift_thread, b, e, sparse ? Pending::free_particles : Pending::kick);

@@ -23,7 +23,34 @@ void resize_with_room(std::vector<T>& v, std::size_t size) {
   v.resize(size);
 }
 
+// One clone per instruction set, chosen when the program loads (integrator/step_kernels.hpp).
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void within_cutoff_kernel(
+    const double* __restrict x, const double* __restrict y, const double* __restrict z,
+    const double* __restrict r, const double* __restrict cid, std::uint8_t* __restrict keep,
+    std::size_t n, double xi, double yi, double zi, double ri, double idi, double skin,
+    NeighborList::MinimumImage image) {
+#pragma omp simd
+  for (std::size_t k = 0; k < n; ++k) {
+    const double dx = image.dx(x[k] - xi), dy = image.dy(y[k] - yi), dz = z[k] - zi;
+    const double cut = ri + r[k] + skin;
+    keep[k] = (cid[k] > idi) & (dx * dx + dy * dy + dz * dz < cut * cut);
+  }
+}
+
 }  // namespace
+
+void NeighborList::CandidateBuffer::reserve(std::size_t n) {
+  if (x.size() >= n) return;
+  for (auto* v : {&x, &y, &z, &r, &id}) v->resize(n + n / 2);
+  slot.resize(n + n / 2);
+  keep.resize(n + n / 2);
+}
+
+void NeighborList::within_cutoff(CandidateBuffer& c, std::size_t n, double xi, double yi, double zi,
+                                 double ri, double idi, double sk, const MinimumImage& image) {
+  within_cutoff_kernel(c.x.data(), c.y.data(), c.z.data(), c.r.data(), c.id.data(), c.keep.data(),
+                       n, xi, yi, zi, ri, idi, sk, image);
+}
 
 NeighborList::NeighborList(const Box& box, double max_diameter, double skin_)
     : lx(box.lx), ly(box.ly), lz(box.lz), d_max(max_diameter), skin_limit(skin_) {
@@ -76,73 +103,83 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   part.resize(static_cast<std::size_t>(chunks));
   std::vector<std::size_t>& count = scratch.start;
   count.assign(n + 1, 0);
+  scratch.candidates.resize(static_cast<std::size_t>(nt));
 #pragma omp parallel for num_threads(nt) schedule(dynamic)
   for (int ch = 0; ch < chunks; ++ch) {
     auto& mine = part[static_cast<std::size_t>(ch)];
     mine.clear();
+    CandidateBuffer& cb = scratch.candidates[static_cast<std::size_t>(omp_get_thread_num())];
     const std::size_t b = block_begin(n, ch, chunks), e = block_begin(n, ch + 1, chunks);
     const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *pr = p.radius.data();
     const std::int32_t* pid_of = id.data();
     const std::int32_t* items = grid.items.data();
     const std::size_t* cstart = grid.start.data();
+    const int* cell_of = grid.cell_of.data();
     const int ncx = grid.nx, ncy = grid.ny, ncz = grid.nz;
     const MinimumImage image = minimum_image();
-    const double sk = skin;
+    int buffered = -1;  // the cell whose stencil cb holds
+    std::size_t nc = 0;
     for (std::size_t i = b; i < e; ++i) {
-      // The cell's coordinates recomputed (the same as the grid's cell_of[i]): cheaper than
-      // dividing its index.
-      const int ci[3] = {grid.cx(px[i]), grid.cy(py[i]), grid.cz(pz[i])};
-      int sxs[3], sys[3], szs[3];
-      const int nx = CellGrid::stencil(ci[0], ncx, true, sxs),
-                ny = CellGrid::stencil(ci[1], ncy, true, sys),
-                nz = CellGrid::stencil(ci[2], ncz, false, szs);
-      // The stencil's items as runs of grid.items: cells adjacent in x are adjacent there.
-      std::size_t run_b[27], run_e[27];
-      int runs = 0;
-      std::size_t total = 0;
-      for (int a = 0; a < nz; ++a)
-        for (int bb = 0; bb < ny; ++bb) {
-          const int base = (szs[a] * ncy + sys[bb]) * ncx;
-          for (int k = 0; k < nx; ++k) {
-            const auto cc = static_cast<std::size_t>(base + sxs[k]);
-            if (runs > 0 && k > 0 && sxs[k] == sxs[k - 1] + 1) {
-              run_e[runs - 1] = cstart[cc + 1];
-            } else {
-              run_b[runs] = cstart[cc];
-              run_e[runs] = cstart[cc + 1];
-              ++runs;
+      // The particles are stored in cell order (spatial_order), so consecutive particles share
+      // a cell and its stencil's candidates, copied once side by side for the vectorised test.
+      const int cell = cell_of[i];
+      if (cell != buffered) {
+        buffered = cell;
+        const int ci[3] = {cell % ncx, (cell / ncx) % ncy, cell / (ncx * ncy)};
+        int sxs[3], sys[3], szs[3];
+        const int nx = CellGrid::stencil(ci[0], ncx, true, sxs),
+                  ny = CellGrid::stencil(ci[1], ncy, true, sys),
+                  nz = CellGrid::stencil(ci[2], ncz, false, szs);
+        nc = 0;
+        for (int a = 0; a < nz; ++a)
+          for (int bb = 0; bb < ny; ++bb) {
+            const int base = (szs[a] * ncy + sys[bb]) * ncx;
+            for (int k = 0; k < nx; ++k) {
+              const auto cc = static_cast<std::size_t>(base + sxs[k]);
+              nc += cstart[cc + 1] - cstart[cc];
             }
           }
-        }
-      for (int r = 0; r < runs; ++r) total += run_e[r] - run_b[r];
+        cb.reserve(nc);
+        std::size_t m = 0;
+        for (int a = 0; a < nz; ++a)
+          for (int bb = 0; bb < ny; ++bb) {
+            const int base = (szs[a] * ncy + sys[bb]) * ncx;
+            for (int k = 0; k < nx; ++k) {
+              const auto cc = static_cast<std::size_t>(base + sxs[k]);
+              for (std::size_t q = cstart[cc]; q < cstart[cc + 1]; ++q, ++m) {
+                const std::int32_t j = items[q];
+                const auto uj = static_cast<std::size_t>(j);
+                cb.x[m] = px[uj], cb.y[m] = py[uj], cb.z[m] = pz[uj], cb.r[m] = pr[uj];
+                cb.id[m] = static_cast<double>(pid_of[uj]);
+                cb.slot[m] = j;
+              }
+            }
+          }
+      }
+      within_cutoff(cb, nc, px[i], py[i], pz[i], pr[i], static_cast<double>(pid_of[i]), skin,
+                    image);
+      // The kept candidates, without a branch per candidate (a coin toss that mispredicted),
+      // then sorted by id (insertion sort: a row holds a handful): history merges linearly and
+      // the force sums run in an order that does not depend on when the list was built.
       const std::size_t row0 = mine.size();
-      mine.resize(row0 + total);
+      mine.resize(row0 + nc);
       std::int32_t* out = mine.data() + row0;
       std::size_t m = 0;
-      const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
-      const std::int32_t idi = pid_of[i];
-      // Every candidate written and kept by its test, without a branch: a coin toss at every
-      // candidate mispredicted.
-      for (int r = 0; r < runs; ++r)
-        for (std::size_t q = run_b[r]; q < run_e[r]; ++q) {
-          const std::int32_t j = items[q];
-          const auto uj = static_cast<std::size_t>(j);
-          const double dx = image.dx(px[uj] - xi);
-          const double dy = image.dy(py[uj] - yi);
-          const double dz = pz[uj] - zi;
-          const double cut = ri + pr[uj] + sk;
-          const bool keep = (pid_of[uj] > idi) & (dx * dx + dy * dy + dz * dz < cut * cut);
-          out[m] = j;
-          m += keep;
-        }
+      for (std::size_t k = 0; k < nc; ++k) {
+        out[m] = static_cast<std::int32_t>(k);
+        m += cb.keep[k];
+      }
+      for (std::size_t k = 0; k < m; ++k) {
+        const std::int32_t c = out[k];
+        const double key = cb.id[static_cast<std::size_t>(c)];
+        std::size_t at = k;
+        for (; at > 0 && cb.id[static_cast<std::size_t>(out[at - 1])] > key; --at)
+          out[at] = out[at - 1];
+        out[at] = c;
+      }
+      for (std::size_t k = 0; k < m; ++k) out[k] = cb.slot[static_cast<std::size_t>(out[k])];
       mine.resize(row0 + m);
-      // Sorted rows: history merges linearly and the force sums run in an order that does not
-      // depend on when the list was built.
-      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(row0), mine.end(),
-                [&](std::int32_t ja, std::int32_t jb) {
-                  return id[static_cast<std::size_t>(ja)] < id[static_cast<std::size_t>(jb)];
-                });
-      count[i + 1] = mine.size() - row0;
+      count[i + 1] = m;
     }
   }
   std::vector<std::size_t>& new_start = scratch.start;  // the counts, summed in place

@@ -152,8 +152,22 @@ class NeighborList {
   CellGrid grid;              // cells d_max + skin wide, filled by each build
   // build()'s working arrays, kept between builds (with the list's previous arrays, swapped in)
   // so that a build allocates nothing once the sizes have settled.
+  // The candidates of one cell's stencil, side by side (a thread's, in build()): positions,
+  // radii, ids (as doubles, exact below 2^53, so that the test's lanes are all one width) and
+  // slots, and the test's result per candidate.
+  struct CandidateBuffer {
+    std::vector<double> x, y, z, r, id;
+    std::vector<std::int32_t> slot;
+    std::vector<std::uint8_t> keep;
+    void reserve(std::size_t n);  // room for n candidates
+  };
+  // keep[k] = 1 for the candidates k < n with a larger id than idi and within ri + r_k + sk of
+  // (xi, yi, zi), one candidate per SIMD lane.
+  static void within_cutoff(CandidateBuffer& c, std::size_t n, double xi, double yi, double zi,
+                            double ri, double idi, double sk, const MinimumImage& image);
   struct BuildScratch {
-    std::vector<std::vector<std::int32_t>> rows;  // per thread
+    std::vector<std::vector<std::int32_t>> rows;  // per chunk
+    std::vector<CandidateBuffer> candidates;      // per thread
     std::vector<std::size_t> start;
     std::vector<std::int32_t> partner, pid, owner, slot_of;
     std::vector<double> xi_x, xi_y, xi_z;
