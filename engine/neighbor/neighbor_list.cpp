@@ -117,67 +117,99 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
     const int* cell_of = grid.cell_of.data();
     const int ncx = grid.nx, ncy = grid.ny, ncz = grid.nz;
     const MinimumImage image = minimum_image();
-    int buffered = -1;  // the cell whose stencil cb holds
+    // The stencil of the current cell as runs of grid.items (cells adjacent in x are adjacent
+    // there): recomputed when the cell changes, and the particles are stored in cell order
+    // (spatial_order), so consecutive particles share it.
+    int current = -1;
+    bool buffered = false;  // cb holds the current stencil's candidates
+    std::size_t run_b[27], run_e[27];
+    int runs = 0;
     std::size_t nc = 0;
     for (std::size_t i = b; i < e; ++i) {
-      // The particles are stored in cell order (spatial_order), so consecutive particles share
-      // a cell and its stencil's candidates, copied once side by side for the vectorised test.
       const int cell = cell_of[i];
-      if (cell != buffered) {
-        buffered = cell;
+      if (cell != current) {
+        current = cell;
+        buffered = false;
         const int ci[3] = {cell % ncx, (cell / ncx) % ncy, cell / (ncx * ncy)};
         int sxs[3], sys[3], szs[3];
         const int nx = CellGrid::stencil(ci[0], ncx, true, sxs),
                   ny = CellGrid::stencil(ci[1], ncy, true, sys),
                   nz = CellGrid::stencil(ci[2], ncz, false, szs);
-        nc = 0;
+        runs = 0;
         for (int a = 0; a < nz; ++a)
           for (int bb = 0; bb < ny; ++bb) {
             const int base = (szs[a] * ncy + sys[bb]) * ncx;
             for (int k = 0; k < nx; ++k) {
               const auto cc = static_cast<std::size_t>(base + sxs[k]);
-              nc += cstart[cc + 1] - cstart[cc];
-            }
-          }
-        cb.reserve(nc);
-        std::size_t m = 0;
-        for (int a = 0; a < nz; ++a)
-          for (int bb = 0; bb < ny; ++bb) {
-            const int base = (szs[a] * ncy + sys[bb]) * ncx;
-            for (int k = 0; k < nx; ++k) {
-              const auto cc = static_cast<std::size_t>(base + sxs[k]);
-              for (std::size_t q = cstart[cc]; q < cstart[cc + 1]; ++q, ++m) {
-                const std::int32_t j = items[q];
-                const auto uj = static_cast<std::size_t>(j);
-                cb.x[m] = px[uj], cb.y[m] = py[uj], cb.z[m] = pz[uj], cb.r[m] = pr[uj];
-                cb.id[m] = static_cast<double>(pid_of[uj]);
-                cb.slot[m] = j;
+              if (runs > 0 && k > 0 && sxs[k] == sxs[k - 1] + 1) {
+                run_e[runs - 1] = cstart[cc + 1];
+              } else {
+                run_b[runs] = cstart[cc];
+                run_e[runs] = cstart[cc + 1];
+                ++runs;
               }
             }
           }
+        nc = 0;
+        for (int r = 0; r < runs; ++r) nc += run_e[r] - run_b[r];
       }
-      within_cutoff(cb, nc, px[i], py[i], pz[i], pr[i], static_cast<double>(pid_of[i]), skin,
-                    image);
-      // The kept candidates, without a branch per candidate (a coin toss that mispredicted),
-      // then sorted by id (insertion sort: a row holds a handful): history merges linearly and
-      // the force sums run in an order that does not depend on when the list was built.
       const std::size_t row0 = mine.size();
       mine.resize(row0 + nc);
       std::int32_t* out = mine.data() + row0;
       std::size_t m = 0;
-      for (std::size_t k = 0; k < nc; ++k) {
-        out[m] = static_cast<std::int32_t>(k);
-        m += cb.keep[k];
+      const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
+      const std::int32_t idi = pid_of[i];
+      // Every candidate written and kept by its test, without a branch: a coin toss at every
+      // candidate mispredicted.
+      if (cstart[static_cast<std::size_t>(cell) + 1] - cstart[static_cast<std::size_t>(cell)] >=
+          2) {
+        // A cell shared: its stencil's candidates copied side by side once, and tested for
+        // each of its particles one per SIMD lane.
+        if (!buffered) {
+          buffered = true;
+          cb.reserve(nc);
+          std::size_t k = 0;
+          for (int r = 0; r < runs; ++r)
+            for (std::size_t q = run_b[r]; q < run_e[r]; ++q, ++k) {
+              const std::int32_t j = items[q];
+              const auto uj = static_cast<std::size_t>(j);
+              cb.x[k] = px[uj], cb.y[k] = py[uj], cb.z[k] = pz[uj], cb.r[k] = pr[uj];
+              cb.id[k] = static_cast<double>(pid_of[uj]);
+              cb.slot[k] = j;
+            }
+        }
+        within_cutoff(cb, nc, xi, yi, zi, ri, static_cast<double>(idi), skin, image);
+        for (std::size_t k = 0; k < nc; ++k) {
+          out[m] = cb.slot[k];
+          m += cb.keep[k];
+        }
+      } else {
+        // A particle alone in its cell (most, in a dilute flow): no copy to share, the test in
+        // place.
+        const double sk = skin;
+        for (int r = 0; r < runs; ++r)
+          for (std::size_t q = run_b[r]; q < run_e[r]; ++q) {
+            const std::int32_t j = items[q];
+            const auto uj = static_cast<std::size_t>(j);
+            const double dx = image.dx(px[uj] - xi);
+            const double dy = image.dy(py[uj] - yi);
+            const double dz = pz[uj] - zi;
+            const double cut = ri + pr[uj] + sk;
+            const bool keep = (pid_of[uj] > idi) & (dx * dx + dy * dy + dz * dz < cut * cut);
+            out[m] = j;
+            m += keep;
+          }
       }
-      for (std::size_t k = 0; k < m; ++k) {
-        const std::int32_t c = out[k];
-        const double key = cb.id[static_cast<std::size_t>(c)];
+      // Sorted by id (insertion sort: a row holds a handful): history merges linearly and the
+      // force sums run in an order that does not depend on when the list was built.
+      for (std::size_t k = 1; k < m; ++k) {
+        const std::int32_t j = out[k];
+        const std::int32_t key = pid_of[static_cast<std::size_t>(j)];
         std::size_t at = k;
-        for (; at > 0 && cb.id[static_cast<std::size_t>(out[at - 1])] > key; --at)
+        for (; at > 0 && pid_of[static_cast<std::size_t>(out[at - 1])] > key; --at)
           out[at] = out[at - 1];
-        out[at] = c;
+        out[at] = j;
       }
-      for (std::size_t k = 0; k < m; ++k) out[k] = cb.slot[static_cast<std::size_t>(out[k])];
       mine.resize(row0 + m);
       count[i + 1] = m;
     }
