@@ -106,8 +106,11 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   scratch.candidates.resize(static_cast<std::size_t>(nt));
 #pragma omp parallel for num_threads(nt) schedule(dynamic)
   for (int ch = 0; ch < chunks; ++ch) {
+    // The chunk's rows are written through a local length, and the vector (whose header shares
+    // a cache line with the next chunk's, another thread's) only grows now and then: resizing
+    // it for every particle made the two threads' caches fight over that line.
     auto& mine = part[static_cast<std::size_t>(ch)];
-    mine.clear();
+    std::size_t used = 0;
     CandidateBuffer& cb = scratch.candidates[static_cast<std::size_t>(omp_get_thread_num())];
     const std::size_t b = block_begin(n, ch, chunks), e = block_begin(n, ch + 1, chunks);
     const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *pr = p.radius.data();
@@ -153,8 +156,8 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
         nc = 0;
         for (int r = 0; r < runs; ++r) nc += run_e[r] - run_b[r];
       }
-      const std::size_t row0 = mine.size();
-      mine.resize(row0 + nc);
+      const std::size_t row0 = used;
+      if (mine.size() < row0 + nc) mine.resize(2 * (row0 + nc));
       std::int32_t* out = mine.data() + row0;
       std::size_t m = 0;
       const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
@@ -210,9 +213,10 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
           out[at] = out[at - 1];
         out[at] = j;
       }
-      mine.resize(row0 + m);
+      used = row0 + m;
       count[i + 1] = m;
     }
+    mine.resize(used);
   }
   std::vector<std::size_t>& new_start = scratch.start;  // the counts, summed in place
   std::partial_sum(count.begin(), count.end(), new_start.begin());

@@ -26,10 +26,12 @@
 namespace chutewave {
 
 namespace tuning {
-// Below this many particles the loops run on one thread: a fork/join costs microseconds (far
-// more on a loaded machine), more than a small system's whole step. Results do not depend on it
-// (see integrator/simulation.hpp); tests set it to 0 to exercise the threaded paths.
-inline std::size_t parallel_min_particles = 2000;
+// Below this many particles the loops run on one thread: a fork/join and the barriers cost
+// microseconds (far more on a loaded machine), more than a small system's step gains. Measured
+// in the thin chute's wave (docs/benchmarks.md, AMD host): two threads 0.82x of one at 709
+// particles, 0.93x at 941, 1.07x at 1179, 1.26x at 2357. Results do not depend on it (see
+// integrator/simulation.hpp); tests set it to 0 to exercise the threaded paths.
+inline std::size_t parallel_min_particles = 1100;
 // Store the particles in cell order at every rebuild (integrator/simulation.hpp). Results do not
 // depend on it either; tests switch it off to compare.
 inline bool spatial_sort = true;
