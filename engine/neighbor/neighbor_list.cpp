@@ -89,6 +89,124 @@ void NeighborList::build(const Particles& p) {
   build(p, id);
 }
 
+int NeighborList::stencil_runs(int cell, std::size_t run_b[27], std::size_t run_e[27]) const {
+  const int ncx = grid.nx, ncy = grid.ny, ncz = grid.nz;
+  const std::size_t* cstart = grid.start.data();
+  const int ci[3] = {cell % ncx, (cell / ncx) % ncy, cell / (ncx * ncy)};
+  int sxs[3], sys[3], szs[3];
+  const int nx = CellGrid::stencil(ci[0], ncx, true, sxs),
+            ny = CellGrid::stencil(ci[1], ncy, true, sys),
+            nz = CellGrid::stencil(ci[2], ncz, false, szs);
+  int runs = 0;
+  for (int a = 0; a < nz; ++a)
+    for (int bb = 0; bb < ny; ++bb) {
+      const int base = (szs[a] * ncy + sys[bb]) * ncx;
+      for (int k = 0; k < nx; ++k) {
+        const auto cc = static_cast<std::size_t>(base + sxs[k]);
+        if (runs > 0 && k > 0 && sxs[k] == sxs[k - 1] + 1) {
+          run_e[runs - 1] = cstart[cc + 1];
+        } else {
+          run_b[runs] = cstart[cc];
+          run_e[runs] = cstart[cc + 1];
+          ++runs;
+        }
+      }
+    }
+  return runs;
+}
+
+void NeighborList::search_rows(const Particles& p, const std::vector<std::int32_t>& id,
+                               std::size_t b, std::size_t e, std::vector<std::int32_t>& rows,
+                               CandidateBuffer& cb, std::size_t* count) const {
+  // The rows are written through a local length, and the vector (whose header shares a cache
+  // line with the next chunk's, another thread's) only grows now and then: resizing it for
+  // every particle made the two threads' caches fight over that line.
+  std::size_t used = 0;
+  const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *pr = p.radius.data();
+  const std::int32_t* pid_of = id.data();
+  const std::int32_t* items = grid.items.data();
+  const std::size_t* cstart = grid.start.data();
+  const int* cell_of = grid.cell_of.data();
+  const MinimumImage image = minimum_image();
+  const double sk = skin;
+  // The stencil of the current cell, recomputed when the cell changes: the particles are stored
+  // in cell order (spatial_order), so consecutive particles share it.
+  int current = -1;
+  bool buffered = false;  // cb holds the current stencil's candidates
+  std::size_t run_b[27], run_e[27];
+  int runs = 0;
+  std::size_t nc = 0;
+  for (std::size_t i = b; i < e; ++i) {
+    const int cell = cell_of[i];
+    if (cell != current) {
+      current = cell;
+      buffered = false;
+      runs = stencil_runs(cell, run_b, run_e);
+      nc = 0;
+      for (int r = 0; r < runs; ++r) nc += run_e[r] - run_b[r];
+    }
+    const std::size_t row0 = used;
+    if (rows.size() < row0 + nc) rows.resize(2 * (row0 + nc));
+    std::int32_t* out = rows.data() + row0;
+    std::size_t m = 0;
+    const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
+    const std::int32_t idi = pid_of[i];
+    // Every candidate written and kept by its test, without a branch: a coin toss at every
+    // candidate mispredicted.
+    const auto c = static_cast<std::size_t>(cell);
+    if (cstart[c + 1] - cstart[c] >= 2) {
+      // A cell shared: its stencil's candidates copied side by side once, and tested for each
+      // of its particles one per SIMD lane.
+      if (!buffered) {
+        buffered = true;
+        cb.reserve(nc);
+        std::size_t k = 0;
+        for (int r = 0; r < runs; ++r)
+          for (std::size_t q = run_b[r]; q < run_e[r]; ++q, ++k) {
+            const std::int32_t j = items[q];
+            const auto uj = static_cast<std::size_t>(j);
+            cb.x[k] = px[uj], cb.y[k] = py[uj], cb.z[k] = pz[uj], cb.r[k] = pr[uj];
+            cb.id[k] = static_cast<double>(pid_of[uj]);
+            cb.slot[k] = j;
+          }
+      }
+      within_cutoff(cb, nc, xi, yi, zi, ri, static_cast<double>(idi), sk, image);
+      for (std::size_t k = 0; k < nc; ++k) {
+        out[m] = cb.slot[k];
+        m += cb.keep[k];
+      }
+    } else {
+      // A particle alone in its cell (most, in a dilute flow): no copy to share, the test in
+      // place.
+      for (int r = 0; r < runs; ++r)
+        for (std::size_t q = run_b[r]; q < run_e[r]; ++q) {
+          const std::int32_t j = items[q];
+          const auto uj = static_cast<std::size_t>(j);
+          const double dx = image.dx(px[uj] - xi);
+          const double dy = image.dy(py[uj] - yi);
+          const double dz = pz[uj] - zi;
+          const double cut = ri + pr[uj] + sk;
+          const bool keep = (pid_of[uj] > idi) & (dx * dx + dy * dy + dz * dz < cut * cut);
+          out[m] = j;
+          m += keep;
+        }
+    }
+    // Sorted by id (insertion sort: a row holds a handful): history merges linearly and the
+    // force sums run in an order that does not depend on when the list was built.
+    for (std::size_t k = 1; k < m; ++k) {
+      const std::int32_t j = out[k];
+      const std::int32_t key = pid_of[static_cast<std::size_t>(j)];
+      std::size_t at = k;
+      for (; at > 0 && pid_of[static_cast<std::size_t>(out[at - 1])] > key; --at)
+        out[at] = out[at - 1];
+      out[at] = j;
+    }
+    used = row0 + m;
+    count[i + 1] = m;
+  }
+  rows.resize(used);
+}
+
 void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id) {
   const std::size_t n = p.size();
   // Bin particles (counting sort; items of a cell in ascending slot).
@@ -105,119 +223,10 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   count.assign(n + 1, 0);
   scratch.candidates.resize(static_cast<std::size_t>(nt));
 #pragma omp parallel for num_threads(nt) schedule(dynamic)
-  for (int ch = 0; ch < chunks; ++ch) {
-    // The chunk's rows are written through a local length, and the vector (whose header shares
-    // a cache line with the next chunk's, another thread's) only grows now and then: resizing
-    // it for every particle made the two threads' caches fight over that line.
-    auto& mine = part[static_cast<std::size_t>(ch)];
-    std::size_t used = 0;
-    CandidateBuffer& cb = scratch.candidates[static_cast<std::size_t>(omp_get_thread_num())];
-    const std::size_t b = block_begin(n, ch, chunks), e = block_begin(n, ch + 1, chunks);
-    const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *pr = p.radius.data();
-    const std::int32_t* pid_of = id.data();
-    const std::int32_t* items = grid.items.data();
-    const std::size_t* cstart = grid.start.data();
-    const int* cell_of = grid.cell_of.data();
-    const int ncx = grid.nx, ncy = grid.ny, ncz = grid.nz;
-    const MinimumImage image = minimum_image();
-    // The stencil of the current cell as runs of grid.items (cells adjacent in x are adjacent
-    // there): recomputed when the cell changes, and the particles are stored in cell order
-    // (spatial_order), so consecutive particles share it.
-    int current = -1;
-    bool buffered = false;  // cb holds the current stencil's candidates
-    std::size_t run_b[27], run_e[27];
-    int runs = 0;
-    std::size_t nc = 0;
-    for (std::size_t i = b; i < e; ++i) {
-      const int cell = cell_of[i];
-      if (cell != current) {
-        current = cell;
-        buffered = false;
-        const int ci[3] = {cell % ncx, (cell / ncx) % ncy, cell / (ncx * ncy)};
-        int sxs[3], sys[3], szs[3];
-        const int nx = CellGrid::stencil(ci[0], ncx, true, sxs),
-                  ny = CellGrid::stencil(ci[1], ncy, true, sys),
-                  nz = CellGrid::stencil(ci[2], ncz, false, szs);
-        runs = 0;
-        for (int a = 0; a < nz; ++a)
-          for (int bb = 0; bb < ny; ++bb) {
-            const int base = (szs[a] * ncy + sys[bb]) * ncx;
-            for (int k = 0; k < nx; ++k) {
-              const auto cc = static_cast<std::size_t>(base + sxs[k]);
-              if (runs > 0 && k > 0 && sxs[k] == sxs[k - 1] + 1) {
-                run_e[runs - 1] = cstart[cc + 1];
-              } else {
-                run_b[runs] = cstart[cc];
-                run_e[runs] = cstart[cc + 1];
-                ++runs;
-              }
-            }
-          }
-        nc = 0;
-        for (int r = 0; r < runs; ++r) nc += run_e[r] - run_b[r];
-      }
-      const std::size_t row0 = used;
-      if (mine.size() < row0 + nc) mine.resize(2 * (row0 + nc));
-      std::int32_t* out = mine.data() + row0;
-      std::size_t m = 0;
-      const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
-      const std::int32_t idi = pid_of[i];
-      // Every candidate written and kept by its test, without a branch: a coin toss at every
-      // candidate mispredicted.
-      if (cstart[static_cast<std::size_t>(cell) + 1] - cstart[static_cast<std::size_t>(cell)] >=
-          2) {
-        // A cell shared: its stencil's candidates copied side by side once, and tested for
-        // each of its particles one per SIMD lane.
-        if (!buffered) {
-          buffered = true;
-          cb.reserve(nc);
-          std::size_t k = 0;
-          for (int r = 0; r < runs; ++r)
-            for (std::size_t q = run_b[r]; q < run_e[r]; ++q, ++k) {
-              const std::int32_t j = items[q];
-              const auto uj = static_cast<std::size_t>(j);
-              cb.x[k] = px[uj], cb.y[k] = py[uj], cb.z[k] = pz[uj], cb.r[k] = pr[uj];
-              cb.id[k] = static_cast<double>(pid_of[uj]);
-              cb.slot[k] = j;
-            }
-        }
-        within_cutoff(cb, nc, xi, yi, zi, ri, static_cast<double>(idi), skin, image);
-        for (std::size_t k = 0; k < nc; ++k) {
-          out[m] = cb.slot[k];
-          m += cb.keep[k];
-        }
-      } else {
-        // A particle alone in its cell (most, in a dilute flow): no copy to share, the test in
-        // place.
-        const double sk = skin;
-        for (int r = 0; r < runs; ++r)
-          for (std::size_t q = run_b[r]; q < run_e[r]; ++q) {
-            const std::int32_t j = items[q];
-            const auto uj = static_cast<std::size_t>(j);
-            const double dx = image.dx(px[uj] - xi);
-            const double dy = image.dy(py[uj] - yi);
-            const double dz = pz[uj] - zi;
-            const double cut = ri + pr[uj] + sk;
-            const bool keep = (pid_of[uj] > idi) & (dx * dx + dy * dy + dz * dz < cut * cut);
-            out[m] = j;
-            m += keep;
-          }
-      }
-      // Sorted by id (insertion sort: a row holds a handful): history merges linearly and the
-      // force sums run in an order that does not depend on when the list was built.
-      for (std::size_t k = 1; k < m; ++k) {
-        const std::int32_t j = out[k];
-        const std::int32_t key = pid_of[static_cast<std::size_t>(j)];
-        std::size_t at = k;
-        for (; at > 0 && pid_of[static_cast<std::size_t>(out[at - 1])] > key; --at)
-          out[at] = out[at - 1];
-        out[at] = j;
-      }
-      used = row0 + m;
-      count[i + 1] = m;
-    }
-    mine.resize(used);
-  }
+  for (int ch = 0; ch < chunks; ++ch)
+    search_rows(p, id, block_begin(n, ch, chunks), block_begin(n, ch + 1, chunks),
+                part[static_cast<std::size_t>(ch)],
+                scratch.candidates[static_cast<std::size_t>(omp_get_thread_num())], count.data());
   std::vector<std::size_t>& new_start = scratch.start;  // the counts, summed in place
   std::partial_sum(count.begin(), count.end(), new_start.begin());
   const std::size_t np = new_start[n];

@@ -167,6 +167,14 @@ class NeighborList {
   // (xi, yi, zi), one candidate per SIMD lane.
   static void within_cutoff(CandidateBuffer& c, std::size_t n, double xi, double yi, double zi,
                             double ri, double idi, double sk, const MinimumImage& image);
+  // The stencil of `cell` (itself and its neighbours, periodic in x and y) as runs of
+  // grid.items: cells adjacent in x are adjacent there. Returns the number of runs (<= 9).
+  int stencil_runs(int cell, std::size_t run_b[27], std::size_t run_e[27]) const;
+  // build()'s row search for the particles in slots [b, e): their rows, joined, into rows, and
+  // each row's length into count[i + 1].
+  void search_rows(const Particles& p, const std::vector<std::int32_t>& id, std::size_t b,
+                   std::size_t e, std::vector<std::int32_t>& rows, CandidateBuffer& cb,
+                   std::size_t* count) const;
   struct BuildScratch {
     std::vector<std::vector<std::int32_t>> rows;  // per chunk
     std::vector<CandidateBuffer> candidates;      // per thread
