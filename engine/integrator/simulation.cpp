@@ -540,8 +540,9 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
     }
   } else {
     // Dense packings: every particle. (Requesting the second-member terms of the particle four
-    // ahead, __builtin_prefetch, paid 5-9 % on the Intel host at phi = 0.62; on the AMD one it
-    // cost 14 % there and 9 % in the thin chute's wave: docs/benchmarks.md.)
+    // ahead, __builtin_prefetch, paid 5-9 % on the Intel host at phi = 0.62; on the AMD one the
+    // engine with it ran 0.88x of the one without there and 0.92x in the thin chute's wave:
+    // docs/benchmarks.md.)
     for (std::size_t i = b; i < e; ++i) gather_one(i);
   }
   if (drift_thread >= 0)

@@ -152,8 +152,6 @@ class NeighborList {
   std::uint64_t n_builds = 0;
   void touch_from_springs();  // touch = 1 where a spring is stored; contacts_of
   CellGrid grid;              // cells d_max + skin wide, filled by each build
-  // build()'s working arrays, kept between builds (with the list's previous arrays, swapped in)
-  // so that a build allocates nothing once the sizes have settled.
   // The candidates of one cell's stencil, side by side (a thread's, in build()): positions,
   // radii, ids (as doubles, exact below 2^53, so that the test's lanes are all one width) and
   // slots, and the test's result per candidate.
@@ -168,13 +166,16 @@ class NeighborList {
   static void within_cutoff(CandidateBuffer& c, std::size_t n, double xi, double yi, double zi,
                             double ri, double idi, double sk, const MinimumImage& image);
   // The stencil of `cell` (itself and its neighbours, periodic in x and y) as runs of
-  // grid.items: cells adjacent in x are adjacent there. Returns the number of runs (<= 9).
+  // grid.items: cells adjacent in x are adjacent there. Returns the number of runs (at most 27;
+  // 9 where the stencil's x cells do not wrap).
   int stencil_runs(int cell, std::size_t run_b[27], std::size_t run_e[27]) const;
   // build()'s row search for the particles in slots [b, e): their rows, joined, into rows, and
   // each row's length into count[i + 1].
   void search_rows(const Particles& p, const std::vector<std::int32_t>& id, std::size_t b,
                    std::size_t e, std::vector<std::int32_t>& rows, CandidateBuffer& cb,
                    std::size_t* count) const;
+  // build()'s working arrays, kept between builds (with the list's previous arrays, swapped in)
+  // so that a build allocates nothing once the sizes have settled.
   struct BuildScratch {
     std::vector<std::vector<std::int32_t>> rows;  // per chunk
     std::vector<CandidateBuffer> candidates;      // per thread
