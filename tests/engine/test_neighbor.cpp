@@ -21,7 +21,7 @@ using PairSet = std::set<std::pair<int, int>>;
 double min_image(double d, double l) { return d - l * std::nearbyint(d / l); }
 
 // Random centres (overlaps allowed: we want many contacts) filling phi of the box.
-cw::Particles random_packing(const cw::Box& box, double phi, unsigned seed) {
+std::vector<cw::testing::Sphere> random_spheres(const cw::Box& box, double phi, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<cw::testing::Sphere> s;
@@ -32,7 +32,11 @@ cw::Particles random_packing(const cw::Box& box, double phi, unsigned seed) {
     s.back().r = r;
     vol += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   }
-  return cw::testing::make_particles(s);
+  return s;
+}
+
+cw::Particles random_packing(const cw::Box& box, double phi, unsigned seed) {
+  return cw::testing::make_particles(random_spheres(box, phi, seed));
 }
 
 PairSet brute(const cw::Particles& p, const cw::Box& box, double extra) {
@@ -147,4 +151,37 @@ TEST(NeighborList, HistoryCarriedAcrossRebuildAndExported) {
 
 TEST(NeighborList, BoxNarrowerThanTwoCutoffsIsInputError) {
   EXPECT_THROW(cw::NeighborList(cw::Box{0.004, 0.05, 0.05}, 0.0022, 0.0004), cw::InputError);
+}
+
+// Stored in cell order, as the integrator stores them, the particles of a cell are built one
+// after another and share one copy of their stencil's candidates (neighbor_list.cpp,
+// search_rows). The list is still exactly brute force's: in a cube, and in the thin chute's
+// box, whose three cells across x make every stencil wrap around the period.
+TEST(NeighborList, CellOrderSharingStencilCandidatesListsExactlyTheBruteForcePairs) {
+  const double skin = 0.0006, d_max = 0.0022;
+  for (const cw::Box box : {cw::Box{0.02, 0.02, 0.02}, cw::Box{0.01, 0.02, 0.05}}) {
+    const auto spheres = random_spheres(box, 0.5, 11);
+    const cw::NeighborList probe(box, d_max, skin);
+    const auto order = probe.spatial_order(cw::testing::make_particles(spheres));
+    std::vector<cw::testing::Sphere> sorted;
+    for (const std::int32_t k : order) sorted.push_back(spheres[static_cast<std::size_t>(k)]);
+    const cw::Particles p = cw::testing::make_particles(sorted);
+    const double cell = d_max + skin;
+    const double cells =
+        std::floor(box.lx / cell) * std::floor(box.ly / cell) * std::floor(box.lz / cell);
+    ASSERT_GT(static_cast<double>(p.size()), 2.0 * cells)
+        << "test setup: cells must hold several particles to share their candidates";
+    cw::NeighborList nl(box, d_max, skin);
+    nl.build(p);
+    PairSet listed;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
+        listed.insert({int(i), nl.partner[q]});
+        if (q > nl.row_start[i]) {
+          EXPECT_LT(nl.partner[q - 1], nl.partner[q]);
+        }
+      }
+    EXPECT_EQ(listed, brute(p, box, skin)) << "box " << box.lx << " x " << box.ly;
+    EXPECT_EQ(listed.size(), nl.size()) << "duplicate pairs in the list";
+  }
 }
