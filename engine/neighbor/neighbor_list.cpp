@@ -23,7 +23,9 @@ void resize_with_room(std::vector<T>& v, std::size_t size) {
   v.resize(size);
 }
 
-// One clone per instruction set, chosen when the program loads (integrator/step_kernels.hpp).
+// keep[k] = 1 for the candidates k < n with a larger id than idi and within ri + r_k + skin of
+// (xi, yi, zi), one candidate per SIMD lane; one clone per instruction set, chosen when the
+// program loads (integrator/step_kernels.hpp).
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void within_cutoff_kernel(
     const double* __restrict x, const double* __restrict y, const double* __restrict z,
     const double* __restrict r, const double* __restrict cid, std::uint8_t* __restrict keep,
@@ -44,12 +46,6 @@ void NeighborList::CandidateBuffer::reserve(std::size_t n) {
   for (auto* v : {&x, &y, &z, &r, &id}) v->resize(n + n / 2);
   slot.resize(n + n / 2);
   keep.resize(n + n / 2);
-}
-
-void NeighborList::within_cutoff(CandidateBuffer& c, std::size_t n, double xi, double yi, double zi,
-                                 double ri, double idi, double sk, const MinimumImage& image) {
-  within_cutoff_kernel(c.x.data(), c.y.data(), c.z.data(), c.r.data(), c.id.data(), c.keep.data(),
-                       n, xi, yi, zi, ri, idi, sk, image);
 }
 
 NeighborList::NeighborList(const Box& box, double max_diameter, double skin_)
@@ -170,7 +166,8 @@ void NeighborList::search_rows(const Particles& p, const std::vector<std::int32_
             cb.slot[k] = j;
           }
       }
-      within_cutoff(cb, nc, xi, yi, zi, ri, static_cast<double>(idi), sk, image);
+      within_cutoff_kernel(cb.x.data(), cb.y.data(), cb.z.data(), cb.r.data(), cb.id.data(),
+                           cb.keep.data(), nc, xi, yi, zi, ri, static_cast<double>(idi), sk, image);
       for (std::size_t k = 0; k < nc; ++k) {
         out[m] = cb.slot[k];
         m += cb.keep[k];

@@ -154,17 +154,13 @@ class NeighborList {
   CellGrid grid;              // cells d_max + skin wide, filled by each build
   // The candidates of one cell's stencil, side by side (a thread's, in build()): positions,
   // radii, ids (as doubles, exact below 2^53, so that the test's lanes are all one width) and
-  // slots, and the test's result per candidate.
+  // slots, and the test's result per candidate (neighbor_list.cpp, within_cutoff_kernel).
   struct CandidateBuffer {
     std::vector<double> x, y, z, r, id;
     std::vector<std::int32_t> slot;
     std::vector<std::uint8_t> keep;
     void reserve(std::size_t n);  // room for n candidates
   };
-  // keep[k] = 1 for the candidates k < n with a larger id than idi and within ri + r_k + sk of
-  // (xi, yi, zi), one candidate per SIMD lane.
-  static void within_cutoff(CandidateBuffer& c, std::size_t n, double xi, double yi, double zi,
-                            double ri, double idi, double sk, const MinimumImage& image);
   // The stencil of `cell` (itself and its neighbours, periodic in x and y) as runs of
   // grid.items: cells adjacent in x are adjacent there. Returns the number of runs (at most 27;
   // 9 where the stencil's x cells do not wrap).
