@@ -105,9 +105,11 @@ def load_reference(path: Path = REFERENCE) -> tuple[dict, dict[str, np.ndarray]]
 
 
 def check(chute: Path, threads: list[int], workdir: Path | None = None, rtol: float = RTOL) -> dict:
-    meta, ref = load_reference()
     if workdir is None:
-        workdir = Path(tempfile.mkdtemp(prefix="chutewave-series-check-"))
+        # the runs are thrown away after the comparison (they were left in /tmp before)
+        with tempfile.TemporaryDirectory(prefix="chutewave-series-check-") as tmp:
+            return check(chute, threads, Path(tmp), rtol)
+    meta, ref = load_reference()
     lines = [f"/series reference check ({REF_STEPS} steps from {INITIAL.relative_to(BENCH.parent)}, "
              f"reference made by {meta.get('engine', '?')}, tolerance {rtol:g} relative):"]
     ok_all, worst_all = True, 0.0
