@@ -98,8 +98,8 @@ def test_smoke_study_on_slurm_matches_local_run(slurm, tmp_path):
         if int(jobid) <= before:
             continue
         jobs.setdefault(name, []).append((jobid, state, int(cpus), int(limit), int(elapsed)))
-    # a branch's source is a grid run simulated by simulate_branch_source (the same job, first)
-    for name in [n for n in jobs if n.startswith("cw.simulate_branch_source.")]:
+    # a branch's source is a grid run simulated by simulate_first (the same job, first)
+    for name in [n for n in jobs if n.startswith("cw.simulate_first.")]:
         jobs.setdefault("cw.simulate." + name.split(".", 2)[2], []).extend(jobs.pop(name))
     expected = {f"cw.simulate.{w}.{p}.{s}" for w, p, s in runs}
     got = {n for n in jobs if n.startswith("cw.simulate.")}

@@ -31,7 +31,7 @@ def test_links_chain_from_the_grid_run_then_each_other():
 
 
 def test_source_pattern_matches_the_branch_sources_run_directories_only():
-    """The walls pattern of simulate_branch_source (workflows/rules/simulate.smk), as Snakemake
+    """The walls pattern of simulate_first's branch sources (workflows/rules/simulate.smk), as Snakemake
     builds a wildcard's group into the path's regex: the sources' run directories, no other."""
     import re
     pattern = re.compile(r"results/b/runs/(?P<walls>" + branches.source_walls_pattern(BASE) + r")/phi(?P<phi>[0-9.]+)/seed(?P<seed>[0-9]+)/outcome\.json$")
@@ -40,6 +40,24 @@ def test_source_pattern_matches_the_branch_sources_run_directories_only():
     for other in ("FR-FR/phi0.50/seed1", "BS-BS/phi0.54/seed1", "FR-FR/phi0.54/seed3", "FR-FR/phi0.54/seed12"):
         assert not pattern.match(f"results/b/runs/{other}/outcome.json"), other
     assert branches.source_walls_pattern({**BASE, "branches": []}) == ""
+
+
+def test_first_runs_are_the_sources_and_the_runs_an_override_makes_longer():
+    """simulate_first's walls pattern (workflows/rules/simulate.smk): the branches' sources and the
+    grid runs simulating longer than the study's run (t_end or settle.max), no other."""
+    import re
+    c = copy.deepcopy(BASE)
+    c["overrides"] += [{"walls": "BS-BS", "phi": 0.54, "seed": 1, "run": {"time": {"settle": {"window": 0.5, "max": 2.0}}}},
+                       {"walls": "BS-BS", "phi": 0.50, "run": {"time": {"t_end": 0.5}}}]
+    study = cwflow.Study(c)
+    assert study.long_runs() == [("FR-FR", "0.50", 2), ("BS-BS", "0.54", 1)]
+    first = cwflow.runs_walls_pattern(branches.source_runs(study) + study.long_runs())
+    pattern = re.compile(r"results/b/runs/(?P<walls>" + first + r")/phi(?P<phi>[0-9.]+)/seed(?P<seed>[0-9]+)/outcome\.json$")
+    runs = {f"{w}/phi{p}/seed{s}" for w in ("FR-FR", "BS-BS") for p in ("0.50", "0.54") for s in (1, 2)}
+    chosen = {"FR-FR/phi0.54/seed1", "FR-FR/phi0.54/seed2", "FR-FR/phi0.50/seed2", "BS-BS/phi0.54/seed1"}
+    assert {r for r in runs if pattern.match(f"results/b/runs/{r}/outcome.json")} == chosen
+    assert cwflow.Study(BASE).long_runs() == [("FR-FR", "0.50", 2)]
+    assert cwflow.runs_walls_pattern([]) == ""
 
 
 def test_link_config_starts_from_the_source_and_takes_matching_overrides():

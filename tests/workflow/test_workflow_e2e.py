@@ -70,8 +70,8 @@ def job_counts(text: str) -> dict:
     """Jobs per rule that Snakemake ran (or, with -n, planned): the header of each job's block
     ('rule X:', 'checkpoint X:', 'localrule X:'). The 'Job stats' table it prints first is not
     enough: the jobs after a checkpoint (simulate) join the DAG only once it has run.
-    A branch's source is a grid run simulated by simulate_branch_source (simulate's job at a
-    higher priority, workflows/rules/simulate.smk): counted as simulate."""
+    A branch's source (or a grid run longer than the study's) is simulated by simulate_first
+    (simulate's job at a higher priority, workflows/rules/simulate.smk): counted as simulate."""
     out = {}
     for rule in re.findall(r"^(?:local)?(?:rule|checkpoint) (\w+):$", text, re.M):
         rule = GRID_SIMULATE.get(rule, rule)
@@ -80,12 +80,12 @@ def job_counts(text: str) -> dict:
 
 
 # Rules that simulate a grid run, by the name the tests count them under.
-GRID_SIMULATE = {"simulate_branch_source": "simulate"}
+GRID_SIMULATE = {"simulate_first": "simulate"}
 
 
 def planned_outputs(text: str, rule: str) -> list[str]:
     """Outputs of every job of `rule` in Snakemake's job listing (for simulate, also of
-    simulate_branch_source)."""
+    simulate_first)."""
     names = "|".join([rule] + [k for k, v in GRID_SIMULATE.items() if v == rule])
     return re.findall(rf"^(?:local)?(?:rule|checkpoint) (?:{names}):\n(?:    .*\n)*?    output: (\S+?)(?:,|\n)", text, re.M)
 

@@ -17,7 +17,6 @@ not run."""
 import copy
 import json
 import os
-import re
 
 from chutewave_workflow import cwflow
 from chutewave_workflow import tables
@@ -123,13 +122,16 @@ def branch_links(study) -> list[dict]:
     return out
 
 
+def source_runs(study) -> list[tuple[str, str, int]]:
+    """The branches' sources (the grid runs their first links start from) as (walls, phi with 2
+    decimals, seed), sorted."""
+    return sorted({(link["walls"], link["src"], link["seed"]) for link in branch_links(study) if link["index"] == 0})
+
+
 def source_walls_pattern(study) -> str:
-    """A regex for the `walls` wildcard of a grid run's path runs/{walls}/phi{phi}/seed{seed} that
-    matches the run directories of the branches' sources only (the grid runs their first links
-    start from): each source's walls label, looking ahead to its own phi and seed. Empty without
-    branches."""
-    sources = sorted({(link["walls"], link["src"], link["seed"]) for link in branch_links(study) if link["index"] == 0})
-    return "|".join(f"{re.escape(w)}(?=/phi{re.escape(phi)}/seed{seed}/)" for w, phi, seed in sources)
+    """A regex for the `walls` wildcard of a grid run's path that matches the run directories of
+    the branches' sources only (cwflow.runs_walls_pattern). Empty without branches."""
+    return cwflow.runs_walls_pattern(source_runs(study))
 
 
 def chains(study) -> list[list[dict]]:

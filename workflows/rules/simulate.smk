@@ -72,17 +72,19 @@ checkpoint simulate:
         SIMULATE_SHELL
 
 
-# The branches' sources (each branch's `from` state, a grid run) head the study's longest paths,
-# the chains of links. The same job as simulate, chosen before the other grid runs (priority 10,
-# as the links): Snakemake's priority belongs to a rule, so the sources have this one, which
-# ruleorder prefers for exactly their run directories (a walls pattern that looks ahead to each
-# source's phi and seed). A copy and not `use rule`, which would not keep it a checkpoint. In the
-# default study the seed-2 FR-FR source waited 14 min behind cold releases without it, and its
-# chain then set the study's wall time.
-BRANCH_SOURCES = branch_chain.source_walls_pattern(CHECKED_STUDY)
-if BRANCH_SOURCES:
+# The runs at the head of the study's longest paths, chosen before the other grid runs (priority
+# 10, as the links): the branches' sources (each branch's `from` state, a grid run), which head
+# the chains of links, and the grid runs an override makes longer than the study's run (a run that
+# starts last runs alone at the end: in the default study FR-BS 0.35's 60 s decay, 208 s of one
+# core, started 46 min in and was the last 3 min). The same job as simulate: Snakemake's priority
+# belongs to a rule, so these runs have this one, which ruleorder prefers for exactly their run
+# directories (a walls pattern that looks ahead to each run's phi and seed). A copy and not
+# `use rule`, which would not keep it a checkpoint. In the default study the seed-2 FR-FR source
+# waited 14 min behind cold releases without it, and its chain then set the study's wall time.
+FIRST_RUNS = cwflow.runs_walls_pattern(branch_chain.source_runs(CHECKED_STUDY) + CHECKED_STUDY.long_runs())
+if FIRST_RUNS:
 
-    checkpoint simulate_branch_source:
+    checkpoint simulate_first:
         input:
             config=RUN + "/config.yaml",
             fingerprint=lambda w: fingerprint_file("chute"),
@@ -93,7 +95,7 @@ if BRANCH_SOURCES:
         benchmark:
             RUN + "/benchmark.tsv"
         wildcard_constraints:
-            walls=BRANCH_SOURCES,
+            walls=FIRST_RUNS,
         params:
             h5=RUN + "/run.h5",
             tool=OUTCOME_TOOL,
@@ -105,7 +107,7 @@ if BRANCH_SOURCES:
         shell:
             SIMULATE_SHELL
 
-    ruleorder: simulate_branch_source > simulate
+    ruleorder: simulate_first > simulate
 
 
 # An unresolved run's record, read by the tables in place of metrics.json: regime `unresolved`,

@@ -20,7 +20,7 @@ from .figchoice import (FigureChoice, design_of, fig4_times, fig5_walls, fig6_ru
 from .grid import (GRID_KEYS, check_axes, check_match, check_sub_grid, check_value, excluded, expand_grid, grid_points,
                    grid_values, sub_grids, wall_axes)
 from .paths import (SIDES, WALL_KEYS, WALLS_LABEL_PATTERN, axis_name, fmt_value, parse_walls_label, phi_dir, run_dir,
-                    run_label, walls_label)
+                    run_label, runs_walls_pattern, walls_label)
 from .plan import branch_plan_lines, load_checked_study, load_study, main, plan_table, seeds_text
 from .provenance import (RUN_FORMAT, binary_version, environment, git_info, h5_root_attrs, iso_mtime, now_iso,
                          snakemake_version, study_configfiles)

@@ -25,6 +25,13 @@ def run_dir(study: str, walls: str, phi: float, seed: int) -> str:
     return f"results/{study}/runs/{walls}/{phi_dir(phi)}/seed{int(seed)}"
 
 
+def runs_walls_pattern(runs) -> str:
+    """A regex for the `walls` wildcard of a grid run's path runs/{walls}/phi{phi}/seed{seed} that
+    matches the run directories of `runs` ((walls label, phi with 2 decimals, seed)) only: each
+    walls label, looking ahead to its own phi and seed. Empty for no runs."""
+    return "|".join(f"{re.escape(w)}(?=/phi{re.escape(phi)}/seed{int(seed)}/)" for w, phi, seed in sorted(set(runs)))
+
+
 def run_label(walls: str, phi, seed) -> str:
     return f"walls={walls} phi={float(phi):.2f} seed={int(seed)}"
 

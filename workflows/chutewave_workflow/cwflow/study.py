@@ -57,6 +57,17 @@ class Study:
         """The run settings of one run: the study's run: with its matching overrides."""
         return run_settings(self.config, walls, phi, seed)
 
+    def long_runs(self) -> list[tuple[str, str, int]]:
+        """The grid runs that simulate longer than the study's run: (an override's t_end or
+        settle.max above the study's), in grid order: with 2 jobs at a time, one that starts last
+        runs alone at the study's end."""
+        def length(run: dict) -> float:
+            time = run.get("time", {})
+            return max(float(time.get("t_end", 0.0)), float(time.get("settle", {}).get("max", 0.0)))
+
+        base = length(self.config["run"])
+        return [r for r in self.runs if length(self.run_settings(*r)) > base]
+
     def run_config(self, walls: str, phi: float, seed: int) -> dict:
         """The config.yaml of one run (docs/design.md §2)."""
         lo, hi = self.walls_kinds(walls)

@@ -4,8 +4,8 @@ prints the SLURM job id (the external id that status.py and `scancel` are given)
 
 What each job asks for:
 - CPUs: the job's threads (`--cpus-per-task`, one task on one node).
-- memory and wall time: for the rules in ESTIMATED (simulate, and simulate_branch_source, the
-  same job for the branches' sources), from N and t_end of the run's
+- memory and wall time: for the rules in ESTIMATED (simulate, and simulate_first, the
+  same job for the runs that start first: the branches' sources and the longest grid runs), from N and t_end of the run's
   config through estimate.py and the engine's measured throughput (throughput.yaml), doubled
   for each retry (their `runtime`/`mem_mb` resources are not used; tune throughput.yaml);
   for every other rule, its `mem_mb` and `runtime` (minutes) resources, which the profile's
@@ -30,7 +30,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import estimate  # noqa: E402  (the profile's own module, beside this file)
 
-ESTIMATED = {"simulate", "simulate_branch_source"}
+ESTIMATED = {"simulate", "simulate_first"}
 LOG_DIR = Path(".snakemake") / "slurm-logs"
 
 
