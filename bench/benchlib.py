@@ -287,6 +287,19 @@ def run_timed(cmd: list[str], cwd: str | os.PathLike | None = None,
     }
 
 
+def run_chute_resumable(chute: str | os.PathLike, config: str | os.PathLike, run_h5: str | os.PathLike,
+                        log: str | os.PathLike, threads: int = 1) -> float:
+    """`chute run CONFIG --out RUN.h5`, resumed from RUN.h5's checkpoint where an interrupted
+    attempt left one, its output appended to `log`; the wall seconds. CalledProcessError when
+    chute fails (the drivers' runs are resumable: a second invocation picks them up)."""
+    resume = ["--resume"] if os.path.exists(f"{run_h5}.checkpoint.h5") else []
+    t0 = time.time()
+    with open(log, "a") as out:
+        subprocess.run([str(chute), "run", str(config), "--out", str(run_h5), "--threads", str(threads), *resume],
+                       stdout=out, stderr=subprocess.STDOUT, check=True)
+    return time.time() - t0
+
+
 def parse_liggghts_log(text: str) -> dict:
     """Loop time, steps, atoms and neighbour-list builds from LIGGGHTS's screen output."""
     m = _LOOP_RE.search(text)

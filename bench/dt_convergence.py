@@ -24,10 +24,12 @@ import math
 import os
 import subprocess
 import sys
-import time
 
 import h5py
 import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import benchlib  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 BIN = os.path.join(ROOT, "build", "bin")
@@ -97,12 +99,7 @@ def run_one(out_dir: str, state: dict, dt_us: float) -> str:
     with open(cfg_path, "w") as f:
         yaml.safe_dump(run_config(state, dt_us), f, sort_keys=False)
     run_h5 = os.path.join(d, "run.h5")
-    resume = ["--resume"] if os.path.exists(run_h5 + ".checkpoint.h5") else []
-    t0 = time.time()
-    with open(os.path.join(d, "chute.log"), "a") as log:
-        subprocess.run([os.path.join(BIN, "chute"), "run", cfg_path, "--out", run_h5, "--threads", "1", *resume],
-                       stdout=log, stderr=subprocess.STDOUT, check=True)
-    wall = time.time() - t0
+    wall = benchlib.run_chute_resumable(os.path.join(BIN, "chute"), cfg_path, run_h5, os.path.join(d, "chute.log"))
     acfg = os.path.join(d, "analysis.yaml")
     analysis_config(acfg)
     spectrum = os.path.join(d, "spectrum.h5")
