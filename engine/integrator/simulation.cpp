@@ -360,11 +360,10 @@ void Simulation::pair_forces(int th, std::size_t b, std::size_t end, std::int64_
   std::uint8_t* __restrict touch = nl.touch.data();
   std::int32_t* __restrict contacts_of = nl.contacts_of.data();
   Out xix = nl.xi_x.data(), xiy = nl.xi_y.data(), xiz = nl.xi_z.data();
-  Out fx = nl.f_x.data(), fy = nl.f_y.data(), fz = nl.f_z.data();
-  Out cx = nl.c_x.data(), cy = nl.c_y.data(), cz = nl.c_z.data();
+  NeighborList::PairTerms* __restrict terms = nl.terms.data();
   const NeighborList::MinimumImage image = nl.minimum_image();
-  const PairArrays pairs{px,      py,  pz,  pr,  pvx, pvy, pvz, pwx, pwy, pwz, owner,
-                         partner, xix, xiy, xiz, fx,  fy,  fz,  cx,  cy,  cz,  image};
+  const PairArrays pairs{px,  py,    pz,      pr,  pvx, pvy, pvz,   pwx,  pwy,
+                         pwz, owner, partner, xix, xiy, xiz, terms, image};
   // Pass 1a: which listed pairs of these rows touch (vectorised), then the list of those that
   // do, built without a branch per pair (at high solid fraction a touch test is a coin toss: a
   // mispredicted branch per pair cost more than the test), and the rare start or end of a
@@ -385,7 +384,10 @@ void Simulation::pair_forces(int th, std::size_t b, std::size_t end, std::int64_
     // Contact made, or lost (its spring forgotten).
     touch[q] = on;
     const std::int32_t change = on ? 1 : -1;
-    if (!on) xix[q] = xiy[q] = xiz[q] = fx[q] = fy[q] = fz[q] = cx[q] = cy[q] = cz[q] = 0.0;
+    if (!on) {
+      xix[q] = xiy[q] = xiz[q] = 0.0;
+      terms[q] = NeighborList::PairTerms{};
+    }
     const auto i = static_cast<std::size_t>(owner[q]), j = static_cast<std::size_t>(partner[q]);
 #pragma omp atomic update
     contacts_of[i] += change;
@@ -468,8 +470,7 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
   const std::size_t* rev = nl.rev_start.data();
   const std::int32_t* rev_pair = nl.rev_pair.data();
   const std::int32_t* contacts_of = nl.contacts_of.data();
-  const double *fx = nl.f_x.data(), *fy = nl.f_y.data(), *fz = nl.f_z.data();
-  const double *cx = nl.c_x.data(), *cy = nl.c_y.data(), *cz = nl.c_z.data();
+  const NeighborList::PairTerms* terms = nl.terms.data();
   const double *pr = p.radius.data(), *pm = p.mass.data();
   const double *im = inv_mass.data(), *ii = inv_inertia.data();
   double *ofx = p.fx.data(), *ofy = p.fy.data(), *ofz = p.fz.data();
@@ -485,21 +486,22 @@ void Simulation::gather_forces(std::size_t b, std::size_t e, bool kick, std::int
     // contacts (counted atomically in pass 1a, complete after its barrier) skips the scan.
     if (contacts_of[i] != 0) {
       for (std::size_t q = row[i], qe = row[i + 1]; q < qe; ++q) {
-        f[0] += fx[q];
-        f[1] += fy[q];
-        f[2] += fz[q];
-        c[0] += cx[q];
-        c[1] += cy[q];
-        c[2] += cz[q];
+        const NeighborList::PairTerms& u = terms[q];
+        f[0] += u.f[0];
+        f[1] += u.f[1];
+        f[2] += u.f[2];
+        c[0] += u.c[0];
+        c[1] += u.c[1];
+        c[2] += u.c[2];
       }
       for (std::size_t k = rev[i], ke = rev[i + 1]; k < ke; ++k) {
-        const auto q = static_cast<std::size_t>(rev_pair[k]);
-        f[0] -= fx[q];
-        f[1] -= fy[q];
-        f[2] -= fz[q];
-        c[0] += cx[q];
-        c[1] += cy[q];
-        c[2] += cz[q];
+        const NeighborList::PairTerms& u = terms[static_cast<std::size_t>(rev_pair[k])];
+        f[0] -= u.f[0];
+        f[1] -= u.f[1];
+        f[2] -= u.f[2];
+        c[0] += u.c[0];
+        c[1] += u.c[1];
+        c[2] += u.c[2];
       }
     }
     const double ri = pr[i];

@@ -98,7 +98,10 @@ CHUTEWAVE_CLONES double touching_pair_forces(const PairArrays& a,
   const std::int32_t* __restrict owner = a.owner;
   const std::int32_t* __restrict partner = a.partner;
   Out xi_x = a.xi_x, xi_y = a.xi_y, xi_z = a.xi_z;
-  Out f_x = a.f_x, f_y = a.f_y, f_z = a.f_z, c_x = a.c_x, c_y = a.c_y, c_z = a.c_z;
+  // The terms as doubles, 8 a pair, at 32-bit offsets (NeighborList::max_pairs): GCC 12 did not
+  // vectorise stores into the struct's members, nor offsets of 64 bits ("not profitable").
+  static_assert(sizeof(NeighborList::PairTerms) == 8 * sizeof(double));
+  double* __restrict terms = a.terms[0].f;
   const NeighborList::MinimumImage image = a.image;
   const ContactParams p = law;
   // One pair, in a function of its own: OpenMP privatises the aggregates (Vec3) declared in a
@@ -121,12 +124,13 @@ CHUTEWAVE_CLONES double touching_pair_forces(const PairArrays& a,
     xi_x[q] = sp.x;
     xi_y[q] = sp.y;
     xi_z[q] = sp.z;
-    f_x[q] = c.force.x;
-    f_y[q] = c.force.y;
-    f_z[q] = c.force.z;
-    c_x[q] = c.n_x_ft.x;
-    c_y[q] = c.n_x_ft.y;
-    c_z[q] = c.n_x_ft.z;
+    const std::uint32_t t = 8u * static_cast<std::uint32_t>(hot[k]);
+    terms[t] = c.force.x;
+    terms[t + 1] = c.force.y;
+    terms[t + 2] = c.force.z;
+    terms[t + 3] = c.n_x_ft.x;
+    terms[t + 4] = c.n_x_ft.y;
+    terms[t + 5] = c.n_x_ft.z;
     return delta;
   };
   double worst = 0.0;

@@ -26,7 +26,8 @@ inline bool sound(double x, double y, double z, double w, double lx, double ly, 
 struct PairArrays {
   const double *x, *y, *z, *r, *vx, *vy, *vz, *wx, *wy, *wz;
   const std::int32_t *owner, *partner;
-  double *xi_x, *xi_y, *xi_z, *f_x, *f_y, *f_z, *c_x, *c_y, *c_z;
+  double *xi_x, *xi_y, *xi_z;
+  NeighborList::PairTerms* terms;
   NeighborList::MinimumImage image;
 };
 

@@ -227,11 +227,11 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   std::vector<std::size_t>& new_start = scratch.start;  // the counts, summed in place
   std::partial_sum(count.begin(), count.end(), new_start.begin());
   const std::size_t np = new_start[n];
-  // The force loop keeps pair indices in 32 bits (half the width of its gathers).
-  if (np > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+  // The force loop keeps pair indices in 32 bits (half the width of its gathers), and the offsets
+  // of the pairs' terms, 8 doubles a pair, too (max_pairs).
+  if (np > max_pairs) {
     std::ostringstream m;
-    m << "neighbour list of " << np << " pairs exceeds the supported "
-      << std::numeric_limits<std::int32_t>::max();
+    m << "neighbour list of " << np << " pairs exceeds the supported " << max_pairs;
     throw InputError(m.str());
   }
   std::vector<std::int32_t>& new_partner = scratch.partner;
@@ -241,7 +241,8 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   std::vector<double>& nxy = scratch.xi_y;
   std::vector<double>& nxz = scratch.xi_z;
   for (auto* v : {&new_partner, &new_pid, &new_owner}) resize_with_room(*v, np);
-  for (auto* v : {&nxx, &nxy, &nxz, &f_x, &f_y, &f_z, &c_x, &c_y, &c_z}) resize_with_room(*v, np);
+  for (auto* v : {&nxx, &nxy, &nxz}) resize_with_room(*v, np);
+  resize_with_room(terms, np);
   std::vector<std::int32_t>& new_slot_of = scratch.slot_of;
   new_slot_of.resize(n);
   for (std::size_t i = 0; i < n; ++i)
@@ -268,7 +269,7 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
         new_pid[q] = u;
         new_owner[q] = static_cast<std::int32_t>(i);
         nxx[q] = nxy[q] = nxz[q] = 0.0;
-        f_x[q] = f_y[q] = f_z[q] = c_x[q] = c_y[q] = c_z[q] = 0.0;
+        terms[q] = PairTerms{};
         while (o < oe && pid[o] < u) ++o;
         if (o < oe && pid[o] == u) {
           nxx[q] = xi_x[o];

@@ -6,9 +6,9 @@
 // Pair roles and sum orders therefore follow the original indices, and the forces are bit for bit
 // the same however the particles are stored (the integrator sorts them spatially for locality).
 // Beside each pair: its tangential spring xi (contact history) and the pair's force of the last
-// evaluation (scratch for the gather pass). A rebuild carries xi over by merging the sorted old
-// and new rows; pairs are keyed by particle index, never by periodic image, so a pair keeps its
-// history when one of them crosses a periodic boundary.
+// evaluation (scratch for the gather pass, one cache line a pair). A rebuild carries xi over by
+// merging the sorted old and new rows; pairs are keyed by particle index, never by periodic image,
+// so a pair keeps its history when one of them crosses a periodic boundary.
 //
 // Rebuild criterion (docs/design.md §2 speed notes): displacement relative to the mean flow. With
 // d_i the displacement of particle i since the last build and m their mean, a pair's separation
@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "config/config.hpp"
@@ -126,8 +127,17 @@ class NeighborList {
   // contact ends): the contact law runs only on touching pairs, and the gather sums every
   // listed pair without a test.
   std::vector<std::uint8_t> touch;
-  std::vector<double> f_x, f_y, f_z;  // force on i of the last evaluation
-  std::vector<double> c_x, c_y, c_z;  // n x F_t of the last evaluation
+  // A pair's terms of the last evaluation, in one cache line: the gather reads a particle's
+  // pairs as second member out of order (rev_pair), and with a separate array per component each
+  // such pair cost six cache lines.
+  struct alignas(64) PairTerms {
+    double f[3];  // force on i
+    double c[3];  // n x F_t
+  };
+  std::vector<PairTerms> terms;
+  // The most pairs a list holds: a pair's index and the offset of its terms in doubles (8 q) fit
+  // 32 bits (about 1e8 particles; the terms alone would take 34 GB).
+  static constexpr std::size_t max_pairs = std::numeric_limits<std::uint32_t>::max() / 8;
   // Reverse index: pairs in which particle j is the second member, sorted by first member's id.
   std::vector<std::size_t> rev_start;  // N + 1
   std::vector<std::int32_t> rev_pair;
