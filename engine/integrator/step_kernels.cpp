@@ -141,7 +141,7 @@ CHUTEWAVE_CLONES double touching_pair_forces(const PairArrays& a,
 
 CHUTEWAVE_CLONES void touch_test(const PairArrays& a, std::size_t qb, std::size_t qe,
                                  std::uint8_t* __restrict on) {
-  In x = a.x, y = a.y, z = a.z, r = a.r;
+  In x = a.x, y = a.y, z = a.z, contact = a.contact_distance;
   const std::int32_t* __restrict owner = a.owner;
   const std::int32_t* __restrict partner = a.partner;
   const NeighborList::MinimumImage image = a.image;
@@ -150,7 +150,7 @@ CHUTEWAVE_CLONES void touch_test(const PairArrays& a, std::size_t qb, std::size_
     const auto i = static_cast<std::size_t>(owner[q]);
     const auto j = static_cast<std::size_t>(partner[q]);
     const double dx = image.dx(x[j] - x[i]), dy = image.dy(y[j] - y[i]), dz = z[j] - z[i];
-    const double rs = r[i] + r[j];
+    const double rs = contact[q];
     on[q - qb] = !(dx * dx + dy * dy + dz * dz >= rs * rs);
   }
 }

@@ -26,6 +26,7 @@ inline bool sound(double x, double y, double z, double w, double lx, double ly, 
 struct PairArrays {
   const double *x, *y, *z, *r, *vx, *vy, *vz, *wx, *wy, *wz;
   const std::int32_t *owner, *partner;
+  const double* contact_distance;  // r_i + r_j per pair
   double *xi_x, *xi_y, *xi_z;
   NeighborList::PairTerms* terms;
   NeighborList::MinimumImage image;

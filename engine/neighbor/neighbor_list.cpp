@@ -240,8 +240,9 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   std::vector<double>& nxx = scratch.xi_x;
   std::vector<double>& nxy = scratch.xi_y;
   std::vector<double>& nxz = scratch.xi_z;
+  std::vector<double>& new_contact = scratch.contact_distance;
   for (auto* v : {&new_partner, &new_pid, &new_owner}) resize_with_room(*v, np);
-  for (auto* v : {&nxx, &nxy, &nxz}) resize_with_room(*v, np);
+  for (auto* v : {&nxx, &nxy, &nxz, &new_contact}) resize_with_room(*v, np);
   resize_with_room(terms, np);
   std::vector<std::int32_t>& new_slot_of = scratch.slot_of;
   new_slot_of.resize(n);
@@ -268,6 +269,7 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
         const std::int32_t u = id[static_cast<std::size_t>(new_partner[q])];
         new_pid[q] = u;
         new_owner[q] = static_cast<std::int32_t>(i);
+        new_contact[q] = p.radius[i] + p.radius[static_cast<std::size_t>(new_partner[q])];
         nxx[q] = nxy[q] = nxz[q] = 0.0;
         terms[q] = PairTerms{};
         while (o < oe && pid[o] < u) ++o;
@@ -289,6 +291,7 @@ void NeighborList::build(const Particles& p, const std::vector<std::int32_t>& id
   xi_x.swap(nxx);
   xi_y.swap(nxy);
   xi_z.swap(nxz);
+  contact_distance.swap(new_contact);
 
   // Reverse index, first members visited in id order, hence sorted by first member's id.
   rev_start.assign(n + 1, 0);

@@ -121,6 +121,7 @@ class NeighborList {
   std::vector<std::int32_t> owner;       // slot i of the row holding each pair
   std::vector<std::int32_t> pid;         // id[j]
   std::vector<std::int32_t> slot_of;     // slot of each original index at the last build
+  std::vector<double> contact_distance;  // r_i + r_j: the touch test's, without two gathers
   std::vector<double> xi_x, xi_y, xi_z;  // spring per pair
   // 1 while the pair overlaps (set by each force evaluation; after a build or an import: 1 where
   // the spring is non-zero). A pair at 0 holds exact zeros in xi, f and c (cleared when its
@@ -187,7 +188,7 @@ class NeighborList {
     std::vector<CandidateBuffer> candidates;      // per thread
     std::vector<std::size_t> start;
     std::vector<std::int32_t> partner, pid, owner, slot_of;
-    std::vector<double> xi_x, xi_y, xi_z;
+    std::vector<double> xi_x, xi_y, xi_z, contact_distance;
   } scratch;
 };
 
