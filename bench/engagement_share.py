@@ -14,7 +14,8 @@ cut-short invocation still compares them.
 
 The table gives, per dt, the engaged and held shares with 95 % Wilson intervals and, against the
 first dt, Fisher's exact test of the two shares (two-sided p) and Newcombe's interval of their
-difference.
+difference; then, over the seeds run at both steps, McNemar's exact test of the paired outcomes
+and whether a seed that engages at one step engages at the other more often than chance.
 
 usage: /usr/bin/python3 bench/engagement_share.py OUT_DIR --config CONFIG.yaml [--phi 0.50]
                                                   [--seeds 1-24] [--dt 2 4] [--seconds 3] [--jobs 2] [--table-only]"""
@@ -130,7 +131,7 @@ def table(out_dir: str, dts: list[float], seeds: list[int]) -> tuple[str, list[d
         n = len(recs)
         engaged = [r for r in recs if r["t_engage"] is not None]
         held = [r for r in recs if r["held"]]
-        rows.append({"dt_us": dt, "n": n, "engaged": len(engaged), "held": len(held),
+        rows.append({"dt_us": dt, "n": n, "seeds": [r["seed"] for r in recs], "engaged": len(engaged), "held": len(held),
                      "engaged_seeds": [r["seed"] for r in engaged], "held_seeds": [r["seed"] for r in held],
                      "t_engage": sorted(r["t_engage"] for r in engaged),
                      "wall_s_median": float(np.median([r["wall_s"] for r in recs])) if recs else None})
@@ -153,7 +154,42 @@ def table(out_dir: str, dts: list[float], seeds: list[int]) -> tuple[str, list[d
         lines.append(f"| {r['dt_us']:g} | {r['n']} | {r['engaged']} | {r['engaged'] / r['n']:.2f} ({le:.2f}–{ue:.2f}) "
                      f"| {r['held']} | {r['held'] / r['n']:.2f} ({lh:.2f}–{uh:.2f}) | {times} | {cmp} "
                      f"| {r['wall_s_median']:.0f} |")
+    pairs = paired(rows)
+    if pairs:
+        lines += ["", "The same seeds at both steps (each seed is one initial packing and release):", "",
+                  "| dt (µs) | seeds run at both | engaged at both | only at the first dt | only at this dt | "
+                  "neither | McNemar p (exact) | does the seed decide? Fisher p, both vs. apart |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for pr in pairs:
+            lines.append(f"| {pr['dt_us']:g} | {pr['n']} | {pr['both']} | {pr['first_only']} | {pr['this_only']} "
+                         f"| {pr['neither']} | {pr['mcnemar_p']:.2f} | {pr['association_p']:.3g} |")
     return "\n".join(lines), rows
+
+
+def paired(rows: list[dict]) -> list[dict]:
+    """Per dt after the first, over the seeds run at both: the 2 x 2 table of engagement at the
+    first dt against this one. McNemar's exact test (the discordant seeds, binomial at 1/2) asks
+    whether the share moved with dt; Fisher's exact test of the table (one-sided, engaged at both
+    more often than independent coins would) whether a seed's packing decides its engagement."""
+    from scipy.stats import binomtest, fisher_exact
+
+    out = []
+    ref = rows[0]
+    for r in rows[1:]:
+        common = sorted(set(r["seeds"]) & set(ref["seeds"]))
+        if not common:
+            continue
+        a, b = set(ref["engaged_seeds"]), set(r["engaged_seeds"])
+        both = sum(1 for s in common if s in a and s in b)
+        first = sum(1 for s in common if s in a and s not in b)
+        this = sum(1 for s in common if s not in a and s in b)
+        neither = len(common) - both - first - this
+        mc = binomtest(first, first + this, 0.5).pvalue if first + this else 1.0
+        _, assoc = fisher_exact([[both, first], [this, neither]], alternative="greater")
+        out.append({"dt_us": r["dt_us"], "n": len(common), "both": both, "first_only": first, "this_only": this,
+                    "neither": neither, "mcnemar_p": float(mc), "association_p": float(assoc)})
+        r["paired"] = out[-1]
+    return out
 
 
 def main() -> None:

@@ -57,3 +57,19 @@ def test_table_counts_the_records_and_compares_with_the_first_dt(tmp_path):
     assert rows[1]["diff_interval"] == pytest.approx(es.newcombe(1, 10, 4, 10))
     assert rows[1]["fisher_p"] == pytest.approx(0.3034, abs=1e-3)  # scipy's two-sided Fisher test
     assert "| 2 | 10 | 4 | 0.40" in text
+
+
+def test_paired_counts_match_statsmodels_mcnemar():
+    from statsmodels.stats.contingency_tables import mcnemar
+
+    rows = [{"dt_us": 2.0, "seeds": list(range(1, 21)), "engaged_seeds": [1, 2, 3, 4, 5, 6]},
+            {"dt_us": 4.0, "seeds": list(range(1, 19)), "engaged_seeds": [1, 2, 7]}]  # 19, 20 not run
+    (pr,) = es.paired(rows)
+    assert (pr["n"], pr["both"], pr["first_only"], pr["this_only"], pr["neither"]) == (18, 2, 4, 1, 11)
+    ref = mcnemar([[2, 4], [1, 11]], exact=True).pvalue
+    assert pr["mcnemar_p"] == pytest.approx(ref, rel=1e-12)
+    # engaged at both 2 of 18 where independent coins (6/18 and 3/18) expect 1: not significant
+    assert 0.05 < pr["association_p"] < 1.0
+    # a seed that decides: every engaged seed engages at both steps
+    (pr,) = es.paired([rows[0], {**rows[1], "engaged_seeds": [1, 2, 3]}])
+    assert pr["first_only"] == 3 and pr["this_only"] == 0 and pr["association_p"] < 0.05
