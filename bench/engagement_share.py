@@ -7,8 +7,8 @@ A run config (a cold release of the study, e.g. results/quick/runs/FR-FR/phi0.50
 is run for each seed and dt for SECONDS (no settle rule, `sample_every` 1 ms, snapshots at the
 ends only). Each run is then read by bench/onset.py: it engages at the first time the walls carry
 half the weight over 0.1 s; it still holds at the end when its mean acceleration over the last
-0.5 s is below half of g. Engagement has been seen at 0.35-1.81 s and never after 2 s
-(docs/reductions.md), so 3 s decide it. Runs whose engage.json exists are skipped, so the command
+0.5 s is below half of g. A run the numerical guard stops (exit 4: a late engagement striking the
+walls faster than the overlap the engine admits) is counted apart. Runs whose engage.json exists are skipped, so the command
 resumes; two run at a time (one thread each), seeds interleaved across the time steps so that a
 cut-short invocation still compares them.
 
@@ -25,7 +25,9 @@ import concurrent.futures
 import json
 import math
 import os
+import subprocess
 import sys
+import time
 
 import h5py
 import numpy as np
@@ -81,16 +83,28 @@ def run_one(out_dir: str, base: dict, phi, seed: int, dt_us: float, seconds: flo
     cfg_path = os.path.join(d, "config.yaml")
     with open(cfg_path, "w") as f:
         yaml.safe_dump(run_config(base, phi, seed, dt_us, seconds), f, sort_keys=False)
-    run_h5 = os.path.join(d, "run.h5")
-    wall = benchlib.run_chute_resumable(os.path.join(BIN, "chute"), cfg_path, run_h5, os.path.join(d, "chute.log"))
-    rec = onset.summary(run_h5)
-    rec["held"], rec["end_accel_g"] = held_at_end(run_h5)
-    rec.update(seed=seed, dt_us=dt_us, wall_s=wall)
+    run_h5, log = os.path.join(d, "run.h5"), os.path.join(d, "chute.log")
+    t0 = time.time()
+    try:
+        wall = benchlib.run_chute_resumable(os.path.join(BIN, "chute"), cfg_path, run_h5, log)
+    except subprocess.CalledProcessError as e:
+        if e.returncode != 4:
+            raise
+        # the numerical guard (exit 4): a late engagement strikes the walls too fast for the
+        # overlap the engine admits; a result of its own, with the engine's diagnostic
+        with open(log) as f:
+            why = next((line.strip() for line in f if "numerical failure" in line), "exit 4")
+        rec = {"t_engage": None, "held": False, "end_accel_g": float("nan"), "unresolved": why}
+    else:
+        rec = onset.summary(run_h5)
+        rec["held"], rec["end_accel_g"] = held_at_end(run_h5)
+    rec.update(seed=seed, dt_us=dt_us, wall_s=wall if "unresolved" not in rec else time.time() - t0)
     tmp = result + ".part"
     with open(tmp, "w") as f:
         json.dump(rec, f, indent=1)
     os.replace(tmp, result)
-    te = f"engages at {rec['t_engage']:.2f} s" if rec["t_engage"] is not None else "free fall"
+    te = f"engages at {rec['t_engage']:.2f} s" if rec["t_engage"] is not None else \
+        f"unresolved ({rec['unresolved']})" if "unresolved" in rec else "free fall"
     print(f"dt = {dt_us:g} us seed {seed}: {te}, {'held' if rec['held'] else 'not held'} at the end "
           f"({rec['end_accel_g']:.2f} g), {wall:.0f} s", flush=True)
     return result
@@ -131,12 +145,15 @@ def table(out_dir: str, dts: list[float], seeds: list[int]) -> tuple[str, list[d
         n = len(recs)
         engaged = [r for r in recs if r["t_engage"] is not None]
         held = [r for r in recs if r["held"]]
+        unresolved = [r for r in recs if "unresolved" in r]
         rows.append({"dt_us": dt, "n": n, "seeds": [r["seed"] for r in recs], "engaged": len(engaged), "held": len(held),
+                     "unresolved": len(unresolved),
                      "engaged_seeds": [r["seed"] for r in engaged], "held_seeds": [r["seed"] for r in held],
                      "t_engage": sorted(r["t_engage"] for r in engaged),
                      "wall_s_median": float(np.median([r["wall_s"] for r in recs])) if recs else None})
     lines = ["| dt (µs) | runs | engaged | share (95 %) | held at the end | share (95 %) | engagement times (s) "
-             "| engaged − first dt (95 %), Fisher p | median wall s |", "|---|---|---|---|---|---|---|---|---|"]
+             "| engaged − first dt (95 %), Fisher p | stopped by the guard | median wall s |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     ref = rows[0]
     for r in rows:
         if r["n"] == 0:
@@ -153,7 +170,7 @@ def table(out_dir: str, dts: list[float], seeds: list[int]) -> tuple[str, list[d
         times = ", ".join(f"{t:.2f}" for t in r["t_engage"]) or "–"
         lines.append(f"| {r['dt_us']:g} | {r['n']} | {r['engaged']} | {r['engaged'] / r['n']:.2f} ({le:.2f}–{ue:.2f}) "
                      f"| {r['held']} | {r['held'] / r['n']:.2f} ({lh:.2f}–{uh:.2f}) | {times} | {cmp} "
-                     f"| {r['wall_s_median']:.0f} |")
+                     f"| {r['unresolved']} | {r['wall_s_median']:.0f} |")
     pairs = paired(rows)
     if pairs:
         lines += ["", "The same seeds at both steps (each seed is one initial packing and release):", "",

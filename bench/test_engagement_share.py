@@ -43,19 +43,20 @@ def test_held_at_end_reads_the_last_half_second(tmp_path, accel_g, held):
 
 
 def test_table_counts_the_records_and_compares_with_the_first_dt(tmp_path):
-    def record(dt, seed, t_engage, held):
+    def record(dt, seed, t_engage, held, **extra):
         d = tmp_path / f"dt{dt:g}us" / f"seed{seed:02d}"
         d.mkdir(parents=True)
         (d / "engage.json").write_text(json.dumps({"seed": seed, "dt_us": dt, "t_engage": t_engage,
-                                                   "held": held, "wall_s": 10.0}))
+                                                   "held": held, "wall_s": 10.0, **extra}))
 
     for s in range(1, 11):
         record(2.0, s, 1.2 if s <= 4 else None, s <= 3)  # 4 engage, 3 still held
         record(4.0, s, 0.9 if s <= 1 else None, s <= 1)
-    text, rows = es.table(str(tmp_path), [2.0, 4.0], list(range(1, 13)))  # seeds 11, 12 not run
-    assert [(r["n"], r["engaged"], r["held"]) for r in rows] == [(10, 4, 3), (10, 1, 1)]
-    assert rows[1]["diff_interval"] == pytest.approx(es.newcombe(1, 10, 4, 10))
-    assert rows[1]["fisher_p"] == pytest.approx(0.3034, abs=1e-3)  # scipy's two-sided Fisher test
+    record(4.0, 11, None, False, unresolved="numerical failure at t = 5.1 s")  # the guard stopped it
+    text, rows = es.table(str(tmp_path), [2.0, 4.0], list(range(1, 13)))  # seed 12 not run
+    assert [(r["n"], r["engaged"], r["held"], r["unresolved"]) for r in rows] == [(10, 4, 3, 0), (11, 1, 1, 1)]
+    assert rows[1]["diff_interval"] == pytest.approx(es.newcombe(1, 11, 4, 10))
+    assert rows[1]["fisher_p"] == pytest.approx(0.1486, abs=1e-3)  # scipy's two-sided Fisher test
     assert "| 2 | 10 | 4 | 0.40" in text
 
 
