@@ -362,24 +362,9 @@ void Simulation::pair_forces(int th, std::size_t b, std::size_t end, std::int64_
   Out xix = nl.xi_x.data(), xiy = nl.xi_y.data(), xiz = nl.xi_z.data();
   NeighborList::PairTerms* __restrict terms = nl.terms.data();
   const NeighborList::MinimumImage image = nl.minimum_image();
-  const PairArrays pairs{px,
-                         py,
-                         pz,
-                         pr,
-                         pvx,
-                         pvy,
-                         pvz,
-                         pwx,
-                         pwy,
-                         pwz,
-                         owner,
-                         partner,
-                         nl.contact_distance.data(),
-                         xix,
-                         xiy,
-                         xiz,
-                         terms,
-                         image};
+  const double* __restrict contact = nl.contact_distance.data();
+  const PairArrays pairs{px,  py,    pz,      pr,      pvx, pvy, pvz, pwx,   pwy,
+                         pwz, owner, partner, contact, xix, xiy, xiz, terms, image};
   // Pass 1a: which listed pairs of these rows touch (vectorised), then the list of those that
   // do, built without a branch per pair (at high solid fraction a touch test is a coin toss: a
   // mispredicted branch per pair cost more than the test), and the rare start or end of a
