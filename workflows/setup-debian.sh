@@ -15,6 +15,8 @@ packages=(
   python3-meshio  # independent XDMF reader for the run.xdmf check (tests/output/check_run_h5.py)
   python3-pymbar python3-emcee  # independent estimators for `chute-analyze estimate`'s cross-check
                                 # (tests/analysis/test_estimators_crosscheck.py)
+  python3-scipy python3-statsmodels  # bench/engagement_share.py's tests (Fisher, binomial) and
+                                     # their cross-check (Wilson, Newcombe, McNemar)
   # cluster test and benchmark comparison
   slurm-wlm munge liggghts
   slurmdbd mariadb-server   # sacct in the cluster test: slurmdbd keeps accounting in MariaDB
