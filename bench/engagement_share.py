@@ -18,7 +18,8 @@ difference; then, over the seeds run at both steps, McNemar's exact test of the 
 and whether a seed that engages at one step engages at the other more often than chance.
 
 usage: /usr/bin/python3 bench/engagement_share.py OUT_DIR --config CONFIG.yaml [--phi 0.50]
-                                                  [--seeds 1-24] [--dt 2 4] [--seconds 3] [--jobs 2] [--table-only]"""
+                                                  [--seeds 1-24] [--dt 2 4] [--seconds 3] [--jobs 2] [--table-only]
+                                                  [--plot PNG]"""
 
 import argparse
 import concurrent.futures
@@ -209,6 +210,31 @@ def paired(rows: list[dict]) -> list[dict]:
     return out
 
 
+def plot_times(out_dir: str, dts: list[float], seeds: list[int], png: str, label: str = "") -> None:
+    """The engaged share against time, one step per engagement, for each dt (the share at the
+    run's end is the table's)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    _, rows = table(out_dir, dts, seeds)
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    for r in rows:
+        if r["n"] == 0:
+            continue
+        t = [0.0] + r["t_engage"]
+        share = [k / r["n"] for k in range(len(t))]
+        ax.step(t + [max(t[-1], 4.0)], share + [share[-1]], where="post",
+                label=f"dt = {r['dt_us']:g} µs: {r['engaged']} of {r['n']} seeds")
+    ax.set_xlabel("t (s) at which the walls engage")
+    ax.set_ylabel("share of seeds engaged")
+    ax.set_title(label or out_dir, fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out_dir")
@@ -219,6 +245,7 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=3.0)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--table-only", action="store_true")
+    ap.add_argument("--plot", help="PNG: the engaged share against the time of engagement, per dt")
     a = ap.parse_args()
     if not os.path.exists(a.config):
         sys.exit(f"--config {a.config}: no such file")
@@ -240,6 +267,10 @@ def main() -> None:
     with open(os.path.join(a.out_dir, "table.json"), "w") as f:
         json.dump(rows, f, indent=1)
     print(text)
+    if a.plot:
+        phi = a.phi if a.phi is not None else base["particles"].get("phi")
+        plot_times(a.out_dir, a.dt, a.seeds, a.plot, f"{base['walls']['lo']} / {base['walls']['hi']} walls, cold "
+                   f"release, φ̄ = {phi}, {a.seconds:g} s")
 
 
 if __name__ == "__main__":

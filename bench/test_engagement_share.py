@@ -74,3 +74,16 @@ def test_paired_counts_match_statsmodels_mcnemar():
     # a seed that decides: every engaged seed engages at both steps
     (pr,) = es.paired([rows[0], {**rows[1], "engaged_seeds": [1, 2, 3]}])
     assert pr["first_only"] == 3 and pr["this_only"] == 0 and pr["association_p"] < 0.05
+
+
+def test_plot_draws_each_dt_from_the_records(tmp_path):
+    for dt, times in ((2.0, [1.2, 3.1]), (4.0, [0.9])):
+        for s in range(1, 5):
+            d = tmp_path / f"dt{dt:g}us" / f"seed{s:02d}"
+            d.mkdir(parents=True)
+            t = times[s - 1] if s <= len(times) else None
+            (d / "engage.json").write_text(json.dumps({"seed": s, "dt_us": dt, "t_engage": t, "held": t is not None,
+                                                       "wall_s": 1.0}))
+    png = tmp_path / "share.png"
+    es.plot_times(str(tmp_path), [2.0, 4.0], [1, 2, 3, 4], str(png), "test")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
