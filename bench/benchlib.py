@@ -287,6 +287,20 @@ def run_timed(cmd: list[str], cwd: str | os.PathLike | None = None,
     }
 
 
+def study_run_at(cfg: dict, dt_us: float, seconds: float) -> dict:
+    """A study's run config made a plain run of `seconds` at dt = `dt_us` µs, in place: no settle
+    rule, /series every 1 ms (a whole number of steps at 1, 2, 2.5, 4, 5 µs), snapshots at the
+    ends only, no profile window, no analysis block (the drivers analyse it themselves)."""
+    cfg["time"] = {"dt": dt_us * 1e-6, "t_end": seconds}
+    out = cfg["output"]
+    out["sample_every"] = 1.0e-3
+    out["snapshots"] = [0.0, seconds]
+    for key in ("profile_window", "profile_window_every"):
+        out.pop(key, None)
+    cfg.pop("analysis", None)
+    return cfg
+
+
 def run_chute_resumable(chute: str | os.PathLike, config: str | os.PathLike, run_h5: str | os.PathLike,
                         log: str | os.PathLike, threads: int = 1) -> float:
     """`chute run CONFIG --out RUN.h5`, resumed from RUN.h5's checkpoint where an interrupted

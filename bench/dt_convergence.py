@@ -72,14 +72,7 @@ def run_config(state: dict, dt_us: float) -> dict:
         for key in ("phi", "release_speed"):
             cfg["particles"].pop(key, None)
         cfg["particles"]["initial"] = initial
-    cfg["time"] = {"dt": dt_us * 1e-6, "t_end": state["seconds"]}
-    out = cfg["output"]
-    out["sample_every"] = 1.0e-3
-    out["snapshots"] = [0.0, state["seconds"]]
-    for key in ("profile_window", "profile_window_every"):
-        out.pop(key, None)
-    cfg.pop("analysis", None)
-    return cfg
+    return benchlib.study_run_at(cfg, dt_us, state["seconds"])
 
 
 def analysis_config(path: str) -> None:

@@ -56,14 +56,7 @@ def run_config(base: dict, phi: float | None, seed: int, dt_us: float, seconds: 
     cfg["seed"] = seed
     if phi is not None:
         cfg["particles"]["phi"] = phi
-    cfg["time"] = {"dt": dt_us * 1e-6, "t_end": seconds}
-    out = cfg["output"]
-    out["sample_every"] = 1.0e-3
-    out["snapshots"] = [0.0, seconds]
-    for key in ("profile_window", "profile_window_every"):
-        out.pop(key, None)
-    cfg.pop("analysis", None)
-    return cfg
+    return benchlib.study_run_at(cfg, dt_us, seconds)
 
 
 def held_at_end(path: str) -> tuple[bool, float]:
@@ -96,10 +89,11 @@ def run_one(out_dir: str, base: dict, phi, seed: int, dt_us: float, seconds: flo
         with open(log) as f:
             why = next((line.strip() for line in f if "numerical failure" in line), "exit 4")
         rec = {"t_engage": None, "held": False, "end_accel_g": float("nan"), "unresolved": why}
+        wall = time.time() - t0
     else:
         rec = onset.summary(run_h5)
         rec["held"], rec["end_accel_g"] = held_at_end(run_h5)
-    rec.update(seed=seed, dt_us=dt_us, wall_s=wall if "unresolved" not in rec else time.time() - t0)
+    rec.update(seed=seed, dt_us=dt_us, wall_s=wall)
     tmp = result + ".part"
     with open(tmp, "w") as f:
         json.dump(rec, f, indent=1)
